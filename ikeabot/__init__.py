@@ -1,0 +1,1 @@
+"""ikeabot: geometric preplanning, dispatch and simulation of furniture assembly."""
