@@ -1,0 +1,31 @@
+parts: {table_top: 1, leg: 4}
+attach_parts: {double_screw: 4}
+hole_diameters: [0.006] # meters
+attach_diameters: {double_screw: 0.006} # meters
+
+table_top: {
+  file: table_top.xml, # table is 0.551 x 0.551 x 0.050 m
+  center: [ 0.28, 0.28, 0.025 ],
+  holes: [ { diameter: double_screw,
+            position: [0.026, 0.026, 0.050],
+            direction: [0, 0, -1] },
+           { diameter: double_screw,
+            position: [0.525, 0.026, 0.050],
+            direction: [0, 0, -1] },
+           { diameter: double_screw,
+            position: [0.026, 0.525, 0.050],
+            direction: [0, 0, -1] },
+           { diameter: double_screw,
+            position: [0.525, 0.525, 0.050],
+            direction: [0, 0, -1] }
+         ]
+}
+
+leg: {
+  file: leg.xml, # leg is 0.400 x 0.050 x 0.050 m
+  center: [ 0.200, 0.025, 0.025 ],
+  holes: [ { diameter: double_screw,
+            position: [0.0, 0.025, 0.025],
+            direction: [1, 0, 0] }
+         ]
+}

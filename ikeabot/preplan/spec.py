@@ -1,0 +1,367 @@
+"""Part specifications: the paper's Listing 1 YAML format (plus documented
+extensions), parsed and validated into immutable values.
+
+Every problem found is reported, one line each, naming file, part, hole and
+field and saying what was expected (:class:`SpecError`).
+"""
+from __future__ import annotations
+
+import difflib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..geometry.meshes import (GeometryError, PartGeometry, Shape, box_geometry,
+                               load_geometry_file, load_mesh_file)
+from ..geometry.transforms import make_pose, quat_wxyz_to_matrix
+from .errors import SpecError
+
+TOP_KEYS = {"parts", "attach_parts", "hole_diameters", "attach_diameters", "base"}
+PART_KEYS = {"file", "box", "shapes", "center", "holes", "scale"}
+HOLE_KEYS = {"diameter", "position", "direction", "pass_through", "name", "kind",
+             "mates_with", "angles", "x_axis"}
+DIAMETER_TOL = 1e-6
+
+
+@dataclass(frozen=True, eq=False)
+class Hole:
+    """One hole end in part coordinates. ``direction`` is the unit inward
+    axis. ``through`` is the index of the other end of a pass-through hole."""
+    index: int
+    label: str
+    diameter: float
+    fastener: str | None
+    position: np.ndarray
+    direction: np.ndarray
+    through: int | None = None
+    kind: str | None = None
+    mates_with: tuple[str, ...] = ()
+    angles: tuple[float, ...] | None = None   # radians, allowed rotations about the axis
+    x_axis: np.ndarray | None = None          # reference for ``angles``
+
+
+@dataclass(frozen=True, eq=False)
+class PartType:
+    name: str
+    count: int
+    geometry: PartGeometry
+    center: np.ndarray
+    holes: tuple[Hole, ...]
+    source: str
+
+    @property
+    def volume(self) -> float:
+        ext = self.geometry.bounds[1] - self.geometry.bounds[0]
+        return float(np.prod(ext))
+
+
+@dataclass(frozen=True, eq=False)
+class Kit:
+    path: str
+    parts: tuple[PartType, ...]
+    fasteners: dict = field(default_factory=dict)      # name -> (count, diameter | None)
+    hole_diameters: tuple[float, ...] = ()
+    base: str | None = None
+
+    def part(self, name: str) -> PartType:
+        return next(p for p in self.parts if p.name == name)
+
+    @property
+    def instances(self) -> list[tuple[str, str]]:
+        """(instance name, part type name), e.g. ('leg_2', 'leg'); a part with
+        count 1 has an instance named like the part."""
+        out = []
+        for p in self.parts:
+            if p.count == 1:
+                out.append((p.name, p.name))
+            else:
+                out.extend((f"{p.name}_{i}", p.name) for i in range(p.count))
+        return out
+
+
+class _Collector:
+    def __init__(self, path: str):
+        self.path = path
+        self.problems: list[str] = []
+
+    def add(self, where: str, msg: str):
+        self.problems.append(f"{self.path}: {where}: {msg}")
+
+
+def _suggest(word, options):
+    close = difflib.get_close_matches(str(word), sorted(options), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _vec(value, n=3):
+    if not isinstance(value, (list, tuple)) or len(value) != n:
+        return None
+    try:
+        out = np.array([float(v) for v in value], float)
+    except (TypeError, ValueError):
+        return None
+    if isinstance(value, bool) or not np.all(np.isfinite(out)):
+        return None
+    return out
+
+
+def _number(value):
+    if isinstance(value, bool):
+        return None
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        return None
+    return x if np.isfinite(x) else None
+
+
+def load_kit(path) -> Kit:
+    path = Path(path)
+    c = _Collector(str(path))
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise SpecError([f"{path}: cannot read the specification: {exc.strerror or exc}"]) from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "YAML"
+        raise SpecError([f"{path}: {where}: not valid YAML: {getattr(exc, 'problem', exc)}"]) from None
+    return parse_kit(data, path.parent, str(path))
+
+
+def parse_kit(data, base_dir: Path, path_name: str = "<spec>") -> Kit:
+    c = _Collector(path_name)
+    if not isinstance(data, dict):
+        raise SpecError([f"{path_name}: expected a YAML mapping with 'parts' and one section per part"])
+    parts = data.get("parts")
+    if not isinstance(parts, dict) or not parts:
+        c.add("field 'parts'", "expected a mapping from part name to count, e.g. {table_top: 1, leg: 4}")
+        parts = {}
+    counts = {}
+    for name, n in parts.items():
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            c.add(f"parts.{name}", f"expected a positive whole count, got {n!r}")
+        else:
+            counts[str(name)] = n
+    for key in data:
+        if key not in TOP_KEYS and key not in counts:
+            c.add(f"field {key!r}", "unknown top-level field; expected one of "
+                  f"{', '.join(sorted(TOP_KEYS))} or a part named in 'parts'" + _suggest(key, TOP_KEYS | set(counts)))
+
+    attach_parts = data.get("attach_parts") or {}
+    attach_diam = data.get("attach_diameters") or {}
+    fasteners = {}
+    if not isinstance(attach_parts, dict):
+        c.add("field 'attach_parts'", "expected a mapping from fastener name to count")
+        attach_parts = {}
+    if not isinstance(attach_diam, dict):
+        c.add("field 'attach_diameters'", "expected a mapping from fastener name to diameter (m)")
+        attach_diam = {}
+    for name, n in attach_parts.items():
+        if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+            c.add(f"attach_parts.{name}", f"expected a whole count, got {n!r}")
+            continue
+        d = attach_diam.get(name)
+        if d is not None and (_number(d) is None or _number(d) <= 0):
+            c.add(f"attach_diameters.{name}", f"expected a positive diameter in metres, got {d!r}")
+            d = None
+        fasteners[str(name)] = (n, _number(d) if d is not None else None)
+    for name in attach_diam:
+        if name not in attach_parts:
+            c.add(f"attach_diameters.{name}", "fastener not listed in 'attach_parts'" + _suggest(name, attach_parts))
+    hole_diameters = data.get("hole_diameters") or []
+    if not isinstance(hole_diameters, list) or any(_number(x) is None for x in hole_diameters):
+        c.add("field 'hole_diameters'", "expected a list of diameters in metres, e.g. [0.006]")
+        hole_diameters = []
+    hole_diameters = tuple(float(x) for x in hole_diameters)
+
+    base = data.get("base")
+    if base is not None and str(base) not in counts:
+        c.add("field 'base'", f"expected the name of a part, got {base!r}" + _suggest(base, counts))
+        base = None
+
+    part_types = []
+    for name, n in counts.items():
+        sec = data.get(name)
+        if not isinstance(sec, dict):
+            c.add(f"part {name!r}", "no section for this part; expected "
+                  f"'{name}: {{file: ..., center: [x, y, z], holes: [...]}}'")
+            continue
+        pt = _parse_part(c, name, n, sec, base_dir, fasteners, hole_diameters)
+        if pt is not None:
+            part_types.append(pt)
+    if c.problems:
+        raise SpecError(c.problems)
+    return Kit(path_name, tuple(part_types), fasteners, hole_diameters, base)
+
+
+def _parse_shapes(c, name, value, base_dir):
+    shapes = []
+    if not isinstance(value, list) or not value:
+        c.add(f"part {name!r}, field 'shapes'", "expected a non-empty list of shapes")
+        return None
+    for i, s in enumerate(value):
+        where = f"part {name!r}, shape {i}"
+        if not isinstance(s, dict):
+            c.add(where, "expected a mapping with 'type'")
+            continue
+        pos = _vec(s.get("pos", [0, 0, 0]))
+        quat = _vec(s.get("quat", [1, 0, 0, 0]), 4)
+        if pos is None or quat is None:
+            c.add(where, "expected 'pos' [x, y, z] and 'quat' [w, x, y, z]")
+            continue
+        T = make_pose(quat_wxyz_to_matrix(quat), pos)
+        kind = s.get("type")
+        if kind == "box":
+            size = _vec(s.get("size"))
+            if size is None or np.any(size <= 0):
+                c.add(where + ", field 'size'", "expected full extents [x, y, z] > 0")
+                continue
+            shapes.append(Shape("box", tuple(size), T))
+        elif kind == "cylinder":
+            r, length = _number(s.get("radius")), _number(s.get("length"))
+            if not r or not length or r <= 0 or length <= 0:
+                c.add(where, "expected 'radius' and 'length' > 0")
+                continue
+            shapes.append(Shape("cylinder", (r, length), T))
+        elif kind == "mesh":
+            try:
+                g = load_mesh_file(base_dir / str(s.get("file")), s.get("scale"))
+            except GeometryError as exc:
+                c.add(where + f", file {s.get('file')!r}", str(exc))
+                continue
+            shapes.append(Shape("mesh", (), T, g.shapes[0].mesh))
+        else:
+            c.add(where + ", field 'type'", f"expected box, cylinder or mesh, got {kind!r}")
+    return PartGeometry(tuple(shapes)) if shapes else None
+
+
+def _parse_part(c, name, count, sec, base_dir, fasteners, hole_diameters):
+    for key in sec:
+        if key not in PART_KEYS:
+            c.add(f"part {name!r}, field {key!r}", "unknown field; expected file, box, shapes, center, holes"
+                  + _suggest(key, PART_KEYS))
+    sources = [k for k in ("file", "box", "shapes") if k in sec]
+    geometry = None
+    source = ""
+    if len(sources) != 1:
+        c.add(f"part {name!r}", "expected exactly one of 'file' (a CAD file), 'box' [x, y, z] or 'shapes'"
+              + (f", got {', '.join(sources)}" if sources else ""))
+    elif sources[0] == "file":
+        source = str(sec["file"])
+        try:
+            geometry = load_geometry_file(base_dir / source)
+            if sec.get("scale") is not None and geometry.shapes[0].kind == "mesh":
+                geometry = load_mesh_file(base_dir / source, _number(sec["scale"]))
+        except GeometryError as exc:
+            c.add(f"part {name!r}, field 'file' ({base_dir / source})", str(exc))
+    elif sources[0] == "box":
+        dims = _vec(sec["box"])
+        if dims is None or np.any(dims <= 0):
+            c.add(f"part {name!r}, field 'box'", f"expected full extents [x, y, z] > 0 in metres, got {sec['box']!r}")
+        else:
+            geometry = box_geometry(dims)
+            source = "box"
+    else:
+        geometry = _parse_shapes(c, name, sec["shapes"], base_dir)
+        source = "shapes"
+    center = _vec(sec.get("center"))
+    if center is None:
+        c.add(f"part {name!r}, field 'center'", f"expected the centre of mass [x, y, z] in part coordinates, "
+              f"got {sec.get('center')!r}")
+    holes_in = sec.get("holes", [])
+    if not isinstance(holes_in, list):
+        c.add(f"part {name!r}, field 'holes'", "expected a list of holes")
+        holes_in = []
+    holes = []
+    for i, h in enumerate(holes_in):
+        hole = _parse_hole(c, name, i, h, fasteners, hole_diameters, len(holes))
+        if hole is None:
+            continue
+        holes.extend(hole)
+    if geometry is None or center is None or len(holes) != sum(
+            2 if isinstance(h, dict) and h.get("pass_through") is not None else 1 for h in holes_in):
+        return None
+    return PartType(name, count, geometry, center, tuple(holes), source)
+
+
+def _parse_hole(c, part, i, h, fasteners, hole_diameters, next_index):
+    where = f"part {part!r}, hole {i}"
+    if not isinstance(h, dict):
+        c.add(where, "expected a mapping with diameter, position and direction")
+        return None
+    ok = True
+    for key in h:
+        if key not in HOLE_KEYS:
+            c.add(f"{where}, field {key!r}", "unknown field; expected diameter, position, direction, pass_through"
+                  + _suggest(key, HOLE_KEYS))
+            ok = False
+    d = h.get("diameter")
+    fastener = None
+    diameter = None
+    if isinstance(d, str):
+        if d not in fasteners:
+            c.add(f"{where}, field 'diameter'", f"{d!r} is not a fastener named in 'attach_parts'"
+                  + _suggest(d, fasteners))
+            ok = False
+        else:
+            fastener = d
+            diameter = fasteners[d][1] or 0.0
+    else:
+        diameter = _number(d)
+        if diameter is None or diameter <= 0:
+            c.add(f"{where}, field 'diameter'", f"expected a diameter in metres or a fastener name, got {d!r}")
+            ok = False
+        elif hole_diameters and not any(abs(diameter - x) <= DIAMETER_TOL for x in hole_diameters):
+            c.add(f"{where}, field 'diameter'", f"{diameter} is not one of hole_diameters {list(hole_diameters)}")
+            ok = False
+    pos = _vec(h.get("position"))
+    if pos is None:
+        c.add(f"{where}, field 'position'", f"expected [x, y, z] in part coordinates, got {h.get('position')!r}")
+        ok = False
+    direction = _vec(h.get("direction"))
+    if direction is None or np.linalg.norm(direction) < 1e-9:
+        c.add(f"{where}, field 'direction'", f"expected a non-zero inward vector [x, y, z], got {h.get('direction')!r}")
+        ok = False
+    through = h.get("pass_through")
+    if through is not None and (_number(through) is None or _number(through) <= 0):
+        c.add(f"{where}, field 'pass_through'", f"expected the positive distance to the exit hole, got {through!r}")
+        ok = False
+    angles = h.get("angles")
+    x_axis = None
+    if angles is not None:
+        if not isinstance(angles, list) or not angles or any(_number(a) is None for a in angles):
+            c.add(f"{where}, field 'angles'", "expected a list of allowed rotations in degrees")
+            ok = False
+        x_axis = _vec(h.get("x_axis"))
+        if x_axis is None:
+            c.add(f"{where}, field 'x_axis'", "expected the reference axis [x, y, z] that 'angles' are measured from")
+            ok = False
+    mates = h.get("mates_with", [])
+    if isinstance(mates, str):
+        mates = [mates]
+    if not ok:
+        return None
+    direction = direction / np.linalg.norm(direction)
+    if x_axis is not None:
+        x_axis = x_axis - np.dot(x_axis, direction) * direction
+        if np.linalg.norm(x_axis) < 1e-9:
+            c.add(f"{where}, field 'x_axis'", "must not be parallel to 'direction'")
+            return None
+        x_axis = x_axis / np.linalg.norm(x_axis)
+    label = str(h.get("name", f"hole{i}"))
+    common = dict(diameter=float(diameter), fastener=fastener, kind=h.get("kind"),
+                  mates_with=tuple(str(m) for m in mates),
+                  angles=None if angles is None else tuple(np.radians(float(a)) for a in angles))
+    if through is None:
+        return [Hole(next_index, label, position=pos, direction=direction, x_axis=x_axis, **common)]
+    through = float(through)
+    entry = Hole(next_index, label, position=pos, direction=direction, through=next_index + 1,
+                 x_axis=x_axis, **common)
+    exit_ = Hole(next_index + 1, label + "_exit", position=pos + through * direction, direction=-direction,
+                 through=next_index, x_axis=x_axis, **common)
+    return [entry, exit_]
