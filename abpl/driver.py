@@ -1,0 +1,76 @@
+"""The compiler driver: one pipeline, read top to bottom.
+
+    load    files named together, and their imports     (semantics.imports)
+    parse   text → AST with spans, recovering from errors (syntax.parser)
+    check   names, types, groups → typed IR              (semantics.check)
+    analyse the IR: group symmetry                       (analysis)
+    backend PDDL, recipes, plans                         (backends, planner)
+
+Each stage hands an immutable value to the next; options are passed in, never
+read from globals. The CLI and the language server both call `compile_*`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from .diagnostics.diagnostic import Diagnostic, DiagnosticSink
+from .diagnostics.codes import Severity
+from .diagnostics.span import SourceFile
+from .ir.model import Program
+from .semantics.check import check_modules
+from .semantics.imports import Reader, load_program, read_disk
+from .semantics.index import SymbolIndex
+from .syntax import ast
+
+
+@dataclass(frozen=True)
+class CompileResult:
+    modules: tuple[ast.Module, ...]
+    sources: Mapping[str, SourceFile]
+    program: Program | None  # None only when nothing could be loaded
+    index: SymbolIndex | None
+    diagnostics: tuple[Diagnostic, ...]
+
+    @property
+    def ok(self) -> bool:
+        return not any(d.severity is Severity.ERROR for d in self.diagnostics)
+
+    @property
+    def errors(self) -> tuple[Diagnostic, ...]:
+        return tuple(d for d in self.diagnostics if d.severity is Severity.ERROR)
+
+
+def compile_paths(paths, read: Reader = read_disk, analyse: bool = True) -> CompileResult:
+    """Compile the files named together as one program (e.g. a blueprint and its recipe)."""
+    sink = DiagnosticSink()
+    loaded = load_program([str(p) for p in paths], sink, read)
+    if not loaded.modules:
+        return CompileResult((), loaded.sources, None, None, sink.sorted())
+    checked = check_modules(list(loaded.modules), sink)
+    if analyse and not sink.has_errors:
+        sink.extend(_analyse(checked.program))
+    return CompileResult(loaded.modules, loaded.sources, checked.program, checked.index, sink.sorted())
+
+
+def compile_text(text: str, path: str = "<input>", overlay: Mapping[str, str] | None = None) -> CompileResult:
+    """Compile one document given as text (imports read from `overlay` first, then disk)."""
+    files = dict(overlay or {})
+    files[path] = text
+
+    def read(p: str) -> str:
+        if p in files:
+            return files[p]
+        return read_disk(p)
+
+    return compile_paths([path], read=read)
+
+
+def _analyse(program: Program) -> tuple[Diagnostic, ...]:
+    """Warnings from the analyses of the IR (group symmetry); none if the analysis is unavailable."""
+    try:
+        from .analysis import analyse  # provided by abpl.analysis
+    except ImportError:
+        return ()
+    return tuple(analyse(program).diagnostics)

@@ -1,0 +1,73 @@
+"""Semantic analysis: from the parsed modules of one program to the typed IR.
+
+    types   → the type table (declared and inline types, members, defaults)
+    objects → every concrete object and the initial state
+    actions → action and goal schemas (parameters, symbols, conditions, effects)
+    recipe  → recipe steps checked against actions and objects
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..diagnostics import codes
+from ..diagnostics.diagnostic import DiagnosticSink, Label
+from ..ir.model import Program
+from ..syntax import ast
+from .actions import check_action, check_goal, schema_detail
+from .index import Decl, IndexBuilder, SymbolIndex
+from .objects import instantiate
+from .recipe import check_steps
+from .types import build_types
+
+
+@dataclass(frozen=True)
+class Checked:
+    program: Program
+    index: SymbolIndex
+
+
+def check_modules(modules: list[ast.Module], sink: DiagnosticSink) -> Checked:
+    index = IndexBuilder()
+    type_decls, world_items, action_decls, goal_decls, step_decls = [], [], [], [], []
+    for module in modules:
+        for item in module.items:
+            if isinstance(item, ast.TypeDecl):
+                type_decls.append((module, item))
+            elif isinstance(item, (ast.ObjectDecl, ast.GroupDecl, ast.PropertyDecl, ast.Assign)):
+                world_items.append((module, item))
+            elif isinstance(item, ast.ActionDecl):
+                action_decls.append((module, item))
+            elif isinstance(item, ast.GoalDecl):
+                goal_decls.append((module, item))
+            elif isinstance(item, ast.StepDecl):
+                step_decls.append((module, item))
+
+    table = build_types(type_decls, world_items, sink, index)
+    world = instantiate(table, sink, index)
+
+    actions, decls = [], {}
+    for module, decl in action_decls:
+        name = decl.name.name
+        if name in decls:
+            sink.error(codes.DUPLICATE_DECLARATION, f"action `{name}` is declared twice", decl.name.span, "declared again here",
+                       secondary=[Label(decls[name].span, "first declared here")])
+            continue
+        decls[name] = index.decl(Decl("action", name, decl.name.span, decl.span, schema_detail(decl), None, ast.doc_comment(module, decl)))
+        actions.append(check_action(table, module, decl, sink, index))
+    goals, goal_names = [], {}
+    for module, decl in goal_decls:
+        name = decl.name.name
+        if name in goal_names:
+            sink.error(codes.DUPLICATE_DECLARATION, f"goal `{name}` is declared twice", decl.name.span, "declared again here",
+                       secondary=[Label(goal_names[name].span, "first declared here")])
+            continue
+        goal_names[name] = index.decl(Decl("goal", name, decl.name.span, decl.span, schema_detail(decl), None, ast.doc_comment(module, decl)))
+        goals.append(check_goal(table, module, decl, sink, index))
+
+    files = tuple(m.path for m in modules)
+    program = Program(tuple(table.types.values()), world.objects, world.variables, tuple(actions), tuple(goals), (), files)
+    steps = check_steps(program, table, step_decls, decls, sink, index)
+    if steps:
+        program = Program(program.types, program.objects, program.variables, program.actions, program.goals, steps, files)
+    return Checked(program, index.build())

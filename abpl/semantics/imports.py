@@ -1,0 +1,105 @@
+"""Loading a program: the files named together, and everything they import.
+
+`import name;` brings in stdlib/name.abpl (shipped in the package);
+`import "relative/path.abpl";` a file relative to the importing one.
+Each file is loaded once; modules come out imports-first, in a stable order.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+from ..diagnostics import codes
+from ..diagnostics.diagnostic import Diagnostic, DiagnosticSink, Label
+from ..diagnostics.span import SourceFile
+from ..diagnostics.suggest import did_you_mean
+from ..syntax import ast
+from ..syntax.parser import parse
+
+Reader = Callable[[str], str]  # path → text; raises OSError if unreadable
+
+
+def stdlib_dir() -> Path:
+    try:
+        return Path(str(resources.files("abpl.stdlib")))
+    except ModuleNotFoundError:  # running from a source tree
+        return Path(__file__).resolve().parents[2] / "stdlib"
+
+
+def stdlib_modules() -> list[str]:
+    return sorted(p.stem for p in stdlib_dir().glob("*.abpl"))
+
+
+def read_disk(path: str) -> str:
+    with open(path, encoding="utf-8") as handle:
+        return handle.read()
+
+
+@dataclass(frozen=True)
+class Loaded:
+    modules: tuple[ast.Module, ...]
+    sources: dict[str, SourceFile]
+
+
+def load_program(paths: list[str], sink: DiagnosticSink, read: Reader = read_disk) -> Loaded:
+    modules: list[ast.Module] = []
+    sources: dict[str, SourceFile] = {}
+    state: dict[str, str] = {}  # path → "loading" | "done"
+
+    def key(path: str) -> str:
+        return os.path.normpath(path)
+
+    def load(path: str, via: ast.Import | None, via_file: str | None, stack: list[tuple[str, ast.Import | None]]) -> None:
+        k = key(path)
+        if state.get(k) == "done":
+            return
+        if state.get(k) == "loading":
+            chain = " → ".join(os.path.basename(p) for p, _ in stack[[p for p, _ in stack].index(k):]) + f" → {os.path.basename(k)}"
+            sink.error(codes.IMPORT_CYCLE, f"import cycle: {chain}", via.span, "this import closes the cycle",
+                       help="move what both files need into a third file that both import")
+            return
+        try:
+            text = read(path)
+        except (OSError, UnicodeDecodeError) as exc:
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+            if via is not None:
+                sink.error(codes.IMPORT_NOT_FOUND, f"cannot import `{via.target}`: {reason}", via.span,
+                           f"looked for {path}")
+            else:
+                empty = SourceFile(path, "")
+                sink.error(codes.FILE_UNREADABLE, f"cannot read `{path}`: {reason}", empty.span(0, 0))
+            state[k] = "done"
+            return
+        state[k] = "loading"
+        result = parse(text, path)
+        sources[path] = result.source
+        sink.extend(result.diagnostics)
+        stack.append((k, via))
+        for item in result.module.items:
+            if isinstance(item, ast.Import):
+                target = resolve_import(item, path)
+                if target is None:
+                    sink.error(codes.IMPORT_NOT_FOUND, f"no standard module `{item.target}`", item.span,
+                               "not in the standard library",
+                               help=did_you_mean(item.target, stdlib_modules()) or
+                               f"standard modules: {', '.join(stdlib_modules())}; import a file with `import \"path.abpl\";`")
+                    continue
+                load(target, item, path, stack)
+        stack.pop()
+        state[k] = "done"
+        modules.append(result.module)
+
+    for path in paths:
+        load(path, None, None, [])
+    return Loaded(tuple(modules), sources)
+
+
+def resolve_import(item: ast.Import, importer: str) -> str | None:
+    if item.is_path:
+        return os.path.normpath(os.path.join(os.path.dirname(importer), item.target))
+    candidate = stdlib_dir() / f"{item.target}.abpl"
+    return str(candidate) if candidate.is_file() else None
