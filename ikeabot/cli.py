@@ -1,0 +1,156 @@
+"""The ``ikeabot`` command line.
+
+Subcommands register themselves through a function ``register(subparsers)``
+that adds a parser and sets ``func`` (``func(args) -> int``). This file
+registers ``preplan`` and ``import-ikea-env``; other packages add theirs by
+exposing ``register`` in one of the modules listed in ``PLUGIN_MODULES``
+(e.g. ``ikeabot.dispatch.cli`` for a future ``dispatch`` subcommand).
+
+Exit codes: 0 success, 1 a problem with the user's input (one line per
+problem on stderr), 3 an internal error (reported as such, no traceback
+unless IKEABOT_DEBUG is set).
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import importlib
+import os
+import sys
+import time
+from pathlib import Path
+
+PLUGIN_MODULES = ("ikeabot.dispatch.cli", "ikeabot.sim.cli")
+EXIT_OK, EXIT_USER, EXIT_INTERNAL = 0, 1, 3
+
+
+class UserError(Exception):
+    def __init__(self, problems):
+        super().__init__("\n".join(problems))
+        self.problems = list(problems)
+
+
+def _parse_overrides(items):
+    from .preplan.score import ScoringParams
+    fields = {f.name: f for f in dataclasses.fields(ScoringParams)}
+    out = {}
+    for item in items or []:
+        name, _, value = item.partition("=")
+        if name not in fields or not _:
+            raise UserError([f"--param {item!r}: expected NAME=VALUE with NAME one of {', '.join(sorted(fields))}"])
+        typ = type(getattr(ScoringParams(), name))
+        try:
+            out[name] = (value.lower() in ("1", "true", "yes")) if typ is bool else typ(value)
+        except ValueError:
+            raise UserError([f"--param {item!r}: expected a {typ.__name__} value"]) from None
+    return out
+
+
+def cmd_preplan(args) -> int:
+    from .preplan.blueprint import generate_blueprint
+    from .preplan.errors import InfeasibleError, SpecError
+    from .preplan.output import write_outputs
+    from .preplan.score import ScoringParams
+    from .preplan.search import plan_assembly
+    from .preplan.spec import load_kit
+    from .preplan.stable import resting_pose
+
+    params = ScoringParams(**_parse_overrides(args.param))
+    try:
+        kit = load_kit(args.spec)
+    except SpecError as exc:
+        raise UserError(exc.problems) from None
+    progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
+    try:
+        result = plan_assembly(kit, params, progress)
+    except InfeasibleError as exc:
+        raise UserError(exc.problems) from None
+    rest = resting_pose(kit, result.best)
+    text = generate_blueprint(kit, result.best, rest, spec_name=Path(args.spec).name, score=-result.best.cost)
+    data = write_outputs(args.output, kit, result, rest, text, render=not args.no_render)
+    if not args.quiet:
+        print(f"preplan: {len(data['parts'])} parts, {len(data['matings'])} matings, score "
+              f"{data['score']:.4f}, {result.plausible} plausible assemblies, {result.nodes} nodes, "
+              f"{result.time_s:.3f} s{'' if result.complete else ' (search budget exhausted)'}",
+              file=sys.stderr)
+        print(f"preplan: wrote {Path(args.output) / 'blueprint.abpl'}, assembly.json"
+              + ("" if args.no_render else ", assembly.png"), file=sys.stderr)
+    return EXIT_OK
+
+
+def cmd_import_ikea_env(args) -> int:
+    from .preplan.ikea_env import IkeaEnvError, convert_model
+    try:
+        convert_model(args.model, args.output)
+    except IkeaEnvError as exc:
+        raise UserError(exc.problems) from None
+    if not args.quiet:
+        print(f"import-ikea-env: wrote {args.output}", file=sys.stderr)
+    return EXIT_OK
+
+
+def register_preplan(sub):
+    p = sub.add_parser("preplan", help="deduce how parts fit together and write an ABPL blueprint",
+                       description="Geometric preplanner (paper Section IV): reads a part specification "
+                                   "(Listing 1 YAML) and writes OUT/blueprint.abpl, OUT/assembly.json and "
+                                   "OUT/assembly.png.")
+    p.add_argument("spec", help="part specification (YAML)")
+    p.add_argument("-o", "--output", required=True, help="output directory")
+    p.add_argument("--param", action="append", metavar="NAME=VALUE",
+                   help="override a scoring parameter (see docs/preplanner.md); repeatable")
+    p.add_argument("--no-render", action="store_true", help="do not write assembly.png")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress or summary on stderr")
+    p.set_defaults(func=cmd_preplan)
+
+
+def register_import_ikea_env(sub):
+    p = sub.add_parser("import-ikea-env", help="convert an IKEA Furniture Assembly Environment model to a part spec",
+                       description="Converts a MuJoCo model of the IKEA furniture benchmark to a part "
+                                   "specification: connection sites become holes, colliders the geometry.")
+    p.add_argument("model", help="MuJoCo XML model (objects/*.xml)")
+    p.add_argument("-o", "--output", required=True, help="part specification to write (YAML)")
+    p.add_argument("-q", "--quiet", action="store_true")
+    p.set_defaults(func=cmd_import_ikea_env)
+
+
+REGISTRARS = [register_preplan, register_import_ikea_env]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="ikeabot", description="IkeaBot furniture-assembly toolchain")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    for reg in REGISTRARS:
+        reg(sub)
+    for mod in PLUGIN_MODULES:
+        try:
+            m = importlib.import_module(mod)
+        except ImportError:
+            continue
+        if hasattr(m, "register"):
+            m.register(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except UserError as exc:
+        for line in exc.problems:
+            print(f"error: {line}", file=sys.stderr)
+        return EXIT_USER
+    except KeyboardInterrupt:
+        print("ikeabot: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # noqa: BLE001 - the one place internal errors are caught
+        if os.environ.get("IKEABOT_DEBUG"):
+            raise
+        print(f"ikeabot: internal error ({type(exc).__name__}: {exc}); this is a bug in ikeabot, "
+              f"rerun with IKEABOT_DEBUG=1 for a traceback", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+if __name__ == "__main__":
+    sys.exit(main())

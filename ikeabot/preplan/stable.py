@@ -1,0 +1,79 @@
+"""Resting poses: how the finished assembly stands (trimesh
+``compute_stable_poses`` with the parts' centres of mass) versus how the base
+part lies at the start (as in its own frame, z up)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+
+from ..geometry.transforms import apply_points
+
+
+@dataclass(frozen=True, eq=False)
+class Rest:
+    transform: np.ndarray     # assembly frame -> resting world frame (z up, on z = 0)
+    up: np.ndarray            # world up expressed in the assembly frame
+    tilt_deg: float           # angle between that up and the base part's start up (+z)
+    center_of_mass: np.ndarray
+    probability: float
+
+    @property
+    def reorientation(self) -> str | None:
+        """``flip`` (upside down), ``tip`` (on its side) or None."""
+        if self.tilt_deg > 135:
+            return "flip"
+        if self.tilt_deg > 45:
+            return "tip"
+        return None
+
+
+def part_mass(geometry) -> float:
+    m = geometry.mesh
+    vol = abs(m.volume) if m.is_volume else float(np.prod(geometry.bounds[1] - geometry.bounds[0]))
+    return max(vol, 1e-12)
+
+
+def assembly_mesh_and_com(kit, asm):
+    meshes, masses, coms = [], [], []
+    for p in asm.placed:
+        part = kit.part(p.type)
+        m = part.geometry.mesh.copy()
+        m.apply_transform(p.pose)
+        meshes.append(m)
+        masses.append(part_mass(part.geometry))
+        coms.append(apply_points(p.pose, part.center[None])[0])
+    masses = np.array(masses)
+    com = (np.array(coms) * masses[:, None]).sum(0) / masses.sum()
+    return trimesh.util.concatenate(meshes), com
+
+
+MIN_PROBABILITY = 0.02
+"""Stable poses less likely than this (a box balanced on an edge) are ignored."""
+CONTACT_TOL = 1e-3
+
+
+def resting_pose(kit, asm) -> Rest:
+    """The pose the furniture is used in: of the stable poses of its convex
+    hull, the one standing on the most parts (a table on its four legs rather
+    than on its top), then the most probable, then the start orientation."""
+    mesh, com = assembly_mesh_and_com(kit, asm)
+    hull = mesh.convex_hull
+    transforms, probs = trimesh.poses.compute_stable_poses(hull, center_mass=com, sigma=0.0, n_samples=1)
+    verts = [apply_points(p.pose, kit.part(p.type).geometry.mesh.vertices) for p in asm.placed]
+    ranked = []
+    for i, (T, pr) in enumerate(zip(transforms, probs)):
+        if pr < MIN_PROBABILITY and len(ranked) > 0:
+            continue
+        z0 = min(float((v @ T[2, :3]).min()) for v in verts)
+        touching = sum(1 for v in verts if float((v @ T[2, :3]).min()) - z0 < CONTACT_TOL)
+        ranked.append((-touching, -round(float(pr), 6), -float(T[2, 2]), i))
+    if not ranked:
+        T, p = np.eye(4), 1.0
+    else:
+        i = sorted(ranked)[0][-1]
+        T, p = np.asarray(transforms[i]), float(probs[i])
+    up = T[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+    tilt = float(np.degrees(np.arccos(np.clip(up[2], -1, 1))))
+    return Rest(T, up, tilt, com, p)
