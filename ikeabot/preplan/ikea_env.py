@@ -1,0 +1,299 @@
+"""Import a model of the IKEA Furniture Assembly Environment (MuJoCo XML)
+as a part specification.
+
+- each top-level body is a part, expressed in its own body frame: the
+  body's ``pos``/``quat`` in ``<worldbody>`` (the assembled layout) are never
+  read;
+- colliders (``noviz_collision_*`` geoms; else colliding geoms; else the
+  mesh geoms) become the part's ``shapes`` (meshes are written as STL files
+  beside the specification);
+- connection sites ``A-B,ANGLES,conn_siteN`` become holes: ``kind: A-B``,
+  ``mates_with: [B-A]``, ``angles`` the allowed relative rotations about the
+  site's z axis, ``x_axis`` the site's x axis. In the models the two sites of
+  a mated pair have parallel z axes, so one label of a pair gets the inward
+  direction +z and the other -z, choosing the sign that points into the
+  part (towards the body's centre of mass) for most sites of the pair;
+- ``center`` is the centre of mass MuJoCo computes for the body;
+- bodies with the same geometry and sites (within 5 mm) become one part
+  type with a count.
+"""
+from __future__ import annotations
+
+import re
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import trimesh
+import yaml
+
+from ..geometry.transforms import quat_wxyz_to_matrix
+
+SITE_RE = re.compile(r"^(?P<a>[^,]+?)-(?P<b>[^,]+),(?P<angles>[-0-9.,]*?),?conn_site(?P<n>.*)$")
+HOLE_DIAMETER = 0.01
+SAME_TOL = 0.005
+
+
+class IkeaEnvError(Exception):
+    def __init__(self, problems):
+        super().__init__("\n".join(problems))
+        self.problems = list(problems)
+
+
+@dataclass
+class BodyInfo:
+    name: str
+    body_id: int
+    shapes: list            # dicts for the spec
+    shape_sig: list         # (kind, size..., pos..., R...) for identity tests
+    sites: list             # dicts: label, partner, angles, pos, z, x
+    center: np.ndarray
+    mass: float
+    mesh_data: list = field(default_factory=list)   # (name, vertices, faces)
+
+
+@dataclass
+class ImportedModel:
+    """What the benchmark needs besides the spec: which body became which
+    part instance."""
+    spec: dict
+    instances: dict          # instance name -> body name
+    types: dict              # instance name -> part type
+    bodies: dict             # body name -> BodyInfo
+
+
+def _load_mujoco(path: Path):
+    try:
+        tree = ET.parse(path)
+    except (ET.ParseError, OSError) as exc:
+        raise IkeaEnvError([f"{path}: not a readable MuJoCo XML file: {exc}"]) from None
+    root = tree.getroot()
+    if root.tag != "mujoco":
+        raise IkeaEnvError([f"{path}: expected a <mujoco> model, found <{root.tag}>"])
+    base = path.parent.resolve()
+    asset = root.find("asset")
+    missing = set()
+    if asset is not None:
+        for m in list(asset.findall("mesh")):
+            f = base / m.get("file", "")
+            if not f.is_file():
+                missing.add(m.get("name"))
+                asset.remove(m)
+            else:
+                m.set("file", str(f))
+        for t in list(asset.findall("texture")) + list(asset.findall("hfield")):
+            if t.get("file"):
+                f = base / t.get("file")
+                if f.is_file():
+                    t.set("file", str(f))
+                else:
+                    asset.remove(t)
+    if missing:
+        for parent in root.iter():
+            for g in list(parent.findall("geom")):
+                if g.get("mesh") in missing:
+                    parent.remove(g)
+    try:
+        model = mujoco.MjModel.from_xml_string(ET.tostring(root, encoding="unicode"))
+    except Exception as exc:  # mujoco.FatalError / ValueError
+        raise IkeaEnvError([f"{path}: MuJoCo cannot compile the model: {exc}"]) from None
+    return model, sorted(missing)
+
+
+def _geom_shape(model, g, mesh_dir_name, body_name, n):
+    typ = model.geom_type[g]
+    pos = model.geom_pos[g].copy()
+    quat = model.geom_quat[g].copy()
+    size = model.geom_size[g]
+    base = {"pos": [float(x) for x in pos], "quat": [float(x) for x in quat]}
+    R = quat_wxyz_to_matrix(quat)
+    if typ == mujoco.mjtGeom.mjGEOM_BOX:
+        d = dict(type="box", size=[float(2 * s) for s in size[:3]], **base)
+        return d, ("box", *np.round(2 * size[:3], 4)), None
+    if typ in (mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE):
+        length = 2 * size[1] + (2 * size[0] if typ == mujoco.mjtGeom.mjGEOM_CAPSULE else 0)
+        d = dict(type="cylinder", radius=float(size[0]), length=float(length), **base)
+        return d, ("cylinder", round(float(size[0]), 4), round(float(length), 4)), None
+    if typ in (mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_ELLIPSOID):
+        r = float(size[0])
+        d = dict(type="box", size=[2 * r] * 3, **base)     # conservative stand-in
+        return d, ("sphere", round(r, 4)), None
+    if typ == mujoco.mjtGeom.mjGEOM_MESH:
+        mid = model.geom_dataid[g]
+        va, vn = model.mesh_vertadr[mid], model.mesh_vertnum[mid]
+        fa, fn = model.mesh_faceadr[mid], model.mesh_facenum[mid]
+        verts = model.mesh_vert[va:va + vn].astype(float)
+        faces = model.mesh_face[fa:fa + fn].astype(np.int64)
+        fname = f"{mesh_dir_name}/{body_name}_{n}.stl"
+        d = dict(type="mesh", file=fname, **base)
+        ext = verts.max(0) - verts.min(0)
+        return d, ("mesh", *np.round(np.sort(ext), 3)), (fname, verts, faces)
+    return None, None, None
+
+
+def _identifier(s: str) -> str:
+    s = re.sub(r"[^A-Za-z0-9_]", "_", s).strip("_").lower() or "part"
+    return ("p_" + s) if s[0].isdigit() else s
+
+
+def read_model(path, mesh_dir_name="meshes") -> tuple[list[BodyInfo], list[str], object]:
+    path = Path(path)
+    model, missing = _load_mujoco(path)
+    notes = [f"mesh {m!r} is missing from the model's files and was left out" for m in missing]
+    bodies = []
+    for b in range(1, model.nbody):
+        if model.body_parentid[b] != 0:
+            continue
+        name = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b)
+        geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] == b]
+        gname = lambda g: mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_GEOM, g) or ""
+        coll = [g for g in geoms if gname(g).startswith("noviz_collision")]
+        if not coll:
+            coll = [g for g in geoms if model.geom_contype[g] or model.geom_conaffinity[g]]
+        if not coll:
+            coll = [g for g in geoms if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH]
+        shapes, sig, meshes = [], [], []
+        for n, g in enumerate(coll):
+            d, s, mesh = _geom_shape(model, g, mesh_dir_name, _identifier(name), n)
+            if d is None:
+                continue
+            shapes.append(d)
+            sig.append((s, np.round(model.geom_pos[g], 3), quat_wxyz_to_matrix(model.geom_quat[g])))
+            if mesh:
+                meshes.append(mesh)
+        sites = []
+        for s in range(model.nsite):
+            if model.site_bodyid[s] != b:
+                continue
+            sname = mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_SITE, s) or ""
+            m = SITE_RE.match(sname)
+            if not m:
+                continue
+            R = quat_wxyz_to_matrix(model.site_quat[s])
+            angles = [float(a) for a in m.group("angles").split(",") if a.strip()]
+            sites.append(dict(name=sname, label=f"{m.group('a')}-{m.group('b')}",
+                              partner=f"{m.group('b')}-{m.group('a')}", angles=angles or None,
+                              pos=model.site_pos[s].astype(float), z=R[:, 2].copy(), x=R[:, 0].copy()))
+        sites.sort(key=lambda d: d["name"])
+        if not shapes:
+            notes.append(f"body {name!r} has no collision geometry; it was left out")
+            continue
+        bodies.append(BodyInfo(name, b, shapes, sig, sites, model.body_ipos[b].astype(float),
+                               float(model.body_mass[b]), meshes))
+    return bodies, notes, model
+
+
+def _same(a: BodyInfo, b: BodyInfo) -> bool:
+    if len(a.shape_sig) != len(b.shape_sig) or len(a.sites) != len(b.sites):
+        return False
+    for (sa, pa, Ra), (sb, pb, Rb) in zip(sorted(a.shape_sig, key=lambda x: str(x[0])),
+                                          sorted(b.shape_sig, key=lambda x: str(x[0]))):
+        if sa[0] != sb[0] or len(sa) != len(sb):
+            return False
+        if any(abs(float(x) - float(y)) > SAME_TOL for x, y in zip(sa[1:], sb[1:])):
+            return False
+        if np.max(np.abs(pa - pb)) > SAME_TOL or np.max(np.abs(Ra - Rb)) > 0.05:
+            return False
+    la = sorted(a.sites, key=lambda s: (s["label"], tuple(np.round(s["pos"], 2))))
+    lb = sorted(b.sites, key=lambda s: (s["label"], tuple(np.round(s["pos"], 2))))
+    for sa, sb in zip(la, lb):
+        if sa["label"] != sb["label"] or np.max(np.abs(sa["pos"] - sb["pos"])) > SAME_TOL:
+            return False
+        if np.dot(sa["z"], sb["z"]) < 0.99:
+            return False
+    return True
+
+
+def _direction_signs(bodies) -> dict:
+    """+1/-1 per site label: which way along the site z axis is inward."""
+    vote: dict[str, float] = {}
+    for b in bodies:
+        for s in b.sites:
+            v = float(np.dot(s["z"], b.center - s["pos"]))
+            vote[s["label"]] = vote.get(s["label"], 0.0) + np.sign(v) if abs(v) > 1e-6 else vote.get(s["label"], 0.0)
+    signs = {}
+    for label in sorted(vote):
+        if label in signs:
+            continue
+        a, _, bpart = label.partition("-")
+        partner = f"{bpart}-{a}"
+        if partner == label:
+            continue          # decided per site
+        v = vote[label] - vote.get(partner, 0.0)
+        s = 1.0 if v >= 0 else -1.0
+        signs[label], signs[partner] = s, -s
+    return signs
+
+
+def build_spec(bodies, mesh_dir_name="meshes") -> tuple[dict, dict, dict]:
+    signs = _direction_signs(bodies)
+    groups: list[list[BodyInfo]] = []
+    for b in bodies:
+        for g in groups:
+            if _same(g[0], b):
+                g.append(b)
+                break
+        else:
+            groups.append([b])
+    names, used = [], set()
+    for g in groups:
+        firsts = {s["label"].split("-")[0] for s in g[0].sites}
+        cand = _identifier(next(iter(firsts))) if len(firsts) == 1 else _identifier(g[0].name)
+        if cand in ("parts", "attach_parts", "hole_diameters", "attach_diameters", "base") or not cand:
+            cand = "part_" + cand
+        name, k = cand, 2
+        while name in used:
+            name, k = f"{cand}_{k}", k + 1
+        used.add(name)
+        names.append(name)
+    spec = {"parts": {n: len(g) for n, g in zip(names, groups)}}
+    instances, types = {}, {}
+    for name, g in zip(names, groups):
+        rep = g[0]
+        holes = []
+        for s in rep.sites:
+            sign = signs.get(s["label"])
+            if sign is None:
+                v = float(np.dot(s["z"], rep.center - s["pos"]))
+                sign = 1.0 if v >= 0 else -1.0
+            h = {"diameter": HOLE_DIAMETER, "position": [round(float(x), 6) for x in s["pos"]],
+                 "direction": [round(float(x), 6) + 0.0 for x in sign * s["z"]],
+                 "name": s["name"].replace(",", "_"), "kind": s["label"], "mates_with": [s["partner"]]}
+            if s["angles"] is not None:
+                h["angles"] = s["angles"]
+                h["x_axis"] = [round(float(x), 6) + 0.0 for x in s["x"]]
+            holes.append(h)
+        spec[name] = {"shapes": rep.shapes, "center": [round(float(x), 6) for x in rep.center], "holes": holes}
+        for i, b in enumerate(g):
+            inst = name if len(g) == 1 else f"{name}_{i}"
+            instances[inst] = b.name
+            types[inst] = name
+    spec["hole_diameters"] = [HOLE_DIAMETER]
+    return spec, instances, types
+
+
+def import_model(path, mesh_dir_name="meshes") -> ImportedModel:
+    bodies, notes, _ = read_model(path, mesh_dir_name)
+    if not bodies:
+        raise IkeaEnvError([f"{path}: no parts with collision geometry"])
+    spec, instances, types = build_spec(bodies, mesh_dir_name)
+    return ImportedModel(spec, instances, types, {b.name: b for b in bodies})
+
+
+def convert_model(model_path, out_path) -> ImportedModel:
+    model_path, out_path = Path(model_path), Path(out_path)
+    mesh_dir_name = out_path.stem + "_meshes"
+    imp = import_model(model_path, mesh_dir_name)
+    out_path.parent.mkdir(parents=True, exist_ok=True)
+    for b in imp.bodies.values():
+        for fname, verts, faces in b.mesh_data:
+            f = out_path.parent / fname
+            f.parent.mkdir(parents=True, exist_ok=True)
+            trimesh.Trimesh(verts, faces, process=False).export(f)
+    header = (f"# Part specification imported by `ikeabot import-ikea-env` from {model_path.name}.\n"
+              f"# Parts in their own body frames; the assembled layout is not used.\n"
+              + "".join(f"# instance {i}: body {b}\n" for i, b in imp.instances.items()))
+    out_path.write_text(header + yaml.safe_dump(imp.spec, sort_keys=False, default_flow_style=None, width=100))
+    return imp
