@@ -1,0 +1,254 @@
+"""Group symmetry: which members are interchangeable, and canonical states.
+
+Actions and goals never name a particular group member (indices in them are
+symbolic, ABPL.md "Group semantics"), so every permutation of the members of
+one group instance — carrying each member's sub-objects along, nested groups
+included — maps the transition system and the goals onto themselves. Only
+states tell members apart. Searching over one *canonical* representative per
+set of symmetric states is therefore sound and keeps optimal plan lengths.
+
+Canonicalisation: colour refinement (1-dimensional Weisfeiler-Leman) over the
+objects, where an object's colour combines its role in the tree, its own
+values (references by the colour of their target), the references into it and
+its children's colours. Members of each group instance are then placed in
+colour order; ties keep the index order. The result is the image of the state
+under a real permutation (always sound); symmetric states usually, not always,
+get the same image. `perm[o]` is the object o is mapped to.
+
+The analysis of the initial state reports (W0002) a member that an
+initial-state assignment singles out: its colour differs from its siblings'.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..diagnostics import codes
+from ..diagnostics.diagnostic import Diagnostic, Label
+from ..diagnostics.span import Span
+from ..ir.model import Program
+from .structure import Structure
+
+NONE_CODE, FALSE_CODE, TRUE_CODE = -1, -2, -3
+
+
+def _code_value(v, colour) -> int:
+    if v is None:
+        return NONE_CODE
+    if v is True:
+        return TRUE_CODE
+    if v is False:
+        return FALSE_CODE
+    return colour[v]
+
+
+class Canonicalizer:
+    """Maps states to canonical symmetric images (a pure function of the state)."""
+
+    def __init__(self, program: Program, structure: Structure | None = None, rounds: int = 8):
+        self.program = program
+        self.st = structure or Structure.of(program)
+        self.rounds = rounds
+        roles: dict = {}
+        self.role_colour = tuple(roles.setdefault((self.st.role[o.id], o.type), len(roles))
+                                 for o in program.objects)
+        self.var_obj = tuple(v.object for v in program.variables)
+        self.var_prop = tuple(v.prop for v in program.variables)
+        self.is_ref = tuple(not v.type.is_bool for v in program.variables)
+        self.own_vars = tuple(tuple(v for _, v in vs) for vs in self.st.vars_of)
+        n = len(program.objects)
+        self.fixed_children = tuple(tuple(self.st.fixed[o].values()) for o in range(n))
+        self.group_children = tuple(tuple(self.st.groups[o].values()) for o in range(n))
+        # a group instance can be permuted only if its members have the same shape
+        self.permutable = tuple(self._same_shape(g.members) for g in self.st.instances)
+        self.var_index = program._var_index
+
+    def _same_shape(self, members) -> bool:
+        shapes = {tuple((self.st.role[x], self.program.objects[x].type) for x in self.st.layout[m]) for m in members}
+        return len(shapes) == 1
+
+    # -- colours
+    def colours(self, state: tuple) -> list[int]:
+        n = len(self.program.objects)
+        colour = list(self.role_colour)
+        incoming: list[list] = [[] for _ in range(n)]
+        for var, val in enumerate(state):
+            if self.is_ref[var] and val is not None:
+                incoming[val].append(var)
+        count = len(set(colour))
+        for _ in range(self.rounds):
+            sigs = []
+            for o in range(n):
+                sigs.append((
+                    colour[o],
+                    tuple(_code_value(state[v], colour) for v in self.own_vars[o]),
+                    tuple(sorted((self.var_prop[v], colour[self.var_obj[v]]) for v in incoming[o])),
+                    tuple(colour[c] for c in self.fixed_children[o]),
+                    tuple(tuple(sorted(colour[m] for m in g)) for g in self.group_children[o]),
+                ))
+            rank = {s: i for i, s in enumerate(sorted(set(sigs)))}
+            colour = [rank[s] for s in sigs]
+            new_count = len(rank)
+            if new_count == count:
+                break
+            count = new_count
+        return colour
+
+    # -- permutations
+    def permutation(self, state: tuple) -> tuple[int, ...]:
+        colour = self.colours(state)
+        n = len(self.program.objects)
+        perm = list(range(n))
+        st = self.st
+        inst_index = {(g.owner, g.name): i for i, g in enumerate(st.instances)}
+
+        def place(src: int, tgt: int) -> None:
+            perm[src] = tgt
+            for name, child in st.fixed[src].items():
+                place(child, st.fixed[tgt][name])
+            for name, members in st.groups[src].items():
+                targets = st.groups[tgt][name]
+                if self.permutable[inst_index[(src, name)]]:
+                    order = sorted(range(len(members)), key=lambda i: (colour[members[i]], i))
+                else:
+                    order = range(len(members))
+                for pos, i in enumerate(order):
+                    place(members[i], targets[pos])
+
+        place(0, 0)
+        return tuple(perm)
+
+    def canonical(self, state: tuple) -> tuple[tuple, tuple[int, ...]]:
+        perm = self.permutation(state)
+        return permute_state(self.program, state, perm, self.var_obj, self.var_prop, self.is_ref), perm
+
+
+def permute_state(program: Program, state: tuple, perm, var_obj=None, var_prop=None, is_ref=None) -> tuple:
+    """The image of a state under an object permutation."""
+    var_obj = var_obj or tuple(v.object for v in program.variables)
+    var_prop = var_prop or tuple(v.prop for v in program.variables)
+    is_ref = is_ref or tuple(not v.type.is_bool for v in program.variables)
+    index = program._var_index
+    new = [None] * len(state)
+    for var, val in enumerate(state):
+        if is_ref[var] and val is not None:
+            val = perm[val]
+        new[index[(perm[var_obj[var]], var_prop[var])]] = val
+    return tuple(new)
+
+
+def invert(perm) -> tuple[int, ...]:
+    inv = [0] * len(perm)
+    for i, p in enumerate(perm):
+        inv[p] = i
+    return tuple(inv)
+
+
+def compose(f, g) -> tuple[int, ...]:
+    """f after g: o -> f[g[o]]."""
+    return tuple(f[x] for x in g)
+
+
+def is_automorphism_of_tree(program: Program, perm) -> bool:
+    """Does perm map every object to one of the same role and keep parent/child slots?"""
+    st = Structure.of(program)
+    for o in range(len(program.objects)):
+        if st.role[o] != st.role[perm[o]] or program.objects[o].type != program.objects[perm[o]].type:
+            return False
+        s = st.slot[o]
+        if s is not None and st.slot[perm[o]][0] != perm[s[0]]:
+            return False
+    return True
+
+
+# ----------------------------------------------------------------- the analysis
+@dataclass(frozen=True)
+class GroupSymmetry:
+    owner: str  # path of the owner ("" for the top level)
+    name: str
+    members: tuple[int, ...]
+    classes: tuple[tuple[int, ...], ...]  # members interchangeable in the initial state
+    permutable: bool
+
+    @property
+    def text(self) -> str:
+        return f"{self.owner}.{self.name}" if self.owner else self.name
+
+
+@dataclass(frozen=True)
+class SymmetryInfo:
+    groups: tuple[GroupSymmetry, ...]
+    diagnostics: tuple[Diagnostic, ...]
+
+    def interchangeable(self, a: int, b: int) -> bool:
+        return any(a in c and b in c for g in self.groups for c in g.classes)
+
+
+def analyse(program: Program) -> SymmetryInfo:
+    canon = Canonicalizer(program)
+    init = program.initial_state()
+    colour = canon.colours(init)
+    groups, diags = [], []
+    for gi, g in enumerate(canon.st.instances):
+        by_colour: dict[int, list[int]] = {}
+        for m in g.members:
+            by_colour.setdefault(colour[m], []).append(m)
+        classes = tuple(tuple(c) for c in sorted(by_colour.values()))
+        owner_path = program.objects[g.owner].path
+        gs = GroupSymmetry(owner_path, g.name, g.members, classes, canon.permutable[gi])
+        groups.append(gs)
+        if len(classes) > 1:
+            diags.extend(_singled_out(program, canon, gs, init))
+    diags.sort(key=lambda d: d.sort_key())
+    return SymmetryInfo(tuple(groups), tuple(diags))
+
+
+def _singled_out(program: Program, canon: Canonicalizer, gs: GroupSymmetry, init: tuple) -> list[Diagnostic]:
+    """One warning per member outside the largest class, at the assignment that sets it apart."""
+    largest = max(gs.classes, key=lambda c: (len(c), -c[0]))
+    ref = largest[0]
+    out = []
+    ref_layout = canon.st.layout[ref]
+    for cls in gs.classes:
+        if cls is largest:
+            continue
+        for m in cls:
+            var, other = _differing_var(program, canon, m, ref, ref_layout, init)
+            sv = program.variables[var] if var is not None else None
+            span = (sv.initial_span if sv is not None and sv.initial_span is not None else None) \
+                or (other.initial_span if other is not None and other.initial_span is not None else None) \
+                or program.objects[m].span or _fallback_span(program)
+            path = program.objects[m].path
+            what = f"`{sv.name}`" if sv is not None else "a reference to it"
+            msg = (f"`{path}` is no longer interchangeable with the other members of `{gs.text}`: "
+                   f"the initial state singles it out ({what})")
+            siblings = ", ".join(program.objects[x].path for x in largest[:4])
+            out.append(Diagnostic(
+                codes.SYMMETRY_BROKEN, msg, Label(span, "literal index breaks the group's symmetry"),
+                notes=(f"it differs from {siblings}{', …' if len(largest) > 4 else ''}; the planner "
+                       f"treats it separately",),
+                help="set the same initial value for every member (in the group body) if they are interchangeable"))
+    return out
+
+
+def _differing_var(program: Program, canon: Canonicalizer, m: int, ref: int, ref_layout, init):
+    for a, b in zip(canon.st.layout[m], ref_layout):
+        for (pa, va), (_, vb) in zip(canon.st.vars_of[a], canon.st.vars_of[b]):
+            x, y = init[va], init[vb]
+            if (x is None) != (y is None) or (isinstance(x, bool) and x != y):
+                return va, program.variables[vb]
+    # values look alike: something outside refers to this member (or a value differs by target)
+    for v in program.variables:
+        val = init[v.id]
+        if not v.type.is_bool and val is not None and val in canon.st.layout[m]:
+            return v.id, None
+    for a, b in zip(canon.st.layout[m], ref_layout):
+        for (_, va), (_, vb) in zip(canon.st.vars_of[a], canon.st.vars_of[b]):
+            if init[va] != init[vb]:
+                return va, program.variables[vb]
+    return None, None
+
+
+def _fallback_span(program: Program) -> Span:
+    f = program.files[0] if program.files else "<input>"
+    return Span(f, 0, 0, 1, 1, 1, 1)

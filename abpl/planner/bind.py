@@ -1,0 +1,314 @@
+"""Binding a schema's roots against a view of facts, driven by its preconditions.
+
+A *view* says which values each state variable may have: exactly one in a
+concrete state (`StateView`), a set in relaxed reachability (`RelaxedView`).
+Instead of enumerating the cross product of the roots (ir.evaluate.bindings),
+the search picks at each step the unbound root with the fewest candidates; a
+precondition `leg[2].hole.attached_to == table_top.hole[1]` whose right side is
+already bound narrows leg[2] to the objects whose `hole.attached_to` holds that
+value (a reverse index of the view), so joins cost what the facts allow.
+
+Schema symmetry: elements of a group parameter (and symbols of one group)
+that the schema treats alike give the same ground action in every order; the
+search can keep one order only (`order` constraints, see schema_symmetry.py).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+
+from ..analysis.structure import Structure
+from ..ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
+from .schema_symmetry import order_constraints
+
+WORLD_ROOT = -1
+
+
+class StateView:
+    """A concrete state: one value per variable, with a lazily built reverse index."""
+
+    __slots__ = ("state", "_program", "_rev")
+
+    def __init__(self, program: Program, state: tuple):
+        self.state = state
+        self._program = program
+        self._rev = None
+
+    def values(self, var: int):
+        return (self.state[var],)
+
+    def holders(self, prop: str, value) -> Iterable[int]:
+        if self._rev is None:
+            rev: dict = {}
+            for v in self._program.variables:
+                rev.setdefault((v.prop, self.state[v.id]), []).append(v.object)
+            self._rev = rev
+        return self._rev.get((prop, value), ())
+
+
+class RelaxedView:
+    """Relaxed reachability: every variable may hold any value reached so far."""
+
+    def __init__(self, program: Program, state: tuple):
+        self._program = program
+        self.sets: list[set] = [{v} for v in state]
+        self.rev: dict = {}
+        for v in program.variables:
+            self.rev.setdefault((v.prop, state[v.id]), set()).add(v.object)
+
+    def values(self, var: int):
+        return self.sets[var]
+
+    def holders(self, prop: str, value) -> Iterable[int]:
+        return self.rev.get((prop, value), ())
+
+    def add(self, var: int, value) -> bool:
+        s = self.sets[var]
+        if value in s:
+            return False
+        s.add(value)
+        v = self._program.variables[var]
+        self.rev.setdefault((v.prop, value), set()).add(v.object)
+        return True
+
+
+# compiled terms: ("c", value) | ("o", root, path) | ("p", root, path, prop)
+def _compile_term(term, index: dict[Root, int]):
+    if isinstance(term, Const):
+        return ("c", term.value)
+    if isinstance(term, ObjTerm):
+        r = WORLD_ROOT if term.root.kind == "world" else index[term.root]
+        return ("o", r, term.path)
+    r = WORLD_ROOT if term.obj.root.kind == "world" else index[term.obj.root]
+    return ("p", r, term.obj.path, term.prop)
+
+
+def _term_roots(t) -> frozenset:
+    if t[0] == "c" or t[1] == WORLD_ROOT:
+        return frozenset()
+    return frozenset((t[1],))
+
+
+@dataclass(frozen=True)
+class CompiledSchema:
+    schema: Schema
+    roots: tuple[Root, ...]
+    index: dict
+    conds: tuple  # (op, left, right, roots frozenset)
+    base: tuple  # per root: tuple of candidate objects (params), or None (symbols)
+    sym_owner: tuple  # per root: (owner term, group, type) for symbols, else None
+    distinct: tuple  # (i, j)
+    order: tuple  # (i, j): binding[i] < binding[j] (schema symmetry)
+    props: tuple  # per root: ((cond, term of this root, other term), …) for '==' narrowing
+    families: tuple  # tuples of root indices that must all be distinct (a group parameter, a symbol group)
+
+
+def compile_schema(program: Program, schema: Schema) -> CompiledSchema:
+    roots = schema.roots()
+    index = {r: i for i, r in enumerate(roots)}
+    conds = []
+    for c in schema.pre:
+        left, right = _compile_term(c.left, index), _compile_term(c.right, index)
+        conds.append((c.op, left, right, _term_roots(left) | _term_roots(right)))
+    base, sym_owner = [], []
+    for r in roots:
+        if r.kind == "param":
+            base.append(program.objects_of_type(schema.params[r.index].type))
+            sym_owner.append(None)
+        else:
+            s = schema.symbols[r.index]
+            base.append(None)
+            sym_owner.append((_compile_term(s.owner, index), s.group, s.type))
+    props = [[] for _ in roots]
+    for ci, (op, left, right, _) in enumerate(conds):
+        if op != "==":
+            continue
+        for mine, other in ((left, right), (right, left)):
+            if mine[0] != "c" and mine[1] != WORLD_ROOT:
+                props[mine[1]].append((ci, mine, other))
+    distinct = tuple((index[a], index[b]) for a, b in schema.distinct if a in index and b in index)
+    order = tuple((index[a], index[b]) for a, b in order_constraints(schema))
+    fam: dict = {}
+    for i, r in enumerate(roots):
+        if r.kind == "param" and r.element is not None:
+            fam.setdefault(("p", r.index), []).append(i)
+        elif r.kind == "symbol":
+            fam.setdefault(("s", repr(sym_owner[i])), []).append(i)
+    dset = set(distinct) | {(b, a) for a, b in distinct}
+    families = tuple(tuple(f) for f in fam.values()
+                     if len(f) > 1 and all((a, b) in dset for a in f for b in f if a != b))
+    return CompiledSchema(schema, roots, index, tuple(conds), tuple(base), tuple(sym_owner), distinct,
+                          order, tuple(tuple(p) for p in props), families)
+
+
+class Binder:
+    """Finds the bindings of compiled schemas in a view (pure given its inputs)."""
+
+    def __init__(self, program: Program, structure: Structure):
+        self.program = program
+        self.structure = structure
+        self._var = program._var_index  # (object, prop) -> var
+
+    # -- terms
+    def obj_of(self, t, bound) -> int | None:
+        obj = 0 if t[1] == WORLD_ROOT else bound[t[1]]
+        if obj is None:
+            return None
+        fixed = self.structure.fixed
+        for name in t[2]:
+            obj = fixed[obj].get(name)
+            if obj is None:
+                return None
+        return obj
+
+    def var_of(self, t, bound) -> int | None:
+        obj = self.obj_of(t, bound)
+        return None if obj is None else self._var.get((obj, t[3]))
+
+    def values_of(self, t, bound, view):
+        if t[0] == "c":
+            return (t[1],)
+        if t[0] == "o":
+            return (self.obj_of(t, bound),)
+        var = self.var_of(t, bound)
+        return () if var is None else view.values(var)
+
+    def check(self, cond, bound, view) -> bool:
+        op, left, right, _ = cond
+        lv = self.values_of(left, bound, view)
+        rv = self.values_of(right, bound, view)
+        if op == "==":
+            if len(lv) <= len(rv):
+                return any(x in rv for x in lv)
+            return any(x in lv for x in rv)
+        return any(x != y for x in lv for y in rv)
+
+    # -- candidates
+    def candidates(self, cs: CompiledSchema, i: int, bound, view) -> tuple[int, ...] | None:
+        """Candidates for root i given the bound roots, or None if not yet bindable."""
+        base = cs.base[i]
+        if base is None:
+            owner_t, group, type_name = cs.sym_owner[i]
+            if owner_t[1] != WORLD_ROOT and bound[owner_t[1]] is None:
+                return None
+            owner = self.obj_of(owner_t, bound)
+            members = () if owner is None else self.structure.groups[owner].get(group, ())
+            objects = self.program.objects
+            base = tuple(o for o in members if self.program.is_subtype(objects[o].type, type_name))
+        allowed = None
+        for ci, mine, other in cs.props[i]:
+            if any(bound[j] is None for j in cs.conds[ci][3] if j != i):
+                continue
+            ovals = self.values_of(other, bound, view)
+            found = set()
+            if mine[0] == "o":
+                for v in ovals:
+                    if isinstance(v, int) and not isinstance(v, bool):
+                        x = self.structure.up(v, mine[2])
+                        if x is not None:
+                            found.add(x)
+            else:
+                for v in ovals:
+                    for o in view.holders(mine[3], v):
+                        x = self.structure.up(o, mine[2])
+                        if x is not None:
+                            found.add(x)
+            allowed = found if allowed is None else (allowed & found)
+            if not allowed:
+                return ()
+        if allowed is None:
+            return base
+        if len(allowed) < len(base):
+            bset = set(base)
+            return tuple(sorted(x for x in allowed if x in bset))
+        return tuple(x for x in base if x in allowed)
+
+    def bindings(self, cs: CompiledSchema, view, partial: dict[Root, int] | None = None,
+                 use_order: bool = True) -> Iterator[tuple]:
+        """Every binding (a tuple aligned with cs.roots) satisfying the preconditions in view."""
+        n = len(cs.roots)
+        bound: list = [None] * n
+        if partial:
+            for r, o in partial.items():
+                if r in cs.index:
+                    bound[cs.index[r]] = o
+        # conditions fully bound by the partial binding are checked up front
+        pre_bound = {i for i in range(n) if bound[i] is not None}
+        for cond in cs.conds:
+            if cond[3] <= pre_bound and not self.check(cond, bound, view):
+                return
+        for a, b in cs.distinct:
+            if a in pre_bound and b in pre_bound and bound[a] == bound[b]:
+                return
+        order = cs.order if use_order and not partial else ()
+        by_root_conds = [[c for c in cs.conds if i in c[3]] for i in range(n)]
+        by_root_distinct = [[(a, b) for a, b in cs.distinct if i in (a, b)] for i in range(n)]
+        by_root_order = [[(a, b) for a, b in order if i in (a, b)] for i in range(n)]
+        # static candidate set for symbols whose owner is the world is computed lazily by candidates()
+
+        def ok(i: int) -> bool:
+            o = bound[i]
+            for a, b in by_root_distinct[i]:
+                other = bound[b if a == i else a]
+                if other is not None and other == o:
+                    return False
+            for a, b in by_root_order[i]:
+                if bound[a] is not None and bound[b] is not None and not bound[a] < bound[b]:
+                    return False
+            for cond in by_root_conds[i]:
+                if all(bound[j] is not None for j in cond[3]) and not self.check(cond, bound, view):
+                    return False
+            return True
+
+        def filtered(i: int, c: tuple) -> tuple:
+            lo, hi, used = None, None, None
+            for a, b in by_root_order[i]:
+                if a == i and bound[b] is not None:
+                    hi = bound[b] if hi is None else min(hi, bound[b])
+                elif b == i and bound[a] is not None:
+                    lo = bound[a] if lo is None else max(lo, bound[a])
+            for a, b in by_root_distinct[i]:
+                other = bound[b if a == i else a]
+                if other is not None:
+                    used = {other} if used is None else used | {other}
+            if lo is None and hi is None and used is None:
+                return c
+            return tuple(o for o in c if (lo is None or o > lo) and (hi is None or o < hi)
+                         and (used is None or o not in used))
+
+        def rec(left: int) -> Iterator[tuple]:
+            if left == 0:
+                yield tuple(bound)
+                return
+            best, best_c = -1, None
+            cands: dict = {}
+            for i in range(n):
+                if bound[i] is not None:
+                    continue
+                c = self.candidates(cs, i, bound, view)
+                if c is None:
+                    continue
+                c = filtered(i, c)
+                cands[i] = c
+                if best_c is None or len(c) < len(best_c):
+                    best, best_c = i, c
+                    if not c:
+                        return
+            if best_c is None:
+                return
+            for f in cs.families:  # pigeonhole: the unbound members of a family need as many objects
+                open_ = [i for i in f if bound[i] is None]
+                if len(open_) > 1 and all(i in cands for i in open_):
+                    union: set = set()
+                    for i in open_:
+                        union.update(cands[i])
+                    if len(union) < len(open_):
+                        return
+            for o in best_c:
+                bound[best] = o
+                if ok(best):
+                    yield from rec(left - 1)
+            bound[best] = None
+
+        yield from rec(n - len(pre_bound))

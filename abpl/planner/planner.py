@@ -1,0 +1,36 @@
+"""The native planner's entry point: ground if the task is small enough, else search lazily."""
+
+from __future__ import annotations
+
+from ..analysis.structure import Structure
+from ..analysis.symmetry import Canonicalizer
+from ..ir.model import Program
+from .ground import GroundingTooLarge, ground
+from .lazy import LazySpace
+from .search import SearchConfig, SearchResult, search
+from .space import GroundSpace
+from .unreachable import unreachable_goal_conditions
+
+
+def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators: int = 20_000,
+         mode: str = "auto") -> SearchResult:
+    """Plan for every goal of the program. mode: "auto", "ground" or "lazy"."""
+    structure = Structure.of(program)
+    space = None
+    if mode in ("auto", "ground"):
+        try:
+            task = ground(program, max_operators if mode == "auto" else None, structure)
+            space = GroundSpace(task, optimal=config.optimal)
+        except GroundingTooLarge:
+            space = None
+    if space is None:
+        space = LazySpace(program, structure, optimal=config.optimal)
+    canon = Canonicalizer(program, structure) if config.symmetry else None
+    result = search(space, canon, config)
+    if result.status == "unsolvable":
+        missing = unreachable_goal_conditions(program, structure)
+        if missing:
+            from dataclasses import replace
+            result = replace(result, unreachable=missing,
+                             message=result.message + "; unreachable: " + "; ".join(missing))
+    return result

@@ -1,0 +1,71 @@
+"""Search spaces: what the search needs from a task, over ground operators or lazily from lifted actions.
+
+A space gives the initial state, successors `(label, next_state)`, the goal
+test, a heuristic `(h, helpful labels)` and `step(label)`, the PlanStep a
+label stands for. `GroundSpace` works on a grounded Task; `LazySpace`
+(lazy.py) matches the lifted actions against each state.
+"""
+
+from __future__ import annotations
+
+from .heuristics import HFF, HMax, RelaxedTask
+from .task import Operator, PlanStep, Task
+
+
+def naive_successors(task: Task, state: tuple) -> list[tuple[int, tuple]]:
+    """Reference: test every operator."""
+    return [(i, op.apply(state)) for i, op in enumerate(task.operators) if op.applicable(state)]
+
+
+class SuccessorGenerator:
+    """Operators indexed by one precondition fact, so a state only tests operators that can apply."""
+
+    def __init__(self, task: Task):
+        self.by_fact: dict = {}
+        self.free: list[int] = []
+        for i, op in enumerate(task.operators):
+            if op.pre:
+                self.by_fact.setdefault(op.pre[0], []).append(i)
+            else:
+                self.free.append(i)
+        self.ops = task.operators
+
+    def __call__(self, state: tuple) -> list[tuple[int, tuple]]:
+        found = list(self.free)
+        get = self.by_fact.get
+        for fact in enumerate(state):
+            lst = get(fact)
+            if lst:
+                found.extend(lst)
+        found.sort()
+        out = []
+        for i in found:
+            op = self.ops[i]
+            if all(state[v] == x for v, x in op.pre[1:]):
+                out.append((i, op.apply(state)))
+        return out
+
+
+class GroundSpace:
+    mode = "ground"
+
+    def __init__(self, task: Task, optimal: bool = False):
+        self.task = task
+        self.init = task.init
+        self.successors = SuccessorGenerator(task)
+        rt = RelaxedTask(task)
+        self._h = HMax(task, rt) if optimal else HFF(task, rt)
+        self.optimal = optimal
+
+    def is_goal(self, state: tuple) -> bool:
+        return self.task.is_goal(state)
+
+    def heuristic(self, state: tuple) -> tuple[float, frozenset]:
+        if self.optimal:
+            return self._h(state), frozenset()
+        h, helpful = self._h.evaluate(state)
+        return h, frozenset(helpful)
+
+    def step(self, label: int) -> PlanStep:
+        op: Operator = self.task.operators[label]
+        return PlanStep(op.action, op.binding)
