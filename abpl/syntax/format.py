@@ -22,9 +22,11 @@ Every comment is kept, in its original order and with its text unchanged:
 * any other comment between members is printed on its own line(s) before the
   member that follows it, or before the `}` of its block if none follows;
 * a comment written *inside* a single statement (say between `robot.arm` and
-  `== None`), or in the header of a declaration before its `{`, cannot stay
-  there in canonical layout (a line comment would swallow the rest of the
-  line): it is moved to its own line just before that statement.
+  `== None`) moves to the end of that statement's line, and one in the header
+  of a declaration (before its `{`) to just after the `{`: a line comment there
+  would swallow the rest of the line;
+* on one line, nothing can follow a line comment or a block comment that spans
+  lines: comments that would have to are printed on their own lines after it.
 
 A block comment keeps its inner lines verbatim (only its first line is
 re-indented), so its text never changes.
@@ -224,26 +226,47 @@ class _Printer:
         first, *rest = comment.text.split("\n")
         return [INDENT * depth + first, *rest]
 
-    def sequence(self, children, lo: int, hi: int, depth: int, top: bool = False) -> list[str]:
-        """The lines of a sequence of members in the text range [lo, hi) (a block's inside)."""
+    def attach(self, lines: list[str], comments: list[ast.Comment]) -> list[ast.Comment]:
+        """Append comments to the last of `lines`, in order, as long as that is possible.
+
+        After a line comment, or a block comment that spans lines, nothing more
+        can follow on that line: the remaining comments are returned, to be
+        printed on their own lines before whatever comes next."""
+        for i, c in enumerate(comments):
+            first, *rest = c.text.split("\n")
+            lines[-1] += " " + first
+            lines.extend(rest)
+            if rest or not c.text.startswith("/*"):
+                return comments[i + 1:]
+        return []
+
+    def sequence(self, children, lo: int, hi: int, depth: int, top: bool = False,
+                 pending: list[ast.Comment] | None = None) -> list[str]:
+        """The lines of a sequence of members in the text range [lo, hi) (a block's inside).
+
+        `pending`: comments that could not stay where they were, printed first."""
         out: list[str] = []
+        pending = list(pending or ())
         prev_end_line: int | None = None  # source line where the last printed element ended
         prev_kind: str | None = None
         prev_multi = False
-        pad = INDENT * depth
 
         def gap(line: int) -> bool:
             return prev_end_line is not None and line - prev_end_line >= 2
 
         for node in children:
             kind = _kind(node)
-            leading = self.take(lo, node.span.start)
+            leading = pending + self.take(lo, node.span.start)
             block = self.block_of(node)
             inner = self.take(node.span.start, block.open if block else node.span.end)
-            body = self.node_lines(node, block, depth)
-            first = True
+            if block is not None:
+                body = self.node_lines(node, block, depth, inner)
+                inner = []
+            else:
+                body = [INDENT * depth + simple_text(node)]
             forced = top and prev_kind is not None and (kind != prev_kind or prev_multi or len(body) > 1)
-            for c in leading + inner:
+            first = True
+            for c in leading:
                 if (first and forced) or gap(c.span.line):
                     out.append("")
                 first = False
@@ -251,39 +274,31 @@ class _Printer:
                 prev_end_line = max(prev_end_line or 0, c.span.end_line)
             if (first and forced) or gap(node.span.line):
                 out.append("")
-            out.extend(body)
-            prev_end_line = node.span.end_line
-            # trailing comments: on the line where the node ends
+            # trailing comments: those inside a statement, then those on the line where it ends
             end_line = node.span.end_line
             trailing = self.take(node.span.end, hi, lambda c: c.span.line == end_line)
-            for c in trailing:
-                first_line, *rest = c.text.split("\n")
-                out[-1] += " " + first_line
-                out.extend(rest)
-                prev_end_line = c.span.end_line
-            lo = max(node.span.end, trailing[-1].span.end if trailing else node.span.end)
+            pending = self.attach(body, inner + trailing)
+            out.extend(body)
+            prev_end_line = max([node.span.end_line] + [c.span.end_line for c in trailing])
+            lo = max([node.span.end] + [c.span.end for c in trailing])
             prev_kind, prev_multi = kind, len(body) > 1
-        for c in self.take(lo, hi):
+        for c in pending + self.take(lo, hi):
             if gap(c.span.line):
                 out.append("")
             out.extend(self.comment_lines(c, depth))
-            prev_end_line = c.span.end_line
-        del pad
+            prev_end_line = max(prev_end_line or 0, c.span.end_line)
         return out
 
-    def node_lines(self, node, block: _Block | None, depth: int) -> list[str]:
+    def node_lines(self, node, block: _Block, depth: int, header: list[ast.Comment]) -> list[str]:
+        """The lines of a declaration with a block; `header`: the comments before its `{`."""
         pad = INDENT * depth
-        if block is None:
-            return [pad + simple_text(node)]
-        head = pad + self.header(node) + " {"
-        # comments on the line of the `{`, before any member: stay after the `{`
+        lines = [pad + self.header(node) + " {"]
+        # comments before the `{`, and on the line of the `{` before any member, stay after the `{`
         first_start = block.children[0].span.start if block.children else block.close
         opener = self.take(block.open + 1, first_start, lambda c: c.span.line == block.open_line)
-        for c in opener:
-            head += " " + c.text.split("\n")[0]
-        extra = [l for c in opener for l in c.text.split("\n")[1:]]
+        pending = self.attach(lines, header + opener)
         start = max([block.open + 1] + [c.span.end for c in opener])
-        inside = self.sequence(block.children, start, block.close, depth + 1)
-        if not inside and not opener:
-            return [head + "}"]
-        return [head, *extra, *inside, pad + "}"]
+        inside = self.sequence(block.children, start, block.close, depth + 1, pending=pending)
+        if len(lines) == 1 and not inside and not (header or opener):
+            return [lines[0] + "}"]
+        return [*lines, *inside, pad + "}"]
