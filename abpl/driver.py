@@ -12,6 +12,7 @@ read from globals. The CLI and the language server both call `compile_*`.
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Mapping
 from dataclasses import dataclass
 
@@ -44,6 +45,19 @@ class CompileResult:
 
 def compile_paths(paths, read: Reader = read_disk, analyse: bool = True) -> CompileResult:
     """Compile the files named together as one program (e.g. a blueprint and its recipe)."""
+    # The front end allocates many small acyclic objects (tokens, tree nodes, spans);
+    # the cyclic garbage collector would rescan the growing heap again and again,
+    # making compilation superlinear in the program's size. Pause it meanwhile.
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return _compile_paths(paths, read, analyse)
+    finally:
+        if paused:
+            gc.enable()
+
+
+def _compile_paths(paths, read: Reader, analyse: bool) -> CompileResult:
     sink = DiagnosticSink()
     loaded = load_program([str(p) for p in paths], sink, read)
     if not loaded.modules:

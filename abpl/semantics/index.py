@@ -65,6 +65,7 @@ class IndexBuilder:
             self.refs.append(Ref(span, decl))
 
     def build(self) -> SymbolIndex:
-        decls = tuple(sorted(set(self.decls), key=lambda d: (d.span.file, d.span.start, d.kind)))
-        refs = tuple(sorted(set(self.refs), key=lambda r: (r.span.file, r.span.start, r.decl.key)))
-        return SymbolIndex(decls, refs)
+        # deduplicated by position (hashing whole frozen dataclasses is slow on large programs)
+        decls = {(d.span.file, d.span.start, d.kind, d.span.end, d.name): d for d in self.decls}
+        refs = {(r.span.file, r.span.start, r.decl.key, r.span.end): r for r in self.refs}
+        return SymbolIndex(tuple(decls[k] for k in sorted(decls)), tuple(refs[k] for k in sorted(refs)))

@@ -32,6 +32,7 @@ class _Obj:
     group: tuple[int, str, int] | None
     depth: int
     members: list[Member]
+    by_name: dict[str, Member]
 
 
 @dataclass(frozen=True)
@@ -45,7 +46,7 @@ def instantiate(table: TypeTable, sink: DiagnosticSink, index: IndexBuilder) -> 
 
     def make(type_name: str, path: str, parent: int | None, slot, group, depth: int) -> int:
         oid = len(objs)
-        obj = _Obj(oid, path, type_name, parent, slot, group, depth, [])
+        obj = _Obj(oid, path, type_name, parent, slot, group, depth, [], {})
         objs.append(obj)
         info = table.types[type_name]
         for sub in info.subobjects:
@@ -53,12 +54,14 @@ def instantiate(table: TypeTable, sink: DiagnosticSink, index: IndexBuilder) -> 
             if sub.size is None:
                 child = make(sub.type, sub_path, oid, (oid, sub.name), None, depth + 1)
                 obj.members.append(Member(sub.name, (child,), False))
+                obj.by_name.setdefault(sub.name, obj.members[-1])
             else:
                 ids = tuple(
                     make(sub.type, f"{sub_path}[{i}]", oid, (oid, sub.name), (oid, sub.name, i), depth + 1)
                     for i in range(sub.size)
                 )
                 obj.members.append(Member(sub.name, ids, True))
+                obj.by_name.setdefault(sub.name, obj.members[-1])
         return oid
 
     make(WORLD_TYPE, "", None, None, None, 0)
@@ -141,7 +144,7 @@ class _Resolver:
             info = self.table.types[o.type]
             name = seg.name.name
             last = i == len(segs) - 1
-            member = next((m for m in o.members if m.name == name), None)
+            member = o.by_name.get(name)
             self.index.ref(seg.name.span, self.member_decl(o.type, name))
             if member is not None:
                 if member.is_group:
@@ -162,7 +165,7 @@ class _Resolver:
                         return None
                     obj = member.objects[0]
                 continue
-            prop = info.property(name)
+            prop = self.table.prop(o.type, name)
             if prop is not None:
                 if seg.index is not None:
                     self.error(codes.INDEX_NOT_GROUP, f"`{name}` is a property, not a group", seg.index.span, "cannot be indexed")
@@ -187,7 +190,7 @@ class _Resolver:
         current: int | None = scope
         while current is not None:
             o = self.objs[current]
-            if any(m.name == first for m in o.members) or self.table.types[o.type].property(first):
+            if first in o.by_name or self.table.prop(o.type, first):
                 break
             current = o.parent
         if current is None:
@@ -222,7 +225,7 @@ class _Resolver:
                            assign.target.span, "sub-objects are fixed",
                            help="only properties can be assigned; declare a `property(...)` for a changing relation")
                 continue
-            prop = self.table.types[self.objs[target].type].property(prop_name)
+            prop = self.table.prop(self.objs[target].type, prop_name)
             value = self.value(obj, assign.value, prop)
             if value is _BAD:
                 continue

@@ -21,6 +21,15 @@ class _Objects:
         self.table = table
         self.sink = sink
         self.index = index
+        self._by_name: dict[int, dict] = {}
+
+    def _member(self, obj: int, name: str):
+        table = self._by_name.get(obj)
+        if table is None:
+            table = self._by_name[obj] = {}
+            for m in self.objects[obj].members:
+                table.setdefault(m.name, m)
+        return table.get(name)
 
     def _decl(self, type_name: str, member: str):
         info = self.table.types.get(type_name)
@@ -37,7 +46,7 @@ class _Objects:
         for i, seg in enumerate(segs):
             o = self.objects[obj]
             name = seg.name.name
-            member = o.member(name)
+            member = self._member(obj, name)
             self.index.ref(seg.name.span, self._decl(o.type, name))
             last = i == len(segs) - 1
             if member is None:

@@ -61,7 +61,7 @@ class SchemaScope:
             return self._walk(term, segs[1:])
         world = ObjTerm(Root.world(), (), WORLD_TYPE, "")
         info = self.table.types[WORLD_TYPE]
-        if info.subobjects and any(s.name == name for s in info.subobjects) or info.property(name):
+        if self.table.sub(WORLD_TYPE, name) or self.table.prop(WORLD_TYPE, name):
             return self._walk(world, segs)
         candidates = [p.name for p in self.params] + [s.name for s in info.subobjects] + [p.name for p in info.properties]
         self.sink.error(codes.UNKNOWN_NAME, f"unknown name `{name}`", first.name.span,
@@ -74,7 +74,7 @@ class SchemaScope:
             info = self.table.types.get(term.type)
             name = seg.name.name
             last = i == len(segs) - 1
-            sub = info.subobject(name) if info else None
+            sub = self.table.sub(term.type, name) if info else None
             self.index.ref(seg.name.span, self._member_decl(term.type, name))
             if sub is not None:
                 text = f"{term.text}.{name}" if term.text else name
@@ -98,7 +98,7 @@ class SchemaScope:
                 symbol = self._symbol(term, name, seg.index.value, sub.type, f"{text}[{seg.index.value}]", seg.span)
                 term = ObjTerm(Root.symbol(symbol.id), (), sub.type, symbol.text)
                 continue
-            prop = info.property(name) if info else None
+            prop = self.table.prop(term.type, name) if info else None
             if prop is not None:
                 if seg.index is not None:
                     self.sink.error(codes.INDEX_NOT_GROUP, f"`{name}` is a property, not a group", seg.index.span, "cannot be indexed")

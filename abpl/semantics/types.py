@@ -46,9 +46,30 @@ class TypeTable:
     slot_assignments: dict[tuple[str, str], tuple[ast.Assign, ...]]
     decls: dict[str, Decl]  # type name → its declaration entry
     member_decls: dict[tuple[str, str], Decl]  # (type, member) → declaration entry
+    _lookup: dict = field(default_factory=dict, compare=False, repr=False)
 
     def get(self, name: str) -> TypeInfo | None:
         return self.types.get(name)
+
+    def _members(self, type_name: str) -> tuple[dict, dict]:
+        cached = self._lookup.get(type_name)
+        if cached is None:
+            info = self.types[type_name]
+            props: dict = {}
+            subs: dict = {}
+            for p in info.properties:
+                props.setdefault(p.name, p)
+            for s in info.subobjects:
+                subs.setdefault(s.name, s)
+            cached = self._lookup[type_name] = (props, subs)
+        return cached
+
+    def prop(self, type_name: str, name: str) -> PropertyInfo | None:
+        """The property `name` of a type (a dict lookup: TypeInfo.property is a linear scan)."""
+        return self._members(type_name)[0].get(name) if type_name in self.types else None
+
+    def sub(self, type_name: str, name: str) -> SubObjectInfo | None:
+        return self._members(type_name)[1].get(name) if type_name in self.types else None
 
     def is_subtype(self, sub: str, sup: str) -> bool:
         if sup == OBJECT:

@@ -6,6 +6,7 @@ turns it into the typed IR.
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass, fields
 from typing import Union
 
@@ -220,9 +221,11 @@ def doc_comment(module: Module, node: Node) -> str | None:
     """The comment block written immediately above `node` (no blank line between)."""
     lines: list[str] = []
     expect = node.span.line - 1
-    for comment in reversed(module.comments):
-        if comment.span.end_line > node.span.line - 1:
-            continue
+    # comments are in source order: start at the last one ending above the node
+    last = bisect.bisect_right(module.comments, expect, key=lambda c: c.span.end_line)
+    comments = module.comments
+    for i in range(last - 1, -1, -1):
+        comment = comments[i]
         if comment.span.end_line != expect:
             break
         lines.insert(0, _strip_comment(comment.text))

@@ -1,7 +1,17 @@
-"""Tokens: the lark lexer, keeping comments aside (for the formatter, hover docs and the LSP)."""
+"""Tokens: a hand-written scanner producing lark tokens, keeping comments aside
+(for the formatter, hover docs and the LSP).
+
+The scanner is equivalent to lark's basic lexer on grammars/abpl.lark (the
+test suite checks this on the examples and on random text) but about three
+times faster, because it builds no tokens for white space and matches one
+master regular expression. Keyword and punctuation token names come from the
+grammar itself, so the two cannot drift apart.
+"""
 
 from __future__ import annotations
 
+import functools
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -20,19 +30,41 @@ class Lexed:
     bad_chars: tuple[Token, ...]  # characters no token starts with, in order
 
 
+@functools.lru_cache(maxsize=1)
+def _tables() -> tuple[re.Pattern, dict[str, str], dict[str, str]]:
+    keywords: dict[str, str] = {}
+    punctuation: dict[str, str] = {}
+    for term in lalr_parser().terminals:
+        if term.pattern.type != "str":
+            continue
+        text = term.pattern.value
+        (keywords if re.fullmatch(r"[A-Za-z_]\w*", text) else punctuation)[text] = term.name
+    punct = "|".join(re.escape(p) for p in sorted(punctuation, key=len, reverse=True))
+    master = re.compile(
+        r"(?P<WS>[ \t\f\r\n]+)"
+        r"|(?P<LINE_COMMENT>(?://|\#)[^\n]*)"
+        r"|(?P<BLOCK_COMMENT>/\*[\s\S]*?\*/)"
+        r"|(?P<STRING>\"[^\"\n]*\")"
+        r"|(?P<NAME>[A-Za-z_][A-Za-z0-9_]*)"
+        r"|(?P<INT>[0-9]+)"
+        r"|(?P<COMPARE>==|!=)"
+        rf"|(?P<PUNCT>{punct})"
+        r"|(?P<BAD_CHAR>[\s\S])"
+    )
+    return master, keywords, punctuation
+
+
 def tokenize(text: str) -> Lexed:
     tokens: list[Token] = []
     comments: list[Token] = []
     bad: list[Token] = []
     for tok in _raw_tokens(text):
-        if tok.type in SKIP_TYPES:
-            continue
-        if tok.type == "BAD_CHAR":
+        kind = tok.type
+        if kind == "BAD_CHAR":
             bad.append(tok)
             if text.startswith("/*", tok.start_pos):
                 break  # an unterminated block comment runs to the end of the file
-            continue
-        if tok.type in COMMENT_TYPES:
+        elif kind in COMMENT_TYPES:
             comments.append(tok)
         else:
             tokens.append(tok)
@@ -40,7 +72,32 @@ def tokenize(text: str) -> Lexed:
 
 
 def _raw_tokens(text: str) -> Iterator[Token]:
-    # BAD_CHAR matches any single character, so the lexer itself never fails;
-    # an unterminated `/*` lexes as `/`, `*`, … and is diagnosed by the parser.
-    # (BAD_CHAR is %ignore'd in the grammar so that lark keeps it in the lexer.)
-    return lalr_parser().lex(text, dont_ignore=True)
+    """Every token but white space, with lark's positions (1-based line and column;
+    end_column is the column just after the token)."""
+    master, keywords, punctuation = _tables()
+    line = 1
+    line_start = 0  # offset of the first character of the current line
+    new = Token.__new__
+    for m in master.finditer(text):
+        kind = m.lastgroup
+        start, end = m.span()
+        if kind == "WS":
+            nl = text.count("\n", start, end)
+            if nl:
+                line += nl
+                line_start = text.rindex("\n", start, end) + 1
+            continue
+        value = m.group()
+        if kind == "NAME":
+            kind = keywords.get(value, "NAME")
+        elif kind == "PUNCT":
+            kind = punctuation[value]
+        col = start - line_start + 1
+        if kind == "BLOCK_COMMENT" and "\n" in value:
+            end_line = line + value.count("\n")
+            end_col = end - (text.rindex("\n", start, end) + 1) + 1
+            tok = new(Token, kind, value, start, line, col, end_line, end_col, end)
+            line, line_start = end_line, text.rindex("\n", start, end) + 1
+        else:
+            tok = new(Token, kind, value, start, line, col, line, col + (end - start), end)
+        yield tok
