@@ -1,0 +1,7 @@
+"""`python -m abpl.lsp`: the language server over stdio (the same as `abplc lsp`)."""
+
+import sys
+
+from ..commands.lsp import main
+
+sys.exit(main(sys.argv[1:]))

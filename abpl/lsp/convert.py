@@ -1,0 +1,106 @@
+"""Between the compiler's positions and the protocol's.
+
+The compiler counts 1-based lines and columns in characters (code points);
+LSP counts 0-based lines and columns in UTF-16 code units. Offsets are the
+common ground: a `Span` carries character offsets, a `SourceFile` maps them to
+lines. This module is also the LSP renderer of diagnostics (the checks know
+nothing about the protocol).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+
+from lsprotocol import types as lsp
+from pygls import uris
+
+from ..diagnostics.codes import Severity
+from ..diagnostics.diagnostic import Diagnostic
+from ..diagnostics.span import SourceFile, Span
+
+_SEVERITY = {
+    Severity.ERROR: lsp.DiagnosticSeverity.Error,
+    Severity.WARNING: lsp.DiagnosticSeverity.Warning,
+    Severity.NOTE: lsp.DiagnosticSeverity.Information,
+}
+
+
+def path_of(uri: str) -> str:
+    """The normalised file-system path of a `file:` URI (other schemes: the URI itself)."""
+    path = uris.to_fs_path(uri)
+    return os.path.normpath(os.path.abspath(path)) if path else uri
+
+
+def uri_of(path: str) -> str:
+    if "://" in path:
+        return path
+    return uris.from_fs_path(os.path.abspath(path)) or path
+
+
+def _utf16_len(text: str) -> int:
+    return len(text.encode("utf-16-le")) // 2
+
+
+def position(source: SourceFile, offset: int) -> lsp.Position:
+    line, col = source.position(offset)
+    prefix = source.line_text(line)[: col - 1]
+    return lsp.Position(line=line - 1, character=_utf16_len(prefix))
+
+
+def to_range(source: SourceFile, span: Span) -> lsp.Range:
+    return lsp.Range(start=position(source, span.start), end=position(source, span.end))
+
+
+def offset(source: SourceFile, pos: lsp.Position) -> int:
+    """The character offset of an LSP position (clamped to the line and the text)."""
+    line = pos.line + 1
+    if line > len(source.line_starts):
+        return len(source.text)
+    text = source.line_text(line)
+    units = 0
+    col = 0
+    for ch in text:
+        if units >= pos.character:
+            break
+        units += 2 if ord(ch) > 0xFFFF else 1
+        col += 1
+    return source.line_starts[line - 1] + col
+
+
+def text_offset(text: str, pos: lsp.Position) -> int:
+    """Offset of a position in a plain string (used to apply incremental edits)."""
+    return offset(SourceFile("", text), pos)
+
+
+def location(sources: Mapping[str, SourceFile], span: Span) -> lsp.Location | None:
+    source = sources.get(span.file)
+    if source is None:
+        return None
+    return lsp.Location(uri=uri_of(span.file), range=to_range(source, span))
+
+
+def to_diagnostic(diag: Diagnostic, sources: Mapping[str, SourceFile]) -> lsp.Diagnostic:
+    """One compiler diagnostic as an LSP diagnostic (secondary labels become related information)."""
+    source = sources.get(diag.span.file) or SourceFile(diag.span.file, "")
+    message = diag.message
+    if diag.primary.message:
+        message += f"\n{diag.primary.message}"
+    for note in diag.notes:
+        message += f"\nnote: {note}"
+    if diag.help:
+        message += f"\nhelp: {diag.help}"
+    related = []
+    for label in diag.secondary:
+        loc = location(sources, label.span)
+        if loc is not None:
+            related.append(lsp.DiagnosticRelatedInformation(location=loc, message=label.message or diag.message))
+    return lsp.Diagnostic(
+        range=to_range(source, diag.span),
+        message=message,
+        severity=_SEVERITY.get(diag.severity, lsp.DiagnosticSeverity.Error),
+        code=diag.code.code,
+        source="abplc",
+        related_information=related or None,
+        data={"help": diag.help} if diag.help else None,
+    )

@@ -1,0 +1,1 @@
+"""The language features, one module each, as functions of a `Document` snapshot."""
