@@ -1,0 +1,223 @@
+"""The dispatcher on the Lack table: Listing 3 fails as ABPL.md says, correct recipes run."""
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import pytest
+
+from abpl.driver import compile_paths, compile_text
+from abpl.ir.evaluate import holds
+from ikeabot.dispatch import dispatch
+from ikeabot.dispatch.command import register, run
+from ikeabot.dispatch.durations import DurationTable
+from ikeabot.dispatch.order import partial_order
+
+ROOT = Path(__file__).resolve().parents[2]
+DATA = Path(__file__).resolve().parent / "data"
+BLUEPRINT = ROOT / "examples" / "lack_table" / "blueprint.abpl"
+LISTING3 = ROOT / "examples" / "lack_table" / "recipe.abpl"
+OK_RECIPE = DATA / "lack_recipe_ok.abpl"
+TEAM_BLUEPRINT = DATA / "lack_team_blueprint.abpl"
+TEAM_RECIPE = DATA / "lack_team_recipe.abpl"
+
+
+def program_of(*paths):
+    result = compile_paths([str(p) for p in paths])
+    assert result.ok, [d.message for d in result.errors]
+    return result.program
+
+
+def goal_holds(program, state) -> bool:
+    from abpl.ir.evaluate import bindings
+    return all(any(all(holds(program, c, b, state) for c in goal.pre) for b in bindings(program, goal))
+               for goal in program.goals)
+
+
+def check_timeline(result):
+    """No robot does two things at once; every step starts after its predecessors end."""
+    ends = {e.step: e.end for e in result.timeline.executions}
+    starts = {e.step: e.start for e in result.timeline.executions}
+    for a, b in result.order.edges:
+        assert starts[b] >= ends[a]
+    for robot in result.timeline.robots:
+        mine = result.timeline.for_robot(robot)
+        for x, y in zip(mine, mine[1:]):
+            assert y.start >= x.end, (robot, x, y)
+
+
+def test_listing3_fails_at_step_2_naming_the_holding_condition():
+    program = program_of(BLUEPRINT, LISTING3)
+    result = dispatch(program)
+    assert not result.ok
+    first = result.failure.first
+    assert first.step == 1  # the second line: attach_leg_to_top(robot[1], leg[1], table_top)
+    assert first.text == "attach_leg_to_top(robot[1], leg[1], table_top)"
+    assert first.reason == "precondition"
+    assert [c.condition for c in first.conditions] == ["robot.arm.holding == leg"]
+    cond = first.conditions[0]
+    assert cond.grounded == "robot[1].arm.holding == leg[1]"
+    assert (cond.left, cond.right) == ("None", "leg[1]")
+    text = result.failure.render()
+    assert "step 2 `attach_leg_to_top(robot[1], leg[1], table_top)`" in text
+    assert "`robot.arm.holding == leg`" in text
+    assert "robot[0] has leg[1] but robot[1] is to use it" in text
+    assert "hands it off" in text
+    assert "recipe.abpl:3:1" in text
+    # only the first pick-up ran; the flip is reported as blocked, not run
+    assert [e.step for e in result.timeline.executions] == [0]
+    assert 8 in result.failure.blocked
+
+
+def test_correct_recipe_assembles_the_table_in_parallel():
+    program = program_of(BLUEPRINT, OK_RECIPE)
+    result = dispatch(program)
+    assert result.ok, result.failure.render()
+    assert len(result.timeline.executions) == len(program.steps)
+    assert goal_holds(program, result.final_state)
+    assert not goal_holds(program, program.initial_state())
+    check_timeline(result)
+    # both robots pick up their first leg at t = 0 (the recipe has no `after`; the order is computed)
+    firsts = sorted((e.start, e.robots) for e in result.timeline.ordered())[:2]
+    assert firsts[0][0] == firsts[1][0] == 0.0
+    flip = next(e for e in result.timeline.executions if e.action == "flip_table")
+    assert flip.team and set(flip.robots) == {"robot[0]", "robot[1]"}
+    assert flip.end == result.makespan
+    assert flip.end - flip.start == 50.0
+    serial = sum(DurationTable().duration(s.action) for s in program.steps)
+    assert result.makespan < serial
+
+
+def test_each_leg_gets_its_own_hole():
+    program = program_of(BLUEPRINT, OK_RECIPE)
+    result = dispatch(program)
+    holes = [dict(e.binding)["table_top.hole[0]"] for e in result.timeline.executions if e.action == "attach_leg_to_top"]
+    assert sorted(holes) == [f"table_top.hole[{k}]" for k in range(4)]
+
+
+def test_hand_off_recipe_with_delivery_robot():
+    program = program_of(TEAM_BLUEPRINT, TEAM_RECIPE)
+    result = dispatch(program)
+    assert result.ok, result.failure.render()
+    check_timeline(result)
+    assert goal_holds(program, result.final_state)
+    for e in result.timeline.executions:
+        if e.robots == ("deliverer",):
+            assert e.action == "pick_up_leg"
+        if e.action == "hand_off":
+            assert e.team
+    # the delivery robot fetches the next leg while the assembler screws the previous one in
+    pick2 = next(e for e in result.timeline.executions if e.step == 3)
+    attach1 = next(e for e in result.timeline.executions if e.step == 2)
+    assert pick2.start < attach1.end
+
+
+def test_delivery_robot_gets_no_singleton_attachment():
+    program = program_of(TEAM_BLUEPRINT, TEAM_RECIPE)
+    text = TEAM_RECIPE.read_text()
+    bad = "step pick_up_leg(deliverer, leg[1]);\nstep attach_leg_to_top(deliverer, leg[1], table_top);\n"
+    overlay = {str(TEAM_BLUEPRINT): TEAM_BLUEPRINT.read_text()}
+    result = compile_text(TEAM_BLUEPRINT.read_text() + "\n" + bad, path=str(TEAM_BLUEPRINT), overlay=overlay)
+    assert result.ok, [d.message for d in result.errors]
+    res = dispatch(result.program)
+    assert not res.ok
+    assert res.failure.first.step == 1
+    assert res.failure.first.reason == "role"
+    assert "delivery robot" in res.failure.first.message
+    assert text  # the team recipe itself is untouched
+
+
+def test_team_action_takes_priority_over_singleton():
+    src = TEAM_BLUEPRINT.read_text() + """
+step p: pick_up_leg(deliverer, leg[0]);
+step q: pick_up_leg(assembler, leg[1]);
+step x: attach_leg_to_top(assembler, leg[1], table_top) after q;
+step h: hand_off(deliverer, assembler, leg[0]) after p, x;
+step r: pick_up_leg(deliverer, leg[2]) after p;
+"""
+    result = compile_text(src, path=str(TEAM_BLUEPRINT))
+    assert result.ok, [d.message for d in result.errors]
+    res = dispatch(result.program)
+    assert res.ok, res.failure.render()
+    by_step = {e.step: e for e in res.timeline.executions}
+    # the hand-off (a team action) becomes possible at 78 s; the deliverer is idle then,
+    # and the singleton pick-up r (eligible since 20 s) must not take its arm first
+    assert by_step[3].start == by_step[2].end == 78.0
+    assert by_step[4].start >= by_step[3].end
+
+
+def test_explicit_after_is_the_order():
+    src = BLUEPRINT.read_text() + """
+step a: pick_up_leg(robot[0], leg[0]);
+step b: pick_up_leg(robot[1], leg[1]) after a;
+"""
+    result = compile_text(src, path=str(BLUEPRINT))
+    assert result.ok
+    res = dispatch(result.program)
+    assert res.ok
+    starts = {e.step: e.start for e in res.timeline.executions}
+    assert starts == {0: 0.0, 1: 20.0}
+    assert sorted(partial_order(result.program, result.program.steps).edges) == [(0, 1)]
+
+
+def test_computed_order_has_causal_links():
+    program = program_of(BLUEPRINT, OK_RECIPE)
+    order = partial_order(program, program.steps)
+    assert (0, 1) in order.edges  # pick up → attach the same leg
+    assert (2, 3) in order.edges
+    assert (0, 2) not in order.edges  # two robots, two legs: independent
+    import networkx as nx
+    assert nx.has_path(order, 7, 8) and nx.has_path(order, 1, 8)
+
+
+def test_durations_are_configurable():
+    table = DurationTable().with_overrides(DurationTable.parse(["pick_up*=5", "*=1"]))
+    assert table.duration("pick_up_leg") == 5.0
+    assert table.duration("attach_leg_to_top") == 58.0
+    assert table.duration("something_else") == 1.0
+    with pytest.raises(ValueError):
+        DurationTable.parse(["nope"])
+    program = program_of(BLUEPRINT, OK_RECIPE)
+    fast = dispatch(program, durations=table)
+    slow = dispatch(program)
+    assert fast.makespan < slow.makespan
+
+
+def _args(argv):
+    parser = argparse.ArgumentParser()
+    sub = parser.add_subparsers(dest="command")
+    register(sub)
+    return parser.parse_args(argv)
+
+
+def test_command_success_json(capsys):
+    args = _args(["dispatch", str(BLUEPRINT), str(OK_RECIPE), "--json"])
+    assert run(args) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["ok"] is True
+    assert data["makespan"] > 0
+    assert set(data["timeline"]["robots"]) == {"robot[0]", "robot[1]"}
+    assert all({"start", "end", "step"} <= set(e) for e in data["timeline"]["robots"]["robot[0]"])
+
+
+def test_command_failure_text(capsys):
+    args = _args(["dispatch", str(BLUEPRINT), str(LISTING3)])
+    assert run(args) == 1
+    err = capsys.readouterr().err
+    assert "step 2" in err and "robot.arm.holding == leg" in err
+
+
+def test_command_failure_json(capsys):
+    args = _args(["dispatch", str(BLUEPRINT), str(LISTING3), "--json"])
+    assert run(args) == 1
+    data = json.loads(capsys.readouterr().out)
+    assert data["ok"] is False
+    assert data["failure"]["failures"][0]["conditions"][0]["condition"] == "robot.arm.holding == leg"
+
+
+def test_command_compile_error(tmp_path, capsys):
+    bad = tmp_path / "bad.abpl"
+    bad.write_text("step pick_up_leg(robot[0], leg[7]);\n")
+    assert run(_args(["dispatch", str(BLUEPRINT), str(bad)])) == 1
+    assert "out of bounds" in capsys.readouterr().err
