@@ -44,7 +44,7 @@ from ikeabot.geometry.transforms import (apply_dirs, apply_points, inverse, make
                                          quat_wxyz_to_matrix, rotation_about_line)
 from ikeabot.preplan.errors import InfeasibleError, SpecError  # noqa: E402
 from ikeabot.preplan.ikea_env import IkeaEnvError, convert_model, read_model  # noqa: E402
-from ikeabot.preplan.score import ScoringParams  # noqa: E402
+from ikeabot.preplan.score import ScoringParams, params_for  # noqa: E402
 from ikeabot.preplan.search import plan_assembly  # noqa: E402
 from ikeabot.preplan.spec import load_kit  # noqa: E402
 
@@ -58,6 +58,12 @@ def layout_poses(model, bodies) -> dict:
     """Assembled layout (ground truth): the top-level body poses."""
     return {b.name: make_pose(quat_wxyz_to_matrix(model.body_quat[b.body_id]), model.body_pos[b.body_id])
             for b in bodies}
+
+
+def type_frame_poses(imp, gt) -> dict:
+    """Layout pose of each body's part-type frame (identical parts share the
+    geometry of one body; ``imp.frames`` relates the others to it)."""
+    return {name: T @ imp.frames.get(name, np.eye(4)) for name, T in gt.items()}
 
 
 def layout_gap(bodies, poses) -> float:
@@ -142,10 +148,11 @@ def run(models, params):
             bodies, _, model = read_model(path)
             gt = layout_poses(model, bodies)
             gap = layout_gap(bodies, gt)
+            gt = type_frame_poses(imp, gt)
             n = sum(p.count for p in kit.parts)
             t1 = time.perf_counter()
             try:
-                result = plan_assembly(kit, params)
+                result = plan_assembly(kit, params_for(kit, params))
                 asm, err = result.best, None
             except InfeasibleError as exc:
                 asm, err = None, exc.problems[0].split(": ", 1)[-1]

@@ -50,16 +50,17 @@ def cmd_preplan(args) -> int:
     from .preplan.blueprint import generate_blueprint
     from .preplan.errors import InfeasibleError, SpecError
     from .preplan.output import write_outputs
-    from .preplan.score import ScoringParams
+    from .preplan.score import ScoringParams, params_for
     from .preplan.search import plan_assembly
     from .preplan.spec import load_kit
     from .preplan.stable import resting_pose
 
-    params = ScoringParams(**_parse_overrides(args.param))
+    overrides = _parse_overrides(args.param)
     try:
         kit = load_kit(args.spec)
     except SpecError as exc:
         raise UserError(exc.problems) from None
+    params = params_for(kit, ScoringParams(), overrides)
     progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
     try:
         result = plan_assembly(kit, params, progress)

@@ -34,6 +34,12 @@ from ..geometry.transforms import quat_wxyz_to_matrix
 SITE_RE = re.compile(r"^(?P<a>[^,]+?)-(?P<b>[^,]+),(?P<angles>[-0-9.,]*?),?conn_site(?P<n>.*)$")
 HOLE_DIAMETER = 0.01
 SAME_TOL = 0.005
+SCORING = {
+    # mated sites of the models are up to ~17 mm apart in their own layouts
+    "position_tolerance": 0.02,
+    # connection sites sit inside the parts, so colliders overlap at joints
+    "penetration_reject_fraction": 0.6,
+}
 
 
 class IkeaEnvError(Exception):
@@ -62,6 +68,9 @@ class ImportedModel:
     instances: dict          # instance name -> body name
     types: dict              # instance name -> part type
     bodies: dict             # body name -> BodyInfo
+    frames: dict = field(default_factory=dict)
+    """body name -> M: the body's geometry is M applied to its part type's
+    geometry (identity for the body the type was taken from)."""
 
 
 def _load_mujoco(path: Path):
@@ -103,24 +112,24 @@ def _load_mujoco(path: Path):
 
 
 def _geom_shape(model, g, mesh_dir_name, body_name, n):
-    typ = model.geom_type[g]
+    typ = int(model.geom_type[g])
     pos = model.geom_pos[g].copy()
     quat = model.geom_quat[g].copy()
     size = model.geom_size[g]
     base = {"pos": [float(x) for x in pos], "quat": [float(x) for x in quat]}
     R = quat_wxyz_to_matrix(quat)
-    if typ == mujoco.mjtGeom.mjGEOM_BOX:
+    if typ == int(mujoco.mjtGeom.mjGEOM_BOX):
         d = dict(type="box", size=[float(2 * s) for s in size[:3]], **base)
         return d, ("box", *np.round(2 * size[:3], 4)), None
-    if typ in (mujoco.mjtGeom.mjGEOM_CYLINDER, mujoco.mjtGeom.mjGEOM_CAPSULE):
-        length = 2 * size[1] + (2 * size[0] if typ == mujoco.mjtGeom.mjGEOM_CAPSULE else 0)
+    if typ in (int(mujoco.mjtGeom.mjGEOM_CYLINDER), int(mujoco.mjtGeom.mjGEOM_CAPSULE)):
+        length = 2 * size[1] + (2 * size[0] if typ == int(mujoco.mjtGeom.mjGEOM_CAPSULE) else 0)
         d = dict(type="cylinder", radius=float(size[0]), length=float(length), **base)
         return d, ("cylinder", round(float(size[0]), 4), round(float(length), 4)), None
-    if typ in (mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_ELLIPSOID):
+    if typ in (int(mujoco.mjtGeom.mjGEOM_SPHERE), int(mujoco.mjtGeom.mjGEOM_ELLIPSOID)):
         r = float(size[0])
         d = dict(type="box", size=[2 * r] * 3, **base)     # conservative stand-in
         return d, ("sphere", round(r, 4)), None
-    if typ == mujoco.mjtGeom.mjGEOM_MESH:
+    if typ == int(mujoco.mjtGeom.mjGEOM_MESH):
         mid = model.geom_dataid[g]
         va, vn = model.mesh_vertadr[mid], model.mesh_vertnum[mid]
         fa, fn = model.mesh_faceadr[mid], model.mesh_facenum[mid]
@@ -153,7 +162,7 @@ def read_model(path, mesh_dir_name="meshes") -> tuple[list[BodyInfo], list[str],
         if not coll:
             coll = [g for g in geoms if model.geom_contype[g] or model.geom_conaffinity[g]]
         if not coll:
-            coll = [g for g in geoms if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH]
+            coll = [g for g in geoms if model.geom_type[g] == int(mujoco.mjtGeom.mjGEOM_MESH)]
         shapes, sig, meshes = [], [], []
         for n, g in enumerate(coll):
             d, s, mesh = _geom_shape(model, g, mesh_dir_name, _identifier(name), n)
@@ -185,25 +194,82 @@ def read_model(path, mesh_dir_name="meshes") -> tuple[list[BodyInfo], list[str],
     return bodies, notes, model
 
 
-def _same(a: BodyInfo, b: BodyInfo) -> bool:
-    if len(a.shape_sig) != len(b.shape_sig) or len(a.sites) != len(b.sites):
-        return False
-    for (sa, pa, Ra), (sb, pb, Rb) in zip(sorted(a.shape_sig, key=lambda x: str(x[0])),
-                                          sorted(b.shape_sig, key=lambda x: str(x[0]))):
-        if sa[0] != sb[0] or len(sa) != len(sb):
-            return False
-        if any(abs(float(x) - float(y)) > SAME_TOL for x, y in zip(sa[1:], sb[1:])):
-            return False
-        if np.max(np.abs(pa - pb)) > SAME_TOL or np.max(np.abs(Ra - Rb)) > 0.05:
-            return False
-    la = sorted(a.sites, key=lambda s: (s["label"], tuple(np.round(s["pos"], 2))))
-    lb = sorted(b.sites, key=lambda s: (s["label"], tuple(np.round(s["pos"], 2))))
-    for sa, sb in zip(la, lb):
-        if sa["label"] != sb["label"] or np.max(np.abs(sa["pos"] - sb["pos"])) > SAME_TOL:
-            return False
-        if np.dot(sa["z"], sb["z"]) < 0.99:
-            return False
-    return True
+def _shape_points(body: BodyInfo) -> np.ndarray:
+    """Points pinning down a body's colliders in its frame."""
+    pts = []
+    meshes = {f: v for f, v, _ in body.mesh_data}
+    for sh in body.shapes:
+        T = np.eye(4)
+        T[:3, :3] = quat_wxyz_to_matrix(sh["quat"])
+        T[:3, 3] = sh["pos"]
+        if sh["type"] == "box":
+            h = np.array(sh["size"]) / 2
+            local = np.array([[x, y, z] for x in (-h[0], h[0]) for y in (-h[1], h[1]) for z in (-h[2], h[2])])
+        elif sh["type"] == "cylinder":
+            a = np.linspace(0, 2 * np.pi, 8, endpoint=False)
+            r, l = sh["radius"], sh["length"] / 2
+            ring = np.stack([r * np.cos(a), r * np.sin(a), np.zeros_like(a)], 1)
+            local = np.concatenate([ring + [0, 0, -l], ring + [0, 0, l]])
+        else:
+            v = meshes[sh["file"]]
+            local = v[np.linspace(0, len(v) - 1, min(len(v), 200)).astype(int)]
+        pts.append(local @ T[:3, :3].T + T[:3, 3])
+    return np.concatenate(pts) if pts else np.zeros((0, 3))
+
+
+def _site_frame(site) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, 0], T[:3, 2] = site["x"], site["z"]
+    T[:3, 1] = np.cross(site["z"], site["x"])
+    T[:3, 3] = site["pos"]
+    return T
+
+
+def _set_distance(A, B) -> float:
+    if len(A) != len(B):
+        return np.inf
+    if len(A) == 0:
+        return 0.0
+    d = np.linalg.norm(A[:, None] - B[None], axis=2)
+    return float(max(d.min(0).max(), d.min(1).max()))
+
+
+def congruence(a: BodyInfo, b: BodyInfo):
+    """The rigid transform M with b's geometry = M (a's geometry), both in
+    their body frames, if the two bodies are identical parts (same colliders
+    and same labelled sites within 5 mm); else None. Candidate transforms
+    come from pairing a's first site with each same-label site of b (and
+    the site's allowed rotations about its axis)."""
+    if len(a.shapes) != len(b.shapes) or len(a.sites) != len(b.sites) or not a.sites:
+        return None
+    if sorted(s["label"] for s in a.sites) != sorted(s["label"] for s in b.sites):
+        return None
+    if sorted(sh["type"] for sh in a.shapes) != sorted(sh["type"] for sh in b.shapes):
+        return None
+    pa, pb = _shape_points(a), _shape_points(b)
+    s0 = a.sites[0]
+    F0 = _site_frame(s0)
+    spins = [0.0] + [np.radians(x) for x in (s0["angles"] or [90, 180, 270]) if abs(x) > 1e-9]
+    for sb in b.sites:
+        if sb["label"] != s0["label"]:
+            continue
+        for spin in spins:
+            Rz = np.eye(4)
+            Rz[:3, :3] = quat_wxyz_to_matrix([np.cos(spin / 2), 0, 0, np.sin(spin / 2)])
+            M = _site_frame(sb) @ Rz @ np.linalg.inv(F0)
+            if _set_distance(pa @ M[:3, :3].T + M[:3, 3], pb) > SAME_TOL:
+                continue
+            ok = True
+            for sa in a.sites:
+                q = M[:3, :3] @ sa["pos"] + M[:3, 3]
+                z = M[:3, :3] @ sa["z"]
+                if not any(t["label"] == sa["label"] and np.linalg.norm(t["pos"] - q) <= SAME_TOL
+                           and abs(np.dot(t["z"], z)) > 0.99 for t in b.sites):
+                    ok = False
+                    break
+            if ok:
+                return M
+    return None
 
 
 def _direction_signs(bodies) -> dict:
@@ -230,13 +296,17 @@ def _direction_signs(bodies) -> dict:
 def build_spec(bodies, mesh_dir_name="meshes") -> tuple[dict, dict, dict]:
     signs = _direction_signs(bodies)
     groups: list[list[BodyInfo]] = []
+    frames = {}
     for b in bodies:
         for g in groups:
-            if _same(g[0], b):
+            M = congruence(g[0], b)
+            if M is not None:
                 g.append(b)
+                frames[b.name] = M
                 break
         else:
             groups.append([b])
+            frames[b.name] = np.eye(4)
     names, used = [], set()
     for g in groups:
         firsts = {s["label"].split("-")[0] for s in g[0].sites}
@@ -271,15 +341,16 @@ def build_spec(bodies, mesh_dir_name="meshes") -> tuple[dict, dict, dict]:
             instances[inst] = b.name
             types[inst] = name
     spec["hole_diameters"] = [HOLE_DIAMETER]
-    return spec, instances, types
+    spec["scoring"] = dict(SCORING)
+    return spec, instances, types, frames
 
 
 def import_model(path, mesh_dir_name="meshes") -> ImportedModel:
     bodies, notes, _ = read_model(path, mesh_dir_name)
     if not bodies:
         raise IkeaEnvError([f"{path}: no parts with collision geometry"])
-    spec, instances, types = build_spec(bodies, mesh_dir_name)
-    return ImportedModel(spec, instances, types, {b.name: b for b in bodies})
+    spec, instances, types, frames = build_spec(bodies, mesh_dir_name)
+    return ImportedModel(spec, instances, types, {b.name: b for b in bodies}, frames)
 
 
 def convert_model(model_path, out_path) -> ImportedModel:

@@ -111,6 +111,7 @@ class PartModel:
         self.X = np.array([h.x_axis if h.x_axis is not None else np.zeros(3) for h in part.holes]).reshape(-1, 3)
         pts = [part.geometry.fingerprint, self.Q, self.Q + 0.01 * self.E]
         self.points = np.concatenate(pts) if len(self.Q) else part.geometry.fingerprint
+        self.thickness = float(np.min(part.geometry.bounds[1] - part.geometry.bounds[0]))
 
     def signature(self, T, quantum=0.003) -> bytes:
         pts = apply_points(T, self.points)

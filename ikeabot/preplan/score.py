@@ -36,6 +36,10 @@ class ScoringParams:
     """Penetration (m) below which contact is treated as touching: no cost."""
     penetration_reject: float = 0.008
     """Penetration (m) above which a mating is rejected as a collision."""
+    penetration_reject_fraction: float = 0.0
+    """Adds this fraction of the thinner part's smallest extent to
+    ``penetration_reject`` (models whose connection points sit inside the
+    parts, like the IKEA benchmark's, overlap at every joint)."""
     hole_probe_offset: float = 0.003
     """How far (m) outside a free hole its coverage probe sits."""
     proximity_radius: float = 0.004
@@ -52,6 +56,8 @@ class ScoringParams:
     """Cost at ``penetration_reject`` depth (linear from the allowance)."""
     w_proximity: float = 0.5
     """Cost of a part touching an unused hole (linear in distance)."""
+    w_unused_optional: float = 0.05
+    """Cost of leaving an ``optional`` hole unfilled: prefer using them."""
     w_mating: float = 0.01
     """Cost of every separate mating operation: prefer fewer, multi-hole joins."""
 
@@ -62,6 +68,11 @@ class ScoringParams:
 
     def with_(self, **kw) -> "ScoringParams":
         return replace(self, **kw)
+
+
+def params_for(kit, base: "ScoringParams | None" = None, overrides: dict | None = None) -> "ScoringParams":
+    """Defaults, then the spec's ``scoring`` section, then explicit overrides."""
+    return replace(base or ScoringParams(), **{**getattr(kit, "scoring", {}), **(overrides or {})})
 
 
 DEFAULT_PARAMS = ScoringParams()

@@ -60,9 +60,12 @@ class Assembly:
     def type_of(self, instance):
         return next(p.type for p in self.placed if p.instance == instance)
 
-    @property
-    def key(self) -> tuple:
-        return tuple(sorted(p.signature for p in self.placed)) + (len(self.free),)
+    def key(self, search) -> tuple:
+        """Placements and free holes up to a permutation of identical parts."""
+        P, _, _ = search._world_holes(self, self.free)
+        q = np.round(P / 0.003 + 0.1234).astype(np.int64)
+        free = sorted((self.type_of(i), h) + tuple(x) for (i, h), x in zip(self.free, q.tolist()))
+        return tuple(sorted(p.signature for p in self.placed)) + tuple(map(tuple, free))
 
 
 @dataclass(frozen=True, eq=False)
@@ -219,13 +222,16 @@ class Search:
         # collisions with every placed part
         col = pm.collider
         for pl in asm.placed:
-            depth = penetration_depth(col, T, self.model.parts[pl.type].collider, pl.pose)
-            if depth > params.penetration_reject:
+            other = self.model.parts[pl.type]
+            depth = penetration_depth(col, T, other.collider, pl.pose)
+            reject = params.penetration_reject + params.penetration_reject_fraction * min(
+                pm.thickness, other.thickness)
+            if depth > reject:
                 reasons[f"collides with {pl.instance}"] += 1
                 return None
             if depth > params.penetration_allowance:
-                cost += params.w_penetration * (depth - params.penetration_allowance) / (
-                    params.penetration_reject - params.penetration_allowance)
+                cost += params.w_penetration * (depth - params.penetration_allowance) / max(
+                    reject - params.penetration_allowance, 1e-9)
         # holes left free: covered (unusable) or crowded
         retired_a = set()
         for k, _ in pairs:
@@ -290,6 +296,17 @@ class Search:
         return Assembly(asm.placed + (cand.placed,), tuple(matings), tuple(new_free),
                         tuple(sorted(cand.fasteners.items())), asm.cost + cand.cost)
 
+    def _optional(self, asm: Assembly, hole) -> bool:
+        return self.model.parts[asm.type_of(hole[0])].part.holes[hole[1]].optional
+
+    def abandon(self, asm: Assembly, pos: int) -> Assembly:
+        return Assembly(asm.placed, asm.matings, asm.free[:pos] + asm.free[pos + 1:], asm.fasteners_used,
+                        asm.cost + self.params.w_unused_optional)
+
+    def abandon_all(self, asm: Assembly) -> Assembly:
+        return Assembly(asm.placed, asm.matings, (), asm.fasteners_used,
+                        asm.cost + self.params.w_unused_optional * len(asm.free))
+
     # -- the search ------------------------------------------------------------
     def run(self) -> SearchResult:
         t_start = time.perf_counter()
@@ -324,7 +341,7 @@ class Search:
             best = state["best"]
             if best is not None and asm.cost >= best.cost - 1e-12:
                 return
-            key = asm.key
+            key = asm.key(self)
             if key in seen:
                 return
             seen.add(key)
@@ -336,15 +353,27 @@ class Search:
                 else:
                     state["dead"].setdefault(("unattached", ""), Counter())["the assembly has no free hole left"] += 1
                 return
+            pos = next((k for k, h in enumerate(asm.free) if not self._optional(asm, h)), None)
+            if pos is None and len(asm.placed) == n_total:
+                # only optional holes left: the assembly is plausible as it stands
+                done = self.abandon_all(asm)
+                if best is None or done.cost < best.cost - 1e-12:
+                    state["best"] = done
+                state["plausible"] += 1
+                return
+            optional = pos is None
+            pos = 0 if optional else pos
             reasons = Counter()
-            cands = self.candidates(asm, 0, reasons)
-            if not cands:
-                state["dead"].setdefault(asm.free[0], Counter()).update(reasons)
+            cands = self.candidates(asm, pos, reasons)
+            if not cands and not optional:
+                state["dead"].setdefault(asm.free[pos], Counter()).update(reasons)
                 return
             for c in cands:
                 dfs(self.apply(asm, c))
                 if not state["complete"]:
                     return
+            if optional:   # or leave this optional hole unfilled for good
+                dfs(self.abandon(asm, pos))
 
         limit = sys.getrecursionlimit()
         sys.setrecursionlimit(max(limit, 10 * n_total + 1000))
@@ -365,7 +394,7 @@ def precheck(kit: Kit, model: KitModel | None = None) -> list[str]:
     problems = []
     for part in kit.parts:
         for h in part.holes:
-            if not model.has_partner(part.name, h.index) and not (
+            if not h.optional and not model.has_partner(part.name, h.index) and not (
                     h.through is not None and model.has_partner(part.name, h.through)):
                 what = f"fastener {h.fastener}" if h.fastener else f"diameter {h.diameter:g}"
                 problems.append(f"{kit.path}: part {part.name!r}, hole {h.index} ({h.label}): no hole on "

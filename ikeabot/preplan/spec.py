@@ -18,10 +18,10 @@ from ..geometry.meshes import (GeometryError, PartGeometry, Shape, box_geometry,
 from ..geometry.transforms import make_pose, quat_wxyz_to_matrix
 from .errors import SpecError
 
-TOP_KEYS = {"parts", "attach_parts", "hole_diameters", "attach_diameters", "base"}
+TOP_KEYS = {"parts", "attach_parts", "hole_diameters", "attach_diameters", "base", "scoring"}
 PART_KEYS = {"file", "box", "shapes", "center", "holes", "scale"}
 HOLE_KEYS = {"diameter", "position", "direction", "pass_through", "name", "kind",
-             "mates_with", "angles", "x_axis"}
+             "mates_with", "angles", "x_axis", "optional"}
 DIAMETER_TOL = 1e-6
 
 
@@ -40,6 +40,7 @@ class Hole:
     mates_with: tuple[str, ...] = ()
     angles: tuple[float, ...] | None = None   # radians, allowed rotations about the axis
     x_axis: np.ndarray | None = None          # reference for ``angles``
+    optional: bool = False                    # may stay unfilled (an alternative site)
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,6 +65,7 @@ class Kit:
     fasteners: dict = field(default_factory=dict)      # name -> (count, diameter | None)
     hole_diameters: tuple[float, ...] = ()
     base: str | None = None
+    scoring: dict = field(default_factory=dict)   # ScoringParams overrides from the spec
 
     def part(self, name: str) -> PartType:
         return next(p for p in self.parts if p.name == name)
@@ -184,6 +186,7 @@ def parse_kit(data, base_dir: Path, path_name: str = "<spec>") -> Kit:
         c.add("field 'base'", f"expected the name of a part, got {base!r}" + _suggest(base, counts))
         base = None
 
+    scoring = _parse_scoring(c, data.get("scoring"))
     part_types = []
     for name, n in counts.items():
         sec = data.get(name)
@@ -196,7 +199,33 @@ def parse_kit(data, base_dir: Path, path_name: str = "<spec>") -> Kit:
             part_types.append(pt)
     if c.problems:
         raise SpecError(c.problems)
-    return Kit(path_name, tuple(part_types), fasteners, hole_diameters, base)
+    return Kit(path_name, tuple(part_types), fasteners, hole_diameters, base, scoring)
+
+
+def _parse_scoring(c, value) -> dict:
+    """``scoring: {name: value}`` overrides of :class:`ScoringParams`."""
+    from dataclasses import fields
+    from .score import ScoringParams
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        c.add("field 'scoring'", "expected a mapping from scoring parameter to value")
+        return {}
+    known = {f.name: type(getattr(ScoringParams(), f.name)) for f in fields(ScoringParams)}
+    out = {}
+    for k, v in value.items():
+        if k not in known:
+            c.add(f"scoring.{k}", "unknown scoring parameter" + _suggest(k, known))
+        elif known[k] is bool:
+            if not isinstance(v, bool):
+                c.add(f"scoring.{k}", f"expected true or false, got {v!r}")
+            else:
+                out[k] = v
+        elif _number(v) is None or _number(v) < 0:
+            c.add(f"scoring.{k}", f"expected a non-negative number, got {v!r}")
+        else:
+            out[k] = known[k](v)
+    return out
 
 
 def _parse_shapes(c, name, value, base_dir):
@@ -341,6 +370,10 @@ def _parse_hole(c, part, i, h, fasteners, hole_diameters, next_index):
         if x_axis is None:
             c.add(f"{where}, field 'x_axis'", "expected the reference axis [x, y, z] that 'angles' are measured from")
             ok = False
+    optional = h.get("optional", False)
+    if not isinstance(optional, bool):
+        c.add(f"{where}, field 'optional'", f"expected true or false, got {optional!r}")
+        ok = False
     mates = h.get("mates_with", [])
     if isinstance(mates, str):
         mates = [mates]
@@ -354,7 +387,7 @@ def _parse_hole(c, part, i, h, fasteners, hole_diameters, next_index):
             return None
         x_axis = x_axis / np.linalg.norm(x_axis)
     label = str(h.get("name", f"hole{i}"))
-    common = dict(diameter=float(diameter), fastener=fastener, kind=h.get("kind"),
+    common = dict(diameter=float(diameter), fastener=fastener, kind=h.get("kind"), optional=optional,
                   mates_with=tuple(str(m) for m in mates),
                   angles=None if angles is None else tuple(np.radians(float(a)) for a in angles))
     if through is None:
