@@ -32,10 +32,10 @@ def formatted(text: str, path: str) -> str | None:
         out = fn(text, path)
     except Exception:  # a syntax error: nothing to format
         return None
-    if isinstance(out, tuple):  # (text, diagnostics)
-        text_out, diags = out[0], out[1] if len(out) > 1 else ()
-        return None if diags else text_out
-    return out if isinstance(out, str) else None
+    if isinstance(out, str):
+        return out
+    text_out = getattr(out, "text", None)  # FormatResult: text None when there are syntax errors
+    return text_out if isinstance(text_out, str) else None
 
 
 def format_document(doc: Document) -> list[lsp.TextEdit]:

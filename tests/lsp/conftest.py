@@ -1,0 +1,117 @@
+"""The language server under test: the real server over stdio, driven by pytest-lsp.
+
+`Session` wraps the client: open and edit documents, and wait (on the server's
+notifications, never by sleeping) for the diagnostics of a given version.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import shutil
+import sys
+from pathlib import Path
+
+import pytest
+import pytest_lsp
+from lsprotocol import types as lsp
+from pytest_lsp import ClientServerConfig, LanguageClient
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "examples" / "lack_table"
+TIMEOUT = 20.0
+
+
+@pytest.fixture
+def project(tmp_path: Path) -> Path:
+    """A copy of the Lack example (blueprint and recipe) in a fresh directory."""
+    for f in EXAMPLE.glob("*.abpl"):
+        shutil.copy(f, tmp_path / f.name)
+    return tmp_path
+
+
+class Session:
+    def __init__(self, client: LanguageClient, root: Path) -> None:
+        self.client = client
+        self.root = root
+        self.versions: dict[str, int] = {}
+        self.texts: dict[str, str] = {}
+        self.published: list[lsp.PublishDiagnosticsParams] = []
+        self.arrived = asyncio.Event()
+        protocol = client.protocol
+        handle = protocol._handle_notification
+
+        def record(method, params):  # keep every publication (pytest-lsp keeps only the last per file)
+            if method == lsp.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS:
+                self.published.append(params)
+                self.arrived.set()
+            return handle(method, params)
+
+        protocol._handle_notification = record
+
+    def uri(self, name: str) -> str:
+        return (self.root / name).as_uri()
+
+    async def diagnostics(self, uri: str, version: int) -> list[lsp.Diagnostic]:
+        """The diagnostics published for `uri` at `version` (waits for the notification)."""
+
+        async def wait():
+            while True:
+                for p in self.published:
+                    if p.uri == uri and p.version == version:
+                        return p.diagnostics
+                self.arrived.clear()
+                await self.arrived.wait()
+
+        return await asyncio.wait_for(wait(), TIMEOUT)
+
+    async def open(self, name: str, text: str | None = None) -> list[lsp.Diagnostic]:
+        uri = self.uri(name)
+        if text is None:
+            text = (self.root / name).read_text(encoding="utf-8")
+        self.versions[uri] = 1
+        self.texts[uri] = text
+        self.client.text_document_did_open(lsp.DidOpenTextDocumentParams(
+            text_document=lsp.TextDocumentItem(uri=uri, language_id="abpl", version=1, text=text)))
+        return await self.diagnostics(uri, 1)
+
+    def edit(self, name: str, changes: list[lsp.TextDocumentContentChangeEvent]) -> int:
+        uri = self.uri(name)
+        self.versions[uri] += 1
+        self.client.text_document_did_change(lsp.DidChangeTextDocumentParams(
+            text_document=lsp.VersionedTextDocumentIdentifier(uri=uri, version=self.versions[uri]),
+            content_changes=changes))
+        return self.versions[uri]
+
+    async def replace_all(self, name: str, text: str) -> list[lsp.Diagnostic]:
+        version = self.edit(name, [lsp.TextDocumentContentChangeEvent_Type2(text=text)])
+        self.texts[self.uri(name)] = text
+        return await self.diagnostics(self.uri(name), version)
+
+    def position(self, name: str, needle: str, delta: int = 0, nth: int = 0) -> lsp.Position:
+        """The position of the `nth` occurrence of `needle` in the open text (plus `delta` characters)."""
+        text = self.texts[self.uri(name)]
+        at = -1
+        for _ in range(nth + 1):
+            at = text.index(needle, at + 1)
+        at += delta
+        line = text.count("\n", 0, at)
+        col = at - (text.rfind("\n", 0, at) + 1)
+        return lsp.Position(line=line, character=col)
+
+    def doc(self, name: str) -> lsp.TextDocumentIdentifier:
+        return lsp.TextDocumentIdentifier(uri=self.uri(name))
+
+
+@pytest_lsp.fixture(config=ClientServerConfig(server_command=[sys.executable, "-m", "abpl.lsp"]))
+async def client(lsp_client: LanguageClient, request):
+    root = request.getfixturevalue("project")
+    await lsp_client.initialize_session(lsp.InitializeParams(
+        capabilities=lsp.ClientCapabilities(), root_uri=root.as_uri(),
+        workspace_folders=[lsp.WorkspaceFolder(uri=root.as_uri(), name="project")]))
+    yield
+    await lsp_client.shutdown_session()
+
+
+@pytest.fixture
+def session(client, project) -> Session:
+    return Session(client, project)
