@@ -62,6 +62,13 @@ def _compile_paths(paths, read: Reader, analyse: bool) -> CompileResult:
     loaded = load_program([str(p) for p in paths], sink, read)
     if not loaded.modules:
         return CompileResult((), loaded.sources, None, None, sink.sorted())
+    if sink.has_errors:
+        # The text could not be read as a whole (syntax errors, missing imports):
+        # a checked program is still built (the language server uses it), but its
+        # diagnostics would mostly be echoes of what is missing, so they are not
+        # reported until the file parses.
+        checked = check_modules(list(loaded.modules), DiagnosticSink())
+        return CompileResult(loaded.modules, loaded.sources, checked.program, checked.index, sink.sorted())
     checked = check_modules(list(loaded.modules), sink)
     if analyse and not sink.has_errors:
         sink.extend(_analyse(checked.program))

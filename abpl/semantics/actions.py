@@ -9,13 +9,14 @@ from ..ir.model import BOOL, OBJECT, Action, Condition, Const, Effect, Goal, Obj
 from ..syntax import ast
 from .index import Decl, IndexBuilder
 from .terms import SchemaScope, describe, term_type
-from .types import TypeTable
+from .types import ERROR_TYPE, TypeTable
 
 
 def _params(table: TypeTable, decl, sink: DiagnosticSink, index: IndexBuilder, owner: str):
     params: list[Param] = []
     decls: list[Decl] = []
     seen: dict[str, ast.Param] = {}
+    bad_sizes: set[str] = set()
     for p in decl.params:
         name = p.name.name
         if name in seen:
@@ -27,23 +28,25 @@ def _params(table: TypeTable, decl, sink: DiagnosticSink, index: IndexBuilder, o
         if tname == BOOL:
             sink.error(codes.BAD_PROPERTY_TYPE, "a parameter cannot be a `bool`", p.type.span, "parameters bind objects",
                        help="use a property for true/false state")
-            tname = OBJECT
+            tname = ERROR_TYPE
         elif tname != OBJECT and (tname not in table.types or table.types[tname].anonymous):
             sink.error(codes.UNKNOWN_TYPE, f"unknown type `{tname}`", p.type.span, "no type of this name",
                        help=did_you_mean(tname, table.named_types() + [OBJECT]))
-            tname = OBJECT
+            tname = ERROR_TYPE
         else:
             index.ref(p.type.span, table.decls.get(tname))
         size = None
         if p.size is not None:
             size = p.size.value
             if size <= 0:
-                sink.error(codes.ZERO_SIZE_GROUP, f"group parameter `{name}` has no members", p.size.span, "needs at least one")
+                sink.error(codes.ZERO_SIZE_GROUP, f"group parameter `{name}` has no members", p.size.span, "needs at least one",
+                           help=f"write `{name}({p.type.name}) [1]` or more, or drop `[{size}]` for a single object")
                 size = 1
+                bad_sizes.add(name)
         detail = f"{name}({p.type.name})" + (f" [{size}]" if size is not None else "") + f" — parameter of `{owner}`"
         params.append(Param(name, tname, size, p.span))
         decls.append(index.decl(Decl("param", name, p.name.span, p.span, detail, owner)))
-    return params, decls
+    return params, decls, bad_sizes
 
 
 def _check_comparison(table: TypeTable, cond: ast.Condition, left, right, sink: DiagnosticSink) -> bool:
@@ -142,8 +145,9 @@ def _effects(table: TypeTable, scope: SchemaScope, assigns, sink: DiagnosticSink
 
 def check_action(table: TypeTable, module: ast.Module, decl: ast.ActionDecl, sink: DiagnosticSink, index: IndexBuilder) -> Action:
     name = decl.name.name
-    params, pdecls = _params(table, decl, sink, index, name)
+    params, pdecls, bad_sizes = _params(table, decl, sink, index, name)
     scope = SchemaScope(table, params, pdecls, sink, index, name)
+    scope.bad_sizes = bad_sizes
     for kind in (ast.PreBlock, ast.PostBlock):
         blocks = [p for p in decl.parts if isinstance(p, kind)]
         for extra in blocks[1:]:
@@ -159,8 +163,9 @@ def check_action(table: TypeTable, module: ast.Module, decl: ast.ActionDecl, sin
 
 def check_goal(table: TypeTable, module: ast.Module, decl: ast.GoalDecl, sink: DiagnosticSink, index: IndexBuilder) -> Goal:
     name = decl.name.name
-    params, pdecls = _params(table, decl, sink, index, name)
+    params, pdecls, bad_sizes = _params(table, decl, sink, index, name)
     scope = SchemaScope(table, params, pdecls, sink, index, name)
+    scope.bad_sizes = bad_sizes
     pre = _conditions(table, scope, decl.conditions, sink)
     return Goal(name, tuple(params), tuple(scope.symbols), scope.distinct_pairs(), tuple(pre), decl.span,
                 ast.doc_comment(module, decl))

@@ -18,7 +18,7 @@ from .actions import check_action, check_goal, schema_detail
 from .index import Decl, IndexBuilder, SymbolIndex
 from .objects import instantiate
 from .recipe import check_steps
-from .types import build_types
+from .types import ERROR_TYPE, build_types
 
 
 @dataclass(frozen=True)
@@ -66,7 +66,8 @@ def check_modules(modules: list[ast.Module], sink: DiagnosticSink) -> Checked:
         goals.append(check_goal(table, module, decl, sink, index))
 
     files = tuple(m.path for m in modules)
-    program = Program(tuple(table.types.values()), world.objects, world.variables, tuple(actions), tuple(goals), (), files)
+    types = tuple(t for t in table.types.values() if t.name != ERROR_TYPE or sink.has_errors)
+    program = Program(types, world.objects, world.variables, tuple(actions), tuple(goals), (), files)
     steps = check_steps(program, table, step_decls, decls, sink, index)
     if steps:
         program = Program(program.types, program.objects, program.variables, program.actions, program.goals, steps, files)

@@ -154,6 +154,8 @@ class _Resolver:
                                    help=f"write `{name}[0]` … `{name}[{len(member.objects) - 1}]`, or assign in the group's body to set every member")
                         return None
                     if seg.index.value >= len(member.objects):
+                        if self.table.size_invalid(o.type, name):
+                            return None
                         self.error(codes.INDEX_OUT_OF_BOUNDS, f"index {seg.index.value} is out of bounds for group `{name}` of size {len(member.objects)}",
                                    seg.index.span, f"valid indices are 0 to {len(member.objects) - 1}")
                         return None
@@ -176,6 +178,8 @@ class _Resolver:
                                help="paths go through fixed sub-objects and groups only")
                     return None
                 return obj, name
+            if self.table.is_poisoned(o.type):
+                return None  # its type is unknown: already reported
             where = "the top level" if o.type == WORLD_TYPE else f"`{_tname(o.type)}`"
             self.error(codes.UNKNOWN_MEMBER if o.type != WORLD_TYPE else codes.UNKNOWN_NAME,
                        f"no member `{name}` in {where}" if o.type != WORLD_TYPE else f"unknown name `{name}`",

@@ -50,6 +50,8 @@ class _Objects:
             self.index.ref(seg.name.span, self._decl(o.type, name))
             last = i == len(segs) - 1
             if member is None:
+                if self.table.is_poisoned(o.type) and obj != 0:
+                    return None  # its type is unknown: already reported
                 info = self.table.types[o.type]
                 if info.property(name):
                     self.sink.error(codes.NOT_AN_OBJECT, f"`{path.text()}` is a property; a step argument must be an object",
@@ -70,6 +72,8 @@ class _Objects:
                                     help=f"write `{name}[0]` … `{name}[{len(member.objects) - 1}]`")
                     return None
                 if seg.index.value >= len(member.objects):
+                    if self.table.size_invalid(o.type, name):
+                        return None
                     self.sink.error(codes.INDEX_OUT_OF_BOUNDS,
                                     f"index {seg.index.value} is out of bounds for group `{name}` of size {len(member.objects)}",
                                     seg.index.span, f"valid indices are 0 to {len(member.objects) - 1}")
@@ -87,7 +91,7 @@ class _Objects:
 def check_steps(program: Program, table: TypeTable, steps: list[tuple[ast.Module, ast.StepDecl]],
                 action_decls: dict[str, Decl], sink: DiagnosticSink, index: IndexBuilder) -> tuple[Step, ...]:
     """Steps of the recipe, checked against a program that has everything but its steps."""
-    objects, is_subtype = program.objects, program.is_subtype
+    objects, is_subtype = program.objects, table.is_subtype
     actions = {a.name: a for a in program.actions}
     resolver = _Objects(objects, table, sink, index)
     labels: dict[str, tuple[int, ast.Ident, Decl]] = {}
@@ -199,7 +203,7 @@ def _arg(resolver, objects, is_subtype, action: Action, i: int, param: Param, ar
 
 
 def _bindings(table, resolver, program: Program, action: Action, step: ast.StepDecl, binding, sink, index, action_decls) -> bool:
-    objects, is_subtype = program.objects, program.is_subtype
+    objects, is_subtype = program.objects, table.is_subtype
     if not step.bindings:
         return True
     params = list(action.params)

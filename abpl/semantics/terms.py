@@ -24,6 +24,7 @@ class SchemaScope:
         self.owner = owner
         self.symbols: list[Symbol] = []
         self._symbol_keys: dict[tuple, int] = {}
+        self.bad_sizes: set[str] = set()  # group parameters declared with an invalid size
 
     # ------------------------------------------------------------------ paths
     def resolve(self, path: ast.Path):
@@ -46,6 +47,8 @@ class SchemaScope:
                                         first.span, "group used without an index", help=f"write `{name}[0].{segs[1].name.name}`")
                     return None
                 if first.index.value >= param.size:
+                    if param.name in self.bad_sizes:
+                        return None
                     self.sink.error(codes.INDEX_OUT_OF_BOUNDS,
                                     f"index {first.index.value} is out of bounds for group parameter `{name}` of size {param.size}",
                                     first.index.span, f"valid indices are 0 to {param.size - 1}")
@@ -91,6 +94,8 @@ class SchemaScope:
                                     help=f"write `{name}[0]` for some member, `{name}[1]` for another one")
                     return None
                 if seg.index.value >= sub.size:
+                    if self.table.size_invalid(term.type, name):
+                        return None
                     self.sink.error(codes.INDEX_OUT_OF_BOUNDS,
                                     f"index {seg.index.value} is out of bounds for group `{name}` of size {sub.size}",
                                     seg.index.span, f"valid indices are 0 to {sub.size - 1}")
@@ -110,6 +115,8 @@ class SchemaScope:
                     return None
                 text = f"{term.text}.{name}" if term.text else name
                 return PropTerm(term, name, prop.type, text)
+            if self.table.is_poisoned(term.type):
+                return None  # its type is unknown: already reported
             tdesc = f"type `{term.type}`" if term.type != WORLD_TYPE else "the top level"
             self.sink.error(codes.UNKNOWN_MEMBER, f"no member `{name}` in {tdesc}", seg.name.span,
                             f"`{term.text}` has no member `{name}`" if term.text else "not found",

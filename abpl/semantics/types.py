@@ -19,6 +19,10 @@ from ..syntax import ast
 from .index import Decl, IndexBuilder
 
 WORLD_TYPE = "<world>"
+# The type of whatever names an unknown type: it has no members, and every
+# check involving it is silent, so that one misspelt type name gives one error
+# (not one per use). It appears in the IR only when the program has errors.
+ERROR_TYPE = "<error>"
 RESERVED_TYPES = (BOOL, OBJECT)
 
 
@@ -46,6 +50,8 @@ class TypeTable:
     slot_assignments: dict[tuple[str, str], tuple[ast.Assign, ...]]
     decls: dict[str, Decl]  # type name → its declaration entry
     member_decls: dict[tuple[str, str], Decl]  # (type, member) → declaration entry
+    # groups declared with an invalid size, as (declared_in, name): indices into them are not checked
+    invalid_groups: frozenset = frozenset()
     _lookup: dict = field(default_factory=dict, compare=False, repr=False)
 
     def get(self, name: str) -> TypeInfo | None:
@@ -71,14 +77,28 @@ class TypeTable:
     def sub(self, type_name: str, name: str) -> SubObjectInfo | None:
         return self._members(type_name)[1].get(name) if type_name in self.types else None
 
+    def size_invalid(self, type_name: str, member: str) -> bool:
+        """Whether group `member` of `type_name` had an invalid size (already reported)."""
+        sub = self.sub(type_name, member)
+        return sub is not None and (sub.declared_in, sub.name) in self.invalid_groups
+
     def is_subtype(self, sub: str, sup: str) -> bool:
-        if sup == OBJECT:
+        if sup == OBJECT or self.is_poisoned(sub) or self.is_poisoned(sup):
             return True
         info = self.types.get(sub)
         return info is not None and sup in info.ancestors
 
     def related(self, a: str, b: str) -> bool:
         return self.is_subtype(a, b) or self.is_subtype(b, a)
+
+    def is_poisoned(self, name: str | None) -> bool:
+        """A type that is, or extends, an unknown type: errors about it were already reported."""
+        if name is None:
+            return False
+        if name == ERROR_TYPE:
+            return True
+        info = self.types.get(name)
+        return info is not None and ERROR_TYPE in info.ancestors
 
     def named_types(self) -> list[str]:
         return sorted(n for n, t in self.types.items() if not t.anonymous)
@@ -142,11 +162,12 @@ def build_types(
             draft.base = None
         elif base not in drafts:
             sink.error(codes.UNKNOWN_TYPE, f"unknown type `{base}`", decl.base.span, "no type of this name", help=did_you_mean(base, known))
-            draft.base = None
+            draft.base = ERROR_TYPE
         else:
             index.ref(decl.base.span, drafts[base].decl_entry)
 
     # cycles
+    drafts[ERROR_TYPE] = TypeDraft(ERROR_TYPE, None, True, None, None, None)
     for name in order:
         seen = [name]
         current = drafts[name].base
@@ -212,6 +233,7 @@ def build_types(
         slot_assignments={(n, slot): tuple(a) for n, d in drafts.items() for slot, a in d.slot_assignments.items()},
         decls={n: d.decl_entry for n, d in drafts.items() if d.decl_entry is not None},
         member_decls=dict(builder.member_decls),
+        invalid_groups=frozenset(builder.invalid_groups),
     )
 
 
@@ -233,6 +255,7 @@ class _MemberBuilder:
         self.sink = sink
         self.index = index
         self.member_decls: dict[tuple[str, str], Decl] = {}
+        self.invalid_groups: set[tuple[str, str]] = set()
 
     def resolve_type(self, ident: ast.Ident, allow_bool: bool) -> str | None:
         name = ident.name
@@ -250,7 +273,7 @@ class _MemberBuilder:
             return name
         self.sink.error(codes.UNKNOWN_TYPE, f"unknown type `{name}`", ident.span, "no type of this name",
                         help=did_you_mean(name, self.known | ({BOOL} if allow_bool else set())))
-        return None
+        return ERROR_TYPE
 
     def members(self, draft: TypeDraft, body: ast.Block, module: ast.Module) -> None:
         seen: dict[str, ast.Node] = {}
@@ -321,15 +344,18 @@ class _MemberBuilder:
             size = item.size.value
             if size <= 0:
                 self.sink.error(codes.ZERO_SIZE_GROUP, f"group `{item.name.name}` has no members", item.size.span,
-                                "a group needs at least one member")
-                size = max(size, 1)
+                                "a group needs at least one member",
+                                help=f"write `group {item.name.name}(…) [1]` or more, or `object {item.name.name}(…)` for a single sub-object")
+                size = 1
+                self.invalid_groups.add((draft.name, item.name.name))
             elif size > 100_000:
                 self.sink.error(codes.SYNTAX_BAD_INTEGER, f"group `{item.name.name}` is too large", item.size.span,
                                 "at most 100000 members")
                 size = 1
+                self.invalid_groups.add((draft.name, item.name.name))
         declared = self.resolve_type(item.type, allow_bool=False) if item.type is not None else OBJECT
         if declared is None:
-            declared = OBJECT
+            declared = ERROR_TYPE
         has_members = any(not isinstance(m, ast.Assign) for m in item.body.items)
         tname = declared
         if item.type is None or has_members:

@@ -37,7 +37,14 @@ def parse(text: str, path: str = "<input>") -> ParseResult:
     source = SourceFile(path, text)
     lexed = tokenize(text)
     diagnostics: list[Diagnostic] = _bad_characters(source, lexed.bad_chars)
-    tree = _parse_tokens(lexed.tokens, source, diagnostics)
+    syntax: list[Diagnostic] = []
+    tree = _parse_tokens(lexed.tokens, source, syntax)
+    # A stray character is reported once: not also as the `;` the parser had to insert before it.
+    bad_starts = {d.span.start for d in diagnostics}
+    for d in syntax:
+        if d.code is codes.SYNTAX_MISSING_SEMICOLON and _next_non_space(text, d.span.end) in bad_starts:
+            continue
+        diagnostics.append(d)
     comments = tuple(
         ast.Comment(_token_span(source, c), str(c)) for c in lexed.comments
     )
@@ -45,24 +52,42 @@ def parse(text: str, path: str = "<input>") -> ParseResult:
     return ParseResult(module, source, tuple(diagnostics))
 
 
+def _next_non_space(text: str, pos: int) -> int:
+    while pos < len(text) and text[pos] in " \t\f\r":
+        pos += 1
+    return pos
+
+
 def _bad_characters(source: SourceFile, bad: tuple[Token, ...]) -> list[Diagnostic]:
     out: list[Diagnostic] = []
     skip_until = -1
-    for tok in bad:
+    for i, tok in enumerate(bad):
         if tok.start_pos < skip_until:
             continue
-        span = _token_span(source, tok)
+        # a run of the same character (`&&`, `||`) is one mistake
+        end = tok.end_pos
+        j = i + 1
+        while j < len(bad) and bad[j].start_pos == end and str(bad[j]) == str(tok) and str(tok) != "/":
+            end = bad[j].end_pos
+            j += 1
+        skip_until = end
+        span = source.span(tok.start_pos, end)
         if source.text.startswith("/*", tok.start_pos):
             out.append(error(codes.SYNTAX_UNTERMINATED_COMMENT, "unterminated block comment", source.span(tok.start_pos, tok.start_pos + 2),
                              "this `/*` has no closing `*/`", help="close the comment with `*/`"))
             skip_until = len(source.text)
             continue
-        ch = str(tok)
+        ch = source.text[tok.start_pos:end]
         hint = {"&": "conditions in `pre` are all required: write one per line, each ending with `;`",
+                "&&": "conditions in `pre` are all required: write one per line, each ending with `;`",
+                "||": "ABPL has no disjunction: write a second action for the other case",
                 "|": "ABPL has no disjunction: write a second action for the other case",
                 "!": "`!=` compares; there is no `!` negation: compare with `False`",
-                "\"": "only `import \"file.abpl\";` takes a string"}.get(ch)
-        out.append(error(codes.SYNTAX_UNEXPECTED_CHAR, f"unexpected character `{ch}`", span, "not valid in ABPL", help=hint))
+                "\"": "only `import \"file.abpl\";` takes a string",
+                "-": "integers in ABPL are never negative",
+                "'": "strings use double quotes, and only in `import \"file.abpl\";`"}.get(ch)
+        plural = "s" if len(ch) > 1 else ""
+        out.append(error(codes.SYNTAX_UNEXPECTED_CHAR, f"unexpected character{plural} `{ch}`", span, "not valid in ABPL", help=hint))
     return out
 
 
@@ -80,25 +105,71 @@ def _parse_tokens(tokens: tuple[Token, ...], source: SourceFile, diagnostics: li
     ip = lalr_parser().parse_interactive("")
     state = ip.parser_state
     panic = False  # after an error: report nothing until the broken statement is skipped
+    depth = 0  # in panic mode: braces opened by the skipped statement and not yet closed
     previous: Token | None = None
+    first: Token | None = None  # the first token of the current statement
+    at_start = True
     # The parser as it was after the last `{`, `;` or `}`: the start of a statement.
-    # Panic mode returns there, discarding the broken statement (shallow copies
-    # are enough: lark never mutates a subtree once it is built).
-    snapshot = (list(state.state_stack), list(state.value_stack))
+    # Panic mode returns there, discarding the broken statement. Shallow copies of
+    # the stacks are not quite enough: for left-recursive rules (`item*`) lark
+    # appends to the children of a subtree already on the stack, so the lengths
+    # of those lists are recorded too and cut back on restore.
+    snapshot: tuple = ()
 
     def save() -> None:
         nonlocal snapshot
-        snapshot = (list(state.state_stack), list(state.value_stack))
+        values = state.value_stack
+        snapshot = (list(state.state_stack), list(values),
+                    [(v, len(v.children)) for v in values if isinstance(v, Tree)])
 
     def restore() -> None:
         state.state_stack[:] = snapshot[0]
         state.value_stack[:] = snapshot[1]
+        for tree, n in snapshot[2]:
+            del tree.children[n:]
 
+    def try_feed(tok: Token) -> bool:
+        trial = ip.copy()
+        try:
+            trial.feed_token(tok)
+        except UnexpectedToken:
+            return False
+        ip.feed_token(tok)
+        return True
+
+    save()
     for tok in tokens:
+        if panic:
+            # skip the rest of the broken statement, nested blocks included
+            kind = tok.type
+            if kind == "LBRACE":
+                depth += 1
+            elif kind == "RBRACE":
+                if depth > 0:
+                    depth -= 1
+                    if depth == 0:  # a block statement ends: the next one starts
+                        panic = False
+                else:  # closes the enclosing block (or is a stray `}`: skipped)
+                    try_feed(tok)
+                    panic = False
+                    save()
+            elif kind == "SEMICOLON" and depth == 0:
+                panic = False
+            elif kind in _STATEMENT_STARTS and depth == 0:
+                if try_feed(tok) or _close_blocks(ip, tok, previous or tok):
+                    panic = False
+                    first, at_start = tok, False
+                    save()
+            if not panic:
+                at_start = at_start or kind in _SYNC
+            previous = tok
+            continue
+        if at_start:
+            first, at_start = tok, False
         try:
             ip.feed_token(tok)
             if tok.type in _SYNC or tok.type == "LBRACE":
-                panic = False
+                at_start = True
                 save()
             previous = tok
             continue
@@ -106,48 +177,67 @@ def _parse_tokens(tokens: tuple[Token, ...], source: SourceFile, diagnostics: li
             expected = set(exc.expected) if exc.expected else set()
         # A declaration keyword inside an unclosed block: close the block(s).
         if tok.type in _STATEMENT_STARTS and "RBRACE" in expected and _close_blocks(ip, tok, previous or tok):
-            if not panic:
-                diagnostics.append(_unclosed_block(source, previous or tok, tok))
-            panic = False
+            diagnostics.append(_unclosed_block(source, previous or tok, tok))
             previous = tok
+            first, at_start = tok, False
             save()
-            continue
-        if panic:
-            if tok.type in _SYNC:
-                restore()
-                if tok.type == "SEMICOLON":
-                    panic = False
-                else:
-                    try:
-                        ip.feed_token(tok)
-                        panic = False
-                        save()
-                    except UnexpectedToken:
-                        pass
             continue
         # Missing `;`: insert one and retry the token.
         if "SEMICOLON" in expected and previous is not None and _insert_and_retry(ip, tok, "SEMICOLON", previous):
             diagnostics.append(_missing_semicolon(source, previous, tok))
             previous = tok
+            first, at_start = tok, False
             if tok.type in _SYNC or tok.type == "LBRACE":
+                at_start = True
                 save()
             continue
-        diagnostics.append(_unexpected(source, tok, expected, previous))
-        panic = True
-        if tok.type in _SYNC:  # the unexpected token itself ends the statement
-            restore()
-            if tok.type == "SEMICOLON":
-                panic = False
-            else:
-                try:
-                    ip.feed_token(tok)
-                    panic = False
-                    save()
-                except UnexpectedToken:
-                    pass
+        if previous is not None and previous is first and previous.type == "NAME" and tok.type in ("NAME", "LPAR"):
+            # `stpe pick_up(…)`, `obejct x(T) {}`, `Robot r;`: a statement starting with a misspelt keyword
+            diagnostics.append(_unknown_keyword(source, previous, tok))
+        else:
+            diagnostics.append(_unexpected(source, tok, _accepted(ip, expected), previous))
+        restore()
+        at_start = True
+        panic, depth = True, 0
+        # the unexpected token is the first one skipped
+        if tok.type == "LBRACE":
+            depth = 1
+        elif tok.type == "RBRACE":
+            try_feed(tok)
+            panic = False
+            save()
+        elif tok.type == "SEMICOLON":
+            panic = False
+        previous = tok
     if panic:
         restore()
     return _finish(ip, tokens, source, diagnostics, reported=panic)
+
+
+def _accepted(ip, fallback: set[str]) -> set[str]:
+    """The terminals the parser accepts now: exact (lark simulates each one),
+    unlike the LALR table's row, whose merged look-aheads name tokens that would fail later."""
+    try:
+        accepted = set(ip.accepts())
+    except Exception:  # noqa: BLE001 — only a nicer message is at stake
+        return fallback
+    return accepted or fallback
+
+
+_KEYWORDS = ("import", "type", "object", "group", "property", "action", "pre", "post", "goal", "step", "with", "after")
+
+
+def _unknown_keyword(source: SourceFile, word: Token, tok: Token) -> Diagnostic:
+    from ..diagnostics.suggest import closest
+
+    best = closest(str(word), _KEYWORDS)
+    if best is not None:
+        return error(codes.SYNTAX_UNEXPECTED_TOKEN, f"unknown keyword `{word}`", _token_span(source, word),
+                     "expected a declaration keyword", help=f"did you mean `{best}`?")
+    return error(codes.SYNTAX_UNEXPECTED_TOKEN, f"expected a declaration, found identifier `{word}`", _token_span(source, word),
+                 f"a statement cannot start with `{word} {tok}`",
+                 help="declarations start with a keyword: `object name(Type) {}`, `group name(Type) [N] {}`, "
+                      "`property(Type) name = value;`; an assignment is `path = value;`")
 
 
 def _close_blocks(ip, tok: Token, previous: Token) -> bool:
@@ -291,6 +381,9 @@ def _unexpected(source: SourceFile, tok: Token, expected: set[str], previous: To
             span,
             f"expected {shown}" if shown else "not valid in ABPL",
         )
+    if tok.type == "RBRACE" and "RBRACE" not in expected:
+        return error(codes.SYNTAX_UNEXPECTED_TOKEN, "unmatched `}`", span, "no block is open here",
+                     help="remove this `}`, or look for a block above that was closed too early")
     hint = None
     is_keyword = tok.type in {"TRUE", "FALSE", "NONE", "PRE", "POST"} or tok.type.lower() == str(tok)
     if is_keyword and "NAME" in expected:
