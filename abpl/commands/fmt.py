@@ -66,7 +66,7 @@ def run(args, stdin: TextIO | None = None, stdout: TextIO | None = None, stderr:
                 continue
         result = format_source(text, display)
         if result.text is None:
-            stderr.write(render_all(result.diagnostics, {display: SourceFile(display, text)}) + "\n")
+            stderr.write(render_all(result.diagnostics, {display: SourceFile(display, text.replace("\r\n", "\n"))}) + "\n")
             status = 1
             continue
         changed = result.text != text

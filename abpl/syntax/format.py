@@ -58,7 +58,10 @@ class FormatResult:
 
 
 def format_source(text: str, path: str = "<input>") -> FormatResult:
-    """Format ABPL source; refuses (text None) if it has syntax errors."""
+    """Format ABPL source; refuses (text None) if it has syntax errors.
+
+    Line ends are normalised to `\n` first (the output always uses `\n`)."""
+    text = text.replace("\r\n", "\n")
     result = parse(text, path)
     errors = tuple(d for d in result.diagnostics if d.severity is Severity.ERROR)
     if errors:
@@ -254,8 +257,9 @@ class _Printer:
         def gap(line: int) -> bool:
             return prev_end_line is not None and line - prev_end_line >= 2
 
-        for node in children:
+        for i, node in enumerate(children):
             kind = _kind(node)
+            following = children[i + 1].span.start if i + 1 < len(children) else hi
             leading = pending + self.take(lo, node.span.start)
             block = self.block_of(node)
             inner = self.take(node.span.start, block.open if block else node.span.end)
@@ -276,7 +280,7 @@ class _Printer:
                 out.append("")
             # trailing comments: those inside a statement, then those on the line where it ends
             end_line = node.span.end_line
-            trailing = self.take(node.span.end, hi, lambda c: c.span.line == end_line)
+            trailing = self.take(node.span.end, following, lambda c: c.span.line == end_line)
             pending = self.attach(body, inner + trailing)
             out.extend(body)
             prev_end_line = max([node.span.end_line] + [c.span.end_line for c in trailing])

@@ -195,6 +195,16 @@ def test_nothing_follows_a_line_comment_on_its_line():
     assert fmt_text(out) == out
 
 
+def test_a_trailing_comment_stays_with_the_statement_it_follows():
+    assert fmt_text("step a(); step b(); # after b\n") == "step a();\nstep b(); # after b\n"
+    assert fmt_text("type A { x = y; /* after x */ z = w; }") == "type A {\n  x = y; /* after x */\n  z = w;\n}\n"
+
+
+def test_crlf_line_ends_become_lf():
+    text = "type A { // c\r\n  property(bool) x = True;\r\n}\r\n"
+    assert fmt_text(text) == "type A { // c\n  property(bool) x = True;\n}\n"
+
+
 def test_empty_and_comment_only_input():
     assert fmt_text("") == ""
     assert fmt_text("  \n\n") == ""
