@@ -39,6 +39,8 @@ SCORING = {
     "position_tolerance": 0.02,
     # connection sites sit inside the parts, so colliders overlap at joints
     "penetration_reject_fraction": 0.6,
+    # some models carry connection sites that are not used in the assembly
+    "relax_unfilled_holes": True,
 }
 
 
@@ -315,7 +317,7 @@ def build_spec(bodies, mesh_dir_name="meshes") -> tuple[dict, dict, dict]:
             cand = "part_" + cand
         name, k = cand, 2
         while name in used:
-            name, k = f"{cand}_{k}", k + 1
+            name, k = f"{cand}{k}", k + 1
         used.add(name)
         names.append(name)
     spec = {"parts": {n: len(g) for n, g in zip(names, groups)}}

@@ -58,6 +58,11 @@ class ScoringParams:
     """Cost of a part touching an unused hole (linear in distance)."""
     w_unused_optional: float = 0.05
     """Cost of leaving an ``optional`` hole unfilled: prefer using them."""
+    relax_unfilled_holes: bool = False
+    """When no plausible assembly exists, search again treating every hole
+    as optional (each left unfilled costs ``w_unfilled_relaxed``): for
+    models with spare connection sites, like the IKEA benchmark's."""
+    w_unfilled_relaxed: float = 1.0
     w_mating: float = 0.01
     """Cost of every separate mating operation: prefer fewer, multi-hole joins."""
 

@@ -97,7 +97,8 @@ def choose_base(kit: Kit) -> str:
 
 
 class Search:
-    def __init__(self, kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=None):
+    def __init__(self, kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=None, all_optional=False):
+        self.all_optional = all_optional
         self.kit = kit
         self.params = params
         self.model = KitModel(kit)
@@ -297,7 +298,7 @@ class Search:
                         tuple(sorted(cand.fasteners.items())), asm.cost + cand.cost)
 
     def _optional(self, asm: Assembly, hole) -> bool:
-        return self.model.parts[asm.type_of(hole[0])].part.holes[hole[1]].optional
+        return self.all_optional or self.model.parts[asm.type_of(hole[0])].part.holes[hole[1]].optional
 
     def abandon(self, asm: Assembly, pos: int) -> Assembly:
         return Assembly(asm.placed, asm.matings, asm.free[:pos] + asm.free[pos + 1:], asm.fasteners_used,
@@ -418,9 +419,15 @@ def plan_assembly(kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=Non
     plausible assembly exists."""
     s = Search(kit, params, progress)
     problems = precheck(kit, s.model)
-    if problems:
+    if problems and not params.relax_unfilled_holes:
         raise InfeasibleError(problems)
-    result = s.run()
+    result = s.run() if not problems else None
+    if (result is None or result.best is None) and params.relax_unfilled_holes:
+        relaxed = Search(kit, params.with_(w_unused_optional=params.w_unfilled_relaxed), progress,
+                         all_optional=True)
+        r2 = relaxed.run()
+        if r2.best is not None or result is None:
+            result = r2
     if result.best is None:
         raise InfeasibleError(infeasibility_report(kit, result), result)
     return result

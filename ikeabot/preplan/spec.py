@@ -197,6 +197,13 @@ def parse_kit(data, base_dir: Path, path_name: str = "<spec>") -> Kit:
         pt = _parse_part(c, name, n, sec, base_dir, fasteners, hole_diameters)
         if pt is not None:
             part_types.append(pt)
+    names = {}
+    for p in part_types:
+        for inst in ([p.name] if p.count == 1 else [f"{p.name}_{i}" for i in range(p.count)]):
+            if inst in names:
+                c.add(f"part {p.name!r}", f"its instance name {inst!r} clashes with part {names[inst]!r}; "
+                      "rename one of the parts")
+            names[inst] = p.name
     if c.problems:
         raise SpecError(c.problems)
     return Kit(path_name, tuple(part_types), fasteners, hole_diameters, base, scoring)
