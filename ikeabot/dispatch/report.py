@@ -129,7 +129,8 @@ class Diagnoser:
                                "no objects can be given to its open arguments (the distinct members it needs do not exist)")
         conds = tuple(self._false(c, best, state, position) for c in best_false)
         n = len(conds)
-        open_roots = len(action.roots()) > len(bound)
+        from .bind import condition_roots
+        open_roots = any(condition_roots(c) - set(bound) for c in best_false)
         message = (f"precondition `{conds[0].condition}` is false" if n == 1
                    else f"{n} preconditions are false: " + ", ".join(f"`{c.condition}`" for c in conds))
         if open_roots:

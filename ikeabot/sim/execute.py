@@ -68,11 +68,12 @@ class SimResult:
     problems: list[str] = field(default_factory=list)
     dispatch: object = None
     xml: str = ""
+    report: str = ""  # the dispatcher's failure report, if the recipe cannot run
     world: World | None = None
 
     def to_json(self) -> dict:
         return {"ok": self.ok, "steps": self.steps, "checks": [c.to_json() for c in self.checks],
-                "problems": self.problems,
+                "problems": self.problems, "report": self.report or None,
                 "makespan": None if self.dispatch is None else self.dispatch.makespan}
 
     def render(self) -> str:
@@ -83,7 +84,7 @@ class SimResult:
                 lines.append(f"      {op}")
         for c in self.checks:
             lines.append(f"{'ok  ' if c.ok else 'FAIL'} {c.name}: {c.detail}")
-        lines.extend(f"error: {p}" for p in self.problems)
+        lines.extend(self.problems)
         lines.append("simulation: " + ("assembled and standing" if self.ok else "FAILED"))
         return "\n".join(lines)
 
@@ -101,8 +102,6 @@ class Mapping:
         self.robots = {r: program.objects[r].path for r in robots}
         problems = []
         for o in program.objects[1:]:
-            if o.id in self.robots or o.parent != 0 and program.objects[o.parent].group is None and o.parent != 0:
-                pass
             if "." in o.path or o.id in self.robots:
                 continue
             name = instance_name(o.path)
@@ -155,8 +154,9 @@ def simulate(program: Program, kit: SimKit, dispatch_result=None, tolerances: To
                           "physics": world.log[before:]})
         state = new
     if result.failure is not None:
-        out.problems.append(f"the recipe stops at step {result.failure.first.step + 1}: {result.failure.first.message}")
-        out.problems.extend(result.failure.render().splitlines()[1:])
+        first = result.failure.first
+        out.problems.append(f"the recipe stops at step {first.step + 1} `{first.text}`: {first.message}")
+        out.report = result.failure.render()
         return out
     out.checks = check_assembly(program, mapping, world, state, base, tol)
     out.ok = all(c.ok for c in out.checks)
