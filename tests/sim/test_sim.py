@@ -177,3 +177,17 @@ def test_command_listing3_fails(capsys):
     assert run(_args(["simulate", str(BLUEPRINT), str(LISTING3)])) == 1
     err = capsys.readouterr().err
     assert "robot.arm.holding == leg" in err and "step 2" in err
+
+
+def test_end_to_end_from_the_preplanner(tmp_path, capsys):
+    """preplan → generated blueprint + assembly.json → dispatch and simulate with the spec's shapes."""
+    from ikeabot.cli import main
+
+    spec = ROOT / "examples" / "lack_table" / "parts.yaml"
+    assert main(["preplan", str(spec), "-o", str(tmp_path), "--no-render", "-q"]) == 0
+    recipe = Path(__file__).resolve().parent / "data" / "generated_lack_recipe.abpl"
+    code = run(_args(["simulate", str(tmp_path / "blueprint.abpl"), str(recipe),
+                      "--assembly", str(tmp_path / "assembly.json"), "--spec", str(spec), "--json"]))
+    data = json.loads(capsys.readouterr().out)
+    assert code == 0, data
+    assert all(c["ok"] for c in data["checks"])
