@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 
-from abpl.ir.evaluate import distinct_ok, eval_obj, eval_term, holds, symbol_members
-from abpl.ir.model import Action, Condition, Const, ObjTerm, Program, PropTerm, Root, Step
+from abpl.ir.evaluate import distinct_ok, eval_obj, holds, symbol_members
+from abpl.ir.model import Action, Condition, Const, Program, PropTerm, Root, Step
 
 Binding = dict[Root, int]
 
@@ -89,10 +89,6 @@ def complete(program: Program, action: Action, step: Step, state: tuple,
             del current[root]
 
     yield from extend(0, start)
-
-
-def first(iterator):
-    return next(iterator, None)
 
 
 # ------------------------------------------------------------- reads / writes
@@ -193,7 +189,3 @@ def grounded_text(program: Program, action: Action, binding: Binding) -> str:
         syms = ", ".join(f"{s.text}={value_text(program, binding.get(Root.symbol(s.id)))}" for s in action.symbols)
         text += " with {" + syms + "}"
     return text
-
-
-def eval_value(program: Program, term, binding: Binding, state: tuple):
-    return eval_term(program, term, binding, state)

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import networkx as nx
 
-from abpl.ir.model import Program, Step
+from abpl.ir.model import Program
 
 from .bind import possible_accesses
 
