@@ -8,4 +8,4 @@ Modules: order (partial order), bind (completing bindings), allocate (roles,
 priorities), durations, execute (the event loop), timeline, report (failures),
 command (the `ikeabot dispatch` subcommand).
 """
-from .execute import DispatchResult, dispatch  # noqa: F401
+from .execute import DispatchResult, dispatch, steps_from_plan  # noqa: F401

@@ -74,10 +74,31 @@ class DispatchResult:
         return text
 
 
+def steps_from_plan(program: Program, plan) -> tuple[Step, ...]:
+    """Recipe steps for a plan: items with `.action` and a complete `.binding` ((Root, object) pairs or a
+    dict), e.g. abpl.planner.task.PlanStep. The plan's order is deordered like a recipe without `after`."""
+    from .bind import grounded_text
+
+    out = []
+    for k, item in enumerate(plan):
+        action = program.action(item.action)
+        if action is None:
+            raise ValueError(f"plan step {k + 1}: unknown action {item.action!r}")
+        binding = dict(item.binding.items() if isinstance(item.binding, dict) else item.binding)
+        missing = [r for r in action.roots() if r not in binding]
+        if missing:
+            raise ValueError(f"plan step {k + 1}: {item.action} leaves {', '.join(root_text(action, r) for r in missing)} unbound")
+        out.append(Step(k, None, action.name, tuple(sorted(binding.items())), (), (),
+                        grounded_text(program, action, binding)))
+    return tuple(out)
+
+
 def dispatch(program: Program, steps=None, durations: DurationTable | None = None,
              roles: Roles | None = None, order: nx.DiGraph | None = None) -> DispatchResult:
     """Run `steps` (the program's recipe by default, or a plan as Steps) and return the timeline."""
     steps = tuple(program.steps if steps is None else steps)
+    if steps and not isinstance(steps[0], Step):
+        steps = steps_from_plan(program, steps)
     durations = durations or DurationTable()
     alloc = Allocator(program, roles or Roles())
     order = partial_order(program, steps) if order is None else order

@@ -221,3 +221,25 @@ def test_command_compile_error(tmp_path, capsys):
     bad.write_text("step pick_up_leg(robot[0], leg[7]);\n")
     assert run(_args(["dispatch", str(BLUEPRINT), str(bad)])) == 1
     assert "out of bounds" in capsys.readouterr().err
+
+
+def test_a_plan_with_complete_bindings_runs_like_its_recipe():
+    from dataclasses import dataclass
+
+    @dataclass(frozen=True)
+    class PlanStep:  # the shape of abpl.planner.task.PlanStep
+        action: str
+        binding: tuple
+
+    program = program_of(BLUEPRINT, OK_RECIPE)
+    first = dispatch(program)
+    plan = [PlanStep(program.steps[k].action, tuple(sorted(first.bindings[k].items())))
+            for k in range(len(program.steps))]
+    again = dispatch(program, steps=plan)
+    assert again.ok, again.failure.render()
+    assert again.makespan == first.makespan
+    assert again.final_state == first.final_state
+    # a plan that leaves a root open is refused
+    from ikeabot.dispatch import steps_from_plan
+    with pytest.raises(ValueError, match="unbound"):
+        steps_from_plan(program, [PlanStep("pick_up_leg", tuple(sorted(first.bindings[0].items()))[:1])])
