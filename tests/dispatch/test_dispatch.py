@@ -237,8 +237,11 @@ def test_a_plan_with_complete_bindings_runs_like_its_recipe():
             for k in range(len(program.steps))]
     again = dispatch(program, steps=plan)
     assert again.ok, again.failure.render()
-    assert again.makespan == first.makespan
     assert again.final_state == first.final_state
+    # with every hole chosen up front, the attachments of the two robots no longer overlap
+    # in what they may touch, so they run in parallel: the plan is faster than the recipe
+    assert again.makespan < first.makespan
+    assert sorted(again.order.edges) != sorted(first.order.edges)
     # a plan that leaves a root open is refused
     from ikeabot.dispatch import steps_from_plan
     with pytest.raises(ValueError, match="unbound"):
