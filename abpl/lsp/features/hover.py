@@ -42,6 +42,11 @@ def _type_facts(doc: Document, decl: Decl) -> list[str]:
                 t = program.type(sub.type) if program.has_type(sub.type) else None
                 members = ", ".join(f"`{m}`" for m in t.member_names()) if t else ""
                 return [what + (f"; members {members}" if members else "")]
+    if decl.kind == "param":
+        typ = decl.detail.split(" — ")[0].partition("(")[2].partition(")")[0]
+        if program.has_type(typ):
+            members = program.type(typ).member_names()
+            return [f"type `{typ}`" + ("; members " + ", ".join(f"`{m}`" for m in members) if members else "")]
     if decl.kind == "type" and program.has_type(decl.name):
         info = program.type(decl.name)
         lines = []
@@ -60,7 +65,8 @@ def hover_text(doc: Document, decl: Decl) -> str:
         where = f" of `{decl.container}`"
     elif decl.kind in ("property", "object", "group"):
         where = " (top level)"
-    parts = [f"```abpl\n{decl.detail}\n```", f"*{kind}*{where}"]
+    code = decl.detail.split(" — ")[0]  # the declaration as written; the rest is said below
+    parts = [f"```abpl\n{code}\n```", f"*{kind}*{where}"]
     parts.extend(_type_facts(doc, decl))
     if decl.doc:
         parts.append("---\n" + decl.doc)
