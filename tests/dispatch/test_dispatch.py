@@ -129,22 +129,54 @@ def test_delivery_robot_gets_no_singleton_attachment():
 
 
 def test_team_action_takes_priority_over_singleton():
+    # at t = 20 both the singleton pick-up q (earlier in the recipe) and the team hand-off h
+    # are executable for the assembler; the team action must win, or the assembler's arm
+    # would be full and the hand-off could never happen
     src = TEAM_BLUEPRINT.read_text() + """
 step p: pick_up_leg(deliverer, leg[0]);
-step q: pick_up_leg(assembler, leg[1]);
-step x: attach_leg_to_top(assembler, leg[1], table_top) after q;
-step h: hand_off(deliverer, assembler, leg[0]) after p, x;
-step r: pick_up_leg(deliverer, leg[2]) after p;
+step q: pick_up_leg(assembler, leg[1]) after p;
+step h: hand_off(deliverer, assembler, leg[0]) after p;
+step a: attach_leg_to_top(assembler, leg[0], table_top) after h;
 """
     result = compile_text(src, path=str(TEAM_BLUEPRINT))
     assert result.ok, [d.message for d in result.errors]
     res = dispatch(result.program)
     assert res.ok, res.failure.render()
     by_step = {e.step: e for e in res.timeline.executions}
-    # the hand-off (a team action) becomes possible at 78 s; the deliverer is idle then,
-    # and the singleton pick-up r (eligible since 20 s) must not take its arm first
-    assert by_step[3].start == by_step[2].end == 78.0
-    assert by_step[4].start >= by_step[3].end
+    assert by_step[2].start == 20.0 and by_step[2].team
+    assert by_step[1].start >= by_step[3].end  # the assembler picks up leg[1] once leg[0] is attached
+
+
+def test_a_team_claims_its_robots_until_they_are_all_free():
+    # when the flip becomes possible robot[1] is still busy; robot[0] must wait for it
+    # instead of starting the singleton step j that became eligible at the same time
+    src = BLUEPRINT.read_text() + """
+action inspect(robot(Robot), leg(Leg)) {
+  pre { }
+  post { }
+}
+step p0: pick_up_leg(robot[0], leg[0]);
+step a0: attach_leg_to_top(robot[0], leg[0], table_top) after p0;
+step p1: pick_up_leg(robot[0], leg[1]) after a0;
+step a1: attach_leg_to_top(robot[0], leg[1], table_top) after p1;
+step p2: pick_up_leg(robot[0], leg[2]) after a1;
+step a2: attach_leg_to_top(robot[0], leg[2], table_top) after p2;
+step p3: pick_up_leg(robot[0], leg[3]) after a2;
+step a3: attach_leg_to_top(robot[0], leg[3], table_top) after p3;
+step i: inspect(robot[1], leg[0]) after p3;
+step j: inspect(robot[0], leg[1]) after a3;
+step f: flip_table(robot, leg, table_top) after a3;
+"""
+    result = compile_text(src, path=str(BLUEPRINT))
+    assert result.ok, [d.message for d in result.errors]
+    table = DurationTable().with_overrides([("inspect", 100.0)])
+    res = dispatch(result.program, durations=table)
+    assert res.ok, res.failure.render()
+    by_step = {e.step: e for e in res.timeline.executions}
+    assert by_step[7].end == 312.0  # the last attachment: the flip's preconditions hold from here
+    assert by_step[8].end == 354.0  # robot[1] is busy until then
+    assert by_step[10].start == 354.0
+    assert by_step[9].start >= by_step[10].end
 
 
 def test_explicit_after_is_the_order():
