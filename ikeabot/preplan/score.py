@@ -63,6 +63,11 @@ class ScoringParams:
     as optional (each left unfilled costs ``w_unfilled_relaxed``): for
     models with spare connection sites, like the IKEA benchmark's."""
     w_unfilled_relaxed: float = 1.0
+    w_extent: float = 0.1
+    """Cost per metre of growth of the assembly's bounding-box diagonal:
+    among plausible assemblies prefer the compact one (a stool rather than
+    its posts screwed end to end). Path independent: in total it is the
+    final diagonal minus the base part's."""
     w_mating: float = 0.01
     """Cost of every separate mating operation: prefer fewer, multi-hole joins."""
 

@@ -53,6 +53,7 @@ class Assembly:
     free: tuple[tuple[str, int], ...]     # unfilled, available hole ends in order
     fasteners_used: tuple[tuple[str, int], ...]
     cost: float
+    bounds: tuple = (np.zeros(3), np.zeros(3))   # world AABB of the placed parts
 
     def pose(self, instance):
         return next(p.pose for p in self.placed if p.instance == instance)
@@ -224,6 +225,8 @@ class Search:
         col = pm.collider
         for pl in asm.placed:
             other = self.model.parts[pl.type]
+            if not (part.collides and other.part.collides):
+                continue
             depth = penetration_depth(col, T, other.collider, pl.pose)
             reject = params.penetration_reject + params.penetration_reject_fraction * min(
                 pm.thickness, other.thickness)
@@ -243,7 +246,7 @@ class Search:
         aabb = col.world_aabb(T)
         r = params.proximity_radius
         for k, fh in enumerate(free):
-            if fh in used_a or fh in retired_a:
+            if fh in used_a or fh in retired_a or not part.collides:
                 continue
             probe = P[k] - D[k] * params.hole_probe_offset
             if not (np.all(probe >= aabb[0] - r) and np.all(probe <= aabb[1] + r)):
@@ -261,6 +264,8 @@ class Search:
                 continue
             probe = Qw[jj] - Ew[jj] * params.hole_probe_offset
             for pl in asm.placed:
+                if not self.model.parts[pl.type].part.collides:
+                    continue
                 c2 = self.model.parts[pl.type].collider
                 a2 = c2.world_aabb(pl.pose)
                 if not (np.all(probe >= a2[0] - r) and np.all(probe <= a2[1] + r)):
@@ -294,19 +299,23 @@ class Search:
         new_free = [h for h in free if h not in used_a and h not in retired]
         new_free += [(inst_b, jj) for jj in range(len(part.holes))
                      if jj not in used_b and (inst_b, jj) not in retired]
+        lo, hi = self.model.parts[part.name].collider.world_aabb(cand.placed.pose)
+        lo, hi = np.minimum(lo, asm.bounds[0]), np.maximum(hi, asm.bounds[1])
+        grow = float(np.linalg.norm(hi - lo) - np.linalg.norm(asm.bounds[1] - asm.bounds[0]))
         return Assembly(asm.placed + (cand.placed,), tuple(matings), tuple(new_free),
-                        tuple(sorted(cand.fasteners.items())), asm.cost + cand.cost)
+                        tuple(sorted(cand.fasteners.items())),
+                        asm.cost + cand.cost + self.params.w_extent * max(grow, 0.0), (lo, hi))
 
     def _optional(self, asm: Assembly, hole) -> bool:
         return self.all_optional or self.model.parts[asm.type_of(hole[0])].part.holes[hole[1]].optional
 
     def abandon(self, asm: Assembly, pos: int) -> Assembly:
         return Assembly(asm.placed, asm.matings, asm.free[:pos] + asm.free[pos + 1:], asm.fasteners_used,
-                        asm.cost + self.params.w_unused_optional)
+                        asm.cost + self.params.w_unused_optional, asm.bounds)
 
     def abandon_all(self, asm: Assembly) -> Assembly:
         return Assembly(asm.placed, asm.matings, (), asm.fasteners_used,
-                        asm.cost + self.params.w_unused_optional * len(asm.free))
+                        asm.cost + self.params.w_unused_optional * len(asm.free), asm.bounds)
 
     # -- the search ------------------------------------------------------------
     def run(self) -> SearchResult:
@@ -316,7 +325,8 @@ class Search:
         inst = self.by_type[base][0]
         pm = self.model.parts[base]
         root = Assembly((Placed(inst, base, np.eye(4), pm.signature(np.eye(4))),), (),
-                        tuple((inst, j) for j in range(len(pm.part.holes))), (), 0.0)
+                        tuple((inst, j) for j in range(len(pm.part.holes))), (), 0.0,
+                        pm.collider.world_aabb(np.eye(4)))
         n_total = len(self.instances)
         state = dict(best=None, partial=root, plausible=0, nodes=0, complete=True,
                      last_progress=t_start, dead={})
@@ -340,7 +350,8 @@ class Search:
             if partial_key(asm) > partial_key(state["partial"]):
                 state["partial"] = asm
             best = state["best"]
-            if best is not None and asm.cost >= best.cost - 1e-12:
+            # admissible bound: every unplaced part costs at least one mating
+            if best is not None and asm.cost + params.w_mating * (n_total - len(asm.placed)) >= best.cost - 1e-12:
                 return
             key = asm.key(self)
             if key in seen:

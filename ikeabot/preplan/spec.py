@@ -19,7 +19,7 @@ from ..geometry.transforms import make_pose, quat_wxyz_to_matrix
 from .errors import SpecError
 
 TOP_KEYS = {"parts", "attach_parts", "hole_diameters", "attach_diameters", "base", "scoring"}
-PART_KEYS = {"file", "box", "shapes", "center", "holes", "scale"}
+PART_KEYS = {"file", "box", "shapes", "center", "holes", "scale", "collides"}
 HOLE_KEYS = {"diameter", "position", "direction", "pass_through", "name", "kind",
              "mates_with", "angles", "x_axis", "optional"}
 DIAMETER_TOL = 1e-6
@@ -51,6 +51,7 @@ class PartType:
     center: np.ndarray
     holes: tuple[Hole, ...]
     source: str
+    collides: bool = True      # False: sits inside drilled holes (dowels), not collision-checked
 
     @property
     def volume(self) -> float:
@@ -322,7 +323,11 @@ def _parse_part(c, name, count, sec, base_dir, fasteners, hole_diameters):
     if geometry is None or center is None or len(holes) != sum(
             2 if isinstance(h, dict) and h.get("pass_through") is not None else 1 for h in holes_in):
         return None
-    return PartType(name, count, geometry, center, tuple(holes), source)
+    collides = sec.get("collides", True)
+    if not isinstance(collides, bool):
+        c.add(f"part {name!r}, field 'collides'", f"expected true or false, got {collides!r}")
+        return None
+    return PartType(name, count, geometry, center, tuple(holes), source, collides)
 
 
 def _parse_hole(c, part, i, h, fasteners, hole_diameters, next_index):

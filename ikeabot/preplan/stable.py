@@ -51,24 +51,26 @@ def assembly_mesh_and_com(kit, asm):
 
 MIN_PROBABILITY = 0.02
 """Stable poses less likely than this (a box balanced on an edge) are ignored."""
-CONTACT_TOL = 1e-3
+HEIGHT_RESOLUTION = 0.01
+"""Centre-of-mass heights closer than this (m) count as equal."""
 
 
 def resting_pose(kit, asm) -> Rest:
     """The pose the furniture is used in: of the stable poses of its convex
-    hull, the one standing on the most parts (a table on its four legs rather
-    than on its top), then the most probable, then the start orientation."""
+    hull (at least MIN_PROBABILITY likely), the one with the highest centre
+    of mass (a table on its legs rather than on its top, a bookshelf standing
+    rather than on its back), then the one closest to the base part's start
+    orientation, then the most probable."""
     mesh, com = assembly_mesh_and_com(kit, asm)
     hull = mesh.convex_hull
     transforms, probs = trimesh.poses.compute_stable_poses(hull, center_mass=com, sigma=0.0, n_samples=1)
-    verts = [apply_points(p.pose, kit.part(p.type).geometry.mesh.vertices) for p in asm.placed]
     ranked = []
     for i, (T, pr) in enumerate(zip(transforms, probs)):
         if pr < MIN_PROBABILITY and len(ranked) > 0:
             continue
-        z0 = min(float((v @ T[2, :3]).min()) for v in verts)
-        touching = sum(1 for v in verts if float((v @ T[2, :3]).min()) - z0 < CONTACT_TOL)
-        ranked.append((-touching, -round(float(pr), 6), -float(T[2, 2]), i))
+        height = float(T[2, :3] @ com + T[2, 3])
+        up_z = float(np.clip(T[2, 2], -1, 1))   # start up (+z of the base) in the resting frame
+        ranked.append((-round(height / HEIGHT_RESOLUTION), -round(up_z, 6), -round(float(pr), 6), i))
     if not ranked:
         T, p = np.eye(4), 1.0
     else:
