@@ -278,3 +278,20 @@ def test_a_plan_with_complete_bindings_runs_like_its_recipe():
     from ikeabot.dispatch import steps_from_plan
     with pytest.raises(ValueError, match="unbound"):
         steps_from_plan(program, [PlanStep("pick_up_leg", tuple(sorted(first.bindings[0].items()))[:1])])
+
+
+def test_holes_given_with_with_let_two_robots_attach_at_once():
+    src = BLUEPRINT.read_text() + """
+step pick_up_leg(robot[0], leg[0]);
+step attach_leg_to_top(robot[0], leg[0], table_top) with { table_top.hole[0] = table_top.hole[0]; };
+step pick_up_leg(robot[1], leg[1]);
+step attach_leg_to_top(robot[1], leg[1], table_top) with { table_top.hole[0] = table_top.hole[1]; };
+"""
+    result = compile_text(src, path=str(BLUEPRINT))
+    assert result.ok
+    res = dispatch(result.program)
+    assert res.ok
+    assert res.makespan == 78.0
+    attached = {e.robots[0]: dict(e.binding)["table_top.hole[0]"] for e in res.timeline.executions
+                if e.action == "attach_leg_to_top"}
+    assert attached == {"robot[0]": "table_top.hole[0]", "robot[1]": "table_top.hole[1]"}
