@@ -42,7 +42,7 @@ class ScoringParams:
     parts, like the IKEA benchmark's, overlap at every joint)."""
     hole_probe_offset: float = 0.003
     """How far (m) outside a free hole its coverage probe sits."""
-    proximity_radius: float = 0.004
+    proximity_radius: float = 0.002
     """A part closer than this (m) to an unused hole costs a penalty; a part
     covering the hole makes it unavailable (the mating is then rejected,
     because the hole could never be filled)."""

@@ -51,26 +51,38 @@ def assembly_mesh_and_com(kit, asm):
 
 MIN_PROBABILITY = 0.02
 """Stable poses less likely than this (a box balanced on an edge) are ignored."""
+CONTACT_TOL = 1e-3
 HEIGHT_RESOLUTION = 0.01
 """Centre-of-mass heights closer than this (m) count as equal."""
 
 
 def resting_pose(kit, asm) -> Rest:
-    """The pose the furniture is used in: of the stable poses of its convex
-    hull (at least MIN_PROBABILITY likely), the one with the highest centre
-    of mass (a table on its legs rather than on its top, a bookshelf standing
-    rather than on its back), then the one closest to the base part's start
-    orientation, then the most probable."""
+    """The pose the furniture is used in. Of the stable poses of its convex
+    hull (trimesh, with the parts' centres of mass), prefer the one standing
+    on the most "feet" - parts touching the floor whose longest dimension is
+    upright (legs, trestles, a bookshelf's sides); then the highest centre
+    of mass (a table on its legs rather than on its top); then the one
+    closest to the base part's start orientation; then the most probable."""
     mesh, com = assembly_mesh_and_com(kit, asm)
     hull = mesh.convex_hull
     transforms, probs = trimesh.poses.compute_stable_poses(hull, center_mass=com, sigma=0.0, n_samples=1)
+    parts = []
+    for p in asm.placed:
+        g = kit.part(p.type).geometry
+        ext = g.bounds[1] - g.bounds[0]
+        axis = p.pose[:3, :3][:, int(np.argmax(ext))]
+        parts.append((apply_points(p.pose, g.mesh.vertices), axis))
     ranked = []
     for i, (T, pr) in enumerate(zip(transforms, probs)):
         if pr < MIN_PROBABILITY and len(ranked) > 0:
             continue
+        lows = [float((v @ T[2, :3]).min()) for v, _ in parts]
+        z0 = min(lows)
+        feet = sum(1 for (v, axis), lo in zip(parts, lows)
+                   if lo - z0 < CONTACT_TOL and abs(float(T[2, :3] @ axis)) > 0.9)
         height = float(T[2, :3] @ com + T[2, 3])
         up_z = float(np.clip(T[2, 2], -1, 1))   # start up (+z of the base) in the resting frame
-        ranked.append((-round(height / HEIGHT_RESOLUTION), -round(up_z, 6), -round(float(pr), 6), i))
+        ranked.append((-feet, -round(height / HEIGHT_RESOLUTION), -round(up_z, 6), -round(float(pr), 6), i))
     if not ranked:
         T, p = np.eye(4), 1.0
     else:

@@ -1,0 +1,32 @@
+# A chair with a back. Four round legs (OBJ meshes) screw into the underside
+# of the seat; the back rest stands on the rear of the seat on two dowel
+# screws. One screw hole per leg leaves its rotation free (it is round); the
+# back's second hole resolves its rotation.
+parts: {seat: 1, leg: 4, back: 1}
+attach_parts: {double_screw: 6}
+hole_diameters: [0.006]
+attach_diameters: {double_screw: 0.006}
+
+seat: {
+  file: seat.xml,
+  center: [0.225, 0.225, 0.015],
+  holes: [ {diameter: double_screw, position: [0.04, 0.04, 0.0], direction: [0, 0, 1]},
+           {diameter: double_screw, position: [0.41, 0.04, 0.0], direction: [0, 0, 1]},
+           {diameter: double_screw, position: [0.04, 0.41, 0.0], direction: [0, 0, 1]},
+           {diameter: double_screw, position: [0.41, 0.41, 0.0], direction: [0, 0, 1]},
+           {diameter: double_screw, position: [0.10, 0.435, 0.03], direction: [0, 0, -1]},
+           {diameter: double_screw, position: [0.35, 0.435, 0.03], direction: [0, 0, -1]} ]
+}
+
+leg: {
+  file: leg.obj,          # round leg: radius 0.02 m, 0.45 m long along x
+  center: [0.225, 0.0, 0.0],
+  holes: [ {diameter: double_screw, position: [0.0, 0.0, 0.0], direction: [1, 0, 0]} ]
+}
+
+back: {
+  box: [0.45, 0.03, 0.50], # back rest, frame at one corner
+  center: [0.225, 0.015, 0.25],
+  holes: [ {diameter: double_screw, position: [0.10, 0.015, 0.0], direction: [0, 0, 1]},
+           {diameter: double_screw, position: [0.35, 0.015, 0.0], direction: [0, 0, 1]} ]
+}
