@@ -1,0 +1,2 @@
+" ABPL files
+autocmd BufRead,BufNewFile *.abpl setfiletype abpl
