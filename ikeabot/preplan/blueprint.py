@@ -22,8 +22,20 @@ from .spec import Kit
 from .stable import Rest
 
 
+KEYWORDS = {"type", "object", "group", "property", "action", "pre", "post", "goal", "step", "import",
+            "True", "False", "None", "bool", "Object"}
+RESERVED_NAMES = {"robot", "delivery_robot", "assembly_robot", "arm", "hand_off", "assembled"}
+STDLIB_TYPES = {"Arm", "Robot", "DeliveryRobot", "AssemblyRobot", "AttachmentSpot", "Part", "Fastener"}
+
+
+def ident(name: str) -> str:
+    """An ABPL name for a part: keywords and the blueprint's own names get a suffix."""
+    return f"{name}_part" if name in KEYWORDS or name in RESERVED_NAMES else name
+
+
 def camel(name: str) -> str:
-    return "".join(w[:1].upper() + w[1:] for w in name.split("_") if w) or "Part"
+    c = "".join(w[:1].upper() + w[1:] for w in name.split("_") if w) or "Part"
+    return c + "Part" if c in STDLIB_TYPES or c in KEYWORDS else c
 
 
 @dataclass(frozen=True)
@@ -82,7 +94,7 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
     base_type = asm.placed[0].type
     reorient = rest.reorientation
     prop = {"flip": "upside_down", "tip": "on_its_side"}.get(reorient)
-    base_var = base_type
+    base_var = ident(base_type)
 
     def through_of(t):
         return lambda i: kit.part(t).holes[i].through
@@ -116,18 +128,21 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
     for part in kit.parts:
         init = " installed = True; " if part.name == base_type else ""
         if part.count == 1:
-            w(f"object {part.name}({camel(part.name)}) {{{init}}}")
+            w(f"object {ident(part.name)}({camel(part.name)}) {{{init}}}")
+        elif part.name == base_type:   # the base instance starts installed: its own object
+            w(f"object {ident(part.name)}_base({camel(part.name)}) {{{init}}}")
+            w(f"group {ident(part.name)}({camel(part.name)}) [{part.count - 1}] {{}}")
         else:
-            w(f"group {part.name}({camel(part.name)}) [{part.count}] {{}}")
+            w(f"group {ident(part.name)}({camel(part.name)}) [{part.count}] {{}}")
     w(f"group delivery_robot(DeliveryRobot) [{delivery_robots}] {{}}")
     w(f"group assembly_robot(AssemblyRobot) [{assembly_robots}] {{}}")
     w("")
     # ---- pick up ---------------------------------------------------------
     for part in kit.parts:
-        if part.name == base_type:
+        if part.name == base_type and part.count == 1:
             continue
-        v = part.name
-        w(f"action pick_up_{v}(robot(DeliveryRobot), {v}({camel(v)})) {{")
+        v = ident(part.name)
+        w(f"action pick_up_{part.name}(robot(DeliveryRobot), {v}({camel(part.name)})) {{")
         w("  pre {")
         w("    robot.arm.holding == None;")
         w(f"    {v}.installed == False;")
@@ -158,7 +173,7 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
         verb, ta, ga_name, tb, gb_name = key
         ga = next(g for g in groups[ta] if g.name == ga_name)
         gb = next(g for g in groups[tb] if g.name == gb_name)
-        va, vb = (ta, tb) if ta != tb else (f"{ta}_a", f"{tb}_b")
+        va, vb = (ident(ta), ident(tb)) if ta != tb else (f"{ta}_a", f"{tb}_b")
         params = [f"robot(AssemblyRobot)", f"{vb}({camel(tb)})", f"{va}({camel(ta)})"]
         need_base = prop and base_type not in (ta, tb)
         if need_base:
@@ -192,10 +207,11 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
     # ---- team re-orientation ---------------------------------------------
     if prop:
         act = f"flip_{base_type}" if reorient == "flip" else f"stand_{base_type}_upright"
-        w(f"action {act}(robot(Robot) [2], {base_var}({camel(base_type)})) {{")
+        w(f"action {act}(robot(Robot), helper(Robot), {base_var}({camel(base_type)})) {{")
         w("  pre {")
-        w("    robot[0].arm.holding == None;")
-        w("    robot[1].arm.holding == None;")
+        w("    robot != helper;")
+        w("    robot.arm.holding == None;")
+        w("    helper.arm.holding == None;")
         w(f"    {base_var}.{prop} == True;")
         w("  }")
         w("  post {")
@@ -208,8 +224,8 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
     for part in kit.parts:
         insts = [i for i, t in kit.instances if t == part.name]
         for n, inst in enumerate(insts):
-            member[inst] = part.name if part.count == 1 else f"{part.name}[{n}]"
-    params = [f"{p.name}({camel(p.name)})" + (f" [{p.count}]" if p.count > 1 else "") for p in kit.parts]
+            member[inst] = ident(part.name) if part.count == 1 else f"{ident(part.name)}[{n}]"
+    params = [f"{ident(p.name)}({camel(p.name)})" + (f" [{p.count}]" if p.count > 1 else "") for p in kit.parts]
     w(f"goal assembled({', '.join(params)}) {{")
     for m in asm.matings:
         ga, ka = hole_of(*m.a)
@@ -219,3 +235,72 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
         w(f"  {member[base_inst]}.{prop} == False;")
     w("}")
     return "\n".join(lines) + "\n"
+
+
+def witness_recipe(kit: Kit, asm, rest: Rest) -> str:
+    """A recipe (``step`` lines) that builds the assembly in the order the
+    preplanner found it: evidence that the blueprint's actions reach its
+    goal. (The symbolic planner is free to find another order.)"""
+    groups = hole_groups(kit, asm)
+    base_type = asm.placed[0].type
+    member = concrete_names(kit, asm)
+
+    def hole_of(inst, i):
+        t = asm.type_of(inst)
+        return _hole_ref(groups[t], i, lambda j: kit.part(t).holes[j].through)
+
+    steps, joined = [], set()
+    for m in asm.matings:
+        ta, tb = asm.type_of(m.a[0]), asm.type_of(m.b[0])
+        ga, _ = hole_of(*m.a)
+        gb, _ = hole_of(*m.b)
+        verb = "fasten" if m.b[0] in joined else "attach"
+        same = {(t[1], t[3]) for t in _mating_kinds(kit, asm, groups) if t[0] == verb and t[1] == ta and t[3] == tb}
+        kinds = [k for k in _mating_kinds(kit, asm, groups) if k[0] == verb and k[1] == ta and k[3] == tb]
+        name = f"{verb}_{tb}_to_{ta}" if len(kinds) == 1 else f"{verb}_{tb}_to_{ta}_{ga.name}_{gb.name}"
+        args = [member[m.b[0]], member[m.a[0]]]
+        if rest.reorientation and base_type not in (ta, tb):
+            args.append(member[asm.placed[0].instance])
+        if verb == "attach":
+            steps.append(f"step pick_up_{tb}(delivery_robot[0], {member[m.b[0]]});")
+            steps.append(f"step hand_off(delivery_robot[0], assembly_robot[0], {member[m.b[0]]});")
+        steps.append(f"step {name}(assembly_robot[0], {', '.join(args)});")
+        joined.add(m.b[0])
+    if rest.reorientation:
+        act = f"flip_{base_type}" if rest.reorientation == "flip" else f"stand_{base_type}_upright"
+        steps.append(f"step {act}(assembly_robot[0], delivery_robot[0], {member[asm.placed[0].instance]});")
+    return "\n".join(steps) + "\n"
+
+
+def concrete_names(kit: Kit, asm) -> dict:
+    """ABPL path of each part instance in the blueprint (``leg[2]``,
+    ``table_top``; a base part with identical siblings is ``<name>_base``)."""
+    base = asm.placed[0]
+    out = {}
+    for part in kit.parts:
+        insts = [i for i, t in kit.instances if t == part.name]
+        if part.count == 1:
+            out[insts[0]] = ident(part.name)
+            continue
+        rest = [i for i in insts if not (part.name == base.type and i == base.instance)]
+        if part.name == base.type:
+            out[base.instance] = f"{ident(part.name)}_base"
+        for n, inst in enumerate(rest):
+            out[inst] = f"{ident(part.name)}[{n}]"
+    return out
+
+
+def _mating_kinds(kit, asm, groups):
+    def hole_of(inst, i):
+        t = asm.type_of(inst)
+        return _hole_ref(groups[t], i, lambda j: kit.part(t).holes[j].through)
+    joined, kinds = set(), []
+    for m in asm.matings:
+        ga, _ = hole_of(*m.a)
+        gb, _ = hole_of(*m.b)
+        verb = "fasten" if m.b[0] in joined else "attach"
+        joined.add(m.b[0])
+        k = (verb, asm.type_of(m.a[0]), ga.name, asm.type_of(m.b[0]), gb.name)
+        if k not in kinds:
+            kinds.append(k)
+    return kinds

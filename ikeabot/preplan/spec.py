@@ -7,6 +7,7 @@ field and saying what was expected (:class:`SpecError`).
 from __future__ import annotations
 
 import difflib
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -146,7 +147,10 @@ def parse_kit(data, base_dir: Path, path_name: str = "<spec>") -> Kit:
         parts = {}
     counts = {}
     for name, n in parts.items():
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", str(name)):
+            c.add(f"parts.{name}", "a part name must be an identifier (letters, digits, _; not starting "
+                  "with a digit): it names the part in the blueprint")
+        elif isinstance(n, bool) or not isinstance(n, int) or n < 1:
             c.add(f"parts.{name}", f"expected a positive whole count, got {n!r}")
         else:
             counts[str(name)] = n
