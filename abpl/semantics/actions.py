@@ -12,7 +12,10 @@ from .terms import SchemaScope, describe, term_type
 from .types import ERROR_TYPE, TypeTable
 
 
-def _params(table: TypeTable, decl, sink: DiagnosticSink, index: IndexBuilder, owner: str):
+MAX_GROUP_PARAM = 1000
+
+
+def _params(table: TypeTable, decl, sink: DiagnosticSink, index: IndexBuilder, owner: str, available=None):
     params: list[Param] = []
     decls: list[Decl] = []
     seen: dict[str, ast.Param] = {}
@@ -43,6 +46,18 @@ def _params(table: TypeTable, decl, sink: DiagnosticSink, index: IndexBuilder, o
                            help=f"write `{name}({p.type.name}) [1]` or more, or drop `[{size}]` for a single object")
                 size = 1
                 bad_sizes.add(name)
+            elif size > MAX_GROUP_PARAM:
+                sink.error(codes.SYNTAX_BAD_INTEGER, f"group parameter `{name}` is too large", p.size.span,
+                           f"at most {MAX_GROUP_PARAM} members")
+                size = 1
+                bad_sizes.add(name)
+            elif available is not None and tname != ERROR_TYPE and (available(tname) or size) < size:
+                have = available(tname)
+                sink.error(codes.GROUP_PARAM_TOO_BIG,
+                           f"group parameter `{name}` needs {size} distinct objects of type `{tname}`, but the program has {have}",
+                           p.size.span, f"{have} available", notes=[f"`{owner}` can never be applied" if isinstance(decl, ast.ActionDecl) else f"goal `{owner}` can never hold"],
+                           help=f"declare more objects of type `{tname}`, or make the group parameter smaller")
+                # keep the size: the conditions are still checked against it
         detail = f"{name}({p.type.name})" + (f" [{size}]" if size is not None else "") + f" — parameter of `{owner}`"
         params.append(Param(name, tname, size, p.span))
         decls.append(index.decl(Decl("param", name, p.name.span, p.span, detail, owner)))
@@ -143,9 +158,11 @@ def _effects(table: TypeTable, scope: SchemaScope, assigns, sink: DiagnosticSink
     return out
 
 
-def check_action(table: TypeTable, module: ast.Module, decl: ast.ActionDecl, sink: DiagnosticSink, index: IndexBuilder) -> Action:
+def check_action(table: TypeTable, module: ast.Module, decl: ast.ActionDecl, sink: DiagnosticSink, index: IndexBuilder,
+                 available=None) -> Action:
+    """`available(type)`: how many objects of that type (or a subtype) the program has."""
     name = decl.name.name
-    params, pdecls, bad_sizes = _params(table, decl, sink, index, name)
+    params, pdecls, bad_sizes = _params(table, decl, sink, index, name, available)
     scope = SchemaScope(table, params, pdecls, sink, index, name)
     scope.bad_sizes = bad_sizes
     for kind in (ast.PreBlock, ast.PostBlock):
@@ -161,9 +178,10 @@ def check_action(table: TypeTable, module: ast.Module, decl: ast.ActionDecl, sin
                   ast.doc_comment(module, decl), tuple(post))
 
 
-def check_goal(table: TypeTable, module: ast.Module, decl: ast.GoalDecl, sink: DiagnosticSink, index: IndexBuilder) -> Goal:
+def check_goal(table: TypeTable, module: ast.Module, decl: ast.GoalDecl, sink: DiagnosticSink, index: IndexBuilder,
+               available=None) -> Goal:
     name = decl.name.name
-    params, pdecls, bad_sizes = _params(table, decl, sink, index, name)
+    params, pdecls, bad_sizes = _params(table, decl, sink, index, name, available)
     scope = SchemaScope(table, params, pdecls, sink, index, name)
     scope.bad_sizes = bad_sizes
     pre = _conditions(table, scope, decl.conditions, sink)

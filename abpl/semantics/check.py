@@ -8,6 +8,7 @@
 
 from __future__ import annotations
 
+from collections import Counter
 from dataclasses import dataclass
 
 from ..diagnostics import codes
@@ -45,6 +46,15 @@ def check_modules(modules: list[ast.Module], sink: DiagnosticSink) -> Checked:
 
     table = build_types(type_decls, world_items, sink, index)
     world = instantiate(table, sink, index)
+    type_counts = Counter(o.type for o in world.objects[1:])
+    available_memo: dict[str, int] = {}
+
+    def available(type_name: str) -> int | None:
+        if not type_counts:
+            return None  # a library (no objects at all): group parameters are checked where it is used
+        if type_name not in available_memo:
+            available_memo[type_name] = sum(n for t, n in type_counts.items() if table.is_subtype(t, type_name))
+        return available_memo[type_name]
 
     actions, decls = [], {}
     for module, decl in action_decls:
@@ -54,7 +64,7 @@ def check_modules(modules: list[ast.Module], sink: DiagnosticSink) -> Checked:
                        secondary=[Label(decls[name].span, "first declared here")])
             continue
         decls[name] = index.decl(Decl("action", name, decl.name.span, decl.span, schema_detail(decl), None, ast.doc_comment(module, decl)))
-        actions.append(check_action(table, module, decl, sink, index))
+        actions.append(check_action(table, module, decl, sink, index, available))
     goals, goal_names = [], {}
     for module, decl in goal_decls:
         name = decl.name.name
@@ -63,7 +73,7 @@ def check_modules(modules: list[ast.Module], sink: DiagnosticSink) -> Checked:
                        secondary=[Label(goal_names[name].span, "first declared here")])
             continue
         goal_names[name] = index.decl(Decl("goal", name, decl.name.span, decl.span, schema_detail(decl), None, ast.doc_comment(module, decl)))
-        goals.append(check_goal(table, module, decl, sink, index))
+        goals.append(check_goal(table, module, decl, sink, index, available))
 
     files = tuple(m.path for m in modules)
     types = tuple(t for t in table.types.values() if t.name != ERROR_TYPE or sink.has_errors)

@@ -19,7 +19,7 @@ from ..diagnostics.suggest import did_you_mean
 from ..ir.model import Member, ObjectInfo, StateVar, TypeInfo
 from ..syntax import ast
 from .index import IndexBuilder
-from .types import WORLD_TYPE, TypeTable
+from .types import ERROR_TYPE, WORLD_TYPE, TypeTable
 
 
 @dataclass
@@ -41,8 +41,55 @@ class World:
     variables: tuple[StateVar, ...]
 
 
+MAX_OBJECTS = 1_000_000
+
+
+def _replacements(table: TypeTable, sink: DiagnosticSink) -> set[tuple[str, str]]:
+    """Sub-objects that cannot be instantiated, reported here and made single objects
+    of the error type: those whose type contains itself, and the largest top-level
+    ones while the program would have more than MAX_OBJECTS objects."""
+    out: set[tuple[str, str]] = set()
+    counts: dict[str, int] = {}
+    active: list[str] = []
+
+    def count(type_name: str) -> int:
+        if type_name in counts:
+            return counts[type_name]
+        active.append(type_name)
+        total = 1
+        for sub in table.types[type_name].subobjects:
+            if sub.type in active:
+                chain = " contains ".join(f"`{t}`" for t in active[active.index(sub.type):] + [sub.type])
+                if (sub.declared_in, sub.name) not in out:
+                    sink.error(codes.CONTAINMENT_CYCLE, f"type `{sub.type}` contains itself", sub.span or table.types[type_name].span,
+                               f"`{sub.name}` is of type `{sub.type}`", notes=[f"{chain}: its objects would never end"],
+                               help="a sub-object is part of its owner; to refer to another object, use `property(Type) name = None;`")
+                out.add((sub.declared_in, sub.name))
+                continue
+            if (sub.declared_in, sub.name) in out:
+                continue
+            total = min(total + (sub.size or 1) * count(sub.type), 10 * MAX_OBJECTS)
+        active.pop()
+        counts[type_name] = total
+        return total
+
+    world = table.types[WORLD_TYPE]
+    sizes = {s.name: (s.size or 1) * count(s.type) for s in world.subobjects if (s.declared_in, s.name) not in out}
+    total = 1 + sum(sizes.values())
+    while total > MAX_OBJECTS and sizes:
+        name = max(sizes, key=lambda n: (sizes[n], n))
+        sub = world.subobject(name)
+        sink.error(codes.TOO_MANY_OBJECTS, f"`{name}` would make {sizes[name]} objects", sub.span or table.types[WORLD_TYPE].span,
+                   "declared here", notes=[f"a program may have at most {MAX_OBJECTS} objects, sub-objects included"],
+                   help="make the groups smaller: planning on this many objects is out of reach anyway")
+        out.add((sub.declared_in, name))
+        total -= sizes.pop(name)
+    return out
+
+
 def instantiate(table: TypeTable, sink: DiagnosticSink, index: IndexBuilder) -> World:
     objs: list[_Obj] = []
+    replaced = _replacements(table, sink)
 
     def make(type_name: str, path: str, parent: int | None, slot, group, depth: int) -> int:
         oid = len(objs)
@@ -51,7 +98,11 @@ def instantiate(table: TypeTable, sink: DiagnosticSink, index: IndexBuilder) -> 
         info = table.types[type_name]
         for sub in info.subobjects:
             sub_path = f"{path}.{sub.name}" if path else sub.name
-            if sub.size is None:
+            if (sub.declared_in, sub.name) in replaced:
+                child = make(ERROR_TYPE, sub_path, oid, (oid, sub.name), None, depth + 1)
+                obj.members.append(Member(sub.name, (child,), sub.size is not None))
+                obj.by_name.setdefault(sub.name, obj.members[-1])
+            elif sub.size is None:
                 child = make(sub.type, sub_path, oid, (oid, sub.name), None, depth + 1)
                 obj.members.append(Member(sub.name, (child,), False))
                 obj.by_name.setdefault(sub.name, obj.members[-1])
@@ -154,7 +205,7 @@ class _Resolver:
                                    help=f"write `{name}[0]` … `{name}[{len(member.objects) - 1}]`, or assign in the group's body to set every member")
                         return None
                     if seg.index.value >= len(member.objects):
-                        if self.table.size_invalid(o.type, name):
+                        if self.table.size_invalid(o.type, name) or self.objs[member.objects[0]].type == ERROR_TYPE:
                             return None
                         self.error(codes.INDEX_OUT_OF_BOUNDS, f"index {seg.index.value} is out of bounds for group `{name}` of size {len(member.objects)}",
                                    seg.index.span, f"valid indices are 0 to {len(member.objects) - 1}")

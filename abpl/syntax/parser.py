@@ -7,6 +7,7 @@ parser accepts one again (panic mode), and go on to report later errors too.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 from lark import Token, Tree
@@ -282,11 +283,18 @@ def _insert_and_retry(ip, tok: Token, missing: str, previous: Token) -> bool:
     return True
 
 
+@functools.lru_cache(maxsize=1)
+def _synthetic_values() -> dict[str, str]:
+    """The text of a token invented by recovery: its literal text, or a placeholder."""
+    values = {t.name: t.pattern.value for t in lalr_parser().terminals if t.pattern.type == "str"}
+    values.update({"NAME": "_", "INT": "0", "COMPARE": "==", "STRING": '""'})
+    return values
+
+
 def _synthetic(type_: str, at: Token) -> Token:
-    values = {"SEMICOLON": ";", "RBRACE": "}", "RPAR": ")", "RSQB": "]", "NAME": "_", "INT": "0"}
     return Token(
         type_,
-        values.get(type_, ""),
+        _synthetic_values().get(type_, ""),
         start_pos=at.end_pos,
         line=at.end_line,
         column=at.end_column,
@@ -322,6 +330,8 @@ def _finish(ip, tokens, source: SourceFile, diagnostics: list[Diagnostic], repor
         closer = next((c for c in _COMPLETIONS if c in expected), None)
         if closer is None:
             closer = next(iter(sorted(expected - {"$END", "DOT", "LSQB", "COMMA"})), None)
+        if closer is None:  # e.g. the `[` of a group's size
+            closer = next(iter(sorted(expected - {"$END"})), None)
         if closer is None:
             raise RuntimeError("parser cannot reach end of input")
         try:
