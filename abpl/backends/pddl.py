@@ -1,0 +1,482 @@
+"""PDDL backend: `emit_pddl(program, profile)` → (domain, problem); plans in and out.
+
+Profiles:
+- "adl": negative preconditions, equality, existential quantification (goals
+  auxiliary variables that only preconditions read, which
+  then need no action parameter), conditional effects only for copied bools.
+- "strips": what pyperplan accepts: typed STRIPS. Negation becomes a
+  complement predicate `not_p`, inequality a static `ne` relation, and each
+  goal with parameters an action `reach_GOAL` adding `(goal_GOAL)` (both profiles: this
+  keeps the goal free of axioms, so optimal planners such as LM-cut accept it;
+  `read_pddl_plan` drops these steps).
+Output is deterministic: sorted declarations, objects in program order.
+See pddl_model.py for the naming and the parameter layout of actions.
+"""
+
+from __future__ import annotations
+
+import re
+
+from ..analysis.structure import Structure
+from ..ir.evaluate import apply_effects, eval_obj
+from ..ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
+from ..planner.task import PlanStep
+from .pddl_model import NONE, NONE_TYPE, AuxVar, Layout, Names, PddlUnsupported, root_var_name, sanitize
+
+PROFILES = ("adl", "strips")
+
+
+class _Builder:
+    """Builds the variables, preconditions and effects of one schema."""
+
+    def __init__(self, program: Program, names: Names, schema: Schema, profile: str, ne_types: set):
+        self.p, self.n, self.schema, self.profile = program, names, schema, profile
+        self.strips = profile == "strips"
+        self.ne_types = ne_types
+        self.vars: list[AuxVar] = []
+        self.memo: dict = {}
+        self.pre: list[str] = []
+        self.eff: list[str] = []
+        self.eff_vars: set[int] = set()
+        self.constants: set[int] = set()
+        self.abpl_type: dict[int, str] = {}
+        for r in schema.roots():
+            if r.kind == "symbol":
+                s = schema.symbols[r.index]
+                t = s.type
+            else:
+                t = schema.params[r.index].type
+            self.memo[(r, ())] = len(self.vars)
+            self.abpl_type[len(self.vars)] = t
+            self.vars.append(AuxVar(root_var_name(schema, r), "root", root=r, type=names.type(t)))
+        self.n_roots = len(self.vars)
+        for r in schema.roots():  # symbols: membership in their owner's group
+            if r.kind == "symbol":
+                s = schema.symbols[r.index]
+                var = self.vars[self.memo[(r, ())]].name
+                if s.owner.root.kind == "world" and not s.owner.path:
+                    self.pre.append(f"(top_{sanitize(s.group)} {var})")
+                else:
+                    self.pre.append(f"(grp_{sanitize(s.group)} {self.obj(s.owner)} {var})")
+        for a, b in schema.distinct:
+            self.pre.append(self.neq(self.vars[self.memo[(a, ())]].name, self.vars[self.memo[(b, ())]].name,
+                                     self._root_type(a), self._root_type(b)))
+
+    def _root_type(self, r: Root) -> str:
+        return self.vars[self.memo[(r, ())]].type
+
+    def neq(self, a: str, b: str, ta: str = "object", tb: str = "object") -> str:
+        if self.strips:
+            self.ne_types.add((ta, tb))
+            return f"(ne {a} {b})"
+        return f"(not (= {a} {b}))"
+
+    # -- object terms
+    def obj_index(self, term: ObjTerm) -> int:
+        if term.root.kind == "world":
+            oid = eval_obj(self.p, term, {})
+            key = ("const", oid)
+            if key not in self.memo:
+                self.memo[key] = len(self.vars)
+                self.abpl_type[len(self.vars)] = self.p.objects[oid].type
+                self.vars.append(AuxVar(self.n.obj(oid), "const", parent=oid))
+                self.constants.add(oid)
+            return self.memo[key]
+        key = (term.root, term.path)
+        if key in self.memo:
+            return self.memo[key]
+        parent = self.obj_index(ObjTerm(term.root, term.path[:-1], "", ""))
+        name = f"{self.vars[parent].name}_{sanitize(term.path[-1])}"
+        ptype = self.abpl_type.get(parent)
+        sub = self.p.type(ptype).subobject(term.path[-1]) if ptype and self.p.has_type(ptype) else None
+        if sub is not None:
+            self.abpl_type[len(self.vars)] = sub.type
+        self.vars.append(AuxVar(name, "sub", parent=parent, member=term.path[-1],
+                                type=self.n.type(sub.type) if sub is not None else "object"))
+        idx = len(self.vars) - 1
+        self.memo[key] = idx
+        self.pre.append(f"(sub_{sanitize(term.path[-1])} {self.vars[parent].name} {name})")
+        return idx
+
+    def obj(self, term: ObjTerm) -> str:
+        return self.vars[self.obj_index(term)].name
+
+    def value_var(self, prop: PropTerm) -> str:
+        """A variable standing for the current value of a reference property."""
+        key = ("val", prop.obj.root, prop.obj.path, prop.prop)
+        if key not in self.memo:
+            parent = self.obj_index(prop.obj)
+            name = f"{self.vars[parent].name}_{sanitize(prop.prop)}"
+            self.vars.append(AuxVar(name, "val", parent=parent, prop=prop.prop))
+            self.memo[key] = len(self.vars) - 1
+            self.pre.append(f"({self.n.pred(prop.prop, False)} {self.vars[parent].name} {name})")
+        return self.vars[self.memo[key]].name
+
+    def value_index(self, prop: PropTerm) -> int:
+        self.value_var(prop)
+        return self.memo[("val", prop.obj.root, prop.obj.path, prop.prop)]
+
+    # -- conditions
+    def bool_lit(self, prop: PropTerm, positive: bool) -> str:
+        pred = self.n.pred(prop.prop, True)
+        o = self.obj(prop.obj)
+        if positive:
+            return f"({pred} {o})"
+        return f"(not_{pred} {o})" if self.strips else f"(not ({pred} {o}))"
+
+    def value_text(self, term) -> str:
+        if isinstance(term, Const):
+            return NONE
+        return self.obj(term)
+
+    def condition(self, cond) -> None:
+        left, right, eq = cond.left, cond.right, cond.op == "=="
+        if not isinstance(left, PropTerm) and isinstance(right, PropTerm):
+            left, right = right, left
+        if isinstance(left, PropTerm) and isinstance(right, PropTerm):
+            if left.type.is_bool:
+                if self.strips:
+                    raise PddlUnsupported(f"comparing two bool properties (`{cond.left.text} {cond.op} "
+                                          f"{cond.right.text}`) needs the adl profile")
+                a, b = self.bool_lit(left, True), self.bool_lit(right, True)
+                na, nb = f"(not {a})", f"(not {b})"
+                self.pre.append(f"(or (and {a} {b}) (and {na} {nb}))" if eq else f"(or (and {a} {nb}) (and {na} {b}))")
+                return
+            va = self.value_var(left)
+            if eq:
+                self.pre.append(f"({self.n.pred(right.prop, False)} {self.obj(right.obj)} {va})")
+            else:
+                self.pre.append(self.neq(va, self.value_var(right)))
+            return
+        if isinstance(left, PropTerm):
+            if left.type.is_bool:
+                self.pre.append(self.bool_lit(left, bool(right.value) == eq))
+                return
+            pred, o, v = self.n.pred(left.prop, False), self.obj(left.obj), self.value_text(right)
+            if eq:
+                self.pre.append(f"({pred} {o} {v})")
+            elif self.strips:
+                self.pre.append(self.neq(self.value_var(left), v))
+            else:
+                self.pre.append(f"(not ({pred} {o} {v}))")
+            return
+        # static: objects and constants
+        if isinstance(left, Const) or isinstance(right, Const):
+            lv = left.value if isinstance(left, Const) else "obj"
+            rv = right.value if isinstance(right, Const) else "obj"
+            if (lv == rv) != eq:
+                self.pre.append("(and (abpl_false))" if not self.strips else "(abpl_false)")
+            return
+        a, b = self.obj(left), self.obj(right)
+        if eq:
+            if self.strips:
+                raise PddlUnsupported("object identity `==` between parameters needs the adl profile")
+            self.pre.append(f"(= {a} {b})")
+        else:
+            self.pre.append(self.neq(a, b))
+
+    # -- effects
+    def effect(self, eff, schema: Schema) -> None:
+        target, value = eff.target, eff.value
+        o = self.obj(target.obj)
+        if target.type.is_bool:
+            pred = self.n.pred(target.prop, True)
+            if isinstance(value, Const):
+                if value.value:
+                    self.eff.append(f"({pred} {o})")
+                    if self.strips:
+                        self.eff.append(f"(not (not_{pred} {o}))")
+                else:
+                    self.eff.append(f"(not ({pred} {o}))")
+                    if self.strips:
+                        self.eff.append(f"(not_{pred} {o})")
+                return
+            if self.strips:
+                raise PddlUnsupported(f"copying a bool (`{target.text} = {value.text}`) needs the adl profile")
+            src = self.bool_lit(value, True)
+            self.eff.append(f"(when {src} ({pred} {o}))")
+            self.eff.append(f"(when (not {src}) (not ({pred} {o})))")
+            return
+        pred = self.n.pred(target.prop, False)
+        if isinstance(value, PropTerm):
+            new = self.value_var(value)
+            self.eff_vars.add(self.value_index(value))
+        else:
+            new = self.value_text(value)
+            if isinstance(value, ObjTerm):
+                self.eff_vars.add(self.obj_index(value))
+        old = self._fixed_old(target, schema)
+        if old is None:
+            old = self.value_var(target)
+            self.eff_vars.add(self.value_index(target))
+        if old == new:
+            return
+        self.eff.append(f"(not ({pred} {o} {old}))")
+        self.eff.append(f"({pred} {o} {new})")
+        self.eff_vars.add(self.obj_index(target.obj))
+
+    def _fixed_old(self, target: PropTerm, schema: Schema) -> str | None:
+        for c in schema.pre:
+            if c.op != "==":
+                continue
+            for a, b in ((c.left, c.right), (c.right, c.left)):
+                if a == target and not isinstance(b, PropTerm):
+                    return self.value_text(b)
+        return None
+
+    def mark_effect_vars(self) -> set[int]:
+        """Variables an effect mentions, and the ones they hang from."""
+        out = set(range(self.n_roots))
+        stack = list(self.eff_vars)
+        while stack:
+            i = stack.pop()
+            if i in out:
+                continue
+            out.add(i)
+            if self.vars[i].parent is not None and self.vars[i].kind in ("sub", "val"):
+                stack.append(self.vars[i].parent)
+        return out
+
+
+def _layout(b: _Builder, existential: bool) -> Layout:
+    header = [i for i, v in enumerate(b.vars) if v.kind != "const"]
+    if existential:
+        keep = b.mark_effect_vars()
+        header = [i for i in header if i in keep]
+    return Layout(b.vars, header)
+
+
+def build_action(program: Program, names: Names, action, profile: str, ne_types: set):
+    b = _Builder(program, names, action, profile, ne_types)
+    for c in action.pre:
+        b.condition(c)
+    for e in action.post:
+        b.effect(e, action)
+    return b, _layout(b, profile == "adl")
+
+
+def layouts(program: Program, profile: str) -> dict[str, Layout]:
+    names = Names(program)
+    return {a.name: build_action(program, names, a, profile, set())[1] for a in program.actions}
+
+
+def _typed(vars_: list[AuxVar], idx: list[int]) -> str:
+    return " ".join(f"{vars_[i].name} - {vars_[i].type}" for i in idx)
+
+
+def _conj(items: list[str]) -> str:
+    items = list(dict.fromkeys(items))
+    if not items:
+        return "(and)"
+    return "(and " + " ".join(items) + ")"
+
+
+def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -> tuple[str, str]:
+    """The PDDL domain and problem of a program (raises PddlUnsupported if the profile cannot express it)."""
+    if profile not in PROFILES:
+        raise ValueError(f"unknown PDDL profile {profile!r} (expected one of {', '.join(PROFILES)})")
+    names = Names(program)
+    strips = profile == "strips"
+    domain_name = sanitize(name or (program.files[0].rsplit("/", 1)[-1].rsplit(".", 1)[0] if program.files else "abpl"))
+    ne_types: set = set()
+    constants: set[int] = set()
+    action_texts = []
+    for a in program.actions:
+        b, lay = build_action(program, names, a, profile, ne_types)
+        constants |= b.constants
+        hidden = [i for i, v in enumerate(b.vars) if v.kind != "const" and i not in lay.header]
+        pre = _conj(b.pre)
+        if hidden:
+            pre = f"(exists ({_typed(b.vars, hidden)}) {pre})"
+        action_texts.append(
+            f"  (:action {names.action(a.name)}\n"
+            f"    :parameters ({_typed(b.vars, lay.header)})\n"
+            f"    :precondition {pre}\n"
+            f"    :effect {_conj(b.eff)})")
+    goal_parts, goal_preds = [], []
+    for g in program.goals:
+        b = _Builder(program, names, g, profile, ne_types)
+        for c in g.pre:
+            b.condition(c)
+        constants |= b.constants
+        vars_idx = [i for i, v in enumerate(b.vars) if v.kind != "const"]
+        body = _conj(b.pre)
+        if vars_idx:
+            pred = f"goal_{sanitize(g.name)}"
+            goal_preds.append(f"({pred})")
+            action_texts.append(
+                f"  (:action reach_{sanitize(g.name)}\n"
+                f"    :parameters ({_typed(b.vars, vars_idx)})\n"
+                f"    :precondition {body}\n"
+                f"    :effect (and ({pred})))")
+            goal_parts.append(f"({pred})")
+        else:
+            goal_parts.append(body)
+    # predicates
+    preds = set()
+    for v in program.variables:
+        if v.type.is_bool:
+            preds.add(f"({names.pred(v.prop, True)} ?o - object)")
+            if strips:
+                preds.add(f"(not_{names.pred(v.prop, True)} ?o - object)")
+        else:
+            preds.add(f"({names.pred(v.prop, False)} ?o - object ?v - object)")
+    subs, grps = set(), set()
+    for o in program.objects[1:]:
+        for m in o.members:
+            (grps if m.is_group else subs).add(sanitize(m.name))
+    preds |= {f"(sub_{s} ?p - object ?c - object)" for s in subs}
+    preds |= {f"(top_{sanitize(m.name)} ?m - object)" for m in program.objects[0].members if m.is_group}
+    preds |= {f"(grp_{s} ?p - object ?m - object)" for s in grps}
+    if ne_types:
+        preds.add("(ne ?a - object ?b - object)")
+    preds |= {p[:-1].strip() + ")" for p in goal_preds}
+    if any("abpl_false" in t for t in action_texts):
+        preds.add("(abpl_false)")
+    # types
+    type_lines = []
+    for t in program.types:
+        if t.name == "Object" or t.name.startswith("<"):
+            continue
+        base = names.type(t.base) if t.base else "object"
+        type_lines.append(f"{names.type(t.name)} - {base}")
+    type_lines.append(f"{NONE_TYPE} - object")
+    const_lines = [f"{NONE} - {NONE_TYPE}"] + [f"{names.obj(o)} - {names.type(program.objects[o].type)}"
+                                               for o in sorted(constants)]
+    reqs = "(:requirements :strips :typing)" if strips else \
+        "(:requirements :strips :typing :negative-preconditions :equality :existential-preconditions" + \
+        (" :conditional-effects" if any("(when " in t for t in action_texts) else "") + ")"
+    domain = (
+        f"(define (domain {domain_name})\n"
+        f"  {reqs}\n"
+        f"  (:types\n    " + "\n    ".join(sorted(type_lines)) + ")\n"
+        f"  (:constants\n    " + "\n    ".join(const_lines) + ")\n"
+        f"  (:predicates\n    " + "\n    ".join(sorted(preds)) + ")\n"
+        + "\n".join(sorted(action_texts)) + "\n)\n")
+    # problem
+    objects = [f"{names.obj(o.id)} - {names.type(o.type)}" for o in program.objects[1:] if o.id not in constants]
+    init = []
+    for o in program.objects:
+        for m in o.members:
+            pred = ("grp_" if m.is_group else "sub_") + sanitize(m.name)
+            if o.id == 0:
+                if m.is_group:
+                    init.extend(f"(top_{sanitize(m.name)} {names.obj(c)})" for c in m.objects)
+                continue
+            for c in m.objects:
+                init.append(f"({pred} {names.obj(o.id)} {names.obj(c)})")
+    for v in program.variables:
+        if v.type.is_bool:
+            pred = names.pred(v.prop, True)
+            if v.initial:
+                init.append(f"({pred} {names.obj(v.object)})")
+            elif strips:
+                init.append(f"(not_{pred} {names.obj(v.object)})")
+        else:
+            init.append(f"({names.pred(v.prop, False)} {names.obj(v.object)} {names.obj(v.initial)})")
+    if ne_types:
+        init.extend(_ne_facts(program, names, ne_types))
+    problem = (
+        f"(define (problem {domain_name}-problem)\n"
+        f"  (:domain {domain_name})\n"
+        f"  (:objects\n    " + "\n    ".join(objects) + ")\n"
+        f"  (:init\n    " + "\n    ".join(init) + ")\n"
+        f"  (:goal {_conj(goal_parts)})\n)\n")
+    return domain, problem
+
+
+def _ne_facts(program: Program, names: Names, ne_types: set) -> list[str]:
+    def members(t: str) -> list:
+        if t == "object":
+            return [None] + [o.id for o in program.objects[1:]]
+        return [o.id for o in program.objects[1:] if names.type(o.type) == t or
+                any(names.type(a) == t for a in program.type(o.type).ancestors)]
+    pairs = set()
+    for ta, tb in sorted(ne_types):
+        for a in members(ta):
+            for b in members(tb):
+                if a != b:
+                    pairs.add((names.obj(a), names.obj(b)))
+    return [f"(ne {a} {b})" for a, b in sorted(pairs)]
+
+
+# ------------------------------------------------------------------ plans
+def write_pddl_plan(program: Program, plan, profile: str = "adl") -> str:
+    """A native plan as a PDDL plan (one `(action args)` per line), for external validators."""
+    names = Names(program)
+    structure = Structure.of(program)
+    lays = layouts(program, profile)
+    state = program.initial_state()
+    lines = []
+    for step in plan:
+        action = program.action(step.action)
+        b = step.as_dict()
+        args = lays[action.name].values(program, structure, b, state, names)
+        lines.append(f"({names.action(action.name)}{''.join(' ' + a for a in args)})")
+        state = apply_effects(program, action, b, state)
+    lines.extend(_goal_steps(program, names, state, profile))
+    return "\n".join(lines) + ("\n" if lines else "")
+
+
+def _goal_steps(program: Program, names: Names, state: tuple, profile: str) -> list[str]:
+    from ..planner.bind import Binder, StateView
+    from ..planner.ground import compile_action
+
+    binder = Binder(program, Structure.of(program))
+    out = []
+    for g in program.goals:
+        if not g.roots():
+            continue
+        ca = compile_action(program, g)
+        b = next(binder.bindings(ca.cs, StateView(program, state)), None)
+        if b is None:
+            continue
+        bb = _Builder(program, names, g, profile, set())
+        for c in g.pre:
+            bb.condition(c)
+        lay = Layout(bb.vars, [i for i, v in enumerate(bb.vars) if v.kind != "const"])
+        args = lay.values(program, Structure.of(program), dict(zip(ca.cs.roots, b)), state, names)
+        out.append(f"(reach_{sanitize(g.name)}{''.join(' ' + a for a in args)})")
+    return out
+
+
+class PlanFileError(Exception):
+    """An external plan that does not fit the program."""
+
+
+def read_pddl_plan(program: Program, text: str, profile: str = "adl") -> tuple[PlanStep, ...]:
+    """Map a PDDL plan (FD / pyperplan / VAL format; `;` comments) back to ABPL steps."""
+    names = Names(program)
+    lays = layouts(program, profile)
+    steps = []
+    for lineno, raw in enumerate(text.splitlines(), 1):
+        line = raw.split(";", 1)[0].strip()
+        if not line:
+            continue
+        m = re.fullmatch(r"(?:\d+(?:\.\d+)?\s*:\s*)?\(\s*([^()]*?)\s*\)(?:\s*\[[^\]]*\])?", line)
+        if not m:
+            raise PlanFileError(f"line {lineno}: expected `(action arg …)`, found `{raw.strip()}`")
+        words = m.group(1).lower().split()
+        if not words:
+            raise PlanFileError(f"line {lineno}: empty step")
+        if words[0].startswith("reach_") and words[0] not in names.action_by_name:
+            continue
+        aname = names.action_by_name.get(words[0])
+        if aname is None:
+            raise PlanFileError(f"line {lineno}: unknown action `{words[0]}`")
+        lay = lays[aname]
+        if len(words) - 1 != len(lay.header):
+            raise PlanFileError(f"line {lineno}: `{words[0]}` takes {len(lay.header)} arguments, found {len(words) - 1}")
+        binding = []
+        for i, arg in zip(lay.header, words[1:]):
+            v = lay.vars[i]
+            if v.kind != "root":
+                continue
+            oid = names.by_name.get(arg)
+            if oid is None:
+                raise PlanFileError(f"line {lineno}: unknown object `{arg}`")
+            binding.append((v.root, oid))
+        action = program.action(aname)
+        order = {r: k for k, r in enumerate(action.roots())}
+        steps.append(PlanStep(aname, tuple(sorted(binding, key=lambda rb: order[rb[0]]))))
+    return tuple(steps)

@@ -1,0 +1,93 @@
+"""Running external planners on the emitted PDDL: Fast Downward (pip up-fast-downward) and pyperplan.
+
+Each run goes to a fresh temporary directory, with a wall-clock timeout; the
+result carries the plan text (or None), the time and why it stopped.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+FD_ALIASES = {"lama-first": ["--alias", "lama-first"], "seq-opt-lmcut": ["--alias", "seq-opt-lmcut"]}
+
+
+@dataclass(frozen=True)
+class ExternalResult:
+    planner: str
+    status: str  # "solved" | "unsolvable" | "timeout" | "error"
+    plan_text: str | None
+    time_s: float
+    message: str = ""
+
+
+def fast_downward_script() -> Path | None:
+    """The driver script shipped inside the up-fast-downward wheel."""
+    try:
+        import up_fast_downward
+    except ImportError:
+        return None
+    path = Path(up_fast_downward.__file__).parent / "downward" / "fast-downward.py"
+    return path if path.exists() else None
+
+
+def _run(cmd: list[str], cwd: str, timeout: float | None) -> tuple[int | None, str, float]:
+    t0 = time.perf_counter()
+    try:
+        proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+        return proc.returncode, proc.stdout + proc.stderr, time.perf_counter() - t0
+    except subprocess.TimeoutExpired as e:
+        out = (e.stdout or b"")
+        return None, out.decode() if isinstance(out, bytes) else str(out), time.perf_counter() - t0
+
+
+def run_fast_downward(domain: str, problem: str, alias: str = "lama-first",
+                      timeout: float | None = 60.0, memory_mb: int | None = None) -> ExternalResult:
+    script = fast_downward_script()
+    name = f"fd:{alias}"
+    if script is None:
+        return ExternalResult(name, "error", None, 0.0, "up-fast-downward is not installed")
+    with tempfile.TemporaryDirectory(prefix="abpl-fd-") as tmp:
+        Path(tmp, "domain.pddl").write_text(domain)
+        Path(tmp, "problem.pddl").write_text(problem)
+        cmd = [sys.executable, str(script), "--plan-file", "plan"]
+        if memory_mb:
+            cmd += ["--overall-memory-limit", f"{memory_mb}M"]
+        cmd += FD_ALIASES[alias] + ["domain.pddl", "problem.pddl"]
+        rc, out, dt = _run(cmd, tmp, timeout)
+        if rc is None:
+            return ExternalResult(name, "timeout", None, dt, f"no plan within {timeout:g} s")
+        plan = Path(tmp, "plan")
+        if rc == 0 and plan.exists():
+            return ExternalResult(name, "solved", plan.read_text(), dt)
+        if rc in (11, 12):
+            return ExternalResult(name, "unsolvable", None, dt, "Fast Downward proved the task unsolvable")
+        return ExternalResult(name, "error", None, dt, f"exit code {rc}: {out.strip().splitlines()[-1] if out.strip() else ''}")
+
+
+def run_pyperplan(domain: str, problem: str, search: str = "gbf", heuristic: str = "hff",
+                  timeout: float | None = 60.0) -> ExternalResult:
+    name = f"pyperplan:{search}-{heuristic}"
+    with tempfile.TemporaryDirectory(prefix="abpl-pyperplan-") as tmp:
+        d, p = Path(tmp, "domain.pddl"), Path(tmp, "problem.pddl")
+        d.write_text(domain)
+        p.write_text(problem)
+        cmd = [sys.executable, "-m", "pyperplan", "-s", search, "-H", heuristic, str(d), str(p)]
+        rc, out, dt = _run(cmd, tmp, timeout)
+        if rc is None:
+            return ExternalResult(name, "timeout", None, dt, f"no plan within {timeout:g} s")
+        soln = Path(str(p) + ".soln")
+        if rc == 0 and soln.exists():
+            return ExternalResult(name, "solved", soln.read_text(), dt)
+        if rc == 0:
+            return ExternalResult(name, "unsolvable", None, dt, "pyperplan found no plan")
+        return ExternalResult(name, "error", None, dt, f"exit code {rc}: {out.strip().splitlines()[-1] if out.strip() else ''}")
+
+
+def planner_env_ok() -> bool:
+    return fast_downward_script() is not None and os.access(sys.executable, os.X_OK)
