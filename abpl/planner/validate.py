@@ -132,3 +132,47 @@ def _diagnose(program, binder, ca, action, partial, choice, state):
     if partial and all(r in partial for r in ca.cs.roots):
         return best_bad, "precondition false"
     return best_bad, "no choice of the open members makes every precondition true"
+
+
+# ------------------------------------------------------------- reporting
+def execution_diagnostics(program: Program, ex: Execution) -> tuple:
+    """The outcome as diagnostics (E0701 a step fails, E0702 the goals are not reached)."""
+    from ..analysis.symmetry import _fallback_span
+    from ..diagnostics import codes
+    from ..diagnostics.diagnostic import error
+
+    if ex.failure is not None:
+        f = ex.failure
+        span = f.span or _fallback_span(program)
+        notes = tuple(f"precondition `{c}` is false" for c in f.false_conditions)
+        return (error(codes.RECIPE_STEP_FAILS, f"step {f.index + 1} `{f.text}` cannot be executed: {f.reason}",
+                      span, f.false_conditions[0] + " is false" if f.false_conditions else f.reason,
+                      notes=notes + (f"the {f.index} step{'s' if f.index != 1 else ''} before it executed",)),)
+    if not ex.goals_hold:
+        span = program.steps[-1].span if program.steps and program.steps[-1].span else _fallback_span(program)
+        return (error(codes.RECIPE_GOAL_UNMET, "the recipe executes but does not reach the goal", span,
+                      "after the last step", notes=tuple(f"goal `{g}` does not hold" for g in ex.unmet_goals)),)
+    return ()
+
+
+@dataclass(frozen=True)
+class RecipeReport:
+    program: Program
+    execution: Execution
+
+    @property
+    def ok(self) -> bool:
+        return self.execution.ok
+
+    def render(self, sources, color: bool = False) -> str:
+        from ..diagnostics.render_text import render_all
+
+        diags = execution_diagnostics(self.program, self.execution)
+        if not diags:
+            return f"ok: all {self.execution.steps_applied} steps execute and every goal holds"
+        return render_all(diags, sources, color=color)
+
+
+def validate_steps(program: Program) -> RecipeReport:
+    """Execute Program.steps from the initial state (for `abplc check --execute`)."""
+    return RecipeReport(program, execute_recipe(program))

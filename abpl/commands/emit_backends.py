@@ -1,0 +1,98 @@
+"""The backends behind `abplc FILE… --emit pddl|recipe` and `abplc FILE… --plan-file P`.
+
+`EMITTERS[name](program, args) -> exit code`. pddl writes domain.pddl and
+problem.pddl into the directory args.output (default ./pddl); recipe plans
+with the native planner and writes the recipe to args.output (or stdout).
+`plan_file` reads an external planner's PDDL plan, executes it against the
+program and prints it as an ABPL recipe.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from .common import EXIT_OK, EXIT_USER_ERROR
+
+
+def _err(message: str) -> int:
+    print(f"error: {message}", file=sys.stderr)
+    return EXIT_USER_ERROR
+
+
+def _write(text: str, output: str | None) -> int:
+    if output in (None, "-"):
+        sys.stdout.write(text)
+        return EXIT_OK
+    try:
+        with open(output, "w", encoding="utf-8") as handle:
+            handle.write(text)
+    except OSError as exc:
+        return _err(f"cannot write {output}: {exc.strerror}")
+    return EXIT_OK
+
+
+def emit_pddl_files(program, args) -> int:
+    from ..backends.pddl import PddlUnsupported, emit_pddl
+
+    profile = getattr(args, "pddl_profile", "adl") or "adl"
+    try:
+        domain, problem = emit_pddl(program, profile)
+    except PddlUnsupported as exc:
+        return _err(f"the {profile} PDDL profile cannot express this program: {exc}")
+    out = getattr(args, "output", None) or "pddl"
+    try:
+        os.makedirs(out, exist_ok=True)
+        for name, text in (("domain.pddl", domain), ("problem.pddl", problem)):
+            with open(os.path.join(out, name), "w", encoding="utf-8") as handle:
+                handle.write(text)
+    except OSError as exc:
+        return _err(f"cannot write PDDL into {out}: {exc.strerror or exc}")
+    print(f"wrote {os.path.join(out, 'domain.pddl')} and {os.path.join(out, 'problem.pddl')}", file=sys.stderr)
+    return EXIT_OK
+
+
+def emit_recipe_file(program, args) -> int:
+    from ..backends.recipe import emit_recipe
+    from ..planner.partial_order import deorder
+    from ..planner.planner import plan
+    from ..planner.search import SearchConfig
+
+    if not program.goals:
+        return _err("the program declares no goal, so there is no plan to print as a recipe")
+    cfg = SearchConfig(optimal=bool(getattr(args, "optimal", False)), time_limit=getattr(args, "time_limit", None),
+                       memory_limit_mb=getattr(args, "memory_limit", None))
+    res = plan(program, cfg)
+    if not res.solved:
+        return _err(f"no plan: {res.message}")
+    return _write(emit_recipe(program, res.plan, deorder(program, res.plan)), getattr(args, "output", None))
+
+
+def plan_file(program, path: str, args) -> int:
+    from ..backends.pddl import PlanFileError, read_pddl_plan
+    from ..backends.recipe import emit_recipe
+    from ..planner.partial_order import deorder
+    from ..planner.validate import execute_plan
+
+    try:
+        with open(path, encoding="utf-8") as handle:
+            text = handle.read()
+    except OSError as exc:
+        return _err(f"cannot read the plan file {path}: {exc.strerror}")
+    profile = getattr(args, "pddl_profile", "adl") or "adl"
+    try:
+        steps = read_pddl_plan(program, text, profile)
+    except PlanFileError as exc:
+        return _err(f"[E0704] {path}: {exc}")
+    ex = execute_plan(program, steps)
+    if ex.failure is not None:
+        f = ex.failure
+        false = "; ".join(f.false_conditions) or f.reason
+        return _err(f"[E0704] {path}: step {f.index + 1} `{f.text}` cannot be executed: {false} is false")
+    if not ex.goals_hold:
+        return _err(f"[E0704] {path}: the plan executes but goal{'s' if len(ex.unmet_goals) > 1 else ''} "
+                    f"{', '.join(ex.unmet_goals)} do{'es' if len(ex.unmet_goals) == 1 else ''} not hold")
+    return _write(emit_recipe(program, steps, deorder(program, steps)), getattr(args, "output", None))
+
+
+EMITTERS = {"pddl": emit_pddl_files, "recipe": emit_recipe_file}
