@@ -79,9 +79,10 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
     @_safe(None)
     def did_open(ls: AbplServer, params: lsp.DidOpenTextDocumentParams):
         item = params.text_document
+        dependents = ls.docs.dependents(item.uri)
         ls.docs.open(item.uri, item.version, item.text)
         ls.publish(item.uri)
-        for other in ls.docs.dependents(item.uri):
+        for other in dependents:
             ls.debounce.schedule(other, _publisher(ls, other))
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
@@ -93,13 +94,23 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
         for target in [uri, *dependents]:
             ls.debounce.schedule(target, _publisher(ls, target))
 
+    @server.feature(lsp.WORKSPACE_DID_CHANGE_WATCHED_FILES)
+    @_safe(None)
+    def did_change_files(ls: AbplServer, params: lsp.DidChangeWatchedFilesParams):
+        ls.docs.invalidate()  # a file on disk that some program reads may have changed
+        for uri in sorted(ls.docs.files):
+            ls.debounce.schedule(uri, _publisher(ls, uri))
+
     @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
     @_safe(None)
     def did_close(ls: AbplServer, params: lsp.DidCloseTextDocumentParams):
         uri = params.text_document.uri
+        dependents = ls.docs.dependents(uri)
         ls.debounce.cancel(uri)
         ls.docs.close(uri)
         ls.publish_diagnostics(uri, [])
+        for other in dependents:  # they read the file from disk again
+            ls.debounce.schedule(other, _publisher(ls, other))
 
     # -------------------------------------------------------------- features
     @server.feature(lsp.TEXT_DOCUMENT_HOVER)

@@ -46,7 +46,7 @@ class Workspace:
     # ------------------------------------------------------------ texts
     def open(self, uri: str, version: int, text: str) -> None:
         self.files[uri] = OpenFile(uri, path_of(uri), version, text)
-        self.snapshots.pop(uri, None)
+        self.invalidate(self.files[uri].path)
 
     def change(self, uri: str, version: int, changes: Iterable) -> None:
         f = self.files.get(uri)
@@ -56,11 +56,19 @@ class Workspace:
         for change in changes:
             text = apply_change(text, change)
         f.text, f.version = text, version
-        self.snapshots.pop(uri, None)
+        self.invalidate(f.path)
 
     def close(self, uri: str) -> None:
-        self.files.pop(uri, None)
+        f = self.files.pop(uri, None)
         self.snapshots.pop(uri, None)
+        if f is not None:
+            self.invalidate(f.path)
+
+    def invalidate(self, path: str | None = None) -> None:
+        """Forget the snapshots that read `path` (all of them if None): they are compiled again when asked for."""
+        for uri, doc in list(self.snapshots.items()):
+            if path is None or doc.path == path or path in doc.result.sources or path in doc.companions:
+                del self.snapshots[uri]
 
     def version(self, uri: str) -> int | None:
         f = self.files.get(uri)
@@ -86,11 +94,13 @@ class Workspace:
         return [d for d in (self.snapshot(u) for u in sorted(self.files)) if d is not None]
 
     def dependents(self, uri: str) -> list[str]:
-        """Other open documents whose program includes this one (to re-check them after it changes)."""
+        """Other open documents whose program includes this one (to re-check them after it changes).
+
+        Call before changing `uri`: it reads the programs of the current snapshots."""
         path = self.files[uri].path if uri in self.files else path_of(uri)
         out = []
         for other, doc in sorted(self.snapshots.items()):
-            if other != uri and path in doc.result.sources:
+            if other != uri and (path in doc.result.sources or path in doc.companions):
                 out.append(other)
         return out
 

@@ -64,6 +64,19 @@ class Session:
 
         return await asyncio.wait_for(wait(), TIMEOUT)
 
+    async def next_diagnostics(self, uri: str, after: int) -> list[lsp.Diagnostic]:
+        """The first diagnostics published for `uri` after the first `after` publications (of any file)."""
+
+        async def wait():
+            while True:
+                for p in self.published[after:]:
+                    if p.uri == uri:
+                        return p.diagnostics
+                self.arrived.clear()
+                await self.arrived.wait()
+
+        return await asyncio.wait_for(wait(), TIMEOUT)
+
     async def open(self, name: str, text: str | None = None) -> list[lsp.Diagnostic]:
         uri = self.uri(name)
         if text is None:

@@ -82,3 +82,18 @@ async def test_utf16_columns(session):
     assert d.range.start.line == 2
     assert d.range.start.character == len("object a(A) { y")
     assert d.range.end.character == len("object a(A) { y") + 2
+
+
+async def test_editing_a_blueprint_rechecks_the_open_recipe(session):
+    await session.open("blueprint.abpl")
+    assert await session.open("recipe.abpl") == []
+    mark = len(session.published)
+    text = session.texts[session.uri("blueprint.abpl")].replace("action pick_up_leg(", "action pick_leg(")
+    assert await session.replace_all("blueprint.abpl", text) == []
+    diags = await session.next_diagnostics(session.uri("recipe.abpl"), mark)
+    assert {d.code for d in diags} == {"E0106"} and len(diags) == 4
+    assert all("unknown action `pick_up_leg`" in d.message for d in diags)
+    # and a request on the recipe sees the new blueprint too
+    hover = await session.client.text_document_hover_async(lsp.HoverParams(
+        text_document=session.doc("recipe.abpl"), position=session.position("recipe.abpl", "flip_table")))
+    assert "flip_table(robot(Robot) [2]" in hover.contents.value
