@@ -77,6 +77,11 @@ class SourceFile:
         return Span(self.path, start, end, line, col, end_line, end_col)
 
 
+def cover(first: Span, last: Span) -> Span:
+    """From the start of `first` to the end of `last` (e.g. a statement without its `;`)."""
+    return Span(first.file, first.start, last.end, first.line, first.col, last.end_line, last.end_col)
+
+
 def point(span: Span) -> Span:
     """A zero-width span at the start of `span`."""
     return Span(span.file, span.start, span.start, span.line, span.col, span.line, span.col)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ..diagnostics import codes
 from ..diagnostics.diagnostic import DiagnosticSink, Label
+from ..diagnostics.span import cover
 from ..diagnostics.suggest import did_you_mean
 from ..ir.model import BOOL, OBJECT, Action, Condition, Const, Effect, Goal, ObjTerm, Param, PropTerm
 from ..syntax import ast
@@ -69,17 +70,17 @@ def _check_comparison(table: TypeTable, cond: ast.Condition, left, right, sink: 
     rk, rt = term_type(right)
     kinds = {lk, rk}
     if "bool" in kinds and kinds != {"bool"}:
-        sink.error(codes.TYPE_MISMATCH, f"mismatched types: {describe(left)} compared with {describe(right)}", cond.span,
+        sink.error(codes.TYPE_MISMATCH, f"mismatched types: {describe(left)} compared with {describe(right)}", cover(cond.left.span, cond.right.span),
                    "a bool can only be compared with `True`, `False` or another bool",
                    secondary=[Label(cond.left.span, describe(left)), Label(cond.right.span, describe(right))])
         return False
     if kinds == {"object", "none"}:
         obj = cond.left if lk == "object" else cond.right
-        sink.error(codes.COMPARE_INCOMPATIBLE, f"`{obj.text()}` is an object, never `None`", cond.span,
+        sink.error(codes.COMPARE_INCOMPATIBLE, f"`{obj.text()}` is an object, never `None`", cover(cond.left.span, cond.right.span),
                    "this comparison never changes", help="compare a property with `None`, e.g. `robot.arm.holding == None`")
         return False
     if lt is not None and rt is not None and not table.related(lt, rt):
-        sink.error(codes.COMPARE_INCOMPATIBLE, f"{describe(left)} can never equal {describe(right)}", cond.span,
+        sink.error(codes.COMPARE_INCOMPATIBLE, f"{describe(left)} can never equal {describe(right)}", cover(cond.left.span, cond.right.span),
                    f"`{lt}` and `{rt}` are unrelated types",
                    secondary=[Label(cond.left.span, describe(left)), Label(cond.right.span, describe(right))])
         return False
@@ -88,6 +89,7 @@ def _check_comparison(table: TypeTable, cond: ast.Condition, left, right, sink: 
 
 def _conditions(table: TypeTable, scope: SchemaScope, conds, sink: DiagnosticSink) -> list[Condition]:
     out: list[Condition] = []
+    shown: dict[int, object] = {}  # id(IR condition) → span shown in diagnostics (without the `;`)
     for cond in conds:
         left = scope.value(cond.left)
         right = scope.value(cond.right)
@@ -95,17 +97,18 @@ def _conditions(table: TypeTable, scope: SchemaScope, conds, sink: DiagnosticSin
             continue
         if _check_comparison(table, cond, left, right, sink):
             out.append(Condition(left, cond.op, right, cond.span))
+            shown[id(out[-1])] = cover(cond.left.span, cond.right.span)
     # `x == a; x == b;` with different constants can never hold
     fixed: dict[str, tuple] = {}
     for c in out:
         if c.op == "==" and isinstance(c.left, PropTerm) and isinstance(c.right, Const):
             key = c.left.text
             if key in fixed and fixed[key][0] != c.right.value:
-                sink.error(codes.CONTRADICTORY_PRE, f"`{key}` is required to be both `{fixed[key][0]}` and `{c.right.value}`",
-                           c.span, "contradicts", secondary=[Label(fixed[key][1], "first required here")],
+                sink.error(codes.CONTRADICTORY_PRE, f"`{key}` is required to be both `{_const(fixed[key][0])}` and `{_const(c.right.value)}`",
+                           shown[id(c)], "contradicts this", secondary=[Label(fixed[key][1], "first required here")],
                            help="the action can never be applied")
             else:
-                fixed.setdefault(key, (c.right.value, c.span))
+                fixed.setdefault(key, (c.right.value, shown[id(c)]))
     return out
 
 
@@ -150,12 +153,17 @@ def _effects(table: TypeTable, scope: SchemaScope, assigns, sink: DiagnosticSink
         if key in seen:
             if seen[key][0] != vtext:
                 sink.error(codes.CONFLICTING_ASSIGNMENT, f"`{key}` is assigned two different values in one `post`",
-                           assign.span, "second assignment", secondary=[Label(seen[key][1].span, "first assignment")],
+                           cover(assign.target.span, assign.value.span), "second assignment",
+                           secondary=[Label(cover(seen[key][1].target.span, seen[key][1].value.span), "first assignment")],
                            notes=["all assignments of a `post` happen at once, against the state before the action"])
             continue
         seen[key] = (vtext, assign)
         out.append(Effect(target, value, assign.span))
     return out
+
+
+def _const(value) -> str:
+    return "None" if value is None else str(value)
 
 
 def check_action(table: TypeTable, module: ast.Module, decl: ast.ActionDecl, sink: DiagnosticSink, index: IndexBuilder,

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 from ..diagnostics import codes
 from ..diagnostics.diagnostic import DiagnosticSink, Label
-from ..diagnostics.span import Span
+from ..diagnostics.span import Span, cover
 from ..diagnostics.suggest import did_you_mean
 from ..ir.model import Member, ObjectInfo, StateVar, TypeInfo
 from ..syntax import ast
@@ -286,8 +286,11 @@ class _Resolver:
                 continue
             key = (target, prop_name)
             if key in seen and seen[key][0] != value:
+                first = seen[key][1]
                 self.error(codes.CONFLICTING_INITIAL, f"`{assign.target.text()}` is given two different initial values",
-                           assign.span, "second value here", secondary=[Label(seen[key][1].span, "first value here")])
+                           cover(assign.target.span, assign.value.span), "second value here",
+                           secondary=[Label(cover(first.target.span, first.value.span), "first value here")],
+                           help="one body may set a property once; an inner body overrides an outer one")
                 continue
             seen[key] = (value, assign)
             values[key] = value

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ..diagnostics import codes
 from ..diagnostics.diagnostic import DiagnosticSink, Label
+from ..diagnostics.span import cover
 from ..diagnostics.suggest import did_you_mean
 from ..ir.evaluate import eval_obj
 from ..ir.model import Action, ObjectInfo, Param, Program, Root, Step
@@ -125,7 +126,8 @@ def check_steps(program: Program, table: TypeTable, steps: list[tuple[ast.Module
             expected = ", ".join(f"{p.name}({p.type})" + (f" [{p.size}]" if p.size else "") for p in action.params)
             sink.error(codes.STEP_ARITY,
                        f"action `{action.name}` takes {len(action.params)} argument{'s' if len(action.params) != 1 else ''}, but {len(step.args)} {'were' if len(step.args) != 1 else 'was'} given",
-                       step.span, f"expected `{action.name}({expected})`", secondary=[Label(action.span, "action declared here")] if action.span else [])
+                       cover(step.action.span, step.span), f"expected `{action.name}({expected})`",
+                       secondary=[Label(action_decls[action.name].span, "action declared here")] if action.name in action_decls else [])
             continue
         binding: dict[Root, int] = {}
         choices: list[tuple[int, tuple[int, ...]]] = []
@@ -176,8 +178,10 @@ def _arg(resolver, objects, is_subtype, action: Action, i: int, param: Param, ar
             if found is None or not type_ok(found[1], item):
                 return False
             if found[1] in ids:
+                first = arg.items[ids.index(found[1])]
                 sink.error(codes.STEP_DISTINCT, f"`{item.text()}` is given twice to group parameter `{param.name}`", item.span,
-                           "already in the list", notes=["the members of a group parameter are distinct objects"])
+                           "given again here", secondary=[Label(first.span, "first given here")],
+                           notes=["the members of a group parameter are distinct objects"])
                 return False
             ids.append(found[1])
         for k, obj in enumerate(ids):

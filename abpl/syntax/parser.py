@@ -316,7 +316,7 @@ def _finish(ip, tokens, source: SourceFile, diagnostics: list[Diagnostic], repor
         except UnexpectedToken:
             expected = set(ip.accepts())
         if not reported:
-            names = ", ".join(sorted(describe_terminal(e) for e in expected if e != "$END"))
+            names = _one_of(sorted({describe_terminal(e) for e in expected if e != "$END"}))
             diagnostics.append(
                 error(
                     codes.SYNTAX_UNEXPECTED_EOF,
@@ -369,13 +369,16 @@ def _describe_found(tok: Token) -> str:
     return f"`{tok}`"
 
 
+def _one_of(names: list[str]) -> str:
+    """`a`, `b` or `c` (at most six, then …)."""
+    if len(names) > 6:
+        return ", ".join(names[:6]) + ", …"
+    return " or ".join(names) if len(names) <= 2 else ", ".join(names[:-1]) + " or " + names[-1]
+
+
 def _unexpected(source: SourceFile, tok: Token, expected: set[str], previous: Token | None) -> Diagnostic:
     span = _token_span(source, tok)
-    names = sorted({describe_terminal(e) for e in expected if e != "BAD_CHAR"})
-    if len(names) > 6:
-        shown = ", ".join(names[:6]) + ", …"
-    else:
-        shown = " or ".join(names) if len(names) <= 2 else ", ".join(names[:-1]) + " or " + names[-1]
+    shown = _one_of(sorted({describe_terminal(e) for e in expected if e != "BAD_CHAR"}))
     if tok.type == "BAD_CHAR":
         if str(tok) == "/" and source.text.startswith("/*", tok.start_pos):
             return error(
