@@ -313,7 +313,7 @@ def build_spec(bodies, mesh_dir_name="meshes") -> tuple[dict, dict, dict]:
     for g in groups:
         firsts = {s["label"].split("-")[0] for s in g[0].sites}
         cand = _identifier(next(iter(firsts))) if len(firsts) == 1 else _identifier(g[0].name)
-        if cand in ("parts", "attach_parts", "hole_diameters", "attach_diameters", "base") or not cand:
+        if cand in ("parts", "attach_parts", "hole_diameters", "attach_diameters", "base_part", "scoring") or not cand:
             cand = "part_" + cand
         name, k = cand, 2
         while name in used:

@@ -19,7 +19,7 @@ from ..geometry.meshes import (GeometryError, PartGeometry, Shape, box_geometry,
 from ..geometry.transforms import make_pose, quat_wxyz_to_matrix
 from .errors import SpecError
 
-TOP_KEYS = {"parts", "attach_parts", "hole_diameters", "attach_diameters", "base", "scoring"}
+TOP_KEYS = {"parts", "attach_parts", "hole_diameters", "attach_diameters", "base_part", "scoring"}
 PART_KEYS = {"file", "box", "shapes", "center", "holes", "scale", "collides"}
 HOLE_KEYS = {"diameter", "position", "direction", "pass_through", "name", "kind",
              "mates_with", "angles", "x_axis", "optional"}
@@ -155,7 +155,7 @@ def parse_kit(data, base_dir: Path, path_name: str = "<spec>") -> Kit:
         else:
             counts[str(name)] = n
     for key in data:
-        if key not in TOP_KEYS and key not in counts:
+        if key not in counts and key not in TOP_KEYS:
             c.add(f"field {key!r}", "unknown top-level field; expected one of "
                   f"{', '.join(sorted(TOP_KEYS))} or a part named in 'parts'" + _suggest(key, TOP_KEYS | set(counts)))
 
@@ -186,9 +186,9 @@ def parse_kit(data, base_dir: Path, path_name: str = "<spec>") -> Kit:
         hole_diameters = []
     hole_diameters = tuple(float(x) for x in hole_diameters)
 
-    base = data.get("base")
+    base = data.get("base_part")
     if base is not None and str(base) not in counts:
-        c.add("field 'base'", f"expected the name of a part, got {base!r}" + _suggest(base, counts))
+        c.add("field 'base_part'", f"expected the name of a part, got {base!r}" + _suggest(base, counts))
         base = None
 
     scoring = _parse_scoring(c, data.get("scoring"))
