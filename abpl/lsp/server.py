@@ -149,7 +149,7 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
             ls.show_message(str(exc), lsp.MessageType.Warning)
             return None
 
-    @server.feature(lsp.TEXT_DOCUMENT_RENAME)
+    @server.feature(lsp.TEXT_DOCUMENT_RENAME, lsp.RenameOptions(prepare_provider=True))
     @_safe(None)
     def on_rename(ls: AbplServer, params: lsp.RenameParams):
         doc, at = _at(ls, params)

@@ -97,3 +97,15 @@ async def test_editing_a_blueprint_rechecks_the_open_recipe(session):
     hover = await session.client.text_document_hover_async(lsp.HoverParams(
         text_document=session.doc("recipe.abpl"), position=session.position("recipe.abpl", "flip_table")))
     assert "flip_table(robot(Robot) [2]" in hover.contents.value
+
+
+async def test_requests_on_unknown_documents_and_positions_are_empty(session):
+    ghost = lsp.TextDocumentIdentifier(uri=session.uri("never-opened.abpl"))
+    far = lsp.Position(line=10_000, character=10_000)
+    assert await session.client.text_document_hover_async(lsp.HoverParams(text_document=ghost, position=far)) is None
+    assert await session.client.text_document_definition_async(lsp.DefinitionParams(text_document=ghost, position=far)) == []
+    await session.open("blueprint.abpl")
+    doc = session.doc("blueprint.abpl")
+    assert await session.client.text_document_hover_async(lsp.HoverParams(text_document=doc, position=far)) is None
+    result = await session.client.text_document_completion_async(lsp.CompletionParams(text_document=doc, position=far))
+    assert {"type", "action", "robot"} <= {i.label for i in result.items}  # clamped to the end: a new top-level statement
