@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from .common import EXIT_OK, EXIT_USER_ERROR, add_format_option, compile_and_report
+from .common import EXIT_BAD_USAGE, EXIT_OK, EXIT_USER_ERROR, add_format_option, compile_and_report
 
 
 def register(subparsers) -> None:
@@ -26,17 +26,29 @@ def run(args) -> int:
         return _execute(result, args)
     if args.format == "text":
         program = result.program
-        print(
-            f"ok: {len(result.modules)} file{'s' if len(result.modules) != 1 else ''}, {len(program.types)} types, "
-            f"{len(program.objects) - 1} objects, {len(program.variables)} state variables, "
-            f"{len(program.actions)} actions, {len(program.goals)} goals, {len(program.steps)} steps",
-            file=sys.stderr,
-        )
+        counts = [
+            (len(result.modules), "file"), (len(program.types), "type"), (len(program.objects) - 1, "object"),
+            (len(program.variables), "state variable"), (len(program.actions), "action"), (len(program.goals), "goal"),
+            (len(program.steps), "step"),
+        ]
+        print("ok: " + ", ".join(f"{n} {word}{'s' if n != 1 else ''}" for n, word in counts), file=sys.stderr)
     return EXIT_OK
 
 
 def _execute(result, args) -> int:
-    from ..planner.validate import validate_steps  # the recipe executor
+    try:
+        from ..planner.validate import validate_steps  # the recipe executor
+    except ModuleNotFoundError as exc:
+        if exc.name not in ("abpl.planner", "abpl.planner.validate"):
+            raise  # a module the executor itself needs is missing: a real internal error
+        print("error: `--execute` needs the recipe executor (abpl.planner.validate), which is not part of this build",
+              file=sys.stderr)
+        print("note: the files were checked without errors; run `abplc check` without `--execute` to check only",
+              file=sys.stderr)
+        return EXIT_BAD_USAGE
+    except ImportError as exc:  # the module exists but has no `validate_steps` (yet)
+        print(f"error: `--execute` is unavailable: the recipe executor cannot be loaded ({exc})", file=sys.stderr)
+        return EXIT_BAD_USAGE
 
     report = validate_steps(result.program)
     print(report.render(result.sources) if hasattr(report, "render") else str(report))
