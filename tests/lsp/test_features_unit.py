@@ -100,6 +100,12 @@ def test_top_level_keywords_and_objects(tmp_path):
     assert {"table_top", "leg", "robot"} <= set(got)
 
 
+def test_import_offers_standard_modules(tmp_path):
+    doc = doc_of("import ", tmp_path)
+    assert "assembly" in labels(doc, len("import "))
+    assert labels(doc_of("import assembly", tmp_path), len("import assembly")) == labels(doc, len("import "))
+
+
 def test_values_after_comparison(tmp_path):
     text = BLUEPRINT.replace("robot.arm.holding == None;", "robot.arm.holding == ", 1)
     got = labels(doc_of(text, tmp_path), text.index("holding == ") + len("holding == "))

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from lsprotocol import types as lsp
 
 from ...ir.model import BOOL, OBJECT, Program
+from ...semantics.imports import stdlib_modules
 from ...semantics.types import WORLD_TYPE
 from ...syntax import ast
 from ..document import Document
@@ -174,10 +175,12 @@ def _complete(doc: Document, ctx: Context) -> list[lsp.CompletionItem]:
     if typed is not None:
         return [lsp.CompletionItem(label=t, kind=CK.Class, sort_text=f"0{t}") for t in type_names(doc.program, typed)]
     st = ctx.statement
+    if st and st[0].type == "IMPORT":
+        if len(st) == 1:
+            return [lsp.CompletionItem(label=m, kind=CK.Module, detail=f"stdlib/{m}.abpl") for m in stdlib_modules()]
+        return []
     segments = trailing_path(st)
     if segments is not None:
-        if st[0].type in ("IMPORT",):
-            return []
         return [_item(m) for m in members(doc.program, resolve(doc, ctx, segments))]
     if st and st[-1].type in ("EQUAL", "COMPARE"):
         return [_item(n) for n in start_names(doc, ctx) if n.kind != "property"] + _keywords(VALUE_KEYWORDS, "0")
