@@ -191,3 +191,18 @@ def test_workspace_symbol_query_is_fuzzy(tmp_path):
     doc = doc_of(BLUEPRINT, tmp_path)
     found = symbols.workspace_symbols([(doc.path, doc.module, doc.source)], "atltt")
     assert [s.name for s in found] == ["attach_leg_to_top"]
+
+
+def test_rename_and_references_across_an_import(tmp_path):
+    (tmp_path / "parts.abpl").write_text("// A leg.\ntype Leg {\n  property(bool) fixed = False;\n}\n")
+    text = 'import "parts.abpl";\nobject leg(Leg) {}\naction fix(l(Leg)) {\n  pre { l.fixed == False; }\n  post { l.fixed = True; }\n}\ngoal g() {}\n'
+    doc = doc_of(text, tmp_path, "main.abpl")
+    assert doc.result.diagnostics == ()
+    h = hover.hover(doc, text.index("Leg"))
+    assert "A leg." in h.contents.value
+    edit = rename.rename(doc, text.index("fixed"), "done")
+    parts_uri = uri_of(str(tmp_path / "parts.abpl"))
+    assert set(edit.changes) == {doc.uri, parts_uri}
+    assert len(edit.changes[doc.uri]) == 2 and len(edit.changes[parts_uri]) == 1
+    assert edit.changes[parts_uri][0].range == lsp.Range(start=lsp.Position(line=2, character=17),
+                                                         end=lsp.Position(line=2, character=22))
