@@ -61,8 +61,6 @@ def _safe(default):
     return wrap
 
 
-
-
 def _at(ls: AbplServer, params):
     """(document, offset) of a text-document-position request."""
     doc = ls.docs.snapshot(params.text_document.uri)
