@@ -19,7 +19,8 @@ part is within RECOVERED_MM.
 
 Models the README says are not laid out assembled (toy_table*,
 three_blocks*, block, bench_bjursta_0210, chair_ingolf_0650) are reported
-as such, not scored.
+as such, not scored; so are models whose connection sites (read from the
+site labels alone) do not link all parts into one assembly.
 
 Usage: .venv/bin/python benchmarks/ikea_furniture.py [--objects DIR] [MODEL ...]
 """
@@ -33,6 +34,7 @@ import time
 from itertools import product
 from pathlib import Path
 
+import networkx as nx
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 from scipy.spatial.transform import Rotation
@@ -73,6 +75,18 @@ def type_frame_poses(imp, gt) -> dict:
     """Layout pose of each body's part-type frame (identical parts share the
     geometry of one body; ``imp.frames`` relates the others to it)."""
     return {name: T @ imp.frames.get(name, np.eye(4)) for name, T in gt.items()}
+
+
+def sites_connect_all_parts(bodies) -> bool:
+    """Do the connection-site labels (A-B on one body, B-A on another) link
+    every part into one assembly? (Read from the sites alone, not the layout.)"""
+    G = nx.Graph()
+    G.add_nodes_from(b.name for b in bodies)
+    for a in bodies:
+        for b in bodies:
+            if a.name < b.name and any(s["label"] == t["partner"] for s in a.sites for t in b.sites):
+                G.add_edge(a.name, b.name)
+    return nx.is_connected(G)
 
 
 def layout_gap(bodies, poses) -> float:
@@ -166,6 +180,10 @@ def run(models, params):
             except InfeasibleError as exc:
                 asm, err = None, exc.problems[0].split(": ", 1)[-1]
             dt = time.perf_counter() - t1
+            if not sites_connect_all_parts(bodies):
+                rows.append((name, n, "not scored", "-", f"{dt:.3f}",
+                             "connection sites do not connect all parts (no single assembly exists)"))
+                continue
             if not laid_out_assembled(name):
                 rows.append((name, n, "not scored", "-", f"{dt:.3f}",
                              f"not laid out assembled (README; largest site gap {gap * 1000:.0f} mm)"))
@@ -201,7 +219,9 @@ def main(argv=None):
     times = [float(r[4]) for r in scored]
     print()
     print(f"models: {len(rows)}, scored: {len(scored)}, not laid out assembled: "
-          f"{sum(r[2] == 'not scored' for r in rows)}, import failures: {sum(r[2] == 'import failed' for r in rows)}")
+          f"{sum(r[2] == 'not scored' and 'README' in r[5] for r in rows)}, sites not connecting all parts: "
+          f"{sum(r[2] == 'not scored' and 'connect' in r[5] for r in rows)}, "
+          f"import failures: {sum(r[2] == 'import failed' for r in rows)}")
     if scored:
         print(f"recovered: {len(rec)}/{len(scored)} ({100 * len(rec) / len(scored):.1f}%); "
               f"preplanner time median {statistics.median(times):.3f} s, max {max(times):.3f} s, "

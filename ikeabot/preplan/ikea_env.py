@@ -41,6 +41,8 @@ SCORING = {
     "penetration_reject_fraction": 0.6,
     # some models carry connection sites that are not used in the assembly
     "relax_unfilled_holes": True,
+    # sites inside the parts: a free site may lie inside a neighbour
+    "reject_covered_holes": False,
 }
 
 

@@ -47,6 +47,10 @@ class ScoringParams:
     covering the hole makes it unavailable (the mating is then rejected,
     because the hole could never be filled)."""
 
+    reject_covered_holes: bool = True
+    """Reject a mating that covers a free hole (it could never be filled).
+    Off for models whose connection points sit inside the parts."""
+
     # --- cost weights ----------------------------------------------------
     w_position: float = 1.0
     """Cost per ``position_tolerance`` of residual hole misalignment."""

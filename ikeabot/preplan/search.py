@@ -54,6 +54,7 @@ class Assembly:
     fasteners_used: tuple[tuple[str, int], ...]
     cost: float
     bounds: tuple = (np.zeros(3), np.zeros(3))   # world AABB of the placed parts
+    unfilled: int = 0                            # holes given up (relaxed search)
 
     def pose(self, instance):
         return next(p.pose for p in self.placed if p.instance == instance)
@@ -66,7 +67,7 @@ class Assembly:
         P, _, _ = search._world_holes(self, self.free)
         q = np.round(P / 0.003 + 0.1234).astype(np.int64)
         free = sorted((self.type_of(i), h) + tuple(x) for (i, h), x in zip(self.free, q.tolist()))
-        return tuple(sorted(p.signature for p in self.placed)) + tuple(map(tuple, free))
+        return tuple(sorted(p.signature for p in self.placed)) + tuple(map(tuple, free)) + (self.unfilled,)
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,8 +99,10 @@ def choose_base(kit: Kit) -> str:
 
 
 class Search:
-    def __init__(self, kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=None, all_optional=False):
+    def __init__(self, kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=None, all_optional=False,
+                 max_unfilled: int | None = None):
         self.all_optional = all_optional
+        self.max_unfilled = max_unfilled
         self.kit = kit
         self.params = params
         self.model = KitModel(kit)
@@ -252,7 +255,7 @@ class Search:
             if not (np.all(probe >= aabb[0] - r) and np.all(probe <= aabb[1] + r)):
                 continue
             cl = point_clearance(col, T, probe)
-            if cl < 0:
+            if cl < 0 and params.reject_covered_holes:
                 reasons[f"covers hole {fh[0]}.{fh[1]}"] += 1
                 return None
             if cl < r:
@@ -271,7 +274,7 @@ class Search:
                 if not (np.all(probe >= a2[0] - r) and np.all(probe <= a2[1] + r)):
                     continue
                 cl = point_clearance(c2, pl.pose, probe)
-                if cl < 0:
+                if cl < 0 and params.reject_covered_holes:
                     reasons[f"its hole {jj} would be covered by {pl.instance}"] += 1
                     return None
                 if cl < r:
@@ -311,11 +314,12 @@ class Search:
 
     def abandon(self, asm: Assembly, pos: int) -> Assembly:
         return Assembly(asm.placed, asm.matings, asm.free[:pos] + asm.free[pos + 1:], asm.fasteners_used,
-                        asm.cost + self.params.w_unused_optional, asm.bounds)
+                        asm.cost + self.params.w_unused_optional, asm.bounds, asm.unfilled + 1)
 
     def abandon_all(self, asm: Assembly) -> Assembly:
         return Assembly(asm.placed, asm.matings, (), asm.fasteners_used,
-                        asm.cost + self.params.w_unused_optional * len(asm.free), asm.bounds)
+                        asm.cost + self.params.w_unused_optional * len(asm.free), asm.bounds,
+                        asm.unfilled + len(asm.free))
 
     # -- the search ------------------------------------------------------------
     def run(self) -> SearchResult:
@@ -369,6 +373,8 @@ class Search:
             if pos is None and len(asm.placed) == n_total:
                 # only optional holes left: the assembly is plausible as it stands
                 done = self.abandon_all(asm)
+                if self.max_unfilled is not None and done.unfilled > self.max_unfilled:
+                    return
                 if best is None or done.cost < best.cost - 1e-12:
                     state["best"] = done
                 state["plausible"] += 1
@@ -384,8 +390,8 @@ class Search:
                 dfs(self.apply(asm, c))
                 if not state["complete"]:
                     return
-            if optional:   # or leave this optional hole unfilled for good
-                dfs(self.abandon(asm, pos))
+            if optional and (self.max_unfilled is None or asm.unfilled < self.max_unfilled):
+                dfs(self.abandon(asm, pos))   # or leave this optional hole unfilled for good
 
         limit = sys.getrecursionlimit()
         sys.setrecursionlimit(max(limit, 10 * n_total + 1000))
@@ -424,6 +430,21 @@ def precheck(kit: Kit, model: KitModel | None = None) -> list[str]:
     return problems
 
 
+def unfillable_lower_bound(kit: Kit, model: KitModel) -> int:
+    """Holes that must stay unfilled however the parts go together: for each
+    group of mutually compatible hole kinds, the surplus on one side."""
+    count = Counter()
+    for part in kit.parts:
+        for h in part.holes:
+            if h.kind is not None and h.mates_with:
+                count[(h.kind, tuple(sorted(h.mates_with)))] += part.count
+    surplus = 0
+    for (kind, mates), n in count.items():
+        partners = sum(m for (k2, m2), m in count.items() if k2 in mates and kind in m2)
+        surplus += max(0, n - partners)
+    return surplus
+
+
 def plan_assembly(kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=None) -> SearchResult:
     """Run the preplanner; raises :class:`InfeasibleError` with a report
     naming the unfilled holes and the best partial assembly when no
@@ -434,11 +455,21 @@ def plan_assembly(kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=Non
         raise InfeasibleError(problems)
     result = s.run() if not problems else None
     if (result is None or result.best is None) and params.relax_unfilled_holes:
-        relaxed = Search(kit, params.with_(w_unused_optional=params.w_unfilled_relaxed), progress,
-                         all_optional=True)
-        r2 = relaxed.run()
-        if r2.best is not None or result is None:
-            result = r2
+        # give up as few holes as possible: from a counting lower bound up
+        # (iterative deepening), then without a limit
+        deadline = time.perf_counter() + params.time_limit_s
+        k0 = max(1, unfillable_lower_bound(kit, s.model))
+        for k in [k0, k0 + 1, k0 + 2, None]:
+            left = deadline - time.perf_counter()
+            if left <= 0:
+                break
+            relaxed = Search(kit, params.with_(w_unused_optional=params.w_unfilled_relaxed, time_limit_s=left),
+                             progress, all_optional=True, max_unfilled=k)
+            r2 = relaxed.run()
+            if r2.best is not None or result is None:
+                result = r2
+            if r2.best is not None:
+                break
     if result.best is None:
         raise InfeasibleError(infeasibility_report(kit, result), result)
     return result
