@@ -46,15 +46,16 @@ def check_modules(modules: list[ast.Module], sink: DiagnosticSink) -> Checked:
 
     table = build_types(type_decls, world_items, sink, index)
     world = instantiate(table, sink, index)
-    type_counts = Counter(o.type for o in world.objects[1:])
-    available_memo: dict[str, int] = {}
+    # objects of each type, subtypes included (for the sizes of group parameters)
+    type_counts: Counter = Counter()
+    for t, n in Counter(o.type for o in world.objects[1:]).items():
+        for ancestor in table.types[t].ancestors:
+            type_counts[ancestor] += n
 
     def available(type_name: str) -> int | None:
         if not type_counts:
             return None  # a library (no objects at all): group parameters are checked where it is used
-        if type_name not in available_memo:
-            available_memo[type_name] = sum(n for t, n in type_counts.items() if table.is_subtype(t, type_name))
-        return available_memo[type_name]
+        return type_counts[type_name]
 
     actions, decls = [], {}
     for module, decl in action_decls:

@@ -139,6 +139,7 @@ def _parse_tokens(tokens: tuple[Token, ...], source: SourceFile, diagnostics: li
         return True
 
     save()
+    feed = state.feed_token  # = ip.feed_token without the wrapper (the hot path)
     for tok in tokens:
         if panic:
             # skip the rest of the broken statement, nested blocks included
@@ -168,7 +169,7 @@ def _parse_tokens(tokens: tuple[Token, ...], source: SourceFile, diagnostics: li
         if at_start:
             first, at_start = tok, False
         try:
-            ip.feed_token(tok)
+            feed(tok)
             if tok.type in _SYNC or tok.type == "LBRACE":
                 at_start = True
                 save()
