@@ -13,6 +13,7 @@ so branches costing at least the best plausible assembly are cut.
 """
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from collections import Counter
@@ -449,6 +450,7 @@ def plan_assembly(kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=Non
     """Run the preplanner; raises :class:`InfeasibleError` with a report
     naming the unfilled holes and the best partial assembly when no
     plausible assembly exists."""
+    started = time.perf_counter()
     s = Search(kit, params, progress)
     problems = precheck(kit, s.model)
     if problems and not params.relax_unfilled_holes:
@@ -457,7 +459,7 @@ def plan_assembly(kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=Non
     if (result is None or result.best is None) and params.relax_unfilled_holes:
         # give up as few holes as possible: from a counting lower bound up
         # (iterative deepening), then without a limit
-        deadline = time.perf_counter() + params.time_limit_s
+        deadline = started + params.time_limit_s   # one budget for the whole run
         k0 = max(1, unfillable_lower_bound(kit, s.model))
         for k in [k0, k0 + 1, k0 + 2, None]:
             left = deadline - time.perf_counter()
@@ -470,6 +472,7 @@ def plan_assembly(kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=Non
                 result = r2
             if r2.best is not None:
                 break
+    result = dataclasses.replace(result, time_s=time.perf_counter() - started)
     if result.best is None:
         raise InfeasibleError(infeasibility_report(kit, result), result)
     return result
