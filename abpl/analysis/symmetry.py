@@ -11,7 +11,8 @@ Canonicalisation: colour refinement (1-dimensional Weisfeiler-Leman) over the
 objects, where an object's colour combines its role in the tree, its own
 values (references by the colour of their target), the references into it and
 its children's colours. Members of each group instance are then placed in
-colour order; ties keep the index order. The result is the image of the state
+colour order; ties between members linked to other objects are broken by
+individualisation and refinement; other ties keep the index order. The result is the image of the state
 under a real permutation (always sound); symmetric states usually, not always,
 get the same image. `perm[o]` is the object o is mapped to.
 
@@ -68,13 +69,12 @@ class Canonicalizer:
         return len(shapes) == 1
 
     # -- colours
-    def colours(self, state: tuple) -> list[int]:
+    def colours(self, state: tuple, start: list[int] | None = None, incoming=None) -> list[int]:
+        """Colour refinement from `start` (default: the roles) to a stable colouring."""
         n = len(self.program.objects)
-        colour = list(self.role_colour)
-        incoming: list[list] = [[] for _ in range(n)]
-        for var, val in enumerate(state):
-            if self.is_ref[var] and val is not None:
-                incoming[val].append(var)
+        colour = list(self.role_colour if start is None else start)
+        if incoming is None:
+            incoming = self.incoming(state)
         count = len(set(colour))
         for _ in range(self.rounds):
             sigs = []
@@ -94,33 +94,69 @@ class Canonicalizer:
             count = new_count
         return colour
 
+    def incoming(self, state: tuple) -> list[list[int]]:
+        incoming: list[list] = [[] for _ in range(len(self.program.objects))]
+        for var, val in enumerate(state):
+            if self.is_ref[var] and val is not None:
+                incoming[val].append(var)
+        return incoming
+
     # -- permutations
     def permutation(self, state: tuple) -> tuple[int, ...]:
-        colour = self.colours(state)
+        """Members of each group instance in colour order; a tie between members that are
+        linked to other objects is broken by individualising them in index order and
+        refining again (individualisation-refinement), so that symmetric states agree."""
+        incoming = self.incoming(state)
+        colour = self.colours(state, None, incoming)
+        st = self.st
+        orders: dict[int, list[int]] = {}
+        for gi, g in enumerate(st.instances):
+            members = g.members
+            if not self.permutable[gi]:
+                orders[gi] = list(members)
+                continue
+            order = sorted(members, key=lambda m: (colour[m], m))
+            orders[gi] = order
+            tied = any(colour[a] == colour[b] for a, b in zip(order, order[1:]))
+            if tied and any(self._linked(m, state, incoming) for m in members):
+                start = [c * (len(members) + 1) for c in colour]
+                for pos, m in enumerate(order):
+                    start[m] += pos + 1
+                    for x in st.layout[m][1:]:
+                        start[x] += pos + 1
+                colour = self.colours(state, _rerank(start), incoming)
         n = len(self.program.objects)
         perm = list(range(n))
-        st = self.st
         inst_index = {(g.owner, g.name): i for i, g in enumerate(st.instances)}
 
         def place(src: int, tgt: int) -> None:
             perm[src] = tgt
             for name, child in st.fixed[src].items():
                 place(child, st.fixed[tgt][name])
-            for name, members in st.groups[src].items():
-                targets = st.groups[tgt][name]
-                if self.permutable[inst_index[(src, name)]]:
-                    order = sorted(range(len(members)), key=lambda i: (colour[members[i]], i))
-                else:
-                    order = range(len(members))
-                for pos, i in enumerate(order):
-                    place(members[i], targets[pos])
+            for name, targets in st.groups[tgt].items():
+                for pos, m in enumerate(orders[inst_index[(src, name)]]):
+                    place(m, targets[pos])
 
         place(0, 0)
         return tuple(perm)
 
+    def _linked(self, m: int, state: tuple, incoming) -> bool:
+        for x in self.st.layout[m]:
+            if incoming[x]:
+                return True
+            for v in self.own_vars[x]:
+                if self.is_ref[v] and state[v] is not None:
+                    return True
+        return False
+
     def canonical(self, state: tuple) -> tuple[tuple, tuple[int, ...]]:
         perm = self.permutation(state)
         return permute_state(self.program, state, perm, self.var_obj, self.var_prop, self.is_ref), perm
+
+
+def _rerank(values: list[int]) -> list[int]:
+    rank = {v: i for i, v in enumerate(sorted(set(values)))}
+    return [rank[v] for v in values]
 
 
 def permute_state(program: Program, state: tuple, perm, var_obj=None, var_prop=None, is_ref=None) -> tuple:
@@ -252,3 +288,27 @@ def _differing_var(program: Program, canon: Canonicalizer, m: int, ref: int, ref
 def _fallback_span(program: Program) -> Span:
     f = program.files[0] if program.files else "<input>"
     return Span(f, 0, 0, 1, 1, 1, 1)
+
+
+def generators(program: Program, structure: Structure | None = None) -> tuple[tuple[int, ...], ...]:
+    """Object permutations generating the symmetry group: swap two neighbouring members of a
+    group instance, carrying their sub-objects along."""
+    canon = Canonicalizer(program, structure)
+    st = canon.st
+    n = len(program.objects)
+    out = []
+    for gi, g in enumerate(st.instances):
+        if not canon.permutable[gi]:
+            continue
+        for a, b in zip(g.members, g.members[1:]):
+            perm = list(range(n))
+            for x, y in zip(st.layout[a], st.layout[b]):
+                perm[x], perm[y] = y, x
+            out.append(tuple(perm))
+    return tuple(out)
+
+
+def var_permutation(program: Program, perm) -> tuple[int, ...]:
+    """Where each state variable goes under an object permutation."""
+    index = program._var_index
+    return tuple(index[(perm[v.object], v.prop)] for v in program.variables)

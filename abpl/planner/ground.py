@@ -16,6 +16,7 @@ import itertools
 from dataclasses import dataclass
 
 from ..analysis.structure import Structure
+from ..analysis.symmetry import generators, var_permutation
 from ..ir.model import Action, Program, Schema
 from .bind import Binder, CompiledSchema, RelaxedView, _compile_term, compile_schema
 from .task import Operator, Task
@@ -97,13 +98,28 @@ def instantiate(binder: Binder, ca: CompiledAction, bound: tuple, view) -> list[
 
 
 def relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAction], state: tuple,
-                      max_bindings: int | None = None) -> tuple[RelaxedView, dict]:
-    """The relaxed-reachable facts from state, and the reachable bindings of each action."""
+                      max_bindings: int | None = None, symmetries: tuple = ()) -> tuple[RelaxedView, dict]:
+    """The relaxed-reachable facts from state, and the reachable bindings of each action.
+
+    `symmetries`: object permutations (generators) under which the fact set is
+    closed, so that the operators also cover every symmetric image of a state
+    (the search runs on canonical images, analysis.symmetry)."""
     view = RelaxedView(program, state)
     found: dict[tuple[int, tuple], None] = {}
+    var_maps = [(perm, var_permutation(program, perm)) for perm in symmetries]
+    is_ref = [not v.type.is_bool for v in program.variables]
     changed = True
     while changed:
         changed = False
+        grew = True
+        while grew and var_maps:
+            grew = False
+            for perm, vmap in var_maps:
+                for var in range(len(view.sets)):
+                    for val in list(view.sets[var]):
+                        img = perm[val] if is_ref[var] and val is not None else val
+                        if view.add(vmap[var], img):
+                            grew = True
         for ai, ca in enumerate(actions):
             for b in binder.bindings(ca.cs, view):
                 if (ai, b) not in found:
@@ -131,13 +147,18 @@ def ground_goals(program: Program, binder: Binder, view, max_alternatives: int |
     return tuple(out)
 
 
-def ground(program: Program, max_operators: int | None = 100_000, structure: Structure | None = None) -> Task:
-    """The SAS+ task of a program (raises GroundingTooLarge above max_operators)."""
+def ground(program: Program, max_operators: int | None = 100_000, structure: Structure | None = None,
+           symmetric: bool = True) -> Task:
+    """The SAS+ task of a program (raises GroundingTooLarge above max_operators).
+
+    symmetric: make the operator set closed under group symmetry (needed when
+    the search canonicalises states and the initial state breaks a symmetry)."""
     structure = structure or Structure.of(program)
     binder = Binder(program, structure)
     actions = [compile_action(program, a) for a in program.actions]
     init = program.initial_state()
-    view, found = relaxed_reachable(program, binder, actions, init, max_operators)
+    gens = generators(program, structure) if symmetric else ()
+    view, found = relaxed_reachable(program, binder, actions, init, max_operators, gens)
     ops = []
     for ai, b in sorted(found, key=lambda k: (k[0], k[1])):
         ca = actions[ai]

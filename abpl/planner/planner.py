@@ -19,7 +19,7 @@ def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators:
     space = None
     if mode in ("auto", "ground"):
         try:
-            task = ground(program, max_operators if mode == "auto" else None, structure)
+            task = ground(program, max_operators if mode == "auto" else None, structure, symmetric=config.symmetry)
             space = GroundSpace(task, optimal=config.optimal)
         except GroundingTooLarge:
             space = None

@@ -1,0 +1,84 @@
+"""Differential tests: ground, lazy and naive successor generation agree; grounding agrees with the cross product."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+from abpl.analysis.structure import Structure
+from abpl.ir.evaluate import apply_effects, bindings, holds
+from abpl.planner.bind import Binder, StateView, compile_schema
+from abpl.planner.ground import ground
+from abpl.planner.lazy import LazySpace
+from abpl.planner.space import SuccessorGenerator, naive_successors
+
+
+def reference_successors(program, state):
+    out = set()
+    for action in program.actions:
+        for b in bindings(program, action):
+            if all(holds(program, c, b, state) for c in action.pre):
+                new = apply_effects(program, action, b, state)
+                if new != state:
+                    out.add(new)
+    return out
+
+
+def walk_states(program, successors, n=40, seed=0):
+    rng = random.Random(seed)
+    state = program.initial_state()
+    states = [state]
+    for _ in range(n):
+        succ = successors(state)
+        if not succ:
+            state = program.initial_state()
+            continue
+        state = rng.choice(succ)[1]
+        states.append(state)
+    return states
+
+
+@pytest.mark.parametrize("name", ["lack", "gripper", "lack_broken", "exclusive", "no_flip"])
+def test_ground_lazy_and_naive_successors_agree(programs, name):
+    program = programs[name]
+    task = ground(program, None, symmetric=False)
+    gen = SuccessorGenerator(task)
+    lazy = LazySpace(program)
+    for state in walk_states(program, gen, n=12):
+        fast = {s for _, s in gen(state) if s != state}
+        assert fast == {s for _, s in naive_successors(task, state) if s != state}
+        assert fast == reference_successors(program, state)
+        assert {s for _, s in lazy.successors(state)} == fast
+
+
+@pytest.mark.parametrize("name", ["lack", "gripper", "exclusive"])
+def test_binder_finds_exactly_the_naive_bindings_without_symmetry_breaking(programs, name):
+    program = programs[name]
+    binder = Binder(program, Structure.of(program))
+    state = program.initial_state()
+    for schema in tuple(program.actions) + tuple(program.goals):
+        cs = compile_schema(program, schema)
+        mine = {tuple(b) for b in binder.bindings(cs, StateView(program, state), partial={}, use_order=False)}
+        ref = {tuple(b[r] for r in cs.roots) for b in bindings(program, schema)
+               if all(holds(program, c, b, state) for c in schema.pre)}
+        assert mine == ref, schema.name
+
+
+def test_symmetry_breaking_keeps_one_binding_per_ground_action(programs):
+    program = programs["lack"]
+    binder = Binder(program, Structure.of(program))
+    flip = compile_schema(program, program.action("flip_table"))
+    robots = [b[:2] for b in binder.bindings(flip, StateView(program, program.initial_state()), {}, use_order=True)]
+    assert robots == []  # no leg is attached: flip_table is not applicable
+    task = ground(program, None)
+    flips = [op for op in task.operators if op.action == "flip_table"]
+    # one operator per assignment of the four holes to the (ordered) legs, robots in one order
+    assert len({(op.pre, op.eff) for op in flips}) == len(flips) == 24
+
+
+def test_grounding_is_reachability_driven(programs):
+    program = programs["lack"]
+    task = ground(program, None)
+    naive = sum(1 for _ in bindings(program, program.action("flip_table")))
+    assert len([o for o in task.operators if o.action == "flip_table"]) < naive / 10
