@@ -19,7 +19,7 @@ from ..diagnostics.suggest import did_you_mean
 from ..ir.model import Member, ObjectInfo, StateVar, TypeInfo
 from ..syntax import ast
 from .index import IndexBuilder
-from .types import ERROR_TYPE, WORLD_TYPE, TypeTable
+from .types import ERROR_TYPE, WORLD_TYPE, TypeTable, literal_hint
 
 
 @dataclass
@@ -260,6 +260,14 @@ class _Resolver:
             return None, False
         return obj, True
 
+    def _names(self, scope: int, name: str) -> bool:
+        current: int | None = scope
+        while current is not None:
+            if name in self.objs[current].by_name or self.table.prop(self.objs[current].type, name):
+                return True
+            current = self.objs[current].parent
+        return False
+
     def default_object(self, obj: int, text: str, prop):
         # defaults are checked when declared; object defaults resolve per instance
         from ..syntax.parser import parse  # local: only for the rare object-valued default
@@ -308,7 +316,11 @@ class _Resolver:
             return _BAD
         if prop.type.is_bool:
             self.error(codes.TYPE_MISMATCH, f"mismatched types: `{prop.name}` is a bool, not an object", node.span,
-                       "expected `True` or `False`")
+                       "expected `True` or `False`", help=literal_hint(node))
+            return _BAD
+        if literal_hint(node) and not self._names(scope, node.segments[0].name.name):
+            self.error(codes.UNKNOWN_NAME, f"unknown name `{node.text()}`", node.span, "not an object",
+                       help=literal_hint(node))
             return _BAD
         obj, ok = self.resolve_value_object(scope, node)
         if not ok:

@@ -67,6 +67,7 @@ class SchemaScope:
         if self.table.sub(WORLD_TYPE, name) or self.table.prop(WORLD_TYPE, name):
             return self._walk(world, segs)
         candidates = [p.name for p in self.params] + [s.name for s in info.subobjects] + [p.name for p in info.properties]
+        candidates += ["True", "False", "None"]
         self.sink.error(codes.UNKNOWN_NAME, f"unknown name `{name}`", first.name.span,
                         f"not a parameter of `{self.owner}` or a top-level object",
                         help=did_you_mean(name, candidates))

@@ -329,7 +329,7 @@ class _MemberBuilder:
         else:
             if vtype.is_bool:
                 self.sink.error(codes.TYPE_MISMATCH, "a bool property cannot default to an object", default.span,
-                                "expected `True` or `False`")
+                                "expected `True` or `False`", help=literal_hint(default))
                 value = False
             else:
                 value = default.text()  # resolved per object (objects.py)
@@ -402,6 +402,16 @@ class _MemberBuilder:
                 self.property(world, item, doc)
             else:
                 self.subobject(world, item, module, doc)
+
+
+def literal_hint(path: ast.Node) -> str | None:
+    """`true` for `True` and the like: a name that is a literal in the wrong case."""
+    if isinstance(path, ast.Path) and len(path.segments) == 1 and path.segments[0].index is None:
+        name = path.segments[0].name.name
+        for literal in ("True", "False", "None"):
+            if name.lower() == literal.lower():
+                return f"did you mean `{literal}`? (the literals are `True`, `False` and `None`)"
+    return None
 
 
 def _display(type_name: str) -> str:

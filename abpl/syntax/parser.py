@@ -88,7 +88,16 @@ def _bad_characters(source: SourceFile, bad: tuple[Token, ...]) -> list[Diagnost
                 "-": "integers in ABPL are never negative",
                 "'": "strings use double quotes, and only in `import \"file.abpl\";`"}.get(ch)
         plural = "s" if len(ch) > 1 else ""
-        out.append(error(codes.SYNTAX_UNEXPECTED_CHAR, f"unexpected character{plural} `{ch}`", span, "not valid in ABPL", help=hint))
+        if hint is None and not ch.isascii():
+            import unicodedata
+
+            name = unicodedata.name(ch[0], "")
+            hint = (f"this is U+{ord(ch[0]):04X}{' ' + name if name else ''}; names and keywords use ASCII letters, "
+                    "digits and `_` only")
+        elif hint is None and not ch.isprintable():
+            hint = f"this is the invisible character U+{ord(ch[0]):04X}; delete it"
+        out.append(error(codes.SYNTAX_UNEXPECTED_CHAR, f"unexpected character{plural} `{ch}`" if ch.isprintable() else
+                         f"unexpected character U+{ord(ch[0]):04X}", span, "not valid in ABPL", help=hint))
     return out
 
 
@@ -98,6 +107,7 @@ def _token_span(source: SourceFile, tok: Token) -> Span:
     )
 
 
+_QUIET_TOKENS = 3
 _STATEMENT_STARTS = frozenset({"TYPE", "ACTION", "GOAL", "STEP", "IMPORT"})
 _SYNC = frozenset({"SEMICOLON", "RBRACE"})
 
@@ -138,6 +148,16 @@ def _parse_tokens(tokens: tuple[Token, ...], source: SourceFile, diagnostics: li
         ip.feed_token(tok)
         return True
 
+    # As in yacc: after an error, new errors are reported only once a few tokens
+    # have been accepted again, so that one mistake does not come with echoes.
+    quiet = 0
+
+    def report(diagnostic: Diagnostic) -> None:
+        nonlocal quiet
+        if quiet == 0:
+            diagnostics.append(diagnostic)
+        quiet = _QUIET_TOKENS
+
     save()
     feed = state.feed_token  # = ip.feed_token without the wrapper (the hot path)
     for tok in tokens:
@@ -147,6 +167,7 @@ def _parse_tokens(tokens: tuple[Token, ...], source: SourceFile, diagnostics: li
             if kind == "LBRACE":
                 depth += 1
             elif kind == "RBRACE":
+                quiet = _QUIET_TOKENS
                 if depth > 0:
                     depth -= 1
                     if depth == 0:  # a block statement ends: the next one starts
@@ -170,6 +191,8 @@ def _parse_tokens(tokens: tuple[Token, ...], source: SourceFile, diagnostics: li
             first, at_start = tok, False
         try:
             feed(tok)
+            if quiet:
+                quiet -= 1
             if tok.type in _SYNC or tok.type == "LBRACE":
                 at_start = True
                 save()
@@ -179,14 +202,14 @@ def _parse_tokens(tokens: tuple[Token, ...], source: SourceFile, diagnostics: li
             expected = set(exc.expected) if exc.expected else set()
         # A declaration keyword inside an unclosed block: close the block(s).
         if tok.type in _STATEMENT_STARTS and "RBRACE" in expected and _close_blocks(ip, tok, previous or tok):
-            diagnostics.append(_unclosed_block(source, previous or tok, tok))
+            report(_unclosed_block(source, previous or tok, tok))
             previous = tok
             first, at_start = tok, False
             save()
             continue
         # Missing `;`: insert one and retry the token.
         if "SEMICOLON" in expected and previous is not None and _insert_and_retry(ip, tok, "SEMICOLON", previous):
-            diagnostics.append(_missing_semicolon(source, previous, tok))
+            report(_missing_semicolon(source, previous, tok))
             previous = tok
             first, at_start = tok, False
             if tok.type in _SYNC or tok.type == "LBRACE":
@@ -195,9 +218,9 @@ def _parse_tokens(tokens: tuple[Token, ...], source: SourceFile, diagnostics: li
             continue
         if previous is not None and previous is first and previous.type == "NAME" and tok.type in ("NAME", "LPAR"):
             # `stpe pick_up(…)`, `obejct x(T) {}`, `Robot r;`: a statement starting with a misspelt keyword
-            diagnostics.append(_unknown_keyword(source, previous, tok))
+            report(_unknown_keyword(source, previous, tok))
         else:
-            diagnostics.append(_unexpected(source, tok, _accepted(ip, expected), previous))
+            report(_unexpected(source, tok, _accepted(ip, expected), previous))
         restore()
         at_start = True
         panic, depth = True, 0
@@ -399,8 +422,16 @@ def _unexpected(source: SourceFile, tok: Token, expected: set[str], previous: To
         return error(codes.SYNTAX_UNEXPECTED_TOKEN, "unmatched `}`", span, "no block is open here",
                      help="remove this `}`, or look for a block above that was closed too early")
     hint = None
+    if expected == {"LSQB"} and previous is not None and previous.type == "RPAR":
+        hint = "a group needs a size, e.g. `group leg(Leg) [4] {}`; for a single object write `object name(Type) {}`"
+    elif tok.type == "COLON" and expected == {"LPAR"}:
+        hint = "a parameter is written `name(Type)`, e.g. `robot(Robot)`; a group parameter `name(Type) [N]`"
+    elif tok.type == "NAME" and expected == {"LBRACE"} and previous is not None and previous.type in ("PRE", "POST"):
+        hint = f"the conditions of `{previous}` go in a block: `{previous} {{ … }}`"
     is_keyword = tok.type in {"TRUE", "FALSE", "NONE", "PRE", "POST"} or tok.type.lower() == str(tok)
-    if is_keyword and "NAME" in expected:
+    if hint is not None:
+        pass
+    elif is_keyword and "NAME" in expected:
         hint = f"`{tok}` is a reserved word and cannot be used as a name"
     elif tok.type == "EQUAL" and "COMPARE" in expected:
         hint = "conditions compare with `==` or `!=`; `=` assigns, in `post`"
