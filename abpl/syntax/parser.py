@@ -41,9 +41,13 @@ def parse(text: str, path: str = "<input>") -> ParseResult:
     syntax: list[Diagnostic] = []
     tree = _parse_tokens(lexed.tokens, source, syntax)
     # A stray character is reported once: not also as the `;` the parser had to insert before it.
+    # Nor as the token after it, split from its neighbour (`rоbot`: `r`, `о`, `bot`).
     bad_starts = {d.span.start for d in diagnostics}
+    bad_ends = {d.span.end for d in diagnostics}
     for d in syntax:
         if d.code is codes.SYNTAX_MISSING_SEMICOLON and _next_non_space(text, d.span.end) in bad_starts:
+            continue
+        if d.span.start in bad_ends:
             continue
         diagnostics.append(d)
     comments = tuple(
