@@ -81,6 +81,7 @@ class SearchResult:
     time_s: float
     unplaced: tuple[str, ...]
     dead_ends: dict = field(default_factory=dict)   # (instance, hole) -> Counter of reasons
+    all_attached: "Assembly | None" = None   # best state with every part attached but holes unfilled
 
 
 @dataclass
@@ -334,7 +335,7 @@ class Search:
                         pm.collider.world_aabb(np.eye(4)))
         n_total = len(self.instances)
         state = dict(best=None, partial=root, plausible=0, nodes=0, complete=True,
-                     last_progress=t_start, dead={})
+                     last_progress=t_start, dead={}, all_attached=None)
         seen = set()
 
         def partial_key(a: Assembly):
@@ -354,6 +355,10 @@ class Search:
                               f"{now - t_start:.1f} s")
             if partial_key(asm) > partial_key(state["partial"]):
                 state["partial"] = asm
+            if len(asm.placed) == n_total and asm.free:
+                aa = state["all_attached"]
+                if aa is None or (len(asm.free), asm.cost) < (len(aa.free), aa.cost):
+                    state["all_attached"] = asm
             best = state["best"]
             # admissible bound: every unplaced part costs at least one mating
             if best is not None and asm.cost + params.w_mating * (n_total - len(asm.placed)) >= best.cost - 1e-12:
@@ -404,7 +409,8 @@ class Search:
         placed = {p.instance for p in partial.placed}
         return SearchResult(state["best"], partial, state["plausible"], state["nodes"],
                             state["complete"], time.perf_counter() - t_start,
-                            tuple(i for i, _ in self.instances if i not in placed), state["dead"])
+                            tuple(i for i, _ in self.instances if i not in placed), state["dead"],
+                            state["all_attached"])
 
 
 def precheck(kit: Kit, model: KitModel | None = None) -> list[str]:
@@ -460,18 +466,28 @@ def plan_assembly(kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=Non
         # give up as few holes as possible: from a counting lower bound up
         # (iterative deepening), then without a limit
         deadline = started + params.time_limit_s   # one budget for the whole run
+        rparams = params.with_(w_unused_optional=params.w_unfilled_relaxed)
+        incumbent = None
+        if result is not None and result.all_attached is not None:
+            # the strict search already attached every part: that, with its
+            # unfilled holes given up, is a relaxed plausible assembly
+            incumbent = Search(kit, rparams, all_optional=True).abandon_all(result.all_attached)
         k0 = max(1, unfillable_lower_bound(kit, s.model))
-        for k in [k0, k0 + 1, k0 + 2, None]:
+        ks = [k0, k0 + 1, k0 + 2, None]
+        if incumbent is not None:
+            ks = [k for k in range(k0, incumbent.unfilled)][:3]
+        for k in ks:
             left = deadline - time.perf_counter()
             if left <= 0:
                 break
-            relaxed = Search(kit, params.with_(w_unused_optional=params.w_unfilled_relaxed, time_limit_s=left),
-                             progress, all_optional=True, max_unfilled=k)
+            relaxed = Search(kit, rparams.with_(time_limit_s=left), progress, all_optional=True, max_unfilled=k)
             r2 = relaxed.run()
             if r2.best is not None or result is None:
                 result = r2
             if r2.best is not None:
                 break
+        if result.best is None and incumbent is not None:
+            result = dataclasses.replace(result, best=incumbent, plausible=1)
     result = dataclasses.replace(result, time_s=time.perf_counter() - started)
     if result.best is None:
         raise InfeasibleError(infeasibility_report(kit, result), result)
