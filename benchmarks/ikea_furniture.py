@@ -204,7 +204,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("models", nargs="*", help="model names (default: all)")
     ap.add_argument("--objects", default=str(OBJECTS))
-    ap.add_argument("--time-limit", type=float, default=10.0, help="search time limit per model (s)")
+    ap.add_argument("--time-limit", type=float, default=1.5, help="search time limit per model (s)")
     args = ap.parse_args(argv)
     objects = Path(args.objects)
     models = sorted(objects.glob("*.xml")) if not args.models else [objects / f"{m}.xml" for m in args.models]
