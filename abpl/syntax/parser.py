@@ -430,6 +430,11 @@ def _unexpected(source: SourceFile, tok: Token, expected: set[str], previous: To
         hint = "a group needs a size, e.g. `group leg(Leg) [4] {}`; for a single object write `object name(Type) {}`"
     elif tok.type == "COLON" and expected == {"LPAR"}:
         hint = "a parameter is written `name(Type)`, e.g. `robot(Robot)`; a group parameter `name(Type) [N]`"
+    elif tok.type in ("NAME", "LSQB") and "COMMA" in expected and "RPAR" in expected:
+        hint = "separate the arguments with `,`"
+    elif (expected == {"NAME"} and previous is not None and previous.type in ("ACTION", "GOAL", "TYPE", "OBJECT", "GROUP", "STEP")
+          and tok.type.lower() != str(tok) and tok.type not in ("TRUE", "FALSE", "NONE")):
+        hint = f"`{previous}` is followed by the name being declared, e.g. `{previous} name…`"
     elif tok.type == "NAME" and expected == {"LBRACE"} and previous is not None and previous.type in ("PRE", "POST"):
         hint = f"the conditions of `{previous}` go in a block: `{previous} {{ … }}`"
     is_keyword = tok.type in {"TRUE", "FALSE", "NONE", "PRE", "POST"} or tok.type.lower() == str(tok)
