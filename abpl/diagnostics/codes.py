@@ -63,7 +63,6 @@ MEMBER_SHADOWS_INHERITED = _code("E0109", "member redeclares an inherited member
 RESERVED_NAME = _code("E0110", "reserved name")
 DUPLICATE_STEP_LABEL = _code("E0111", "duplicate step label")
 UNKNOWN_STEP_LABEL = _code("E0112", "unknown step label")
-CONTAINMENT_CYCLE = _code("E0113", "type contains itself")
 
 # --- E02xx: types ---------------------------------------------------------------
 TYPE_MISMATCH = _code("E0201", "mismatched types")
@@ -83,7 +82,6 @@ INDEX_NOT_GROUP = _code("E0302", "index on something that is not a group")
 GROUP_NEEDS_INDEX = _code("E0303", "group used without an index")
 ZERO_SIZE_GROUP = _code("E0304", "group of size zero")
 GROUP_PARAM_TOO_BIG = _code("E0305", "group parameter larger than the objects available")
-TOO_MANY_OBJECTS = _code("E0306", "too many objects")
 
 # --- E04xx: actions, goals, initial state -----------------------------------------
 CONFLICTING_ASSIGNMENT = _code("E0401", "conflicting assignments in one `post`")
