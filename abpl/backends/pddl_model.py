@@ -89,7 +89,8 @@ class Names:
             self._obj[o.id] = name
         self.by_name = {v: k for k, v in self._obj.items()}
         self._type = {}
-        tused = {"object", NONE_TYPE}
+        tused = {"object", NONE_TYPE} | used | {sanitize(v.prop) for v in program.variables} \
+            | {sanitize(a.name) for a in program.actions}
         for t in program.types:
             if t.name == "Object":
                 self._type[t.name] = "object"

@@ -47,7 +47,8 @@ def compile_action(program: Program, action: Schema) -> CompiledAction:
     return CompiledAction(cs, effects)
 
 
-def instantiate(binder: Binder, ca: CompiledAction, bound: tuple, view) -> list[tuple[tuple, tuple]]:
+def instantiate(binder: Binder, ca: CompiledAction, bound: tuple, view,
+                limit: int | None = None) -> list[tuple[tuple, tuple]]:
     """The ground (pre, eff) pairs of one binding: one per choice of the values that
     `!=`, property-to-property comparisons and copied values leave open."""
     choices: list[list[tuple[tuple, tuple]]] = []  # each: alternatives of (pre facts, eff facts)
@@ -81,6 +82,12 @@ def instantiate(binder: Binder, ca: CompiledAction, bound: tuple, view) -> list[
             choices.append([(((src, u),), ((t, u),)) for u in sorted(view.values(src), key=value_key)])
         else:
             choices.append([((), ((t, binder.values_of(value, bound, view)[0]),))])
+    if limit is not None:
+        total = 1
+        for c in choices:
+            total *= len(c)
+        if total > limit:
+            raise GroundingTooLarge(f"one binding of {ca.cs.schema.name} has {total} ground forms")
     out = []
     for combo in itertools.product(*choices):
         pre: dict = {}
@@ -95,6 +102,41 @@ def instantiate(binder: Binder, ca: CompiledAction, bound: tuple, view) -> list[
         if ok:
             out.append((tuple(sorted(pre.items())), tuple(sorted(eff.items()))))
     return out
+
+
+def first_instance(binder: Binder, ca: CompiledAction, bound: tuple, view) -> tuple | None:
+    """The preconditions of the first ground form of a binding, without enumerating the others
+    (a goal with six `!= None` conditions has 8^6 forms over eight possible values)."""
+    pre: dict = {}
+    for op, left, right, _ in ca.cs.conds:
+        lp, rp = left[0] == "p", right[0] == "p"
+        if not lp and not rp:
+            continue
+        if lp and rp:
+            x, y = binder.var_of(left, bound), binder.var_of(right, bound)
+            if x == y:
+                if op == "!=":
+                    return None
+                continue
+            xs, ys = sorted(view.values(x), key=value_key), sorted(view.values(y), key=value_key)
+            pair = next(((u, w) for u in xs for w in ys if (u == w) == (op == "==")), None)
+            if pair is None:
+                return None
+            facts = ((x, pair[0]), (y, pair[1]))
+        else:
+            var = binder.var_of(left if lp else right, bound)
+            v = binder.values_of(right if lp else left, bound, view)[0]
+            if op == "==":
+                facts = ((var, v),)
+            else:
+                u = next((u for u in sorted(view.values(var), key=value_key) if u != v), None)
+                if u is None:
+                    return None
+                facts = ((var, u),)
+        for var, val in facts:
+            if pre.setdefault(var, val) != val:
+                return None
+    return tuple(sorted(pre.items()))
 
 
 def relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAction], state: tuple,
@@ -139,7 +181,7 @@ def ground_goals(program: Program, binder: Binder, view, max_alternatives: int |
         ca = compile_action(program, goal)
         alts: dict[tuple, None] = {}
         for b in binder.bindings(ca.cs, view):
-            for pre, _ in instantiate(binder, ca, b, view):
+            for pre, _ in instantiate(binder, ca, b, view, max_alternatives):
                 alts[pre] = None
                 if max_alternatives is not None and len(alts) > max_alternatives:
                     raise GroundingTooLarge(f"goal {goal.name} has more than {max_alternatives} ground forms")

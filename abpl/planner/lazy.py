@@ -18,7 +18,7 @@ import math
 from ..analysis.structure import Structure
 from ..ir.model import Program
 from .bind import Binder, RelaxedView, StateView
-from .ground import compile_action, instantiate
+from .ground import compile_action, first_instance, instantiate
 from .task import PlanStep
 
 
@@ -108,8 +108,8 @@ class LazySpace:
             b = next(self.binder.bindings(g.cs, view), None)
             if b is None:
                 return None
-            alts = instantiate(self.binder, g, b, view)
-            if not alts:
+            pre = first_instance(self.binder, g, b, view)
+            if pre is None:
                 return None
-            facts.extend(alts[0][0])
+            facts.extend(pre)
         return facts
