@@ -10,6 +10,7 @@ nothing about the protocol).
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Mapping
 
 from lsprotocol import types as lsp
@@ -26,14 +27,20 @@ _SEVERITY = {
 }
 
 
+_SCHEME = re.compile(r"[A-Za-z][A-Za-z0-9+.-]+:")
+
+
 def path_of(uri: str) -> str:
-    """The normalised file-system path of a `file:` URI (other schemes: the URI itself)."""
+    """The normalised file-system path of a `file:` URI (other schemes, e.g. `untitled:`: the URI itself)."""
+    if not uri.startswith("file:"):
+        return uri
     path = uris.to_fs_path(uri)
     return os.path.normpath(os.path.abspath(path)) if path else uri
 
 
 def uri_of(path: str) -> str:
-    if "://" in path:
+    """The URI of a path (a path that is itself a URI of another scheme is returned as it is)."""
+    if not os.path.isabs(path) and _SCHEME.match(path):
         return path
     return uris.from_fs_path(os.path.abspath(path)) or path
 

@@ -82,6 +82,8 @@ def analyse(uri: str, path: str, version: int, text: str, overlay: Mapping[str, 
     files[path] = text
 
     def read(p: str) -> str:
+        if p in files:
+            return files[p]
         key = os.path.normpath(os.path.abspath(p))
         if key in files:
             return files[key]

@@ -160,7 +160,7 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
             ls.show_message(str(exc), lsp.MessageType.Warning)
             return None
 
-    @server.feature(lsp.TEXT_DOCUMENT_COMPLETION, lsp.CompletionOptions(trigger_characters=[".", "(", ",", " "]))
+    @server.feature(lsp.TEXT_DOCUMENT_COMPLETION, lsp.CompletionOptions(trigger_characters=[".", "(", ","]))
     @_safe(list)
     def on_completion(ls: AbplServer, params: lsp.CompletionParams):
         doc, at = _at(ls, params)

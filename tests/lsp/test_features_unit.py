@@ -10,7 +10,7 @@ from lsprotocol import types as lsp
 from abpl.diagnostics.span import SourceFile
 from abpl.lsp.convert import offset, position, to_range, uri_of
 from abpl.lsp.document import analyse, is_recipe
-from abpl.lsp.features import code_actions, completion, folding, hover, rename, semantic_tokens, signature, symbols
+from abpl.lsp.features import code_actions, completion, definition, folding, hover, rename, semantic_tokens, signature, symbols
 from abpl.lsp.features.context import context_at, open_call, trailing_path
 from abpl.lsp.workspace import Workspace, apply_change
 
@@ -36,6 +36,18 @@ def test_utf16_positions_round_trip():
         assert offset(source, position(source, off)) == off
     assert offset(source, lsp.Position(line=9, character=0)) == len(text)
     assert offset(source, lsp.Position(line=0, character=99)) == 3  # clamped to the line
+
+
+def test_untitled_documents_keep_their_uri():
+    from abpl.lsp.convert import path_of
+
+    assert path_of("untitled:Untitled-1") == "untitled:Untitled-1"
+    assert uri_of(path_of("untitled:Untitled-1")) == "untitled:Untitled-1"
+    assert uri_of(path_of("file:///tmp/a%20b.abpl")) == "file:///tmp/a%20b.abpl"
+    doc = analyse("untitled:Untitled-1", "untitled:Untitled-1", 1, "type A {}\nobject a(A) {}\n")
+    assert doc.result.diagnostics == ()
+    (loc,) = definition.definition(doc, doc.text.index("(A)") + 1)
+    assert loc.uri == "untitled:Untitled-1" and loc.range.start == lsp.Position(line=0, character=5)
 
 
 def test_apply_incremental_changes():
