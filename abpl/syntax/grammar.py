@@ -19,7 +19,7 @@ def grammar_text() -> str:
 @functools.lru_cache(maxsize=1)
 def lalr_parser() -> lark.Lark:
     """The LALR(1) parser. Built once per process; it holds no per-parse state."""
-    return lark.Lark(
+    parser = lark.Lark(
         grammar_text(),
         parser="lalr",
         lexer="basic",
@@ -27,6 +27,94 @@ def lalr_parser() -> lark.Lark:
         maybe_placeholders=True,
         cache=False,
     )
+    install_fast_callbacks(parser)
+    return parser
+
+
+def lark_callbacks(parser: lark.Lark) -> dict:
+    return parser.parser.parser.parser.callbacks
+
+
+def install_fast_callbacks(parser: lark.Lark) -> None:
+    """Replace lark's tree-building callbacks by equivalent, faster ones.
+
+    Lark builds each node through a chain of wrappers (position propagation,
+    child filtering, single-child expansion), a third of the front end's time.
+    `_fast_callback` does the same in one function for this grammar's options
+    (LALR, maybe_placeholders, propagate_positions, no ambiguity); the test
+    suite checks that both build identical trees, positions included.
+    """
+    callbacks = lark_callbacks(parser)
+    for rule in list(callbacks):
+        callbacks[rule] = _fast_callback(rule)
+
+
+def _fast_callback(rule):
+    from lark import Token, Tree
+
+    options = rule.options
+    name = rule.alias or options.template_source or rule.origin.name
+    expansion = rule.expansion
+    empty = options.empty_indices
+    if empty:
+        s = "".join(str(int(b)) for b in empty)
+        nones = [len(ones) for ones in s.split("0")]
+    else:
+        nones = [0] * (len(expansion) + 1)
+    plan = []  # (index in the raw children, splice its children?, Nones before it)
+    pending = 0
+    for i, sym in enumerate(expansion):
+        pending += nones[i]
+        if options.keep_all_tokens or not (sym.is_term and sym.filter_out):
+            plan.append((i, not sym.is_term and sym.name.startswith("_"), pending))
+            pending = 0
+    trailing = pending + nones[len(expansion)]
+    expand1 = bool(options.expand1 and not rule.alias)
+    plan = tuple(plan)
+
+    def first_position(children):
+        for c in children:
+            if type(c) is Token or isinstance(c, Token):
+                return c.line, c.column, c.start_pos
+            if isinstance(c, Tree):
+                m = c._meta
+                if m is not None and not m.empty:
+                    return m.line, m.column, m.start_pos
+        return None
+
+    def last_position(children):
+        for c in reversed(children):
+            if type(c) is Token or isinstance(c, Token):
+                return c.end_line, c.end_column, c.end_pos
+            if isinstance(c, Tree):
+                m = c._meta
+                if m is not None and not m.empty:
+                    return m.end_line, m.end_column, m.end_pos
+        return None
+
+    def callback(children):
+        filtered = []
+        for i, splice, before in plan:
+            if before:
+                filtered.extend([None] * before)
+            if splice:
+                filtered.extend(children[i].children)
+            else:
+                filtered.append(children[i])
+        if trailing:
+            filtered.extend([None] * trailing)
+        if expand1 and len(filtered) == 1:
+            return filtered[0]  # `?rule`: the child itself, whose positions are already those of the rule
+        tree = Tree(name, filtered)
+        first = first_position(children)
+        if first is not None:
+            meta = tree.meta
+            meta.line, meta.column, meta.start_pos = first
+            meta.end_line, meta.end_column, meta.end_pos = last_position(children)
+            meta.empty = False
+        return tree
+
+    return callback
 
 
 # Terminals as a user would name them in an error message.

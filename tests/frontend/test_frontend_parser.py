@@ -159,3 +159,56 @@ def test_ast_to_json_is_plain_data():
     data = module.to_json()
     assert json.loads(json.dumps(data)) == data
     assert data["items"][0]["node"] == "TypeDecl" and data["items"][0]["name"]["name"] == "Robot"
+
+
+# ---------------------------------------------------------------- fast tree building
+def _lark_reference_parser():
+    import lark
+
+    from abpl.syntax.grammar import grammar_text
+
+    return lark.Lark(grammar_text(), parser="lalr", lexer="basic", propagate_positions=True,
+                     maybe_placeholders=True, cache=False)
+
+
+def _tree_dump(t):
+    import lark
+
+    if isinstance(t, lark.Tree):
+        m = t._meta
+        pos = None if m is None or m.empty else (m.line, m.column, m.start_pos, m.end_line, m.end_column, m.end_pos)
+        return (t.data, pos, [_tree_dump(c) for c in t.children])
+    if isinstance(t, lark.Token):
+        return (t.type, str(t), t.start_pos, t.end_pos)
+    return t
+
+
+def _parse_with(parser, text):
+    from abpl.syntax.lexer import tokenize
+
+    ip = parser.parse_interactive("")
+    for tok in tokenize(text).tokens:
+        ip.feed_token(tok)
+    return ip.feed_eof()
+
+
+def test_fast_callbacks_build_the_same_trees_as_lark():
+    from lark.exceptions import UnexpectedInput
+
+    from abpl.syntax.grammar import lalr_parser
+
+    from .helpers import ERRORS, PROGRAMS, ROOT
+
+    reference = _lark_reference_parser()
+    files = [EXAMPLES / "blueprint.abpl", EXAMPLES / "recipe.abpl", ROOT / "stdlib" / "assembly.abpl",
+             *PROGRAMS.glob("*.abpl"), *ERRORS.rglob("*.abpl")]
+    compared = 0
+    for path in files:
+        text = path.read_text(encoding="utf-8")
+        try:
+            expected = _tree_dump(_parse_with(reference, text))
+        except UnexpectedInput:
+            continue  # a syntax error case
+        assert _tree_dump(_parse_with(lalr_parser(), text)) == expected, path
+        compared += 1
+    assert compared >= 60
