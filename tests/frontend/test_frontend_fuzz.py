@@ -114,3 +114,22 @@ def test_cli_never_exits_3(tmp_path_factory, text):
     path.write_text(text, encoding="utf-8")
     for argv in (["check", str(path), "--color", "never"], [str(path), "--emit", "ir"], ["check", str(path), "--format", "json"]):
         assert main(argv) in (0, 1)
+
+
+_REFERENCE = []
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.one_of(TOKEN_STREAM, mutated_example()))
+def test_fast_tree_building_matches_lark_on_random_input(text):
+    from lark.exceptions import UnexpectedInput
+
+    from .test_frontend_parser import _lark_reference_parser, _parse_with, _tree_dump
+
+    if not _REFERENCE:
+        _REFERENCE.append(_lark_reference_parser())
+    try:
+        expected = _tree_dump(_parse_with(_REFERENCE[0], text))
+    except UnexpectedInput:
+        return
+    assert _tree_dump(_parse_with(lalr_parser(), text)) == expected
