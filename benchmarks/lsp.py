@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import os
 import statistics
 import sys
 import tempfile
@@ -138,8 +139,10 @@ def main() -> int:
     parser.add_argument("--lines", type=int, default=2000)
     parser.add_argument("--repeat", type=int, default=20)
     args = parser.parse_args()
+    load_before = os.getloadavg()[0]
     rows = asyncio.run(run(args.lines, args.repeat))
-    print(f"Language server, {args.lines}-line document, {args.repeat} rounds (ms)")
+    print(f"Language server, {args.lines}-line document, {args.repeat} rounds (ms); "
+          f"load average {load_before:.1f} → {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
     print(f"| {'measure':<36} | {'median':>7} | {'p90':>7} | {'max':>7} | samples |")
     print(f"|{'-' * 38}|{'-' * 9}|{'-' * 9}|{'-' * 9}|---------|")
     for name, samples in rows:
