@@ -426,7 +426,13 @@ def _unexpected(source: SourceFile, tok: Token, expected: set[str], previous: To
         return error(codes.SYNTAX_UNEXPECTED_TOKEN, "unmatched `}`", span, "no block is open here",
                      help="remove this `}`, or look for a block above that was closed too early")
     hint = None
-    if expected == {"LSQB"} and previous is not None and previous.type == "RPAR":
+    if expected == {"LSQB"} and tok.type == "INT":
+        hint = f"write the size in brackets: `[{tok}]`"
+    elif expected == {"LPAR"} and previous is not None and previous.type == "PROPERTY":
+        hint = f"write the type in parentheses: `property({tok}) …`" if tok.type == "NAME" else "write `property(Type) name = value;`"
+    elif tok.type == "LBRACE" and "RPAR" in expected:
+        hint = "close the parameter list with `)` before the body"
+    elif expected == {"LSQB"} and previous is not None and previous.type == "RPAR":
         hint = "a group needs a size, e.g. `group leg(Leg) [4] {}`; for a single object write `object name(Type) {}`"
     elif tok.type == "COLON" and expected == {"LPAR"}:
         hint = "a parameter is written `name(Type)`, e.g. `robot(Robot)`; a group parameter `name(Type) [N]`"
