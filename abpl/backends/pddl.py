@@ -179,6 +179,9 @@ class _Builder:
     def effect(self, eff, schema: Schema) -> None:
         target, value = eff.target, eff.value
         o = self.obj(target.obj)
+        self.eff_vars.add(self.obj_index(target.obj))
+        if isinstance(value, PropTerm):
+            self.eff_vars.add(self.obj_index(value.obj))
         if target.type.is_bool:
             pred = self.n.pred(target.prop, True)
             if isinstance(value, Const):

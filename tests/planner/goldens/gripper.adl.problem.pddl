@@ -1,0 +1,27 @@
+(define (problem gripper-problem)
+  (:domain gripper)
+  (:objects
+    room_a - room
+    robby - carrier
+    robby_gripper_0 - gripper
+    robby_gripper_1 - gripper
+    ball_0 - ball
+    ball_1 - ball
+    ball_2 - ball
+    ball_3 - ball)
+  (:init
+    (top_ball ball_0)
+    (top_ball ball_1)
+    (top_ball ball_2)
+    (top_ball ball_3)
+    (grp_gripper robby robby_gripper_0)
+    (grp_gripper robby robby_gripper_1)
+    (at robby room_a)
+    (holding robby_gripper_0 abpl_none)
+    (holding robby_gripper_1 abpl_none)
+    (at ball_0 room_a)
+    (at ball_1 room_a)
+    (at ball_2 room_a)
+    (at ball_3 room_a))
+  (:goal (and (goal_delivered)))
+)

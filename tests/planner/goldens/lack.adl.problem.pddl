@@ -1,0 +1,50 @@
+(define (problem blueprint-problem)
+  (:domain blueprint)
+  (:objects
+    table_top - tabletop
+    table_top_hole_0 - attachmentspot
+    table_top_hole_1 - attachmentspot
+    table_top_hole_2 - attachmentspot
+    table_top_hole_3 - attachmentspot
+    leg_0 - leg
+    leg_0_hole - attachmentspot
+    leg_1 - leg
+    leg_1_hole - attachmentspot
+    leg_2 - leg
+    leg_2_hole - attachmentspot
+    leg_3 - leg
+    leg_3_hole - attachmentspot
+    robot_0 - robot
+    robot_0_arm - robot_arm
+    robot_1 - robot
+    robot_1_arm - robot_arm)
+  (:init
+    (top_leg leg_0)
+    (top_leg leg_1)
+    (top_leg leg_2)
+    (top_leg leg_3)
+    (top_robot robot_0)
+    (top_robot robot_1)
+    (grp_hole table_top table_top_hole_0)
+    (grp_hole table_top table_top_hole_1)
+    (grp_hole table_top table_top_hole_2)
+    (grp_hole table_top table_top_hole_3)
+    (sub_hole leg_0 leg_0_hole)
+    (sub_hole leg_1 leg_1_hole)
+    (sub_hole leg_2 leg_2_hole)
+    (sub_hole leg_3 leg_3_hole)
+    (sub_arm robot_0 robot_0_arm)
+    (sub_arm robot_1 robot_1_arm)
+    (upside_down table_top)
+    (attached_to table_top_hole_0 abpl_none)
+    (attached_to table_top_hole_1 abpl_none)
+    (attached_to table_top_hole_2 abpl_none)
+    (attached_to table_top_hole_3 abpl_none)
+    (attached_to leg_0_hole abpl_none)
+    (attached_to leg_1_hole abpl_none)
+    (attached_to leg_2_hole abpl_none)
+    (attached_to leg_3_hole abpl_none)
+    (holding robot_0_arm abpl_none)
+    (holding robot_1_arm abpl_none))
+  (:goal (and (goal_assembly)))
+)
