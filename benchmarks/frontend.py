@@ -7,7 +7,8 @@ holes and inheritance, top-level objects and groups with initial-state
 assignments, pick/attach/flip-style actions with symbolic group indices and
 group parameters, a goal, and a recipe of steps. Each size is compiled in a
 fresh process (so that peak memory is that size's), timed with
-time.perf_counter, and measured with tracemalloc (peak of Python allocations
+time.perf_counter (wall) and time.process_time (CPU: what the front end costs,
+unlike wall time, not inflated when other jobs share the machine), and measured with tracemalloc (peak of Python allocations
 during the compile) and ru_maxrss (whole process).
 """
 
@@ -120,15 +121,16 @@ def measure(path: str) -> dict:
     from abpl.syntax.grammar import lalr_parser
 
     lalr_parser()  # the grammar is built once per process; not part of the per-file cost
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     result = compile_paths([path], analyse=False)
-    seconds = time.perf_counter() - start
+    seconds, cpu = time.perf_counter() - start, time.process_time() - cpu_start
     tracemalloc.start()
     compile_paths([path], analyse=False)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     return {
         "seconds": seconds,
+        "cpu_seconds": cpu,
         "peak_bytes": peak,
         "maxrss_kb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,
         "errors": len(result.errors),
@@ -145,6 +147,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.measure:
         print(json.dumps(measure(args.measure)))
         return 0
+    load = os.getloadavg()[0]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for size in (int(s) for s in args.sizes.split(",")):
@@ -157,18 +160,20 @@ def main(argv: list[str] | None = None) -> int:
                 proc = subprocess.run([sys.executable, __file__, "--measure", path], capture_output=True, text=True,
                                       cwd=ROOT, check=True)
                 runs.append(json.loads(proc.stdout))
-            best = min(runs, key=lambda r: r["seconds"])
+            best = min(runs, key=lambda r: r["cpu_seconds"])
             if best["errors"]:
                 print(f"generated program of {lines} lines has {best['errors']} errors", file=sys.stderr)
                 return 1
             rows.append((lines, best))
-    print(f"{'lines':>8} {'objects':>8} {'parse+check s':>14} {'lines/s':>10} {'peak MB (tracemalloc)':>22} {'maxrss MB':>10}")
+    print(f"load average at start: {load:.2f} on {os.cpu_count()} cores")
+    print(f"{'lines':>8} {'objects':>8} {'wall s':>8} {'cpu s':>8} {'lines/s (cpu)':>14} "
+          f"{'peak MB (tracemalloc)':>22} {'maxrss MB':>10}")
     for lines, r in rows:
-        print(f"{lines:>8} {r['objects']:>8} {r['seconds']:>14.3f} {lines / r['seconds']:>10.0f} "
-              f"{r['peak_bytes'] / 2**20:>22.1f} {r['maxrss_kb'] / 1024:>10.1f}")
+        print(f"{lines:>8} {r['objects']:>8} {r['seconds']:>8.3f} {r['cpu_seconds']:>8.3f} "
+              f"{lines / r['cpu_seconds']:>14.0f} {r['peak_bytes'] / 2**20:>22.1f} {r['maxrss_kb'] / 1024:>10.1f}")
     if len(rows) >= 2:
         (l0, r0), (l1, r1) = rows[0], rows[-1]
-        ratio = (r1["seconds"] / r0["seconds"]) / (l1 / l0)
+        ratio = (r1["cpu_seconds"] / r0["cpu_seconds"]) / (l1 / l0)
         print(f"growth: time per line at {l1} lines is {ratio:.2f}x that at {l0} lines (1.00 = linear)")
     return 0
 
