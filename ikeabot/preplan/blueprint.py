@@ -33,6 +33,13 @@ def ident(name: str) -> str:
     return f"{name}_part" if name in KEYWORDS or name in RESERVED_NAMES else name
 
 
+EXACT_GOAL_MAX_GROUP = 4
+EXACT_GOAL_MAX_MATINGS = 12
+"""Goals name every mating hole to hole (Listing 2 style) when no group of
+parts is larger than this and there are at most this many matings; larger
+kits' goals say every mated hole is attached, which grounds far cheaper."""
+
+
 def camel(name: str) -> str:
     c = "".join(w[:1].upper() + w[1:] for w in name.split("_") if w) or "Part"
     return c + "Part" if c in STDLIB_TYPES or c in KEYWORDS else c
@@ -220,19 +227,38 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
         w("}")
         w("")
     # ---- goal: every mating made ---------------------------------------------
+    concrete = concrete_names(kit, asm)
     member = {}
     for part in kit.parts:
         insts = [i for i, t in kit.instances if t == part.name]
         for n, inst in enumerate(insts):
             member[inst] = ident(part.name) if part.count == 1 else f"{ident(part.name)}[{n}]"
-    params = [f"{ident(p.name)}({camel(p.name)})" + (f" [{p.count}]" if p.count > 1 else "") for p in kit.parts]
-    w(f"goal assembled({', '.join(params)}) {{")
-    for m in asm.matings:
-        ga, ka = hole_of(*m.a)
-        gb, kb = hole_of(*m.b)
-        w(f"  {member[m.b[0]]}.{gb.ref(kb)}.attached_to == {member[m.a[0]]}.{ga.ref(ka)};")
+    exact = max(p.count for p in kit.parts) <= EXACT_GOAL_MAX_GROUP and len(asm.matings) <= EXACT_GOAL_MAX_MATINGS
+    if exact:
+        # Listing 2 style: which hole is attached to which (symbolic indices)
+        params = [f"{ident(p.name)}({camel(p.name)})" + (f" [{p.count}]" if p.count > 1 else "") for p in kit.parts]
+        w(f"goal assembled({', '.join(params)}) {{")
+        for m in asm.matings:
+            ga, ka = hole_of(*m.a)
+            gb, kb = hole_of(*m.b)
+            w(f"  {member[m.b[0]]}.{gb.ref(kb)}.attached_to == {member[m.a[0]]}.{ga.ref(ka)};")
+    else:
+        # large kits: for every mating, its hole on the part with fewer
+        # identical instances is attached (the actions only ever attach a
+        # hole to a hole of the kind it mates with); far cheaper to plan for
+        w("goal assembled() {")
+        seen = set()
+        for m in asm.matings:
+            na = kit.part(asm.type_of(m.a[0])).count
+            nb = kit.part(asm.type_of(m.b[0])).count
+            inst, i = m.a if na <= nb else m.b
+            g, k = hole_of(inst, i)
+            line = f"  {concrete[inst]}.{g.ref(k)}.attached_to != None;"
+            if line not in seen:
+                seen.add(line)
+                w(line)
     if prop:
-        w(f"  {member[base_inst]}.{prop} == False;")
+        w(f"  {(member if exact else concrete)[base_inst]}.{prop} == False;")
     w("}")
     return "\n".join(lines) + "\n"
 

@@ -145,13 +145,31 @@ def _abplc_has(sub):
 
 
 @needs_abplc
-@pytest.mark.parametrize("kit_name", ["lack_table", "chair", "bench"])
+@pytest.mark.parametrize("kit_name", KITS)
 def test_blueprint_plans_to_its_goal(solved, tmp_path, kit_name):
     if not _abplc_has("plan"):
         pytest.skip("abplc has no `plan` subcommand yet")
     kit, asm, rest = solved[kit_name]
     bp = tmp_path / "blueprint.abpl"
     bp.write_text(generate_blueprint(kit, asm, rest))
-    p = subprocess.run([str(BIN / "abplc"), "plan", str(bp)], capture_output=True, text=True, timeout=300)
+    p = subprocess.run([str(BIN / "abplc"), "plan", str(bp)], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stdout + p.stderr
-    assert "attach_" in p.stdout
+    steps = [l for l in p.stdout.splitlines() if l.startswith("step ")]
+    n_joined = len({m.b[0] for m in asm.matings})
+    assert sum("attach_" in l for l in steps) == n_joined          # every part that joins is attached once
+    if rest.reorientation:
+        assert "flip_" in steps[-1]
+
+
+@needs_abplc
+@pytest.mark.parametrize("kit_name", KITS)
+def test_witness_recipe_executes_to_the_goal(solved, tmp_path, kit_name):
+    kit, asm, rest = solved[kit_name]
+    bp, rc = tmp_path / "blueprint.abpl", tmp_path / "recipe.abpl"
+    bp.write_text(generate_blueprint(kit, asm, rest))
+    rc.write_text(witness_recipe(kit, asm, rest))
+    p = subprocess.run([str(BIN / "abplc"), "check", "--execute", str(bp), str(rc)], capture_output=True, text=True)
+    if p.returncode != 0 and "--execute" in p.stderr and "unrecognized" in p.stderr:
+        pytest.skip("abplc check has no --execute yet")
+    assert p.returncode == 0, p.stdout + p.stderr
+    assert "every goal holds" in p.stdout
