@@ -69,6 +69,16 @@ def cmd_preplan(args) -> int:
     rest = resting_pose(kit, result.best)
     text = generate_blueprint(kit, result.best, rest, spec_name=Path(args.spec).name, score=-result.best.cost)
     data = write_outputs(args.output, kit, result, rest, text, render=not args.no_render)
+    if args.check:
+        from .preplan.output import check_blueprint
+        errors = check_blueprint(Path(args.output) / "blueprint.abpl")
+        if errors is None:
+            print("preplan: --check: the ABPL compiler (abpl.driver) is not available", file=sys.stderr)
+        elif errors:
+            # a generated blueprint that does not compile is a bug here, not the user's
+            raise RuntimeError("the generated blueprint does not compile: " + "; ".join(errors))
+        elif not args.quiet:
+            print("preplan: blueprint compiles (abpl.driver)", file=sys.stderr)
     if not args.quiet:
         print(f"preplan: {len(data['parts'])} parts, {len(data['matings'])} matings, score "
               f"{data['score']:.4f}, {result.plausible} plausible assemblies, {result.nodes} nodes, "
@@ -100,6 +110,7 @@ def register_preplan(sub):
     p.add_argument("--param", action="append", metavar="NAME=VALUE",
                    help="override a scoring parameter (see docs/preplanner.md); repeatable")
     p.add_argument("--no-render", action="store_true", help="do not write assembly.png")
+    p.add_argument("--check", action="store_true", help="compile the blueprint with the ABPL compiler")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress or summary on stderr")
     p.set_defaults(func=cmd_preplan)
 

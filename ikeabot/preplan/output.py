@@ -51,3 +51,21 @@ def write_outputs(out_dir, kit, result, rest, blueprint_text, render=True) -> di
     if render:
         render_assembly(kit, asm, out_dir / "assembly.png", rest.transform)
     return data
+
+
+def check_blueprint(path) -> list[str] | None:
+    """Compile a written blueprint with the ABPL compiler's public driver API;
+    the error lines, or None when the compiler is not available."""
+    try:
+        from abpl.driver import Severity, compile_paths
+    except ImportError:
+        return None
+    result = compile_paths([str(path)])
+    out = []
+    for d in result.diagnostics:
+        if d.severity == Severity.ERROR:
+            j = d.to_json()
+            span = (j.get("primary") or {}).get("span") or {}
+            out.append(f"{span.get('file', path)}:{span.get('line', '?')}:{span.get('column', '?')}: "
+                       f"{j.get('code', '')} {j.get('message', '')}")
+    return out

@@ -102,3 +102,10 @@ def test_import_ikea_env_bad_model(tmp_path):
     bad.write_text("<notmujoco/>")
     p = run("import-ikea-env", bad, "-o", tmp_path / "x.yaml")
     assert p.returncode == 1 and "expected a <mujoco> model" in p.stderr
+
+
+@needs_abplc
+def test_preplan_check_flag_compiles_through_the_driver(tmp_path):
+    p = run("preplan", EXAMPLES / "bench" / "parts.yaml", "-o", tmp_path, "--no-render", "--check")
+    assert p.returncode == 0, p.stderr
+    assert "blueprint compiles (abpl.driver)" in p.stderr
