@@ -42,7 +42,7 @@ from scipy.spatial.transform import Rotation
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from ikeabot.geometry.transforms import (apply_dirs, apply_points, inverse, make_pose,  # noqa: E402
+from ikeabot.geometry.transforms import (apply_points, inverse, make_pose,  # noqa: E402
                                          quat_wxyz_to_matrix, rotation_about_line)
 from ikeabot.preplan.errors import InfeasibleError, SpecError  # noqa: E402
 from ikeabot.preplan.ikea_env import IkeaEnvError, convert_model, read_model  # noqa: E402

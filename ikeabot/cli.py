@@ -17,7 +17,6 @@ import dataclasses
 import importlib
 import os
 import sys
-import time
 from pathlib import Path
 
 PLUGIN_MODULES = ("ikeabot.dispatch.cli", "ikeabot.sim.cli")

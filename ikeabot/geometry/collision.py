@@ -1,8 +1,6 @@
 """Collision and clearance queries between placed parts (python-fcl)."""
 from __future__ import annotations
 
-from functools import lru_cache
-
 import fcl
 import numpy as np
 

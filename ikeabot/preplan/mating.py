@@ -11,15 +11,10 @@ that mates a new part to a subassembly through a pair of holes.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import cached_property
-
 import numpy as np
 
-from ..geometry.collision import Collider, penetration_depth, point_clearance
-from ..geometry.transforms import (align_vectors, apply_dirs, apply_points, make_pose,
-                                   rotation_about_line, signed_angle, wrap_angle)
-from .icp import icp
+from ..geometry.collision import Collider
+from ..geometry.transforms import align_vectors, apply_points, make_pose, signed_angle, wrap_angle
 from .score import ScoringParams
 from .spec import Hole, Kit, PartType
 

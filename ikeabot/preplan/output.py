@@ -5,8 +5,6 @@ import json
 import re
 from pathlib import Path
 
-import numpy as np
-
 from ..geometry.transforms import apply_points
 
 

@@ -7,7 +7,7 @@ import numpy as np
 import trimesh
 from PIL import Image, ImageDraw
 
-from ..geometry.transforms import apply_dirs, apply_points, axis_angle
+from ..geometry.transforms import apply_points, axis_angle
 
 PALETTE = [(196, 160, 110), (150, 170, 200), (190, 140, 150), (160, 190, 140),
            (200, 180, 120), (170, 150, 200), (140, 190, 190), (210, 150, 110)]

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..geometry.collision import aabb_overlap, penetration_depth, point_clearance
+from ..geometry.collision import penetration_depth, point_clearance
 from ..geometry.transforms import apply_dirs, apply_points, rotation_about_line
 from .errors import InfeasibleError
 from .icp import icp

@@ -1,6 +1,5 @@
 """Transform maths of relational inference against hand-computed poses."""
 import numpy as np
-import pytest
 
 from ikeabot.geometry.transforms import (align_vectors, apply_dirs, apply_points, axis_angle, inverse,
                                          kabsch, make_pose, rotation_about_line, signed_angle)
