@@ -225,8 +225,12 @@ class Binder:
         return tuple(x for x in base if x in allowed)
 
     def bindings(self, cs: CompiledSchema, view, partial: dict[Root, int] | None = None,
-                 use_order: bool = True) -> Iterator[tuple]:
-        """Every binding (a tuple aligned with cs.roots) satisfying the preconditions in view."""
+                 use_order: bool = True, first: frozenset | None = None, prune=None) -> Iterator[tuple]:
+        """Every binding (a tuple aligned with cs.roots) satisfying the preconditions in view.
+
+        With `first` (root indices), those roots are bound first; once they all are,
+        `prune(bound)` may reject the partial binding, and only one completion of it
+        is yielded (the relaxed heuristics need one achiever per new effect, not all)."""
         n = len(cs.roots)
         bound: list = [None] * n
         if partial:
@@ -277,13 +281,25 @@ class Binder:
             return tuple(o for o in c if (lo is None or o > lo) and (hi is None or o < hi)
                          and (used is None or o not in used))
 
-        def rec(left: int) -> Iterator[tuple]:
+        def rec(left: int, completing: bool = False) -> Iterator[tuple]:
+            if first is not None and not completing and all(bound[i] is not None for i in first):
+                if prune is not None and prune(bound):
+                    return
+                for b in rec(left, True):
+                    yield b
+                    return
+                return
             if left == 0:
                 yield tuple(bound)
                 return
             best, best_c = -1, None
             cands: dict = {}
-            for i in range(n):
+            scope = range(n)
+            if first is not None and not completing:
+                pending = [i for i in first if bound[i] is None]
+                if any(self.candidates(cs, i, bound, view) is not None for i in pending):
+                    scope = pending
+            for i in scope:
                 if bound[i] is not None:
                     continue
                 c = self.candidates(cs, i, bound, view)
@@ -308,7 +324,7 @@ class Binder:
             for o in best_c:
                 bound[best] = o
                 if ok(best):
-                    yield from rec(left - 1)
+                    yield from rec(left - 1, completing)
             bound[best] = None
 
         yield from rec(n - len(pre_bound))

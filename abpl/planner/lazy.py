@@ -31,6 +31,7 @@ class LazySpace:
         self.binder = Binder(program, self.structure)
         self.actions = [compile_action(program, a) for a in program.actions]
         self.goals = [compile_action(program, g) for g in program.goals]
+        self.effect_roots = [_effect_roots(ca) for ca in self.actions]
         self.init = program.initial_state()
         self.optimal = optimal
 
@@ -69,7 +70,9 @@ class LazySpace:
                 break
             pending: dict = {}
             for ai, ca in enumerate(self.actions):
-                for b in binder.bindings(ca.cs, view):
+                first = self.effect_roots[ai]
+                prune = self._pruner(ca, view, pending) if first is not None else None
+                for b in binder.bindings(ca.cs, view, first=first, prune=prune):
                     for pre, eff in instantiate(binder, ca, b, view):
                         for fact in eff:
                             if fact[1] not in view.values(fact[0]) and fact not in pending:
@@ -102,6 +105,22 @@ class LazySpace:
         helpful = frozenset(lab for lab, pre in plan.items() if all(state[v] == x for v, x in pre))
         return float(len(plan)), helpful
 
+    def _pruner(self, ca, view, pending):
+        """Reject a binding of the effect roots whose effects are all reached already."""
+        binder = self.binder
+
+        def prune(bound) -> bool:
+            for target, value in ca.effects:
+                var = binder.var_of(target, bound)
+                if value[0] == "p":
+                    return False
+                val = binder.values_of(value, bound, view)[0]
+                if val not in view.values(var) and (var, val) not in pending:
+                    return False
+            return True
+
+        return prune
+
     def _goal_facts(self, view) -> list | None:
         facts = []
         for g in self.goals:
@@ -113,3 +132,16 @@ class LazySpace:
                 return None
             facts.extend(pre)
         return facts
+
+
+def _effect_roots(ca) -> frozenset | None:
+    """The roots the effects depend on, or None when that is all of them (nothing to gain)."""
+    roots = set()
+    for target, value in ca.effects:
+        for t in (target, value):
+            if t[0] != "c" and t[1] >= 0:
+                roots.add(t[1])
+    # a symbol's owner must be bound before the symbol
+    if len(roots) >= len(ca.cs.roots):
+        return None
+    return frozenset(roots)

@@ -1,0 +1,267 @@
+"""Planner benchmark: scaled symmetric domains, native planner vs Fast Downward and pyperplan.
+
+    .venv/bin/python benchmarks/planner.py [--ks 1,2,4,8,16,32,64] [--timeout 60] [--domains lack,gripper,shelf]
+                                           [--no-external] [--markdown]
+
+Per row: native time (compile + plan, in process), plan length, expansions,
+peak memory of a fresh process running the native planner, Fast Downward
+(`lama-first`, adl profile) and pyperplan (gbf/h_FF, strips profile) on the
+emitted PDDL, each with a per-run timeout, and the ABPL/PDDL size ratio.
+Never run by the tests.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def lack_text(k: int, r: int = 2) -> str:
+    """Listing 2 scaled: k table tops, 4k legs, r robots; every table must end upright."""
+    goal_conds = "\n".join(f"  table_top[{i}].upside_down == False;" for i in range(k))
+    return f"""type Robot {{
+  object arm {{
+    property(Object) holding = None;
+  }}
+}}
+type AttachmentSpot {{
+  property(Object) attached_to = None;
+}}
+type TableTop {{
+  group hole(AttachmentSpot) [4] {{}}
+  property(bool) upside_down = True;
+}}
+type Leg {{
+  object hole(AttachmentSpot) {{}}
+}}
+
+group table_top(TableTop) [{k}] {{}}
+group leg(Leg) [{4 * k}] {{}}
+group robot(Robot) [{r}] {{}}
+
+action pick_up_leg(robot(Robot), leg(Leg)) {{
+  pre {{
+    robot.arm.holding == None;
+    leg.hole.attached_to == None;
+  }}
+  post {{
+    robot.arm.holding = leg;
+  }}
+}}
+
+action attach_leg_to_top(robot(Robot), leg(Leg), table_top(TableTop)) {{
+  pre {{
+    robot.arm.holding == leg;
+    table_top.hole[0].attached_to == None;
+  }}
+  post {{
+    robot.arm.holding = None;
+    table_top.hole[0].attached_to = leg.hole;
+    leg.hole.attached_to = table_top.hole[0];
+  }}
+}}
+
+action flip_table(robot(Robot) [2], leg(Leg) [4], table_top(TableTop)) {{
+  pre {{
+    leg[2].hole.attached_to == table_top.hole[1];
+    leg[3].hole.attached_to == table_top.hole[0];
+    leg[0].hole.attached_to == table_top.hole[2];
+    leg[1].hole.attached_to == table_top.hole[3];
+    table_top.upside_down == True;
+  }}
+  post {{
+    table_top.upside_down = False;
+  }}
+}}
+
+goal assembly(table_top(TableTop) [{k}]) {{
+{goal_conds.replace("table_top[", "table_top[")}
+}}
+"""
+
+
+def gripper_text(n: int) -> str:
+    """Gripper: 2n balls, one robot with two grippers, two rooms."""
+    balls = 2 * n
+    conds = "\n".join(f"  b[{i}].at == room_b;" for i in range(balls))
+    return f"""type Room {{}}
+type Gripper {{
+  property(Object) holding = None;
+}}
+type Ball {{
+  property(Room) at = None;
+}}
+type Carrier {{
+  property(Room) at = None;
+  group gripper(Gripper) [2] {{}}
+}}
+object room_a(Room) {{}}
+object room_b(Room) {{}}
+object robby(Carrier) {{ at = room_a; }}
+group ball(Ball) [{balls}] {{ at = room_a; }}
+
+action move(r(Carrier), from(Room), to(Room)) {{
+  pre {{ r.at == from; from != to; }}
+  post {{ r.at = to; }}
+}}
+action pick(r(Carrier), b(Ball), room(Room)) {{
+  pre {{ r.at == room; b.at == room; r.gripper[0].holding == None; }}
+  post {{ b.at = None; r.gripper[0].holding = b; }}
+}}
+action drop(r(Carrier), b(Ball), room(Room)) {{
+  pre {{ r.at == room; r.gripper[0].holding == b; }}
+  post {{ r.gripper[0].holding = None; b.at = room; }}
+}}
+goal delivered(b(Ball) [{balls}]) {{
+{conds}
+}}
+"""
+
+
+def shelf_text(n: int) -> str:
+    """A board with 2n identical holes and 3n identical dowels; every hole gets a dowel."""
+    holes, dowels = 2 * n, 3 * n
+    conds = "\n".join(f"  b.hole[{i}].attached_to != None;" for i in range(holes))
+    return f"""type Spot {{
+  property(Object) attached_to = None;
+}}
+type Dowel {{
+  object end(Spot) {{}}
+}}
+type Board {{
+  group hole(Spot) [{holes}] {{}}
+}}
+type Worker {{
+  property(Object) holding = None;
+}}
+object board(Board) {{}}
+group dowel(Dowel) [{dowels}] {{}}
+object worker(Worker) {{}}
+
+action take(w(Worker), d(Dowel)) {{
+  pre {{ w.holding == None; d.end.attached_to == None; }}
+  post {{ w.holding = d; }}
+}}
+action insert(w(Worker), d(Dowel), b(Board)) {{
+  pre {{ w.holding == d; b.hole[0].attached_to == None; }}
+  post {{ w.holding = None; b.hole[0].attached_to = d.end; d.end.attached_to = b.hole[0]; }}
+}}
+goal filled(b(Board)) {{
+{conds}
+}}
+"""
+
+
+DOMAINS = {"lack": lack_text, "gripper": gripper_text, "shelf": shelf_text}
+
+CHILD = r"""
+import json, resource, sys, time
+t0 = time.perf_counter()
+sys.path.insert(0, sys.argv[2])
+from abpl.driver import compile_text
+from abpl.planner.planner import plan
+from abpl.planner.search import SearchConfig
+from abpl.planner.validate import execute_plan
+text = open(sys.argv[1]).read()
+result = compile_text(text, sys.argv[1])
+assert result.ok, [d.message for d in result.errors]
+res = plan(result.program, SearchConfig(time_limit=float(sys.argv[3])))
+ok = res.solved and execute_plan(result.program, res.plan).ok
+print(json.dumps({"status": res.status, "valid": ok, "length": len(res.plan) if res.plan else None,
+                  "expanded": res.expanded, "mode": res.mode, "time_s": time.perf_counter() - t0,
+                  "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+"""
+
+
+def native_in_process(text: str, path: str) -> dict:
+    from abpl.driver import compile_text
+    from abpl.planner.planner import plan
+    from abpl.planner.search import SearchConfig
+
+    t0 = time.perf_counter()
+    result = compile_text(text, path)
+    res = plan(result.program, SearchConfig())
+    return {"time_s": time.perf_counter() - t0, "status": res.status,
+            "length": len(res.plan) if res.plan else None, "expanded": res.expanded, "mode": res.mode,
+            "program": result.program}
+
+
+def native_process(path: str, timeout: float) -> dict:
+    t0 = time.perf_counter()
+    try:
+        proc = subprocess.run([sys.executable, "-c", CHILD, path, str(ROOT), str(timeout)],
+                              capture_output=True, text=True, timeout=timeout + 30)
+    except subprocess.TimeoutExpired:
+        return {"status": "timeout", "wall_s": time.perf_counter() - t0}
+    if proc.returncode != 0:
+        return {"status": "error", "wall_s": time.perf_counter() - t0, "err": proc.stderr[-300:]}
+    out = json.loads(proc.stdout.strip().splitlines()[-1])
+    out["wall_s"] = time.perf_counter() - t0
+    return out
+
+
+def fmt_time(res) -> str:
+    if res is None:
+        return "–"
+    if res.status == "solved":
+        return f"{res.time_s:.2f}"
+    return f">{res.time_s:.0f} ({res.status})" if res.status == "timeout" else res.status
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--ks", default="1,2,4,8,16,32,64")
+    ap.add_argument("--domains", default="lack,gripper,shelf")
+    ap.add_argument("--timeout", type=float, default=60.0)
+    ap.add_argument("--no-external", action="store_true")
+    ap.add_argument("--pyperplan-max", type=int, default=2, help="largest k given to pyperplan")
+    args = ap.parse_args()
+    from abpl.backends.pddl import emit_pddl, read_pddl_plan
+    from abpl.planner.external import run_fast_downward, run_pyperplan
+    from abpl.planner.validate import execute_plan
+
+    print("| domain | k | native in-process s | length | expanded | mode | native process s | peak MB "
+          "| FD lama-first s | FD length | pyperplan s | ABPL bytes | PDDL bytes | ABPL/PDDL |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    fd_dead = {}
+    for domain in args.domains.split(","):
+        for k in [int(x) for x in args.ks.split(",")]:
+            text = DOMAINS[domain](k)
+            with tempfile.TemporaryDirectory() as tmp:
+                path = os.path.join(tmp, f"{domain}{k}.abpl")
+                Path(path).write_text(text)
+                native = native_in_process(text, path)
+                proc = native_process(path, args.timeout)
+                program = native.pop("program")
+                dom, prob = emit_pddl(program, "adl")
+                fd = pp = None
+                fd_len = "–"
+                if not args.no_external and not fd_dead.get(domain):
+                    fd = run_fast_downward(dom, prob, "lama-first", timeout=args.timeout)
+                    if fd.status == "solved":
+                        steps = read_pddl_plan(program, fd.plan_text)
+                        fd_len = str(len(steps)) if execute_plan(program, steps).ok else "invalid"
+                    elif fd.status == "timeout":
+                        fd_dead[domain] = True
+                if not args.no_external and k <= args.pyperplan_max:
+                    sd, sp = emit_pddl(program, "strips")
+                    pp = run_pyperplan(sd, sp, timeout=args.timeout)
+                size_pddl = len(dom) + len(prob)
+                print(f"| {domain} | {k} | {native['time_s']:.3f} | {native['length']} | {native['expanded']} "
+                      f"| {native['mode']} | {proc.get('wall_s', 0):.2f} | {proc.get('peak_mb', 0):.0f} "
+                      f"| {fmt_time(fd) if fd or args.no_external else 'skipped (timed out at smaller k)'} | {fd_len} "
+                      f"| {fmt_time(pp)} | {len(text)} | {size_pddl} | {len(text) / size_pddl:.2f} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
