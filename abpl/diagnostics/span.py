@@ -6,7 +6,7 @@ import bisect
 from dataclasses import dataclass, field
 
 
-@dataclass(frozen=True, order=True)
+@dataclass(frozen=True, order=True, slots=True)
 class Span:
     """A half-open character range [start, end) in one file, with 1-based line/column."""
 

@@ -13,7 +13,7 @@ from typing import Union
 from ..diagnostics.span import Span
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Node:
     span: Span
 
@@ -34,17 +34,17 @@ def _json(value):
     return value
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Ident(Node):
     name: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class IntLit(Node):
     value: int
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Literal(Node):
     """`True`, `False` or `None`."""
 
@@ -55,13 +55,13 @@ class Literal(Node):
         return self.value in ("True", "False")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Segment(Node):
     name: Ident
     index: IntLit | None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Path(Node):
     segments: tuple[Segment, ...]
 
@@ -74,39 +74,39 @@ class Path(Node):
 Value = Union[Path, Literal]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Assign(Node):
     target: Path
     value: Value
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Condition(Node):
     left: Value
     op: str  # "==" or "!="
     right: Value
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class PropertyDecl(Node):
     type: Ident
     name: Ident
     default: Value | None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Block(Node):
     items: tuple["Member", ...]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class ObjectDecl(Node):
     name: Ident
     type: Ident | None  # None: inline anonymous type
     body: Block
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class GroupDecl(Node):
     name: Ident
     type: Ident
@@ -117,39 +117,39 @@ class GroupDecl(Node):
 Member = Union[ObjectDecl, GroupDecl, PropertyDecl, Assign]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class TypeDecl(Node):
     name: Ident
     base: Ident | None
     body: Block
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Import(Node):
     target: str
     is_path: bool  # `import "file.abpl";` rather than `import name;`
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Param(Node):
     name: Ident
     type: Ident
     size: IntLit | None  # a group parameter `p(T) [N]`
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class PreBlock(Node):
     keyword: Span
     conditions: tuple[Condition, ...]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class PostBlock(Node):
     keyword: Span
     assignments: tuple[Assign, ...]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class ActionDecl(Node):
     name: Ident
     params: tuple[Param, ...]
@@ -164,14 +164,14 @@ class ActionDecl(Node):
         return tuple(a for p in self.parts if isinstance(p, PostBlock) for a in p.assignments)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class GoalDecl(Node):
     name: Ident
     params: tuple[Param, ...]
     conditions: tuple[Condition, ...]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class ListArg(Node):
     items: tuple[Path, ...]
 
@@ -179,13 +179,13 @@ class ListArg(Node):
 Arg = Union[Path, ListArg]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Binding(Node):
     target: Path  # in the action's parameter namespace, e.g. table_top.hole[0]
     value: Path  # a concrete object, e.g. table_top.hole[2]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class StepDecl(Node):
     label: Ident | None
     action: Ident
@@ -197,12 +197,12 @@ class StepDecl(Node):
 Item = Union[Import, TypeDecl, ObjectDecl, GroupDecl, PropertyDecl, Assign, ActionDecl, GoalDecl, StepDecl]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Comment(Node):
     text: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Module(Node):
     path: str
     items: tuple[Item, ...]

@@ -98,7 +98,12 @@ def _fast_callback(rule):
             if before:
                 filtered.extend([None] * before)
             if splice:
-                filtered.extend(children[i].children)
+                if filtered:
+                    filtered.extend(children[i].children)
+                else:
+                    # left recursion (`item*`): grow the list in place, as lark does, or the
+                    # parse would be quadratic (abpl/syntax/parser.py undoes this on recovery)
+                    filtered = children[i].children
             else:
                 filtered.append(children[i])
         if trailing:
