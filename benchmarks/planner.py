@@ -182,14 +182,14 @@ print(json.dumps({"status": res.status, "valid": ok, "length": len(res.plan) if 
 """
 
 
-def native_in_process(text: str, path: str) -> dict:
+def native_in_process(text: str, path: str, timeout: float) -> dict:
     from abpl.driver import compile_text
     from abpl.planner.planner import plan
     from abpl.planner.search import SearchConfig
 
     t0 = time.perf_counter()
     result = compile_text(text, path)
-    res = plan(result.program, SearchConfig())
+    res = plan(result.program, SearchConfig(time_limit=timeout))
     return {"time_s": time.perf_counter() - t0, "status": res.status,
             "length": len(res.plan) if res.plan else None, "expanded": res.expanded, "mode": res.mode,
             "program": result.program}
@@ -234,13 +234,16 @@ def main() -> int:
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     fd_dead = {}
     for domain in args.domains.split(","):
+        native_dead = False
         for k in [int(x) for x in args.ks.split(",")]:
+            if native_dead:
+                break
             text = DOMAINS[domain](k)
             with tempfile.TemporaryDirectory() as tmp:
                 path = os.path.join(tmp, f"{domain}{k}.abpl")
                 Path(path).write_text(text)
-                native = native_in_process(text, path)
-                proc = native_process(path, args.timeout)
+                native = native_in_process(text, path, args.timeout)
+                proc = native_process(path, args.timeout) if native["status"] == "solved" else {}
                 program = native.pop("program")
                 dom, prob = emit_pddl(program, "adl")
                 fd = pp = None
@@ -256,7 +259,8 @@ def main() -> int:
                     sd, sp = emit_pddl(program, "strips")
                     pp = run_pyperplan(sd, sp, timeout=args.timeout)
                 size_pddl = len(dom) + len(prob)
-                print(f"| {domain} | {k} | {native['time_s']:.3f} | {native['length']} | {native['expanded']} "
+                native_dead = native["status"] != "solved"
+                print(f"| {domain} | {k} | {native['time_s']:.3f}{'' if native['status'] == 'solved' else ' (' + native['status'] + ')'} | {native['length']} | {native['expanded']} "
                       f"| {native['mode']} | {proc.get('wall_s', 0):.2f} | {proc.get('peak_mb', 0):.0f} "
                       f"| {fmt_time(fd) if fd or args.no_external else 'skipped (timed out at smaller k)'} | {fd_len} "
                       f"| {fmt_time(pp)} | {len(text)} | {size_pddl} | {len(text) / size_pddl:.2f} |", flush=True)
