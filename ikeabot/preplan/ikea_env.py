@@ -15,7 +15,9 @@ as a part specification.
   part (towards the body's centre of mass) for most sites of the pair;
 - ``center`` is the centre of mass MuJoCo computes for the body;
 - bodies with the same geometry and sites (within 5 mm) become one part
-  type with a count.
+  type with a count;
+- sites lying far outside their body's colliders (data slips) are left out,
+  with a note in the written specification.
 """
 from __future__ import annotations
 
@@ -30,6 +32,7 @@ import trimesh
 import yaml
 
 from ..geometry.transforms import quat_wxyz_to_matrix
+from .spec import HOLE_MARGIN   # sites farther outside their body than a spec allows are left out
 
 SITE_RE = re.compile(r"^(?P<a>[^,]+?)-(?P<b>[^,]+),(?P<angles>[-0-9.,]*?),?conn_site(?P<n>.*)$")
 HOLE_DIAMETER = 0.01
@@ -75,6 +78,7 @@ class ImportedModel:
     frames: dict = field(default_factory=dict)
     """body name -> M: the body's geometry is M applied to its part type's
     geometry (identity for the body the type was taken from)."""
+    notes: list = field(default_factory=list)   # what was left out, and why
 
 
 def _load_mujoco(path: Path):
@@ -297,7 +301,8 @@ def _direction_signs(bodies) -> dict:
     return signs
 
 
-def build_spec(bodies, mesh_dir_name="meshes") -> tuple[dict, dict, dict]:
+def build_spec(bodies, mesh_dir_name="meshes", notes=None) -> tuple[dict, dict, dict, dict]:
+    notes = [] if notes is None else notes
     signs = _direction_signs(bodies)
     groups: list[list[BodyInfo]] = []
     frames = {}
@@ -327,7 +332,13 @@ def build_spec(bodies, mesh_dir_name="meshes") -> tuple[dict, dict, dict]:
     for name, g in zip(names, groups):
         rep = g[0]
         holes = []
+        pts = _shape_points(rep)
+        lo, hi = pts.min(0), pts.max(0)
+        margin = max(HOLE_MARGIN, 0.05 * float(np.linalg.norm(hi - lo)))
         for s in rep.sites:
+            if float(np.max(np.maximum(lo - s["pos"], s["pos"] - hi))) > margin:
+                notes.append(f"site {s['name']!r} of body {rep.name!r} lies outside the body's colliders; left out")
+                continue
             sign = signs.get(s["label"])
             if sign is None:
                 v = float(np.dot(s["z"], rep.center - s["pos"]))
@@ -353,8 +364,8 @@ def import_model(path, mesh_dir_name="meshes") -> ImportedModel:
     bodies, notes, _ = read_model(path, mesh_dir_name)
     if not bodies:
         raise IkeaEnvError([f"{path}: no parts with collision geometry"])
-    spec, instances, types, frames = build_spec(bodies, mesh_dir_name)
-    return ImportedModel(spec, instances, types, {b.name: b for b in bodies}, frames)
+    spec, instances, types, frames = build_spec(bodies, mesh_dir_name, notes)
+    return ImportedModel(spec, instances, types, {b.name: b for b in bodies}, frames, notes)
 
 
 def convert_model(model_path, out_path) -> ImportedModel:
@@ -369,6 +380,7 @@ def convert_model(model_path, out_path) -> ImportedModel:
             trimesh.Trimesh(verts, faces, process=False).export(f)
     header = (f"# Part specification imported by `ikeabot import-ikea-env` from {model_path.name}.\n"
               f"# Parts in their own body frames; the assembled layout is not used.\n"
-              + "".join(f"# instance {i}: body {b}\n" for i, b in imp.instances.items()))
+              + "".join(f"# instance {i}: body {b}\n" for i, b in imp.instances.items())
+              + "".join(f"# note: {n}\n" for n in imp.notes))
     out_path.write_text(header + yaml.safe_dump(imp.spec, sort_keys=False, default_flow_style=None, width=100))
     return imp

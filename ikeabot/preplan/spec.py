@@ -24,6 +24,9 @@ PART_KEYS = {"file", "box", "shapes", "center", "holes", "scale", "collides"}
 HOLE_KEYS = {"diameter", "position", "direction", "pass_through", "name", "kind",
              "mates_with", "angles", "x_axis", "optional"}
 DIAMETER_TOL = 1e-6
+HOLE_MARGIN = 0.01
+"""A hole farther than this (m; or 5 % of the part's size) outside the part's
+bounding box is reported as a mistake."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -324,6 +327,17 @@ def _parse_part(c, name, count, sec, base_dir, fasteners, hole_diameters):
         if hole is None:
             continue
         holes.extend(hole)
+    if geometry is not None:
+        lo, hi = geometry.bounds
+        margin = max(HOLE_MARGIN, 0.05 * float(np.linalg.norm(hi - lo)))
+        for h in holes:
+            if h.through is not None and h.through < h.index:
+                continue
+            out = float(np.max(np.maximum(lo - h.position, h.position - hi)))
+            if out > margin:
+                c.add(f"part {name!r}, hole {h.index} ({h.label}), field 'position'",
+                      f"{np.round(h.position, 4).tolist()} lies {out:.3f} m outside the part (its geometry spans "
+                      f"{np.round(lo, 4).tolist()} to {np.round(hi, 4).tolist()}); expected a point on its surface")
     if geometry is None or center is None or len(holes) != sum(
             2 if isinstance(h, dict) and h.get("pass_through") is not None else 1 for h in holes_in):
         return None

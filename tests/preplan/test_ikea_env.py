@@ -70,3 +70,11 @@ def test_mesh_colliders_are_written_beside_the_spec(tmp_path):
     files = {s["file"] for p in spec["parts"] for s in spec[p]["shapes"] if s["type"] == "mesh"}
     assert files and all((tmp_path / f).is_file() for f in files)
     load_kit(tmp_path / "liden.yaml")
+
+
+def test_sites_outside_their_body_are_left_out_with_a_note(tmp_path):
+    imp = convert_model(IKEA / "bookcase_billy_0190.xml", tmp_path / "billy.yaml")
+    assert any("botsupport-horpanel" in n and "outside the body's colliders" in n for n in imp.notes)
+    text = (tmp_path / "billy.yaml").read_text()
+    assert "# note: site 'botsupport-horpanel" in text
+    load_kit(tmp_path / "billy.yaml")          # the spec's own position check passes

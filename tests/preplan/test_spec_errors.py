@@ -128,3 +128,9 @@ leg_1: {box: [0.1, 0.1, 0.1], center: [0.05, 0.05, 0.05], holes: []}
 """
     lines = problems(write(tmp_path, text, with_lack_files=False))
     assert any("'leg_1' clashes" in l for l in lines)
+
+
+def test_hole_far_outside_the_part(tmp_path):
+    p = write(tmp_path, LACK.replace("position: [0.0, 0.025, 0.025]", "position: [-0.3, 0.025, 0.025]"))
+    (line,) = problems(p)
+    assert "part 'leg', hole 0 (hole0), field 'position'" in line and "outside the part" in line
