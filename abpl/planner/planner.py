@@ -12,7 +12,7 @@ from .space import GroundSpace
 from .unreachable import unreachable_goal_conditions
 
 
-def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators: int = 20_000,
+def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators: int = 2_000,
          mode: str = "auto") -> SearchResult:
     """Plan for every goal of the program. mode: "auto", "ground" or "lazy"."""
     structure = Structure.of(program)
