@@ -65,7 +65,10 @@ def load_program(paths: list[str], sink: DiagnosticSink, read: Reader = read_dis
         try:
             text = read(path)
         except (OSError, UnicodeDecodeError) as exc:
-            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+            if isinstance(exc, UnicodeDecodeError):
+                reason = f"not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start})"
+            else:
+                reason = exc.strerror if exc.strerror else str(exc)
             if via is not None:
                 sink.error(codes.IMPORT_NOT_FOUND, f"cannot import `{via.target}`: {reason}", via.span,
                            f"looked for {path}")
