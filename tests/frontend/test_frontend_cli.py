@@ -192,3 +192,15 @@ def test_diagnostics_identical_across_hash_seeds():
         proc = _abplc("check", rel(ERRORS / "several_semantic_errors.abpl"), "--format", "json", env=env)
         outs.add(proc.stdout)
     assert len(outs) == 1
+
+
+def test_file_that_is_not_utf8(tmp_path):
+    path = tmp_path / "latin1.abpl"
+    path.write_bytes("type Pi\xe8ce {}\n".encode("latin-1"))
+    (d,) = compile_paths([str(path)]).diagnostics
+    assert d.code.code == "E0603" and "not UTF-8 text (byte 0xe8 at offset 7)" in d.message
+
+
+def test_directory_named_as_a_file(capsys):
+    assert main(["check", "examples"]) == 1
+    assert "E0603" in capsys.readouterr().err
