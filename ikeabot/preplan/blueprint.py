@@ -214,11 +214,10 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
     # ---- team re-orientation ---------------------------------------------
     if prop:
         act = f"flip_{base_type}" if reorient == "flip" else f"stand_{base_type}_upright"
-        w(f"action {act}(robot(Robot), helper(Robot), {base_var}({camel(base_type)})) {{")
+        w(f"action {act}(robot(Robot) [2], {base_var}({camel(base_type)})) {{")
         w("  pre {")
-        w("    robot != helper;")
-        w("    robot.arm.holding == None;")
-        w("    helper.arm.holding == None;")
+        w("    robot[0].arm.holding == None;")
+        w("    robot[1].arm.holding == None;")
         w(f"    {base_var}.{prop} == True;")
         w("  }")
         w("  post {")
@@ -294,7 +293,7 @@ def witness_recipe(kit: Kit, asm, rest: Rest) -> str:
         joined.add(m.b[0])
     if rest.reorientation:
         act = f"flip_{base_type}" if rest.reorientation == "flip" else f"stand_{base_type}_upright"
-        steps.append(f"step {act}(assembly_robot[0], delivery_robot[0], {member[asm.placed[0].instance]});")
+        steps.append(f"step {act}([delivery_robot[0], assembly_robot[0]], {member[asm.placed[0].instance]});")
     return "\n".join(steps) + "\n"
 
 
