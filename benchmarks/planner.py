@@ -171,6 +171,11 @@ from abpl.driver import compile_text
 from abpl.planner.planner import plan
 from abpl.planner.search import SearchConfig
 from abpl.planner.validate import execute_plan
+def peak_mb():
+    for line in open("/proc/self/status"):
+        if line.startswith("VmHWM:"):
+            return int(line.split()[1]) / 1024
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 text = open(sys.argv[1]).read()
 result = compile_text(text, sys.argv[1])
 assert result.ok, [d.message for d in result.errors]
@@ -178,7 +183,7 @@ res = plan(result.program, SearchConfig(time_limit=float(sys.argv[3])))
 ok = res.solved and execute_plan(result.program, res.plan).ok
 print(json.dumps({"status": res.status, "valid": ok, "length": len(res.plan) if res.plan else None,
                   "expanded": res.expanded, "mode": res.mode, "time_s": time.perf_counter() - t0,
-                  "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+                  "peak_mb": peak_mb()}))
 """
 
 

@@ -249,6 +249,20 @@ class Binder:
         by_root_conds = [[c for c in cs.conds if i in c[3]] for i in range(n)]
         by_root_distinct = [[(a, b) for a, b in cs.distinct if i in (a, b)] for i in range(n)]
         by_root_order = [[(a, b) for a, b in order if i in (a, b)] for i in range(n)]
+        # the order constraints are transitive: a root is above every root below it in a chain
+        below = [set() for _ in range(n)]
+        changed = bool(order)
+        for a, b in order:
+            below[b].add(a)
+        while changed:
+            changed = False
+            for i in range(n):
+                extra = set().union(*(below[j] for j in below[i])) - below[i] if below[i] else set()
+                if extra:
+                    below[i] |= extra
+                    changed = True
+        order_closure = [[(a, i) for a in sorted(below[i])] + [(i, b) for b in range(n) if i in below[b]]
+                         for i in range(n)]
         # static candidate set for symbols whose owner is the world is computed lazily by candidates()
 
         def ok(i: int) -> bool:
@@ -267,7 +281,7 @@ class Binder:
 
         def filtered(i: int, c: tuple) -> tuple:
             lo, hi, used = None, None, None
-            for a, b in by_root_order[i]:
+            for a, b in order_closure[i]:
                 if a == i and bound[b] is not None:
                     hi = bound[b] if hi is None else min(hi, bound[b])
                 elif b == i and bound[a] is not None:

@@ -13,7 +13,7 @@
 - Deterministic: ties are broken by insertion order (a counter), successors
   come in a fixed order, no set or dict iteration order leaks into choices.
 - Limits: wall-clock seconds and peak memory (MB, the process's max RSS),
-  checked every 64 expansions. An exhausted open list is a proof that the
+  time checked before every expansion, memory every 64. An exhausted open list is a proof that the
   goal is unreachable (the reachable space was searched up to symmetry).
 """
 
@@ -132,9 +132,9 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
         return result("solved", root)
 
     while open_all or open_pref:
+        if config.time_limit is not None and time.perf_counter() - t0 > config.time_limit:
+            return result("timeout", message=f"no plan within {config.time_limit:g} s")
         if expanded % 64 == 0:
-            if config.time_limit is not None and time.perf_counter() - t0 > config.time_limit:
-                return result("timeout", message=f"no plan within {config.time_limit:g} s")
             if config.memory_limit_mb is not None and _peak_mb() > config.memory_limit_mb:
                 return result("memout", message=f"memory limit of {config.memory_limit_mb:g} MB exceeded")
         if config.optimal:
