@@ -63,6 +63,7 @@ MEMBER_SHADOWS_INHERITED = _code("E0109", "member redeclares an inherited member
 RESERVED_NAME = _code("E0110", "reserved name")
 DUPLICATE_STEP_LABEL = _code("E0111", "duplicate step label")
 UNKNOWN_STEP_LABEL = _code("E0112", "unknown step label")
+TYPE_CONTAINS_ITSELF = _code("E0113", "type contains itself")
 
 # --- E02xx: types ---------------------------------------------------------------
 TYPE_MISMATCH = _code("E0201", "mismatched types")
@@ -82,6 +83,7 @@ INDEX_NOT_GROUP = _code("E0302", "index on something that is not a group")
 GROUP_NEEDS_INDEX = _code("E0303", "group used without an index")
 ZERO_SIZE_GROUP = _code("E0304", "group of size zero")
 GROUP_PARAM_TOO_BIG = _code("E0305", "group parameter larger than the objects available")
+PROGRAM_TOO_LARGE = _code("E0306", "program too large")
 
 # --- E04xx: actions, goals, initial state -----------------------------------------
 CONFLICTING_ASSIGNMENT = _code("E0401", "conflicting assignments in one `post`")

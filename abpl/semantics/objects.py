@@ -61,8 +61,7 @@ def _replacements(table: TypeTable, sink: DiagnosticSink) -> set[tuple[str, str]
             if sub.type in active:
                 chain = " contains ".join(f"`{t}`" for t in active[active.index(sub.type):] + [sub.type])
                 if (sub.declared_in, sub.name) not in out:
-                    # (reported as an invalid sub-object type: docs/language.md documents every code)
-                    sink.error(codes.BAD_PROPERTY_TYPE, f"type `{sub.type}` contains itself", sub.span or table.types[type_name].span,
+                    sink.error(codes.TYPE_CONTAINS_ITSELF, f"type `{sub.type}` contains itself", sub.span or table.types[type_name].span,
                                f"`{sub.name}` is of type `{sub.type}`", notes=[f"{chain}: its objects would never end"],
                                help="a sub-object is part of its owner; to refer to another object, use `property(Type) name = None;`")
                 out.add((sub.declared_in, sub.name))
@@ -80,7 +79,7 @@ def _replacements(table: TypeTable, sink: DiagnosticSink) -> set[tuple[str, str]
     while total > MAX_OBJECTS and sizes:
         name = max(sizes, key=lambda n: (sizes[n], n))
         sub = world.subobject(name)
-        sink.error(codes.SYNTAX_BAD_INTEGER, f"`{name}` would make {sizes[name]} objects", sub.span or table.types[WORLD_TYPE].span,
+        sink.error(codes.PROGRAM_TOO_LARGE, f"`{name}` would make {sizes[name]} objects", sub.span or table.types[WORLD_TYPE].span,
                    "declared here", notes=[f"a program may have at most {MAX_OBJECTS} objects, sub-objects included"],
                    help="make the groups smaller: planning on this many objects is out of reach anyway")
         out.add((sub.declared_in, name))
