@@ -21,7 +21,7 @@ from .diagnostics.codes import Severity
 from .diagnostics.span import SourceFile
 from .ir.model import Program
 from .semantics.check import check_modules
-from .semantics.imports import Reader, load_program, read_disk
+from .semantics.imports import ParseCache, Reader, load_program, read_disk
 from .semantics.index import SymbolIndex
 from .syntax import ast
 
@@ -43,23 +43,29 @@ class CompileResult:
         return tuple(d for d in self.diagnostics if d.severity is Severity.ERROR)
 
 
-def compile_paths(paths, read: Reader = read_disk, analyse: bool = True) -> CompileResult:
-    """Compile the files named together as one program (e.g. a blueprint and its recipe)."""
+def compile_paths(paths, read: Reader = read_disk, analyse: bool = True,
+                  parse_cache: ParseCache | None = None) -> CompileResult:
+    """Compile the files named together as one program (e.g. a blueprint and its recipe).
+
+    `parse_cache` (path → last parse of the file, updated in place) spares parsing the
+    files whose text did not change, and parses the others incrementally (the language
+    server keeps one per workspace); entries put in beforehand act as already-parsed files,
+    used only if their text is what `read` returns. None: every file is parsed in full."""
     # The front end allocates many small acyclic objects (tokens, tree nodes, spans);
     # the cyclic garbage collector would rescan the growing heap again and again,
     # making compilation superlinear in the program's size. Pause it meanwhile.
     paused = gc.isenabled()
     gc.disable()
     try:
-        return _compile_paths(paths, read, analyse)
+        return _compile_paths(paths, read, analyse, parse_cache)
     finally:
         if paused:
             gc.enable()
 
 
-def _compile_paths(paths, read: Reader, analyse: bool) -> CompileResult:
+def _compile_paths(paths, read: Reader, analyse: bool, parse_cache: ParseCache | None) -> CompileResult:
     sink = DiagnosticSink()
-    loaded = load_program([str(p) for p in paths], sink, read)
+    loaded = load_program([str(p) for p in paths], sink, read, parse_cache)
     if not loaded.modules:
         return CompileResult((), loaded.sources, None, None, sink.sorted())
     if sink.has_errors:
@@ -75,7 +81,8 @@ def _compile_paths(paths, read: Reader, analyse: bool) -> CompileResult:
     return CompileResult(loaded.modules, loaded.sources, checked.program, checked.index, sink.sorted())
 
 
-def compile_text(text: str, path: str = "<input>", overlay: Mapping[str, str] | None = None) -> CompileResult:
+def compile_text(text: str, path: str = "<input>", overlay: Mapping[str, str] | None = None,
+                 parse_cache: ParseCache | None = None) -> CompileResult:
     """Compile one document given as text (imports read from `overlay` first, then disk)."""
     files = dict(overlay or {})
     files[path] = text
@@ -85,7 +92,7 @@ def compile_text(text: str, path: str = "<input>", overlay: Mapping[str, str] | 
             return files[p]
         return read_disk(p)
 
-    return compile_paths([path], read=read)
+    return compile_paths([path], read=read, parse_cache=parse_cache)
 
 
 def _analyse(program: Program) -> tuple[Diagnostic, ...]:

@@ -8,7 +8,7 @@ Each file is loaded once; modules come out imports-first, in a stable order.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
+from collections.abc import Callable, MutableMapping
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -18,9 +18,13 @@ from ..diagnostics.diagnostic import Diagnostic, DiagnosticSink, Label
 from ..diagnostics.span import SourceFile
 from ..diagnostics.suggest import did_you_mean
 from ..syntax import ast
-from ..syntax.parser import parse
+from ..syntax.incremental import reparse
+from ..syntax.parser import ParseResult, parse
 
 Reader = Callable[[str], str]  # path → text; raises OSError if unreadable
+# path → the last parse of that file: reused if the text is the same, else the base of an
+# incremental parse (abpl.syntax.incremental), then replaced by the new parse.
+ParseCache = MutableMapping[str, ParseResult]
 
 
 def stdlib_dir() -> Path:
@@ -45,7 +49,9 @@ class Loaded:
     sources: dict[str, SourceFile]
 
 
-def load_program(paths: list[str], sink: DiagnosticSink, read: Reader = read_disk) -> Loaded:
+def load_program(paths: list[str], sink: DiagnosticSink, read: Reader = read_disk,
+                 parse_cache: ParseCache | None = None) -> Loaded:
+    """Every file of the program, parsed (with `parse_cache`, only what changed is parsed again)."""
     modules: list[ast.Module] = []
     sources: dict[str, SourceFile] = {}
     state: dict[str, str] = {}  # path → "loading" | "done"
@@ -78,7 +84,11 @@ def load_program(paths: list[str], sink: DiagnosticSink, read: Reader = read_dis
             state[k] = "done"
             return
         state[k] = "loading"
-        result = parse(text, path)
+        if parse_cache is None:
+            result = parse(text, path)
+        else:
+            result = reparse(parse_cache.get(path), text, path)
+            parse_cache[path] = result
         sources[path] = result.source
         sink.extend(result.diagnostics)
         stack.append((k, via))

@@ -71,14 +71,37 @@ def tokenize(text: str) -> Lexed:
     return Lexed(tuple(tokens), tuple(comments), tuple(bad))
 
 
-def _raw_tokens(text: str) -> Iterator[Token]:
+def tokenize_range(text: str, start: int, end: int, line: int, line_start: int) -> Lexed | None:
+    """The tokens of `text[start:end]` as `tokenize(text)` would find them, for a `start`
+    where a token of the whole text starts or ends (on line `line`, which starts at offset
+    `line_start`); None unless `end` is also a token boundary in the whole text (a token
+    crossing it, an unterminated comment or string or any stray character make it None)."""
+    tokens: list[Token] = []
+    comments: list[Token] = []
+    for tok in _raw_tokens(text, start, line, line_start):
+        if tok.start_pos >= end:
+            if tok.start_pos != end:
+                return None
+            break
+        if tok.end_pos > end:
+            return None
+        kind = tok.type
+        if kind == "BAD_CHAR":
+            return None
+        (comments if kind in COMMENT_TYPES else tokens).append(tok)
+    else:
+        if end != len(text):
+            return None  # only white space after `end`? then it's not where a token starts
+    return Lexed(tuple(tokens), tuple(comments), ())
+
+
+def _raw_tokens(text: str, pos: int = 0, line: int = 1, line_start: int = 0) -> Iterator[Token]:
     """Every token but white space, with lark's positions (1-based line and column;
-    end_column is the column just after the token)."""
+    end_column is the column just after the token), from offset `pos` (on line `line`,
+    which starts at offset `line_start`)."""
     master, keywords, punctuation = _tables()
-    line = 1
-    line_start = 0  # offset of the first character of the current line
     new = Token.__new__
-    for m in master.finditer(text):
+    for m in master.finditer(text, pos):
         kind = m.lastgroup
         start, end = m.span()
         if kind == "WS":
