@@ -7,6 +7,7 @@ result carries the plan text (or None), the time and why it stopped.
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -37,13 +38,21 @@ def fast_downward_script() -> Path | None:
 
 
 def _run(cmd: list[str], cwd: str, timeout: float | None) -> tuple[int | None, str, float]:
+    """Run in a session of its own, so that a timeout ends the planner's children too
+    (Fast Downward's driver starts the translator and the search as subprocesses)."""
     t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
     try:
-        proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout)
-        return proc.returncode, proc.stdout + proc.stderr, time.perf_counter() - t0
-    except subprocess.TimeoutExpired as e:
-        out = (e.stdout or b"")
-        return None, out.decode() if isinstance(out, bytes) else str(out), time.perf_counter() - t0
+        out, _ = proc.communicate(timeout=timeout)
+        return proc.returncode, out or "", time.perf_counter() - t0
+    except subprocess.TimeoutExpired:
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+        out, _ = proc.communicate()
+        return None, out or "", time.perf_counter() - t0
 
 
 def run_fast_downward(domain: str, problem: str, alias: str = "lama-first",
