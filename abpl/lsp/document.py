@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 from ..diagnostics.span import SourceFile
 from ..driver import CompileResult, compile_paths
-from ..semantics.imports import read_disk
+from ..semantics.imports import ParseCache, read_disk
 
 _STEP = re.compile(r"^\s*step\b", re.MULTILINE)
 _ACTION = re.compile(r"^\s*action\b", re.MULTILINE)
@@ -77,7 +77,10 @@ def companions(path: str, text: str, read: Callable[[str], str]) -> tuple[str, .
     return tuple(found)
 
 
-def analyse(uri: str, path: str, version: int, text: str, overlay: Mapping[str, str] | None = None) -> Document:
+def analyse(uri: str, path: str, version: int, text: str, overlay: Mapping[str, str] | None = None,
+            parse_cache: ParseCache | None = None) -> Document:
+    """Compile one version of a document. With `parse_cache` (the workspace's: path → last parse),
+    unchanged files are not parsed again and changed ones are parsed incrementally."""
     files = dict(overlay or {})
     files[path] = text
 
@@ -90,5 +93,5 @@ def analyse(uri: str, path: str, version: int, text: str, overlay: Mapping[str, 
         return read_disk(p)
 
     with_files = companions(path, text, read)
-    result = compile_paths(list(with_files) + [path], read=read)
+    result = compile_paths(list(with_files) + [path], read=read, parse_cache=parse_cache)
     return Document(uri, path, version, text, result, with_files)

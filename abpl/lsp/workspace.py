@@ -1,5 +1,9 @@
 """Open documents: their texts and versions, incremental edits, compiled snapshots, debouncing.
 
+Each file's last parse is kept (`Workspace.parses`): a new version of a document is parsed
+incrementally from it, and the files it imports (the standard library) are not parsed again
+while their text is unchanged (the cache is keyed by path and checked against the text read).
+
 `Workspace.snapshot(uri)` always answers for the latest version of a document
 (compiling it if it changed since the last compilation), so no request is ever
 answered from an older text. Diagnostics are published from a debounced task
@@ -13,6 +17,7 @@ from collections.abc import Awaitable, Callable, Iterable
 from dataclasses import dataclass
 
 
+from ..syntax.parser import ParseResult
 from .convert import path_of, text_offset
 from .document import Document, analyse
 
@@ -42,6 +47,7 @@ class Workspace:
         self.files: dict[str, OpenFile] = {}
         self.snapshots: dict[str, Document] = {}
         self.roots: list[str] = []
+        self.parses: dict[str, ParseResult] = {}  # path → last parse of that text (see module doc)
 
     # ------------------------------------------------------------ texts
     def open(self, uri: str, version: int, text: str) -> None:
@@ -62,6 +68,7 @@ class Workspace:
         f = self.files.pop(uri, None)
         self.snapshots.pop(uri, None)
         if f is not None:
+            self.parses.pop(f.path, None)
             self.invalidate(f.path)
 
     def invalidate(self, path: str | None = None) -> None:
@@ -86,7 +93,7 @@ class Workspace:
         doc = self.snapshots.get(uri)
         if doc is not None and doc.version == f.version and doc.text == f.text:
             return doc
-        doc = analyse(uri, f.path, f.version, f.text, self.overlay())
+        doc = analyse(uri, f.path, f.version, f.text, self.overlay(), self.parses)
         self.snapshots[uri] = doc
         return doc
 
