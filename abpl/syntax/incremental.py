@@ -22,6 +22,7 @@ error-free sequence of items parses the same whatever items surround it.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import fields
 
 from ..diagnostics.span import SourceFile, Span
@@ -145,31 +146,37 @@ class _Shifter:
                     end_line + dl, sp.end_col + dc if end_line == first else sp.end_col)
 
     def node(self, node):
-        cls = type(node)
-        names = _FIELDS.get(cls)
-        if names is None:
-            names = _FIELDS[cls] = tuple(f.name for f in fields(cls))
-        values = []
-        for name in names:
-            v = getattr(node, name)
-            t = type(v)
-            if t is Span:
-                v = self.span(v)
-            elif t is tuple:
-                v = tuple(self.value(x) for x in v)
-            elif isinstance(v, ast.Node):
-                v = self.node(v)
-            values.append(v)
-        return cls(*values)
+        span, table = self.span, _copiers()
 
-    def value(self, v):
-        if type(v) is Span:
-            return self.span(v)
-        if isinstance(v, ast.Node):
-            return self.node(v)
-        if type(v) is tuple:
-            return tuple(self.value(x) for x in v)
-        return v
+        def copy(n):
+            return table[type(n)](n, span, copy)
+
+        return copy(node)
 
 
-_FIELDS: dict[type, tuple[str, ...]] = {}
+@functools.lru_cache(maxsize=1)
+def _copiers() -> dict[type, object]:
+    """For each AST class, `copy(node, span, copy)`: the node rebuilt with `span` applied to
+    its spans and `copy` to its sub-nodes (generated from the field annotations of ast.py)."""
+    table: dict[type, object] = {}
+    for cls in vars(ast).values():
+        if not (isinstance(cls, type) and issubclass(cls, ast.Node)):
+            continue
+        args = []
+        for f in fields(cls):
+            kind = f.type if isinstance(f.type, str) else getattr(f.type, "__name__", "")
+            get = f"n.{f.name}"
+            if kind == "Span":
+                args.append(f"span({get})")
+            elif kind in ("str", "int", "bool"):
+                args.append(get)
+            elif kind.startswith("tuple["):
+                args.append(f"tuple([copy(x) for x in {get}])")
+            elif kind.endswith("| None"):
+                args.append(f"(None if {get} is None else copy({get}))")
+            else:
+                args.append(f"copy({get})")
+        namespace = {"cls": cls}
+        exec(f"def copier(n, span, copy):\n    return cls({', '.join(args)})\n", namespace)  # noqa: S102
+        table[cls] = namespace["copier"]
+    return table
