@@ -125,8 +125,7 @@ def instantiate(table: TypeTable, sink: DiagnosticSink, index: IndexBuilder) -> 
         for prop in table.types[obj.type].properties:
             default = prop.default
             if isinstance(default, str):
-                target = resolver.default_object(obj.id, default, prop)
-                default = target
+                default = resolver.default_object(obj.id, prop)
             values[(obj.id, prop.name)] = default
 
     # assignments, innermost first
@@ -171,8 +170,12 @@ class _Resolver:
         self.sink = sink
         self.index = index
         self.reported: set[tuple] = set()
+        self.silent = False
+        self.failed_defaults: set[tuple[str, str]] = set()
 
     def error(self, code, message: str, span: Span, label: str, **kw) -> None:
+        if self.silent:
+            return
         key = (code.code, span.file, span.start, message)
         if key not in self.reported:  # an assignment in a group body is checked once per member
             self.reported.add(key)
@@ -268,13 +271,25 @@ class _Resolver:
             current = self.objs[current].parent
         return False
 
-    def default_object(self, obj: int, text: str, prop):
-        # defaults are checked when declared; object defaults resolve per instance
-        from ..syntax.parser import parse  # local: only for the rare object-valued default
-        parsed = parse(f"x = {text};", prop.span.file if prop.span else "<default>")
-        assign = parsed.module.items[0]
-        target, ok = self.resolve_value_object(obj, assign.value)
-        return target if ok else None
+    def default_object(self, obj: int, prop):
+        """The object an object-valued default names for object `obj` (None if it names none).
+
+        The default's path is resolved for every object that has the property, with
+        the scoping of initial values; a default that is wrong is reported once, for
+        the first object, and is None for the others."""
+        key = (prop.declared_in, prop.name)
+        node = self.table.object_defaults.get(key)
+        if node is None:
+            return None
+        self.silent = key in self.failed_defaults
+        before = len(self.reported)
+        try:
+            value = self.value(obj, node, prop)
+        finally:
+            self.silent = False
+        if len(self.reported) != before:
+            self.failed_defaults.add(key)
+        return None if value is _BAD else value
 
     def apply(self, assigns, obj: int, values: dict, spans: dict) -> None:
         seen: dict[tuple[int, str], tuple[object, ast.Assign]] = {}

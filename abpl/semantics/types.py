@@ -40,6 +40,8 @@ class TypeDraft:
     own_assignments: list[ast.Assign] = field(default_factory=list)
     # body assignments of sub-object declarations: slot name → assignments for each member
     slot_assignments: dict[str, list[ast.Assign]] = field(default_factory=dict)
+    # object-valued defaults of own properties: property name → the path written
+    object_defaults: dict[str, ast.Path] = field(default_factory=dict)
     decl_entry: Decl | None = None
 
 
@@ -52,6 +54,8 @@ class TypeTable:
     member_decls: dict[tuple[str, str], Decl]  # (type, member) → declaration entry
     # groups declared with an invalid size, as (declared_in, name): indices into them are not checked
     invalid_groups: frozenset = frozenset()
+    # object-valued property defaults, (declared_in, property) → the path written, resolved per object
+    object_defaults: dict[tuple[str, str], ast.Path] = field(default_factory=dict)
     _lookup: dict = field(default_factory=dict, compare=False, repr=False)
 
     def get(self, name: str) -> TypeInfo | None:
@@ -234,6 +238,7 @@ def build_types(
         decls={n: d.decl_entry for n, d in drafts.items() if d.decl_entry is not None},
         member_decls=dict(builder.member_decls),
         invalid_groups=frozenset(builder.invalid_groups),
+        object_defaults={(n, p): path for n, d in drafts.items() for p, path in d.object_defaults.items()},
     )
 
 
@@ -332,7 +337,8 @@ class _MemberBuilder:
                                 "expected `True` or `False`", help=literal_hint(default))
                 value = False
             else:
-                value = default.text()  # resolved per object (objects.py)
+                value = default.text()  # the text, for the IR; the path is resolved per object (objects.py)
+                draft.object_defaults[item.name.name] = default
         info = PropertyInfo(item.name.name, vtype, value, draft.name, item.name.span, doc)
         draft.own_properties.append(info)
         self._member_decl(draft, item, "property", property_detail(item), doc)
