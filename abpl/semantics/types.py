@@ -2,8 +2,9 @@
 
 An object body that declares members (`object arm { property(Object) holding; }`,
 or `object hole(AttachmentSpot) { property(bool) glued = False; }`) gets an
-anonymous type of its own, named after where it stands ("Robot.arm"), which
-extends the declared type. Assignments in a type's body set defaults for
+anonymous type of its own, named after where it stands ("Robot.arm"; at the top
+level "<world>.bench"), which extends the declared type. These names contain a
+dot, so they are never those of declared types and cannot be written. Assignments in a type's body set defaults for
 every object of that type (`Assignments`, applied by objects.py).
 """
 
@@ -366,7 +367,8 @@ class _MemberBuilder:
         tname = declared
         if item.type is None or has_members:
             # an inline type, or an extension of the declared type for this slot only
-            tname = item.name.name if draft.name == WORLD_TYPE else f"{draft.name}.{item.name.name}"
+            tname = f"{draft.name}.{item.name.name}"  # "Robot.arm", "<world>.bench": never a declared name
+            assert tname not in self.drafts, tname
             anon = TypeDraft(tname, None if declared == OBJECT else declared, True, item, item.body, module)
             self.drafts[tname] = anon
             self.members(anon, item.body, module)

@@ -169,3 +169,27 @@ def test_edit_distance_and_suggestions():
 def test_stdlib_compiles_alone():
     result = compile_paths([str(ROOT / "stdlib" / "assembly.abpl")], analyse=False)
     assert result.ok, result.diagnostics
+
+
+def test_inline_types_never_replace_declared_types():
+    # a top-level `object arm { … }` has a type of its own, which is not the declared `arm`
+    program = _program("""
+type arm { property(bool) up = False; }
+object arm { property(bool) down = False; }
+object z(arm) {}
+z.up = True;
+type Robot { object hand { property(bool) open = False; } }
+object Robot { object hand { property(bool) shut = False; } }
+object r(Robot) { hand.open = True; }
+""")
+    z = program.objects[program.object_by_path("z")]
+    arm = program.objects[program.object_by_path("arm")]
+    assert z.type == "arm" and z.properties == ("up",)
+    assert arm.type != "arm" and arm.properties == ("down",) and program.type(arm.type).anonymous
+    assert program.objects[program.object_by_path("r.hand")].type == "Robot.hand"
+    assert program.objects[program.object_by_path("r.hand")].properties == ("open",)
+    assert program.objects[program.object_by_path("Robot.hand")].properties == ("shut",)
+    assert {t.name for t in program.types if not t.anonymous} == {"arm", "Robot"} | {
+        t.name for t in program.types if t.name in ("bool", "Object")}
+    init = {v.name: v.initial for v in program.variables}
+    assert init["z.up"] is True and init["r.hand.open"] is True
