@@ -21,7 +21,7 @@ from .workspace import Debouncer, FileIndex, Workspace
 
 log = logging.getLogger("abpl.lsp")
 
-DEBOUNCE_SECONDS = 0.03
+DEBOUNCE_SECONDS = 0.015  # coalesces bursts of changes; a compilation takes a few tens of ms
 
 
 class AbplServer(LanguageServer):
