@@ -218,7 +218,10 @@ class Module(Node):
 
 
 def doc_comment(module: Module, node: Node) -> str | None:
-    """The comment block written immediately above `node` (no blank line between)."""
+    """The comment block written immediately above `node` (no blank line between).
+
+    A trailing comment, one written after code on its line (`x = True; // …`),
+    documents nothing: it ends the block above a declaration."""
     lines: list[str] = []
     expect = node.span.line - 1
     # comments are in source order: start at the last one ending above the node
@@ -226,11 +229,46 @@ def doc_comment(module: Module, node: Node) -> str | None:
     comments = module.comments
     for i in range(last - 1, -1, -1):
         comment = comments[i]
-        if comment.span.end_line != expect:
+        if comment.span.end_line != expect or _follows_code(module, comment):
             break
         lines.insert(0, _strip_comment(comment.text))
         expect = comment.span.line - 1
     return "\n".join(lines).strip() or None
+
+
+def _follows_code(module: Module, comment: Comment) -> bool:
+    """Whether code comes before `comment` on the line it starts on.
+
+    Found in the tree: the innermost node that starts before the comment either
+    ends on that line before it, or starts on that line (and holds the comment)."""
+    line, pos = comment.span.line, comment.span.start
+    nodes: tuple | list = module.items
+    while nodes:
+        i = bisect.bisect_right(nodes, pos, key=lambda n: n.span.start) - 1
+        if i < 0:
+            return False
+        span = nodes[i].span
+        if span.end <= pos:
+            return span.end_line == line
+        if span.line == line:
+            return True
+        nodes = _children(nodes[i])
+    return False
+
+
+def _children(node: Node) -> tuple | list:
+    """The nodes directly inside `node`, in source order."""
+    if isinstance(node, Block):
+        return node.items
+    out: list[Node] = []
+    for f in fields(node):
+        value = getattr(node, f.name)
+        if isinstance(value, Node):
+            out.append(value)
+        elif isinstance(value, tuple):
+            out.extend(v for v in value if isinstance(v, Node))
+    out.sort(key=lambda n: n.span.start)
+    return out
 
 
 def _strip_comment(text: str) -> str:

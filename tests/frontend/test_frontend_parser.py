@@ -212,3 +212,28 @@ def test_fast_callbacks_build_the_same_trees_as_lark():
         assert _tree_dump(_parse_with(lalr_parser(), text)) == expected, path
         compared += 1
     assert compared >= 60
+
+
+def test_doc_comments_are_the_comment_block_right_above_and_never_a_trailing_comment():
+    module = parse("""type A {
+    property(bool) a = True; // about a
+    property(bool) b = True;
+    // about c,
+    /* on two lines */
+    property(bool) c = True;
+    property(bool) d = True; /* after d */ // and more
+    // about e
+    property(bool) e = True;
+
+    property(bool) f = True;
+} // the end of A
+type B {}
+type C { // after the brace
+    object g(B) {}
+}
+""").module
+    a_type, b_type, c_type = module.items
+    docs = {m.name.name: ast.doc_comment(module, m) for m in a_type.body.items}
+    assert docs == {"a": None, "b": None, "c": "about c,\non two lines", "d": None, "e": "about e", "f": None}
+    assert ast.doc_comment(module, b_type) is None
+    assert ast.doc_comment(module, c_type.body.items[0]) is None
