@@ -2,29 +2,9 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 
-from abpl.driver import compile_paths
-
-ROOT = Path(__file__).resolve().parents[2]
-DATA = Path(__file__).resolve().parent / "data"
-GOLDENS = Path(__file__).resolve().parent / "goldens"
-
-SOLVABLE = {
-    "lack": ROOT / "examples" / "lack_table" / "blueprint.abpl",
-    "gripper": DATA / "gripper.abpl",
-    "shelf": DATA / "shelf.abpl",
-    "lack_broken": DATA / "lack_broken.abpl",
-}
-UNSOLVABLE = {"no_flip": DATA / "no_flip.abpl", "exclusive": DATA / "exclusive.abpl"}
-
-
-def compile_program(path):
-    result = compile_paths([str(path)])
-    assert result.ok, [d.message for d in result.errors]
-    return result.program
+from planner_cases import SOLVABLE, UNSOLVABLE, compile_program
 
 
 @pytest.fixture(scope="session")

@@ -8,7 +8,7 @@ import pytest
 
 from abpl.cli import main
 
-from conftest import ROOT, SOLVABLE, UNSOLVABLE
+from planner_cases import ROOT, SOLVABLE, UNSOLVABLE
 
 LACK = str(ROOT / "examples" / "lack_table" / "blueprint.abpl")
 

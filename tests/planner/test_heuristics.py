@@ -11,7 +11,7 @@ from abpl.planner.heuristics import HAdd, HFF, HMax, naive_hadd, naive_hmax
 from abpl.planner.lazy import LazySpace
 from abpl.planner.space import SuccessorGenerator
 
-from test_successors import walk_states
+from planner_cases import walk_states
 
 
 @pytest.mark.parametrize("name", ["lack", "gripper", "lack_broken", "exclusive", "no_flip"])

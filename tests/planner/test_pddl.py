@@ -11,7 +11,7 @@ from abpl.planner.planner import plan
 from abpl.planner.search import SearchConfig
 from abpl.planner.validate import execute_plan
 
-from conftest import GOLDENS, SOLVABLE
+from planner_cases import GOLDENS, SOLVABLE
 
 
 def up_validate(domain: str, problem: str, plan_text: str, tmp_path) -> str:

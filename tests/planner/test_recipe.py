@@ -14,7 +14,7 @@ from abpl.planner.planner import plan
 from abpl.planner.search import SearchConfig
 from abpl.planner.validate import execute_plan, execute_recipe, validate_steps
 
-from conftest import GOLDENS, ROOT, SOLVABLE
+from planner_cases import GOLDENS, ROOT, SOLVABLE
 
 
 @pytest.mark.parametrize("name", sorted(SOLVABLE))

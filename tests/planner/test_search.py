@@ -9,7 +9,7 @@ from abpl.planner.search import SearchConfig
 from abpl.planner.task import step_text
 from abpl.planner.validate import execute_plan
 
-from conftest import SOLVABLE
+from planner_cases import SOLVABLE
 
 
 @pytest.mark.parametrize("mode", ["auto", "lazy"])

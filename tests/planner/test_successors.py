@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import random
-
 import pytest
 
 from abpl.analysis.structure import Structure
@@ -12,6 +10,8 @@ from abpl.planner.bind import Binder, StateView, compile_schema
 from abpl.planner.ground import ground
 from abpl.planner.lazy import LazySpace
 from abpl.planner.space import SuccessorGenerator, naive_successors
+
+from planner_cases import walk_states
 
 
 def reference_successors(program, state):
@@ -23,20 +23,6 @@ def reference_successors(program, state):
                 if new != state:
                     out.add(new)
     return out
-
-
-def walk_states(program, successors, n=40, seed=0):
-    rng = random.Random(seed)
-    state = program.initial_state()
-    states = [state]
-    for _ in range(n):
-        succ = successors(state)
-        if not succ:
-            state = program.initial_state()
-            continue
-        state = rng.choice(succ)[1]
-        states.append(state)
-    return states
 
 
 @pytest.mark.parametrize("name", ["lack", "gripper", "lack_broken", "exclusive", "no_flip"])

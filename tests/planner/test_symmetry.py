@@ -16,7 +16,7 @@ from abpl.planner.search import SearchConfig
 from abpl.planner.space import SuccessorGenerator
 from abpl.planner.validate import execute_plan
 
-from test_successors import walk_states
+from planner_cases import walk_states
 
 
 def random_symmetry(program, rng, steps=8):
