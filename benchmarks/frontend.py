@@ -9,7 +9,9 @@ group parameters, a goal, and a recipe of steps. Each size is compiled in a
 fresh process (so that peak memory is that size's), timed with
 time.perf_counter (wall) and time.process_time (CPU: what the front end costs,
 unlike wall time, not inflated when other jobs share the machine), and measured with tracemalloc (peak of Python allocations
-during the compile) and ru_maxrss (whole process).
+during the compile) and ru_maxrss (whole process). The last column is the language
+server's case: compiling again after a one-character edit in the middle of the file,
+with the parse cache of the previous compile (incremental parsing; CPU time).
 """
 
 from __future__ import annotations
@@ -128,7 +130,20 @@ def measure(path: str) -> dict:
     compile_paths([path], analyse=False)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
+    # an edit in the middle (a space before a `;`), compiled with the previous parses
+    text = Path(path).read_text(encoding="utf-8")
+    at = text.index(";", len(text) // 2)
+    edited = text[:at] + " " + text[at:]
+    cache: dict = {}
+    compile_paths([path], analyse=False, parse_cache=cache)
+    edit_cpu = float("inf")
+    for version in (edited, text, edited):
+        cpu_start = time.process_time()
+        again = compile_paths([path], read=lambda p, version=version: version, analyse=False, parse_cache=cache)
+        edit_cpu = min(edit_cpu, time.process_time() - cpu_start)
+        assert not again.errors
     return {
+        "edit_cpu_seconds": edit_cpu,
         "seconds": seconds,
         "cpu_seconds": cpu,
         "peak_bytes": peak,
@@ -167,10 +182,10 @@ def main(argv: list[str] | None = None) -> int:
             rows.append((lines, best))
     print(f"load average at start: {load:.2f} on {os.cpu_count()} cores")
     print(f"{'lines':>8} {'objects':>8} {'wall s':>8} {'cpu s':>8} {'lines/s (cpu)':>14} "
-          f"{'peak MB (tracemalloc)':>22} {'maxrss MB':>10}")
+          f"{'peak MB (tracemalloc)':>22} {'maxrss MB':>10} {'edit+recompile cpu ms':>22}")
     for lines, r in rows:
         print(f"{lines:>8} {r['objects']:>8} {r['seconds']:>8.3f} {r['cpu_seconds']:>8.3f} "
-              f"{lines / r['cpu_seconds']:>14.0f} {r['peak_bytes'] / 2**20:>22.1f} {r['maxrss_kb'] / 1024:>10.1f}")
+              f"{lines / r['cpu_seconds']:>14.0f} {r['peak_bytes'] / 2**20:>22.1f} {r['maxrss_kb'] / 1024:>10.1f} {r['edit_cpu_seconds'] * 1000:>22.1f}")
     if len(rows) >= 2:
         (l0, r0), (l1, r1) = rows[0], rows[-1]
         ratio = (r1["cpu_seconds"] / r0["cpu_seconds"]) / (l1 / l0)
