@@ -1,9 +1,12 @@
 """Heuristic search over (canonical) states: greedy best-first with h_FF and helpful actions, or A*.
 
-- Satisficing (default): eager greedy best-first search with h_FF; two open
+- Satisficing (default): greedy best-first search with h_FF; two open
   lists, all successors and successors by helpful actions, alternated, with
   the helpful list boosted by 1000 expansions whenever h improves (FF / FD's
-  boosted dual queue). The goal test runs when a state is generated.
+  boosted dual queue). Evaluation is deferred (FD's lazy search): a state is
+  queued with its parent's h and evaluated when expanded, which saves one
+  heuristic call per generated state (`deferred=False`: eager). The goal
+  test runs when a state is generated.
 - Optimal: A* with h_max (admissible, consistent); the goal test runs when a
   state is expanded, so the plan is shortest.
 - Symmetry: every state is replaced by its canonical image (analysis.symmetry),
@@ -35,6 +38,7 @@ class SearchConfig:
     time_limit: float | None = None  # seconds
     memory_limit_mb: float | None = None
     symmetry: bool = True
+    deferred: bool = True  # satisficing: evaluate h when a state is expanded, not generated (FD's lazy search)
 
 
 @dataclass(frozen=True)
@@ -125,6 +129,7 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
     open_pref: list = []
     helpful: dict[int, frozenset] = {root: pref0}
     closed: set[int] = set()
+    lazy = config.deferred and not config.optimal
     boost = 0
     best_h = h0
     turn = 0
@@ -153,6 +158,16 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
         state = states[nid]
         if config.optimal and space.is_goal(state):
             return result("solved", nid)
+        if lazy and nid not in hval:  # deferred evaluation: the heuristic of a state when it is expanded
+            h, pref = space.heuristic(state)
+            evaluated += 1
+            hval[nid] = h
+            helpful[nid] = pref
+            if h == math.inf:
+                continue
+            if h < best_h:
+                best_h = h
+                boost += 1000
         expanded += 1
         prefs = helpful.pop(nid, frozenset())
         for lab, succ in space.successors(state):
@@ -167,6 +182,15 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
                     heapq.heappush(open_all, (cost + hval[old], hval[old], counter, old))
                 continue
             child = add(cs, nid, lab, pm, cost)
+            if lazy:
+                if space.is_goal(cs):
+                    return result("solved", child)
+                counter += 1
+                # preferred successors first among equals; keyed by the parent's h until expanded
+                heapq.heappush(open_all, (hval[nid], 0 if lab in prefs else 1, counter, child))
+                if lab in prefs:
+                    heapq.heappush(open_pref, (hval[nid], 0, counter, child))
+                continue
             h, pref = space.heuristic(cs)
             evaluated += 1
             hval[child] = h
