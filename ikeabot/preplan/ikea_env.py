@@ -46,6 +46,10 @@ SCORING = {
     "relax_unfilled_holes": True,
     # sites inside the parts: a free site may lie inside a neighbour
     "reject_covered_holes": False,
+    # a site's conn_siteN number usually names its partner (A-B,..,conn_site2
+    # mates with B-A,..,conn_site2): among parts the colliders cannot tell
+    # apart (left/right panels) prefer the numbering's pairing
+    "w_tag_mismatch": 0.5,
 }
 
 
@@ -89,6 +93,15 @@ def _load_mujoco(path: Path):
     root = tree.getroot()
     if root.tag != "mujoco":
         raise IkeaEnvError([f"{path}: expected a <mujoco> model, found <{root.tag}>"])
+    # The IKEA environment compiles these models inside its scene, whose
+    # <compiler angle="radian"> makes euler="1.57 0 0" a quarter turn;
+    # MuJoCo's standalone default is degrees.
+    compiler = root.find("compiler")
+    if compiler is None:
+        compiler = ET.Element("compiler")
+        root.insert(0, compiler)
+    if compiler.get("angle") is None:
+        compiler.set("angle", "radian")
     base = path.parent.resolve()
     asset = root.find("asset")
     missing = set()
@@ -192,6 +205,7 @@ def read_model(path, mesh_dir_name="meshes") -> tuple[list[BodyInfo], list[str],
             angles = [float(a) for a in m.group("angles").split(",") if a.strip()]
             sites.append(dict(name=sname, label=f"{m.group('a')}-{m.group('b')}",
                               partner=f"{m.group('b')}-{m.group('a')}", angles=angles or None,
+                              number=m.group("n").strip(),
                               pos=model.site_pos[s].astype(float), z=R[:, 2].copy(), x=R[:, 0].copy()))
         sites.sort(key=lambda d: d["name"])
         if not shapes:
@@ -301,6 +315,32 @@ def _direction_signs(bodies) -> dict:
     return signs
 
 
+def numbered_labels(groups) -> set:
+    """Site labels whose ``conn_siteN`` numbers pair them one to one with
+    their partner label's sites: every site of the label and of its partner
+    has a number, each number occurs once per label, both labels use the
+    same numbers, and no site of either sits on a part with identical
+    siblings (one part type's holes cannot carry each instance's numbers).
+    For these the number becomes the hole's ``tag`` (a preferred partner)."""
+    numbers: dict[str, list] = {}
+    multi = set()
+    for g in groups:
+        for b in g:
+            for s in b.sites:
+                numbers.setdefault(s["label"], []).append(s["number"])
+                if len(g) > 1:
+                    multi.add(s["label"])
+    out = set()
+    for label, ns in numbers.items():
+        partner = next((s["partner"] for g in groups for b in g for s in b.sites if s["label"] == label))
+        ps = numbers.get(partner, [])
+        if label in multi or partner in multi or partner == label:
+            continue
+        if all(ns) and all(ps) and len(set(ns)) == len(ns) and len(set(ps)) == len(ps) and set(ns) == set(ps):
+            out.add(label)
+    return out
+
+
 def build_spec(bodies, mesh_dir_name="meshes", notes=None) -> tuple[dict, dict, dict, dict]:
     notes = [] if notes is None else notes
     signs = _direction_signs(bodies)
@@ -328,6 +368,7 @@ def build_spec(bodies, mesh_dir_name="meshes", notes=None) -> tuple[dict, dict, 
         used.add(name)
         names.append(name)
     spec = {"parts": {n: len(g) for n, g in zip(names, groups)}}
+    tagged = numbered_labels(groups)
     instances, types = {}, {}
     for name, g in zip(names, groups):
         rep = g[0]
@@ -346,6 +387,8 @@ def build_spec(bodies, mesh_dir_name="meshes", notes=None) -> tuple[dict, dict, 
             h = {"diameter": HOLE_DIAMETER, "position": [round(float(x), 6) for x in s["pos"]],
                  "direction": [round(float(x), 6) + 0.0 for x in sign * s["z"]],
                  "name": s["name"].replace(",", "_"), "kind": s["label"], "mates_with": [s["partner"]]}
+            if s["label"] in tagged:
+                h["tag"] = s["number"]
             if s["angles"] is not None:
                 h["angles"] = s["angles"]
                 h["x_axis"] = [round(float(x), 6) + 0.0 for x in s["x"]]

@@ -74,6 +74,10 @@ class ScoringParams:
     final diagonal minus the base part's."""
     w_mating: float = 0.01
     """Cost of every separate mating operation: prefer fewer, multi-hole joins."""
+    w_tag_mismatch: float = 0.005
+    """Cost of mating two holes that both carry a ``tag`` when the tags
+    differ: among otherwise equal assemblies prefer the one that pairs
+    holes as their tags say (the IKEA models' ``conn_siteN`` numbers)."""
 
     # --- search budget ---------------------------------------------------
     max_nodes: int = 200_000

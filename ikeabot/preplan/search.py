@@ -209,6 +209,7 @@ class Search:
         Xw = apply_dirs(T, pm.X)
         Ew = apply_dirs(T, pm.E)
         fasteners = Counter(dict(asm.fasteners_used))
+        tag_cost = 0.0
         for k, jj in pairs:
             ta = asm.type_of(free[k][0])
             ha = self.model.parts[ta].part.holes[free[k][1]]
@@ -217,13 +218,14 @@ class Search:
                     X[k], Xw[jj], D[k], ha.angles, np.radians(params.angle_tolerance_deg)):
                 reasons["rotation not among the holes' allowed angles"] += 1
                 return None
+            tag_cost += params.w_tag_mismatch * (ha.tag is not None and hb.tag is not None and ha.tag != hb.tag)
             f = self.model.compat(ta, free[k][1], part.name, jj)[1]
             if f is not None:
                 fasteners[f] += 1
                 if f in self.model.fastener_counts and fasteners[f] > self.model.fastener_counts[f]:
                     reasons[f"no {f} left"] += 1
                     return None
-        cost = params.w_mating
+        cost = params.w_mating + tag_cost
         cost += params.w_position * float(np.sum(match.position_errors)) / params.position_tolerance
         cost += params.w_direction * float(np.sum(match.direction_errors)) / np.radians(params.direction_tolerance_deg)
         # collisions with every placed part

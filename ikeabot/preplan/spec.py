@@ -22,7 +22,7 @@ from .errors import SpecError
 TOP_KEYS = {"parts", "attach_parts", "hole_diameters", "attach_diameters", "base_part", "scoring"}
 PART_KEYS = {"file", "box", "shapes", "center", "holes", "scale", "collides"}
 HOLE_KEYS = {"diameter", "position", "direction", "pass_through", "name", "kind",
-             "mates_with", "angles", "x_axis", "optional"}
+             "mates_with", "angles", "x_axis", "optional", "tag"}
 DIAMETER_TOL = 1e-6
 HOLE_MARGIN = 0.01
 """A hole farther than this (m; or 5 % of the part's size) outside the part's
@@ -45,6 +45,7 @@ class Hole:
     angles: tuple[float, ...] | None = None   # radians, allowed rotations about the axis
     x_axis: np.ndarray | None = None          # reference for ``angles``
     optional: bool = False                    # may stay unfilled (an alternative site)
+    tag: str | None = None                    # preferred partner: a hole with the same tag
 
 
 @dataclass(frozen=True, eq=False)
@@ -404,6 +405,10 @@ def _parse_hole(c, part, i, h, fasteners, hole_diameters, next_index):
     if not isinstance(optional, bool):
         c.add(f"{where}, field 'optional'", f"expected true or false, got {optional!r}")
         ok = False
+    tag = h.get("tag")
+    if tag is not None and not isinstance(tag, (str, int)):
+        c.add(f"{where}, field 'tag'", f"expected a string, got {tag!r}")
+        ok = False
     mates = h.get("mates_with", [])
     if isinstance(mates, str):
         mates = [mates]
@@ -418,6 +423,7 @@ def _parse_hole(c, part, i, h, fasteners, hole_diameters, next_index):
         x_axis = x_axis / np.linalg.norm(x_axis)
     label = str(h.get("name", f"hole{i}"))
     common = dict(diameter=float(diameter), fastener=fastener, kind=h.get("kind"), optional=optional,
+                  tag=None if tag is None else str(tag),
                   mates_with=tuple(str(m) for m in mates),
                   angles=None if angles is None else tuple(np.radians(float(a)) for a in angles))
     if through is None:
