@@ -108,6 +108,7 @@ def load_program(paths: list[str], sink: DiagnosticSink, read: Reader = read_dis
 
     for path in paths:
         load(path, None, None, [])
+    del load  # the recursive closure refers to itself: break the cycle (freed at once, not by the GC)
     return Loaded(tuple(modules), sources)
 
 

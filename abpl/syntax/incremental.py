@@ -146,12 +146,8 @@ class _Shifter:
                     end_line + dl, sp.end_col + dc if end_line == first else sp.end_col)
 
     def node(self, node):
-        span, table = self.span, _copiers()
-
-        def copy(n):
-            return table[type(n)](n, span, copy)
-
-        return copy(node)
+        # (a method, not a recursive closure: that would be a reference cycle for the GC)
+        return _copiers()[type(node)](node, self.span, self.node)
 
 
 @functools.lru_cache(maxsize=1)
