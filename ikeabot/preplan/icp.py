@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from ..geometry.transforms import apply_dirs, apply_points, kabsch
+from ..geometry.transforms import align_vectors, apply_dirs, apply_points, kabsch, make_pose
 from .score import ScoringParams
 
 BIG = 1e9
@@ -52,6 +52,30 @@ def correspond(P, D, Q, E, allowed, params: ScoringParams, forced=()):
     return sorted(list(forced) + pairs)
 
 
+COLLINEAR = 0.05
+"""Matched points spread across their line by less than this fraction of
+their length leave the rotation about that line undetermined."""
+
+
+def refine_pose(T, src, dst) -> np.ndarray:
+    """Rigid refinement of ``T`` moving ``src`` (own frame) onto ``dst``
+    (Kabsch). When the points are collinear (two holes whose axes lie on
+    the line joining them: a rail between two legs) Kabsch cannot see the
+    rotation about that line and returns an arbitrary one; then only the
+    line is aligned and the rotation about it is kept from ``T``."""
+    S = apply_points(T, src)
+    cs, cd = S.mean(0), dst.mean(0)
+    _, sv, vt = np.linalg.svd(S - cs)
+    if len(sv) >= 2 and sv[1] > COLLINEAR * sv[0]:
+        return kabsch(src, dst)
+    us = vt[0]
+    ud = np.linalg.svd(dst - cd)[2][0]
+    if np.dot(np.dot(S - cs, us), np.dot(dst - cd, ud)) < 0:
+        ud = -ud
+    R = align_vectors(us, ud)
+    return make_pose(R, cd - R @ cs) @ T
+
+
 def icp(P, D, Q, E, allowed, T0, params: ScoringParams, forced=(), refine=True) -> HoleMatch:
     """Alternate correspondence and Kabsch refinement of the transform of
     the moving holes (Q, E given in their own frame) from ``T0``."""
@@ -65,7 +89,7 @@ def icp(P, D, Q, E, allowed, T0, params: ScoringParams, forced=(), refine=True) 
             lever = params.icp_lever
             src = np.concatenate([[Q[j], Q[j] + lever * E[j]] for _, j in new_pairs])
             dst = np.concatenate([[P[k], P[k] - lever * D[k]] for k, _ in new_pairs])
-            T_new = kabsch(src, dst)
+            T_new = refine_pose(T, src, dst)
         converged = new_pairs == pairs and np.allclose(T_new, T, atol=1e-9)
         pairs, T = new_pairs, T_new
         if converged:

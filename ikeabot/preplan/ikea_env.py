@@ -286,7 +286,7 @@ def congruence(a: BodyInfo, b: BodyInfo):
                 q = M[:3, :3] @ sa["pos"] + M[:3, 3]
                 z = M[:3, :3] @ sa["z"]
                 if not any(t["label"] == sa["label"] and np.linalg.norm(t["pos"] - q) <= SAME_TOL
-                           and abs(np.dot(t["z"], z)) > 0.99 for t in b.sites):
+                           and np.dot(t["z"], z) > 0.99 for t in b.sites):
                     ok = False
                     break
             if ok:
