@@ -46,7 +46,8 @@ def _code_value(v, colour) -> int:
 class Canonicalizer:
     """Maps states to canonical symmetric images (a pure function of the state)."""
 
-    def __init__(self, program: Program, structure: Structure | None = None, rounds: int = 8):
+    def __init__(self, program: Program, structure: Structure | None = None, rounds: int = 8,
+                 memo_size: int = 200_000):
         self.program = program
         self.st = structure or Structure.of(program)
         self.rounds = rounds
@@ -63,6 +64,8 @@ class Canonicalizer:
         # a group instance can be permuted only if its members have the same shape
         self.permutable = tuple(self._same_shape(g.members) for g in self.st.instances)
         self.var_index = program._var_index
+        self._memo: dict = {}
+        self.memo_size = memo_size
 
     def _same_shape(self, members) -> bool:
         shapes = {tuple((self.st.role[x], self.program.objects[x].type) for x in self.st.layout[m]) for m in members}
@@ -70,7 +73,63 @@ class Canonicalizer:
 
     # -- colours
     def colours(self, state: tuple, start: list[int] | None = None, incoming=None) -> list[int]:
-        """Colour refinement from `start` (default: the roles) to a stable colouring."""
+        """Colour refinement from `start` (default: the roles) to a stable colouring.
+
+        Same result as `reference_colours` (the plain definition, kept for the
+        differential tests); the parts of a signature that do not depend on the
+        colouring (boolean and unset values) are computed once per call."""
+        n = len(self.program.objects)
+        colour = list(self.role_colour if start is None else start)
+        if incoming is None:
+            incoming = self.incoming(state)
+        var_prop, var_obj, is_ref = self.var_prop, self.var_obj, self.is_ref
+        own_fixed: list = []  # per object: its value codes, or None when a reference needs a colour
+        own_spec: list = []
+        for o in range(n):
+            vs = self.own_vars[o]
+            spec = []
+            dynamic = False
+            for v in vs:
+                x = state[v]
+                if x is None:
+                    spec.append((False, NONE_CODE))
+                elif x is True:
+                    spec.append((False, TRUE_CODE))
+                elif x is False:
+                    spec.append((False, FALSE_CODE))
+                else:
+                    spec.append((True, x))
+                    dynamic = True
+            own_spec.append(tuple(spec))
+            own_fixed.append(None if dynamic else tuple(c for _, c in spec))
+        inc = [tuple((var_prop[v], var_obj[v]) for v in incoming[o]) for o in range(n)]
+        fixed_children, group_children = self.fixed_children, self.group_children
+        count = len(set(colour))
+        for _ in range(self.rounds):
+            sigs = []
+            append = sigs.append
+            for o in range(n):
+                own = own_fixed[o]
+                if own is None:
+                    own = tuple(colour[x] if d else x for d, x in own_spec[o])
+                io = inc[o]
+                append((
+                    colour[o],
+                    own,
+                    tuple(sorted([(p, colour[x]) for p, x in io])) if io else (),
+                    tuple([colour[c] for c in fixed_children[o]]),
+                    tuple([tuple(sorted([colour[m] for m in g])) for g in group_children[o]]),
+                ))
+            rank = {s: i for i, s in enumerate(sorted(set(sigs)))}
+            colour = [rank[s] for s in sigs]
+            new_count = len(rank)
+            if new_count == count:
+                break
+            count = new_count
+        return colour
+
+    def reference_colours(self, state: tuple, start: list[int] | None = None, incoming=None) -> list[int]:
+        """Colour refinement as defined (the reference for `colours`)."""
         n = len(self.program.objects)
         colour = list(self.role_colour if start is None else start)
         if incoming is None:
@@ -150,8 +209,15 @@ class Canonicalizer:
         return False
 
     def canonical(self, state: tuple) -> tuple[tuple, tuple[int, ...]]:
+        """The canonical image and the permutation; memoised per state (a pure function of it)."""
+        hit = self._memo.get(state)
+        if hit is not None:
+            return hit
         perm = self.permutation(state)
-        return permute_state(self.program, state, perm, self.var_obj, self.var_prop, self.is_ref), perm
+        out = (permute_state(self.program, state, perm, self.var_obj, self.var_prop, self.is_ref), perm)
+        if len(self._memo) < self.memo_size:
+            self._memo[state] = out
+        return out
 
 
 def _rerank(values: list[int]) -> list[int]:

@@ -28,12 +28,13 @@ WORLD_ROOT = -1
 class StateView:
     """A concrete state: one value per variable, with a lazily built reverse index."""
 
-    __slots__ = ("state", "_program", "_rev")
+    __slots__ = ("state", "_program", "_rev", "up_cache")
 
     def __init__(self, program: Program, state: tuple):
         self.state = state
         self._program = program
         self._rev = None
+        self.up_cache: dict = {}
 
     def values(self, var: int):
         return (self.state[var],)
@@ -54,6 +55,7 @@ class RelaxedView:
         self._program = program
         self.sets: list[set] = [{v} for v in state]
         self.rev: dict = {}
+        self.up_cache: dict = {}  # (prop, value, path) -> (size of the holder set, owners); sets only grow
         for v in program.variables:
             self.rev.setdefault((v.prop, state[v.id]), set()).add(v.object)
 
@@ -149,6 +151,7 @@ class Binder:
         self.program = program
         self.structure = structure
         self._var = program._var_index  # (object, prop) -> var
+        self._members: dict = {}  # (owner, group, type) -> members of that type (static)
 
     # -- terms
     def obj_of(self, t, bound) -> int | None:
@@ -193,9 +196,13 @@ class Binder:
             if owner_t[1] != WORLD_ROOT and bound[owner_t[1]] is None:
                 return None
             owner = self.obj_of(owner_t, bound)
-            members = () if owner is None else self.structure.groups[owner].get(group, ())
-            objects = self.program.objects
-            base = tuple(o for o in members if self.program.is_subtype(objects[o].type, type_name))
+            key = (owner, group, type_name)
+            base = self._members.get(key)
+            if base is None:
+                members = () if owner is None else self.structure.groups[owner].get(group, ())
+                objects = self.program.objects
+                base = tuple(o for o in members if self.program.is_subtype(objects[o].type, type_name))
+                self._members[key] = base
         allowed = None
         for ci, mine, other in cs.props[i]:
             if any(bound[j] is None for j in cs.conds[ci][3] if j != i):
@@ -209,8 +216,19 @@ class Binder:
                         if x is not None:
                             found.add(x)
             else:
+                cache = getattr(view, "up_cache", None)
                 for v in ovals:
-                    for o in view.holders(mine[3], v):
+                    hs = view.holders(mine[3], v)
+                    if cache is not None:
+                        key = (mine[3], v, mine[2])
+                        hit = cache.get(key)
+                        if hit is None or hit[0] != len(hs):  # holder sets only grow: same size, same set
+                            up = self.structure.up
+                            hit = (len(hs), frozenset(x for x in (up(o, mine[2]) for o in hs) if x is not None))
+                            cache[key] = hit
+                        found |= hit[1]
+                        continue
+                    for o in hs:
                         x = self.structure.up(o, mine[2])
                         if x is not None:
                             found.add(x)

@@ -68,3 +68,34 @@ def test_grounding_is_reachability_driven(programs):
     task = ground(program, None)
     naive = sum(1 for _ in bindings(program, program.action("flip_table")))
     assert len([o for o in task.operators if o.action == "flip_table"]) < naive / 10
+
+
+@pytest.mark.parametrize("name", ["lack", "gripper", "shelf"])
+def test_binder_memo_follows_a_growing_relaxed_view(programs, name):
+    """The binder caches owners per holder set of a view; a view that grows between calls must
+    give the bindings a fresh view with the same facts gives."""
+    from abpl.planner.bind import RelaxedView
+    from abpl.planner.ground import compile_action, instantiate
+
+    program = programs[name]
+    structure = Structure.of(program)
+    binder = Binder(program, structure)
+    actions = [compile_action(program, a) for a in program.actions]
+    init = program.initial_state()
+    view = RelaxedView(program, init)
+    added = []
+    for _ in range(4):
+        new = []
+        for ca in actions:
+            got = list(binder.bindings(ca.cs, view))
+            fresh = RelaxedView(program, init)
+            for var, val in added:
+                fresh.add(var, val)
+            assert got == list(Binder(program, structure).bindings(ca.cs, fresh))
+            for b in got:
+                for _, eff in instantiate(binder, ca, b, view):
+                    new.extend(eff)
+        for var, val in new:
+            if view.add(var, val):
+                added.append((var, val))
+    assert added

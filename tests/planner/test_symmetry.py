@@ -125,3 +125,24 @@ def test_broken_symmetry_is_reported_at_the_assignment(programs):
     assert lines == [19, 23]  # the two literal-index assignments
     legs = next(g for g in info.groups if g.text == "leg")
     assert sorted(map(len, legs.classes)) == [1, 3]
+
+
+@pytest.mark.parametrize("name", ["lack", "gripper", "shelf", "lack_broken"])
+def test_fast_colour_refinement_matches_the_reference(programs, name):
+    program = programs[name]
+    canon = Canonicalizer(program)
+    task = ground(program, None)
+    rng = random.Random(11)
+    for state in walk_states(program, SuccessorGenerator(task), n=40, seed=7):
+        assert canon.colours(state) == canon.reference_colours(state)
+        start = [rng.randrange(3) for _ in program.objects]
+        assert canon.colours(state, start) == canon.reference_colours(state, start)
+
+
+def test_canonical_memo_returns_what_a_fresh_canonicaliser_computes(programs):
+    program = programs["lack"]
+    task = ground(program, None)
+    memo = Canonicalizer(program)
+    states = walk_states(program, SuccessorGenerator(task), n=40, seed=9)
+    for state in states + states:
+        assert memo.canonical(state) == Canonicalizer(program, memo_size=0).canonical(state)
