@@ -121,3 +121,42 @@ def test_the_parse_cache_reuses_only_unchanged_texts(tmp_path):
     assert again.modules == uncached.modules
     assert next(m for m in again.modules if m.path != str(main)) is stdlib_module  # not parsed again
     assert cache[str(main)].source.text == edited
+
+
+def _change(line: int, start: int, end: int, text: str):
+    from lsprotocol import types as lsp
+
+    return lsp.TextDocumentContentChangeEvent_Type1(
+        range=lsp.Range(start=lsp.Position(line=line, character=start), end=lsp.Position(line=line, character=end)), text=text)
+
+
+def test_workspace_snapshots_after_edits_equal_fresh_compiles(tmp_path):
+    from abpl.lsp.document import analyse
+    from abpl.lsp.workspace import Workspace
+
+    path = tmp_path / "big.abpl"
+    text = "import assembly;\n" + BIG
+    path.write_text(text)
+    uri = path.as_uri()
+    ws = Workspace()
+    ws.open(uri, 1, text)
+    first = ws.snapshot(uri)
+    line = text.splitlines().index("    p.arm.holding == None;", 200)
+    edits = [_change(line, 17, 17, "x"),  # an unknown member
+             _change(line, 4, 4, "}"),  # a syntax error: full parses until it is mended
+             _change(line, 4, 5, ""),
+             _change(line, 17, 18, ""),
+             _change(0, 0, 0, "// a comment\n")]
+    for version, change in enumerate(edits, start=2):
+        ws.change(uri, version, [change])
+        doc = ws.snapshot(uri)
+        fresh = analyse(uri, str(path), version, ws.files[uri].text)
+        assert doc.version == version and doc.text == ws.files[uri].text
+        assert doc.result.modules == fresh.result.modules
+        assert doc.result.diagnostics == fresh.result.diagnostics
+        assert doc.result.program == fresh.result.program
+        assert bool(doc.result.diagnostics) == (version in (2, 3))
+    assert [d.code for d in ws.snapshot(uri).result.diagnostics] == [d.code for d in first.result.diagnostics]
+    # the standard library was parsed once, whatever the edits
+    stdlib_first = next(m for m in first.result.modules if m.path != str(path))
+    assert next(m for m in ws.snapshot(uri).result.modules if m.path != str(path)) is stdlib_first
