@@ -155,7 +155,7 @@ def test_workspace_snapshots_after_edits_equal_fresh_compiles(tmp_path):
         assert doc.result.modules == fresh.result.modules
         assert doc.result.diagnostics == fresh.result.diagnostics
         assert doc.result.program == fresh.result.program
-        assert bool(doc.result.diagnostics) == (version in (2, 3))
+        assert bool(doc.result.diagnostics) == (version in (2, 3, 4))
     assert [d.code for d in ws.snapshot(uri).result.diagnostics] == [d.code for d in first.result.diagnostics]
     # the standard library was parsed once, whatever the edits
     stdlib_first = next(m for m in first.result.modules if m.path != str(path))
