@@ -32,7 +32,7 @@ import trimesh
 import yaml
 
 from ..geometry.transforms import quat_wxyz_to_matrix
-from .spec import HOLE_MARGIN   # sites farther outside their body than a spec allows are left out
+from .spec import HOLE_MARGIN, HOLE_MARGIN_FRACTION   # sites farther outside their body than a spec allows are left out
 
 SITE_RE = re.compile(r"^(?P<a>[^,]+?)-(?P<b>[^,]+),(?P<angles>[-0-9.,]*?),?conn_site(?P<n>.*)$")
 HOLE_DIAMETER = 0.01
@@ -375,7 +375,7 @@ def build_spec(bodies, mesh_dir_name="meshes", notes=None) -> tuple[dict, dict, 
         holes = []
         pts = _shape_points(rep)
         lo, hi = pts.min(0), pts.max(0)
-        margin = max(HOLE_MARGIN, 0.05 * float(np.linalg.norm(hi - lo)))
+        margin = max(HOLE_MARGIN, HOLE_MARGIN_FRACTION * float(np.linalg.norm(hi - lo)))
         for s in rep.sites:
             if float(np.max(np.maximum(lo - s["pos"], s["pos"] - hi))) > margin:
                 notes.append(f"site {s['name']!r} of body {rep.name!r} lies outside the body's colliders; left out")

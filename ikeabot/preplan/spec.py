@@ -25,8 +25,10 @@ HOLE_KEYS = {"diameter", "position", "direction", "pass_through", "name", "kind"
              "mates_with", "angles", "x_axis", "optional", "tag"}
 DIAMETER_TOL = 1e-6
 HOLE_MARGIN = 0.01
-"""A hole farther than this (m; or 5 % of the part's size) outside the part's
-bounding box is reported as a mistake."""
+HOLE_MARGIN_FRACTION = 0.1
+"""A hole farther than HOLE_MARGIN (m) or HOLE_MARGIN_FRACTION of the
+part's size (its bounding-box diagonal), whichever is more, outside the
+part's bounding box is reported as a mistake."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -330,7 +332,7 @@ def _parse_part(c, name, count, sec, base_dir, fasteners, hole_diameters):
         holes.extend(hole)
     if geometry is not None:
         lo, hi = geometry.bounds
-        margin = max(HOLE_MARGIN, 0.05 * float(np.linalg.norm(hi - lo)))
+        margin = max(HOLE_MARGIN, HOLE_MARGIN_FRACTION * float(np.linalg.norm(hi - lo)))
         for h in holes:
             if h.through is not None and h.through < h.index:
                 continue

@@ -73,8 +73,20 @@ def test_mesh_colliders_are_written_beside_the_spec(tmp_path):
 
 
 def test_sites_outside_their_body_are_left_out_with_a_note(tmp_path):
+    # besta_0165's shelf-back,conn_site4 lies 0.3 m outside its 0.14 m shelf
+    imp = convert_model(IKEA / "bookcase_besta_0165.xml", tmp_path / "besta.yaml")
+    assert any("shelf-back,0,180,conn_site4" in n and "outside the body's colliders" in n for n in imp.notes)
+    text = (tmp_path / "besta.yaml").read_text()
+    assert "# note: site 'shelf-back,0,180,conn_site4" in text
+    load_kit(tmp_path / "besta.yaml")          # the spec's own position check passes
+
+
+def test_a_site_somewhat_outside_its_body_is_kept(tmp_path):
+    # billy_0190's kick board mates 31 mm beyond its 6.5 mm thick collider
+    # (within a tenth of its 0.4 m size); dropping the site left the board
+    # with no way to attach, so no assembly existed
     imp = convert_model(IKEA / "bookcase_billy_0190.xml", tmp_path / "billy.yaml")
-    assert any("botsupport-horpanel" in n and "outside the body's colliders" in n for n in imp.notes)
-    text = (tmp_path / "billy.yaml").read_text()
-    assert "# note: site 'botsupport-horpanel" in text
-    load_kit(tmp_path / "billy.yaml")          # the spec's own position check passes
+    assert not any("outside" in n for n in imp.notes)
+    assert [h["kind"] for h in imp.spec["botsupport"]["holes"]] == ["botsupport-horpanel"]
+    kit = load_kit(tmp_path / "billy.yaml")    # the spec's own position check passes
+    assert len(kit.part("botsupport").holes) == 1
