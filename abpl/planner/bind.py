@@ -317,9 +317,13 @@ class Binder:
             if first is not None and not completing and all(bound[i] is not None for i in first):
                 if prune is not None and prune(bound):
                     return
-                for b in rec(left, True):
-                    yield b
-                    return
+                completion = rec(left, True)
+                try:
+                    for b in completion:
+                        yield b
+                        return
+                finally:
+                    completion.close()  # unbinds the roots the abandoned completion bound
                 return
             if left == 0:
                 yield tuple(bound)
@@ -353,10 +357,12 @@ class Binder:
                         union.update(cands[i])
                     if len(union) < len(open_):
                         return
-            for o in best_c:
-                bound[best] = o
-                if ok(best):
-                    yield from rec(left - 1, completing)
-            bound[best] = None
+            try:
+                for o in best_c:
+                    bound[best] = o
+                    if ok(best):
+                        yield from rec(left - 1, completing)
+            finally:  # also when a caller abandons the enumeration (one completion per `first` binding)
+                bound[best] = None
 
         yield from rec(n - len(pre_bound))

@@ -99,3 +99,36 @@ def test_binder_memo_follows_a_growing_relaxed_view(programs, name):
             if view.add(var, val):
                 added.append((var, val))
     assert added
+
+
+@pytest.mark.parametrize("name", ["lack", "gripper", "shelf"])
+def test_first_roots_get_one_completion_each(programs, name):
+    """bindings(first=...) yields one completion for every binding of the first roots that has
+    one (an abandoned completion must not leave its roots bound for the next)."""
+    from abpl.planner.bind import RelaxedView
+    from abpl.planner.ground import compile_action, instantiate
+    from abpl.planner.lazy import _effect_roots
+
+    program = programs[name]
+    binder = Binder(program, Structure.of(program))
+    actions = [compile_action(program, a) for a in program.actions]
+    view = RelaxedView(program, program.initial_state())
+    checked = 0
+    for _ in range(3):
+        new = []
+        for ca in actions:
+            full = list(binder.bindings(ca.cs, view))
+            first = _effect_roots(ca)
+            if first is not None:
+                got = list(binder.bindings(ca.cs, view, first=first))
+                def key(b):
+                    return tuple(b[i] for i in sorted(first))
+                assert sorted(map(key, got)) == sorted(set(map(key, full)))
+                assert set(got) <= set(full)
+                checked += len(got)
+            for b in full:
+                for _, eff in instantiate(binder, ca, b, view):
+                    new.extend(eff)
+        for var, val in new:
+            view.add(var, val)
+    assert checked > 0
