@@ -95,3 +95,32 @@ def _write(tmp_path, text):
     p = tmp_path / "model.xml"
     p.write_text(text)
     return p
+
+
+def test_bodies_whose_sites_point_opposite_ways_are_not_identical(tmp_path):
+    # same collider and site positions, but the second body's side site
+    # points the other way along x: as one part type that body's site
+    # would face the wrong way
+    body = """<body name="{n}" pos="{x} 0 0">
+      <geom name="noviz_collision_{n}" type="box" size="0.05 0.05 0.2" />
+      <site name="leg-top,0,conn_site{k}" pos="0 0 0.2" quat="1 0 0 0" />
+      <site name="leg-xbar,0,conn_site{k}" pos="0.05 0 0" quat="{q}" />
+    </body>"""
+    rest = """<body name="8_rail" pos="0.25 0 0">
+      <geom name="noviz_collision_rail" type="box" size="0.2 0.02 0.02" />
+      <site name="xbar-leg,0,conn_site1" pos="-0.2 0 0" quat="0.7071068 0 0.7071068 0" />
+      <site name="xbar-leg,0,conn_site2" pos="0.2 0 0" quat="0.7071068 0 0.7071068 0" />
+    </body>
+    <body name="9_top" pos="0 0 0.5">
+      <geom name="noviz_collision_top" type="box" size="0.3 0.3 0.02" />
+      <site name="top-leg,0,conn_site1" pos="0.2 0 -0.02" quat="1 0 0 0" />
+      <site name="top-leg,0,conn_site2" pos="-0.2 0 -0.02" quat="1 0 0 0" />
+    </body>"""
+    along_x = "0.7071068 0 0.7071068 0"       # site z along +x
+    against_x = "0.7071068 0 -0.7071068 0"    # site z along -x
+    model = "<mujoco><worldbody>{}{}" + rest + "</worldbody></mujoco>"
+    same = model.format(body.format(n="0_a", x=0, q=along_x, k=1), body.format(n="1_b", x=0.5, q=along_x, k=2))
+    flipped = model.format(body.format(n="0_a", x=0, q=along_x, k=1), body.format(n="1_b", x=0.5, q=against_x, k=2))
+    assert import_model(_write(tmp_path, same)).spec["parts"]["leg"] == 2
+    parts = import_model(_write(tmp_path, flipped)).spec["parts"]
+    assert sum(v for k, v in parts.items() if k.startswith("leg")) == 2 and max(parts.values()) == 1
