@@ -72,37 +72,17 @@ class Canonicalizer:
         return len(shapes) == 1
 
     # -- colours
-    def colours(self, state: tuple, start: list[int] | None = None, incoming=None) -> list[int]:
+    def colours(self, state: tuple, start: list[int] | None = None, incoming=None, prep=None) -> list[int]:
         """Colour refinement from `start` (default: the roles) to a stable colouring.
 
         Same result as `reference_colours` (the plain definition, kept for the
         differential tests); the parts of a signature that do not depend on the
-        colouring (boolean and unset values) are computed once per call."""
+        colouring (boolean and unset values) are computed once per state (`prep`)."""
         n = len(self.program.objects)
         colour = list(self.role_colour if start is None else start)
-        if incoming is None:
-            incoming = self.incoming(state)
-        var_prop, var_obj, is_ref = self.var_prop, self.var_obj, self.is_ref
-        own_fixed: list = []  # per object: its value codes, or None when a reference needs a colour
-        own_spec: list = []
-        for o in range(n):
-            vs = self.own_vars[o]
-            spec = []
-            dynamic = False
-            for v in vs:
-                x = state[v]
-                if x is None:
-                    spec.append((False, NONE_CODE))
-                elif x is True:
-                    spec.append((False, TRUE_CODE))
-                elif x is False:
-                    spec.append((False, FALSE_CODE))
-                else:
-                    spec.append((True, x))
-                    dynamic = True
-            own_spec.append(tuple(spec))
-            own_fixed.append(None if dynamic else tuple(c for _, c in spec))
-        inc = [tuple((var_prop[v], var_obj[v]) for v in incoming[o]) for o in range(n)]
+        if prep is None:
+            prep = self._prepare(state, self.incoming(state) if incoming is None else incoming)
+        own_fixed, own_spec, inc = prep
         fixed_children, group_children = self.fixed_children, self.group_children
         count = len(set(colour))
         for _ in range(self.rounds):
@@ -127,6 +107,32 @@ class Canonicalizer:
                 break
             count = new_count
         return colour
+
+    def _prepare(self, state: tuple, incoming) -> tuple:
+        """Per state: each object's value codes (None when a reference needs a colour), the
+        value specs, and the references into it as (property, source object)."""
+        n = len(self.program.objects)
+        var_prop, var_obj = self.var_prop, self.var_obj
+        own_fixed: list = []
+        own_spec: list = []
+        for o in range(n):
+            spec = []
+            dynamic = False
+            for v in self.own_vars[o]:
+                x = state[v]
+                if x is None:
+                    spec.append((False, NONE_CODE))
+                elif x is True:
+                    spec.append((False, TRUE_CODE))
+                elif x is False:
+                    spec.append((False, FALSE_CODE))
+                else:
+                    spec.append((True, x))
+                    dynamic = True
+            own_spec.append(tuple(spec))
+            own_fixed.append(None if dynamic else tuple(c for _, c in spec))
+        inc = [tuple((var_prop[v], var_obj[v]) for v in incoming[o]) for o in range(n)]
+        return own_fixed, own_spec, inc
 
     def reference_colours(self, state: tuple, start: list[int] | None = None, incoming=None) -> list[int]:
         """Colour refinement as defined (the reference for `colours`)."""
@@ -166,7 +172,8 @@ class Canonicalizer:
         linked to other objects is broken by individualising them in index order and
         refining again (individualisation-refinement), so that symmetric states agree."""
         incoming = self.incoming(state)
-        colour = self.colours(state, None, incoming)
+        prep = self._prepare(state, incoming)
+        colour = self.colours(state, None, incoming, prep)
         st = self.st
         orders: dict[int, list[int]] = {}
         for gi, g in enumerate(st.instances):
@@ -183,7 +190,7 @@ class Canonicalizer:
                     start[m] += pos + 1
                     for x in st.layout[m][1:]:
                         start[x] += pos + 1
-                colour = self.colours(state, _rerank(start), incoming)
+                colour = self.colours(state, _rerank(start), incoming, prep)
         n = len(self.program.objects)
         perm = list(range(n))
         inst_index = {(g.owner, g.name): i for i, g in enumerate(st.instances)}
