@@ -42,3 +42,17 @@ def compile_and_report(args, quiet_json: bool = False) -> tuple[CompileResult, i
 
 def dump_json(value) -> str:
     return json.dumps(value, indent=2, sort_keys=True)
+
+
+def write_output(text: str, output: str | None) -> int:
+    """Write `text` to the file `output`, or to stdout for None or `-`."""
+    if output in (None, "-"):
+        sys.stdout.write(text)
+        return EXIT_OK
+    try:
+        with open(output, "w", encoding="utf-8") as handle:
+            handle.write(text)
+    except OSError as exc:
+        print(f"error: cannot write {output}: {exc.strerror}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    return EXIT_OK

@@ -3,10 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import json
-import sys
 
-from .common import EXIT_OK, EXIT_USER_ERROR, add_format_option, compile_and_report, dump_json
+from .common import EXIT_OK, add_format_option, compile_and_report, dump_json, write_output
 
 FRONT_END = ("ast", "ir")
 BACKENDS = ("pddl", "recipe")
@@ -41,22 +39,9 @@ def run(args) -> int:
     if args.emit is None:
         return EXIT_OK
     if args.emit == "ast":
-        return _write(dump_json([m.to_json() for m in result.modules]), args.output)
+        return write_output(dump_json([m.to_json() for m in result.modules]) + "\n", args.output)
     if args.emit == "ir":
-        return _write(result.program.dumps(), args.output)
+        return write_output(result.program.dumps() + "\n", args.output)
     from .emit_backends import EMITTERS
 
     return EMITTERS[args.emit](result.program, args)
-
-
-def _write(text: str, output: str | None) -> int:
-    if output in (None, "-"):
-        sys.stdout.write(text + "\n")
-        return EXIT_OK
-    try:
-        with open(output, "w", encoding="utf-8") as handle:
-            handle.write(text + "\n")
-    except OSError as exc:
-        print(f"error: cannot write {output}: {exc.strerror}", file=sys.stderr)
-        return EXIT_USER_ERROR
-    return EXIT_OK

@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 import sys
 
-from .common import EXIT_OK, EXIT_USER_ERROR
+from .common import EXIT_OK, EXIT_USER_ERROR, write_output
 
 
 def _err(message: str) -> int:
@@ -20,16 +20,6 @@ def _err(message: str) -> int:
     return EXIT_USER_ERROR
 
 
-def _write(text: str, output: str | None) -> int:
-    if output in (None, "-"):
-        sys.stdout.write(text)
-        return EXIT_OK
-    try:
-        with open(output, "w", encoding="utf-8") as handle:
-            handle.write(text)
-    except OSError as exc:
-        return _err(f"cannot write {output}: {exc.strerror}")
-    return EXIT_OK
 
 
 def emit_pddl_files(program, args) -> int:
@@ -65,7 +55,7 @@ def emit_recipe_file(program, args) -> int:
     res = plan(program, cfg)
     if not res.solved:
         return _err(f"no plan: {res.message}")
-    return _write(emit_recipe(program, res.plan, deorder(program, res.plan)), getattr(args, "output", None))
+    return write_output(emit_recipe(program, res.plan, deorder(program, res.plan)), getattr(args, "output", None))
 
 
 def plan_file(program, path: str, args) -> int:
@@ -92,7 +82,7 @@ def plan_file(program, path: str, args) -> int:
     if not ex.goals_hold:
         return _err(f"[E0704] {path}: the plan executes but goal{'s' if len(ex.unmet_goals) > 1 else ''} "
                     f"{', '.join(ex.unmet_goals)} do{'es' if len(ex.unmet_goals) == 1 else ''} not hold")
-    return _write(emit_recipe(program, steps, deorder(program, steps)), getattr(args, "output", None))
+    return write_output(emit_recipe(program, steps, deorder(program, steps)), getattr(args, "output", None))
 
 
 EMITTERS = {"pddl": emit_pddl_files, "recipe": emit_recipe_file}

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import sys
 
-from .common import EXIT_OK, EXIT_USER_ERROR, add_format_option, compile_and_report, dump_json
+from .common import EXIT_USER_ERROR, add_format_option, compile_and_report, dump_json, write_output
 
 PLANNERS = ("native", "fd", "pyperplan")
 
@@ -49,12 +49,12 @@ def run(args) -> int:
         return EXIT_USER_ERROR
     summary, steps = outcome
     if args.json:
-        return _write(dump_json(summary) + "\n", args.output)
+        return write_output(dump_json(summary) + "\n", args.output)
     if steps is None:
         print(f"error: no plan: {summary['message']}", file=sys.stderr)
         return EXIT_USER_ERROR
     print(f"plan: {len(steps)} steps ({summary['planner']}, {summary['time_s']:.3f} s)", file=sys.stderr)
-    return _write(render_plan(program, steps, args.emit), args.output)
+    return write_output(render_plan(program, steps, args.emit), args.output)
 
 
 def render_plan(program, steps, emit: str) -> str:
@@ -123,14 +123,3 @@ def plan_with(program, args):
     return summary, steps
 
 
-def _write(text: str, output: str | None) -> int:
-    if output in (None, "-"):
-        sys.stdout.write(text)
-        return EXIT_OK
-    try:
-        with open(output, "w", encoding="utf-8") as handle:
-            handle.write(text)
-    except OSError as exc:
-        print(f"error: cannot write {output}: {exc.strerror}", file=sys.stderr)
-        return EXIT_USER_ERROR
-    return EXIT_OK

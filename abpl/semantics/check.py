@@ -57,24 +57,22 @@ def check_modules(modules: list[ast.Module], sink: DiagnosticSink) -> Checked:
             return None  # a library (no objects at all): group parameters are checked where it is used
         return type_counts[type_name]
 
-    actions, decls = [], {}
-    for module, decl in action_decls:
-        name = decl.name.name
-        if name in decls:
-            sink.error(codes.DUPLICATE_DECLARATION, f"action `{name}` is declared twice", decl.name.span, "declared again here",
-                       secondary=[Label(decls[name].span, "first declared here")])
-            continue
-        decls[name] = index.decl(Decl("action", name, decl.name.span, decl.span, schema_detail(decl), None, ast.doc_comment(module, decl)))
-        actions.append(check_action(table, module, decl, sink, index, available))
-    goals, goal_names = [], {}
-    for module, decl in goal_decls:
-        name = decl.name.name
-        if name in goal_names:
-            sink.error(codes.DUPLICATE_DECLARATION, f"goal `{name}` is declared twice", decl.name.span, "declared again here",
-                       secondary=[Label(goal_names[name].span, "first declared here")])
-            continue
-        goal_names[name] = index.decl(Decl("goal", name, decl.name.span, decl.span, schema_detail(decl), None, ast.doc_comment(module, decl)))
-        goals.append(check_goal(table, module, decl, sink, index, available))
+    def declare(kind: str, items, check) -> tuple[list, dict[str, Decl]]:
+        """Check each action (or goal); a second declaration of a name is an error."""
+        checked, entries = [], {}
+        for module, decl in items:
+            name = decl.name.name
+            if name in entries:
+                sink.error(codes.DUPLICATE_DECLARATION, f"{kind} `{name}` is declared twice", decl.name.span,
+                           "declared again here", secondary=[Label(entries[name].span, "first declared here")])
+                continue
+            entries[name] = index.decl(Decl(kind, name, decl.name.span, decl.span, schema_detail(decl), None,
+                                            ast.doc_comment(module, decl)))
+            checked.append(check(table, module, decl, sink, index, available))
+        return checked, entries
+
+    actions, decls = declare("action", action_decls, check_action)
+    goals, _ = declare("goal", goal_decls, check_goal)
 
     files = tuple(m.path for m in modules)
     types = tuple(t for t in table.types.values() if t.name != ERROR_TYPE or sink.has_errors)
