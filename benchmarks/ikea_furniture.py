@@ -1,7 +1,7 @@
 """IKEA furniture benchmark for the geometric preplanner.
 
 For every model of the IKEA Furniture Assembly Environment
-(/work/shared/benchmarks/ikea-furniture/objects/*.xml): import it as a part
+(../shared/benchmarks/ikea-furniture/objects/*.xml, beside the checkout): import it as a part
 specification (parts in their own frames, the assembled layout unused), run
 the preplanner, then compare the recovered relative part poses with the
 model's assembled layout (the top-level bodies' pos/quat).
@@ -50,7 +50,7 @@ from ikeabot.preplan.score import ScoringParams, params_for  # noqa: E402
 from ikeabot.preplan.search import plan_assembly  # noqa: E402
 from ikeabot.preplan.spec import load_kit  # noqa: E402
 
-OBJECTS = Path("/work/shared/benchmarks/ikea-furniture/objects")
+OBJECTS = Path(__file__).resolve().parents[2] / "shared" / "benchmarks" / "ikea-furniture" / "objects"
 RECOVERED_MM = 20.0
 """Mated sites lie up to ~17 mm apart in the models' own layouts."""
 # The benchmark's README: "toy_table*, three_blocks*, block, bench_bjursta_0210

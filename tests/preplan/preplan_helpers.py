@@ -1,7 +1,6 @@
 """Shared helpers for the preplanner tests (imported by name: tests/preplan has no __init__.py)."""
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -11,17 +10,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 BIN = Path(sys.executable).parent
-IKEA = Path("/work/shared/benchmarks/ikea-furniture/objects")
-
-
-def abpl_available() -> bool:
-    try:
-        return importlib.util.find_spec("abpl.driver") is not None
-    except (ImportError, ValueError):
-        return False
-
-
-needs_abplc = pytest.mark.skipif(not abpl_available(), reason="abpl.driver (the ABPL compiler) is not importable yet")
+# The benchmark lies in ../shared beside the checkout (CI lays a copy there too).
+IKEA = ROOT.parent / "shared" / "benchmarks" / "ikea-furniture" / "objects"
 needs_ikea = pytest.mark.skipif(not IKEA.is_dir(), reason="IKEA furniture benchmark not present")
 
 

@@ -5,7 +5,7 @@ import subprocess
 import pytest
 from PIL import Image
 
-from preplan_helpers import BIN, EXAMPLES, IKEA, abplc_check, needs_abplc, needs_ikea
+from preplan_helpers import BIN, EXAMPLES, IKEA, abplc_check, needs_ikea
 
 IKEABOT = str(BIN / "ikeabot")
 
@@ -37,7 +37,6 @@ def test_preplan_writes_the_three_outputs(lack_out):
     assert "preplan: 5 parts, 4 matings" in p.stderr
 
 
-@needs_abplc
 def test_preplan_blueprint_compiles(lack_out):
     out, _ = lack_out
     c = abplc_check(out / "blueprint.abpl")
@@ -104,7 +103,6 @@ def test_import_ikea_env_bad_model(tmp_path):
     assert p.returncode == 1 and "expected a <mujoco> model" in p.stderr
 
 
-@needs_abplc
 def test_preplan_check_flag_compiles_through_the_driver(tmp_path):
     p = run("preplan", EXAMPLES / "bench" / "parts.yaml", "-o", tmp_path, "--no-render", "--check")
     assert p.returncode == 0, p.stderr

@@ -11,7 +11,7 @@ from ikeabot.preplan.search import plan_assembly
 from ikeabot.preplan.spec import load_kit
 from ikeabot.preplan.stable import resting_pose
 
-from preplan_helpers import BIN, EXAMPLES, abplc_check, needs_abplc
+from preplan_helpers import BIN, EXAMPLES, abplc_check
 
 KITS = ["lack_table", "lack_stool", "chair", "bench", "bookshelf"]
 
@@ -128,7 +128,6 @@ dowel: {{box: [0.008, 0.008, 0.03], center: [0.004, 0.004, 0.015], collides: fal
     assert r.nodes < 200
 
 
-@needs_abplc
 @pytest.mark.parametrize("kit_name", KITS)
 def test_blueprint_compiles_with_its_witness_recipe(solved, tmp_path, kit_name):
     kit, asm, rest = solved[kit_name]
@@ -139,16 +138,8 @@ def test_blueprint_compiles_with_its_witness_recipe(solved, tmp_path, kit_name):
     assert c.returncode == 0, c.stdout + c.stderr
 
 
-def _abplc_has(sub):
-    p = subprocess.run([str(BIN / "abplc"), "--help"], capture_output=True, text=True)
-    return p.returncode == 0 and sub in p.stdout
-
-
-@needs_abplc
 @pytest.mark.parametrize("kit_name", KITS)
 def test_blueprint_plans_to_its_goal(solved, tmp_path, kit_name):
-    if not _abplc_has("plan"):
-        pytest.skip("abplc has no `plan` subcommand yet")
     kit, asm, rest = solved[kit_name]
     bp = tmp_path / "blueprint.abpl"
     bp.write_text(generate_blueprint(kit, asm, rest))
@@ -161,7 +152,6 @@ def test_blueprint_plans_to_its_goal(solved, tmp_path, kit_name):
         assert "flip_" in steps[-1]
 
 
-@needs_abplc
 @pytest.mark.parametrize("kit_name", KITS)
 def test_witness_recipe_executes_to_the_goal(solved, tmp_path, kit_name):
     kit, asm, rest = solved[kit_name]
@@ -169,7 +159,5 @@ def test_witness_recipe_executes_to_the_goal(solved, tmp_path, kit_name):
     bp.write_text(generate_blueprint(kit, asm, rest))
     rc.write_text(witness_recipe(kit, asm, rest))
     p = subprocess.run([str(BIN / "abplc"), "check", "--execute", str(bp), str(rc)], capture_output=True, text=True)
-    if p.returncode != 0 and "--execute" in p.stderr and "unrecognized" in p.stderr:
-        pytest.skip("abplc check has no --execute yet")
     assert p.returncode == 0, p.stdout + p.stderr
     assert "every goal holds" in p.stdout
