@@ -16,6 +16,10 @@ Terms inside actions and goals (ABPL.md, "Group semantics"):
 - a `PropTerm` reads a mutable property of an `ObjTerm`;
 - a `Const` is `True`, `False` or `None`.
 Symbols are listed so that a symbol's owner only mentions earlier symbols.
+An action or goal never names a particular group member: an index into a group
+always makes a symbol, world-rooted terms walk only fixed single sub-objects,
+and constants are only `True`, `False` or `None`. (The symmetry analysis relies
+on this: only initial-state assignments can single out a member.)
 Two symbols of the same group (same owner term and group name) with different
 indices denote distinct members, as do the elements of a group parameter: these
 pairs are listed in `distinct`.
