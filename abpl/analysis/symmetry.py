@@ -385,3 +385,69 @@ def var_permutation(program: Program, perm) -> tuple[int, ...]:
     """Where each state variable goes under an object permutation."""
     index = program._var_index
     return tuple(index[(perm[v.object], v.prop)] for v in program.variables)
+
+
+# ------------------------------------------------- automorphisms of one state
+def member_swap(st: Structure, a: int, b: int) -> dict[int, int]:
+    """The transposition of two members of one group instance (same shape), carrying each
+    one's sub-objects along, nested groups position by position: {object: image}, moved
+    objects only."""
+    out: dict[int, int] = {}
+
+    def pair(x: int, y: int) -> None:
+        out[x], out[y] = y, x
+        for name, child in st.fixed[x].items():
+            pair(child, st.fixed[y][name])
+        for name, members in st.groups[x].items():
+            for m, n in zip(members, st.groups[y][name]):
+                pair(m, n)
+
+    pair(a, b)
+    return out
+
+
+def state_swaps(canon: Canonicalizer, state: tuple, relevant: set[int] | None = None) -> list[dict[int, int]]:
+    """Automorphisms of a state (permutations mapping it onto itself), each a member swap:
+    for every permutable group instance (optionally only those whose members' subtrees hold
+    an object of `relevant`), the swaps of members that are consecutive (in index order)
+    within one colour class of the state's colour refinement, kept only when verified —
+    a colour class is a candidate, not a proof. Verification is local: the swap moves the
+    two subtrees only, so it fixes the state iff each moved object's values are the images
+    of its partner's and no unmoved object refers into the moved ones."""
+    st = canon.st
+    program = canon.program
+    index = program._var_index
+    var_obj, var_prop, is_ref = canon.var_obj, canon.var_prop, canon.is_ref
+    incoming = canon.incoming(state)
+    colour = None
+    out = []
+    for gi, g in enumerate(st.instances):
+        if not canon.permutable[gi] or len(g.members) < 2:
+            continue
+        if relevant is not None and not any(x in relevant for m in g.members for x in st.layout[m]):
+            continue
+        if colour is None:
+            colour = canon.colours(state, None, incoming)
+        classes: dict[int, list[int]] = {}
+        for m in g.members:
+            classes.setdefault(colour[m], []).append(m)
+        for members in classes.values():
+            for a, b in zip(members, members[1:]):
+                tau = member_swap(st, a, b)
+                if _fixes(tau, state, incoming, index, var_obj, var_prop, is_ref, canon.own_vars):
+                    out.append(tau)
+    return out
+
+
+def _fixes(tau, state, incoming, index, var_obj, var_prop, is_ref, own_vars) -> bool:
+    for x, y in tau.items():
+        for v in incoming[x]:
+            if var_obj[v] not in tau:
+                return False
+        for v in own_vars[x]:
+            val = state[v]
+            if is_ref[v] and val is not None:
+                val = tau.get(val, val)
+            if state[index[(y, var_prop[v])]] != val:
+                return False
+    return True

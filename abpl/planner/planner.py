@@ -23,9 +23,9 @@ def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators:
             space = GroundSpace(task, optimal=config.optimal)
         except GroundingTooLarge:
             space = None
-    if space is None:
-        space = LazySpace(program, structure, optimal=config.optimal)
     canon = Canonicalizer(program, structure) if config.symmetry else None
+    if space is None:
+        space = LazySpace(program, structure, optimal=config.optimal, canonicalizer=canon)
     result = search(space, canon, config)
     if result.status == "unsolvable":
         missing = unreachable_goal_conditions(program, structure)

@@ -132,3 +132,31 @@ def test_first_roots_get_one_completion_each(programs, name):
         for var, val in new:
             view.add(var, val)
     assert checked > 0
+
+
+@pytest.mark.parametrize("name", ["lack", "gripper", "shelf", "exclusive", "lack_broken"])
+def test_orbit_pruned_successors_cover_the_same_canonical_states(programs, name):
+    """One successor per orbit of the state's automorphisms: the canonical images of the
+    pruned successors are those of all successors, on canonical states of a walk (as the
+    search sees them); every generator used is an automorphism of its state."""
+    from abpl.analysis.symmetry import Canonicalizer, permute_state, state_swaps
+
+    program = programs[name]
+    structure = Structure.of(program)
+    canon = Canonicalizer(program, structure)
+    lazy = LazySpace(program, structure, canonicalizer=canon)
+    gen = SuccessorGenerator(ground(program, None, symmetric=False))
+    n_all = n_pruned = 0
+    for raw in walk_states(program, gen, n=12):
+        state = canon.canonical(raw)[0]
+        full = lazy.successors(state, symmetry=False)
+        pruned = lazy.successors(state)
+        assert {s for _, s in pruned} <= {s for _, s in full}
+        assert {canon.canonical(s)[0] for _, s in pruned} == {canon.canonical(s)[0] for _, s in full}
+        for tau in state_swaps(canon, state):
+            perm = [tau.get(o, o) for o in range(len(program.objects))]
+            assert permute_state(program, state, perm) == state
+        n_all += len(full)
+        n_pruned += len(pruned)
+    if name in ("lack", "shelf"):
+        assert n_pruned < n_all  # interchangeable free legs / dowels / holes
