@@ -35,6 +35,9 @@ class LazySpace:
         self.actions = [compile_action(program, a) for a in program.actions]
         self.goals = [compile_action(program, g) for g in program.goals]
         self.effect_roots = [_effect_roots(ca) for ca in self.actions]
+        self.read_keys = [_read_keys(program, ca) for ca in self.actions]
+        self.skip_unchanged = True  # exact: see `heuristic`; False gives the reference exploration
+        self.skipped = 0  # action bindings skipped by it (for tests and profiles)
         self.init = program.initial_state()
         self.optimal = optimal
 
@@ -103,12 +106,21 @@ class LazySpace:
         view = RelaxedView(self.program, state)
         achiever: dict = {}  # fact -> (label, pre facts) of its first achiever
         goal_pres = None
+        variables = self.program.variables
+        new_keys = None  # (prop, value) and (prop, ANY) of the facts the last layer added; None: first layer
         while True:
             goal_pres = self._goal_facts(view)
             if goal_pres is not None:
                 break
             pending: dict = {}
             for ai, ca in enumerate(self.actions):
+                # Semi-naive skip: when no fact added since this action was last bound can
+                # change what its conditions, reverse-index joins or copied values see, its
+                # bindings and instances are those of that layer, whose effects are all
+                # reached already, so it would add nothing (same achievers, same h).
+                if new_keys is not None and self.skip_unchanged and new_keys.isdisjoint(self.read_keys[ai]):
+                    self.skipped += 1
+                    continue
                 first = self.effect_roots[ai]
                 prune = self._pruner(ca, view, pending) if first is not None else None
                 for b in binder.bindings(ca.cs, view, first=first, prune=prune):
@@ -118,9 +130,13 @@ class LazySpace:
                                 pending[fact] = ((ai, b), pre)
             if not pending:
                 return math.inf, frozenset()
+            new_keys = set()
             for fact, how in pending.items():
                 view.add(*fact)
                 achiever[fact] = how
+                prop = variables[fact[0]].prop
+                new_keys.add((prop, _ANY))
+                new_keys.add((prop, fact[1]))
             if self.optimal:
                 achiever.setdefault(("layers",), 0)
                 achiever[("layers",)] += 1
@@ -171,6 +187,30 @@ class LazySpace:
                 return None
             facts.extend(pre)
         return facts
+
+
+_ANY = object()  # key of "any new value of this property"
+
+
+def _read_keys(program: Program, ca) -> frozenset:
+    """What a new relaxed fact (var, value) must match, as (prop of var, value) or
+    (prop, _ANY), to possibly change the bindings or instances of `ca`: a condition
+    `p == constant` only sees whether that constant is reached; any other condition on a
+    property (`!=`, against an object or another property) and any copied effect value
+    sees every new value of that property."""
+    keys = set()
+    for op, left, right, _ in ca.cs.conds:
+        for mine, other in ((left, right), (right, left)):
+            if mine[0] != "p":
+                continue
+            if op == "==" and other[0] == "c":
+                keys.add((mine[3], other[1]))
+            else:
+                keys.add((mine[3], _ANY))
+    for _, value in ca.effects:
+        if value[0] == "p":
+            keys.add((value[3], _ANY))
+    return frozenset(keys)
 
 
 def _effect_roots(ca) -> frozenset | None:

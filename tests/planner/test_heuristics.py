@@ -42,3 +42,20 @@ def test_lifted_heuristic_agrees_on_dead_ends_and_goals(programs, name):
         assert (h == 0) == task.is_goal(state) == lazy.is_goal(state)
         succ_labels = {lab for lab, _ in lazy.successors(state)}
         assert helpful <= succ_labels | {lab for lab in helpful if lab not in succ_labels and False}
+
+
+@pytest.mark.parametrize("name", ["lack", "gripper", "shelf", "lack_broken", "exclusive", "no_flip"])
+@pytest.mark.parametrize("optimal", [False, True])
+def test_lifted_heuristic_skip_unchanged_actions_is_exact(programs, name, optimal):
+    """Skipping an action in a relaxed layer when no fact added since its last binding
+    matches its read keys gives the same h and helpful actions as binding every action in
+    every layer (the reference exploration)."""
+    program = programs[name]
+    fast = LazySpace(program, optimal=optimal)
+    ref = LazySpace(program, optimal=optimal)
+    ref.skip_unchanged = False
+    for state in walk_states(program, fast.successors, n=30, seed=3):
+        assert fast.heuristic(state) == ref.heuristic(state)
+    assert ref.skipped == 0
+    if name == "lack":
+        assert fast.skipped > 0  # the shortcut is exercised, not vacuous
