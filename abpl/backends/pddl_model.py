@@ -80,13 +80,7 @@ class Names:
         self._obj = {}
         used = {NONE}
         for o in program.objects[1:]:
-            base = sanitize(o.path)
-            name, n = base, 1
-            while name in used:
-                n += 1
-                name = f"{base}_{n}"
-            used.add(name)
-            self._obj[o.id] = name
+            self._obj[o.id] = _unique(sanitize(o.path), used)
         self.by_name = {v: k for k, v in self._obj.items()}
         self._type = {}
         tused = {"object", NONE_TYPE} | used | {sanitize(v.prop) for v in program.variables} \
@@ -98,12 +92,7 @@ class Names:
             base = sanitize(t.name)
             if base in ("object", "either", "number"):
                 base += "_t"
-            name, n = base, 1
-            while name in tused:
-                n += 1
-                name = f"{base}_{n}"
-            tused.add(name)
-            self._type[t.name] = name
+            self._type[t.name] = _unique(base, tused)
         kinds: dict[str, set] = {}
         for v in program.variables:
             kinds.setdefault(v.prop, set()).add("bool" if v.type.is_bool else "ref")
@@ -132,3 +121,13 @@ def root_var_name(schema: Schema, root: Root) -> str:
         return "?" + sanitize(schema.symbols[root.index].text)
     p = schema.params[root.index]
     return "?" + sanitize(p.name) + ("" if root.element is None else str(root.element))
+
+
+def _unique(base: str, used: set[str]) -> str:
+    """`base`, or `base_2`, `base_3`, … : the first name not in `used` (which it joins)."""
+    name, n = base, 1
+    while name in used:
+        n += 1
+        name = f"{base}_{n}"
+    used.add(name)
+    return name
