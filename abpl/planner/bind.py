@@ -28,13 +28,15 @@ WORLD_ROOT = -1
 class StateView:
     """A concrete state: one value per variable, with a lazily built reverse index."""
 
-    __slots__ = ("state", "_program", "_rev", "up_cache")
+    __slots__ = ("state", "_program", "_rev", "up_cache", "allowed", "allowed_cache")
 
-    def __init__(self, program: Program, state: tuple):
+    def __init__(self, program: Program, state: tuple, allowed=None):
         self.state = state
         self._program = program
         self._rev = None
         self.up_cache: dict = {}
+        self.allowed = allowed  # when a set: roots bind only these objects (see quotient.py)
+        self.allowed_cache: dict = {}
 
     def values(self, var: int):
         return (self.state[var],)
@@ -50,6 +52,8 @@ class StateView:
 
 class RelaxedView:
     """Relaxed reachability: every variable may hold any value reached so far."""
+
+    allowed = None  # roots bind any object (see quotient.py for a restricted view)
 
     def __init__(self, program: Program, state: tuple):
         self._program = program
@@ -203,6 +207,12 @@ class Binder:
                 objects = self.program.objects
                 base = tuple(o for o in members if self.program.is_subtype(objects[o].type, type_name))
                 self._members[key] = base
+        if view.allowed is not None:  # a restricted view: only its objects may be bound
+            fb = view.allowed_cache.get(id(base))
+            if fb is None:
+                keep = view.allowed
+                fb = view.allowed_cache[id(base)] = tuple(o for o in base if o in keep)
+            base = fb
         allowed = None
         for ci, mine, other in cs.props[i]:
             if any(bound[j] is None for j in cs.conds[ci][3] if j != i):

@@ -102,16 +102,30 @@ class LazySpace:
         return PlanStep(self.program.actions[ai].name, tuple(zip(self.actions[ai].cs.roots, b)))
 
     def heuristic(self, state: tuple) -> tuple[float, frozenset]:
+        found = self.explore(RelaxedView(self.program, state), self._goal_facts)
+        if found is None:
+            return math.inf, frozenset()
+        achiever, goal_pres, layers = found
+        if self.optimal:
+            return float(layers), frozenset()
+        plan = relaxed_plan(achiever, goal_pres)
+        helpful = frozenset(lab for lab, pre in plan.items() if all(state[v] == x for v, x in pre))
+        return float(len(plan)), helpful
+
+    def explore(self, view, goal_facts) -> tuple[dict, list, int] | None:
+        """FF's layered relaxed exploration in `view` until `goal_facts(view)` (a list of
+        facts, or None while unreached) holds: (first achiever of every reached fact as
+        (label, pre facts), the goal's facts, number of layers), or None when the goal is
+        relaxed-unreachable."""
         binder = self.binder
-        view = RelaxedView(self.program, state)
-        achiever: dict = {}  # fact -> (label, pre facts) of its first achiever
-        goal_pres = None
+        achiever: dict = {}
         variables = self.program.variables
         new_keys = None  # (prop, value) and (prop, ANY) of the facts the last layer added; None: first layer
+        layers = 0
         while True:
-            goal_pres = self._goal_facts(view)
+            goal_pres = goal_facts(view)
             if goal_pres is not None:
-                break
+                return achiever, goal_pres, layers
             pending: dict = {}
             for ai, ca in enumerate(self.actions):
                 # Semi-naive skip: when no fact added since this action was last bound can
@@ -129,7 +143,7 @@ class LazySpace:
                             if fact[1] not in view.values(fact[0]) and fact not in pending:
                                 pending[fact] = ((ai, b), pre)
             if not pending:
-                return math.inf, frozenset()
+                return None
             new_keys = set()
             for fact, how in pending.items():
                 view.add(*fact)
@@ -137,28 +151,7 @@ class LazySpace:
                 prop = variables[fact[0]].prop
                 new_keys.add((prop, _ANY))
                 new_keys.add((prop, fact[1]))
-            if self.optimal:
-                achiever.setdefault(("layers",), 0)
-                achiever[("layers",)] += 1
-        if self.optimal:
-            return float(achiever.get(("layers",), 0)), frozenset()
-        plan: dict = {}
-        stack = list(goal_pres)
-        done = set()
-        while stack:
-            fact = stack.pop()
-            if fact in done:
-                continue
-            done.add(fact)
-            how = achiever.get(fact)
-            if how is None:
-                continue
-            lab, pre = how
-            if lab not in plan:
-                plan[lab] = pre
-                stack.extend(pre)
-        helpful = frozenset(lab for lab, pre in plan.items() if all(state[v] == x for v, x in pre))
-        return float(len(plan)), helpful
+            layers += 1
 
     def _pruner(self, ca, view, pending):
         """Reject a binding of the effect roots whose effects are all reached already."""
@@ -190,6 +183,27 @@ class LazySpace:
 
 
 _ANY = object()  # key of "any new value of this property"
+
+
+def relaxed_plan(achiever: dict, goal_pres) -> dict:
+    """FF's relaxed plan: the first achievers needed, backwards from the goal's facts,
+    as {label: pre facts} in the order they were reached from the goal."""
+    plan: dict = {}
+    stack = list(goal_pres)
+    done = set()
+    while stack:
+        fact = stack.pop()
+        if fact in done:
+            continue
+        done.add(fact)
+        how = achiever.get(fact)
+        if how is None:
+            continue
+        lab, pre = how
+        if lab not in plan:
+            plan[lab] = pre
+            stack.extend(pre)
+    return plan
 
 
 def _read_keys(program: Program, ca) -> frozenset:

@@ -130,6 +130,7 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
     helpful: dict[int, frozenset] = {root: pref0}
     closed: set[int] = set()
     lazy = config.deferred and not config.optimal
+    goal_on_expand = lazy and getattr(space, "goal_on_expand", False)  # the goal test, when costly: at expansion
     boost = 0
     best_h = h0
     turn = 0
@@ -156,7 +157,7 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
             continue
         closed.add(nid)
         state = states[nid]
-        if config.optimal and space.is_goal(state):
+        if (config.optimal or goal_on_expand) and space.is_goal(state):
             return result("solved", nid)
         if lazy and nid not in hval:  # deferred evaluation: the heuristic of a state when it is expanded
             h, pref = space.heuristic(state)
@@ -183,7 +184,7 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
                 continue
             child = add(cs, nid, lab, pm, cost)
             if lazy:
-                if space.is_goal(cs):
+                if not goal_on_expand and space.is_goal(cs):
                     return result("solved", child)
                 counter += 1
                 # preferred successors first among equals; keyed by the parent's h until expanded

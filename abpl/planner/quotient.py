@@ -1,0 +1,323 @@
+"""Search on the symmetry quotient: a few representatives per colour class, with counts.
+
+In a state of a large symmetric task most objects come in classes of
+interchangeable members (200 free legs, 60 untouched table tops). The lifted
+search (lazy.py) binds every action against every member, so one h_FF
+evaluation grows with the square of the task (every free leg reaches every
+free hole) and one expansion generates a successor per member. Here each
+state is first coloured (colour refinement, analysis.symmetry: members of one
+class are alike in the state), and both the successors and the heuristic
+are computed on the *quotient view* of the state: the objects the binder may
+bind are, per colour class, as many members as one action can take of that
+type (the class's quota; a class is never cut below what one binding needs),
+their sub-objects, and the objects they refer to.
+
+- Successors: bindings over the representatives only, and one per
+  colour signature (the colours of the bound objects): members of one class
+  give symmetric successors.
+- Heuristic: h_FF computed in the quotient view, towards the goal's
+  conditions on the representatives; a relaxed-plan action counts once for
+  every goal-carrying member its representative stands for (the class's
+  unsatisfied goal members divided by its representatives). On these
+  domains that is the concrete task's h_FF, at a cost independent of the
+  number of members. Helpful actions are the relaxed plan's actions
+  applicable in the state, which are successor labels of the same view.
+- Goals: a goal schema is bound once, up front, to the members its
+  parameters and symbols must take (a group parameter as large as its type,
+  symbols of a whole group; otherwise the quotient is not used), so its
+  conditions are ground and can be split over the representatives. The goal
+  *test* is the real one (any binding).
+
+Colour classes are not always orbits, so the pruning is not complete in
+general: the planner runs this search first and falls back to the complete
+search (lazy.py with canonical states) if its open list runs empty.
+Everything is a deterministic function of the state.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from ..analysis.structure import Structure
+from ..analysis.symmetry import Canonicalizer
+from ..ir.model import Program
+from .bind import Binder, RelaxedView, StateView
+from .ground import CompiledAction, first_instance, instantiate
+from .lazy import LazySpace, relaxed_plan
+
+
+@dataclass(frozen=True)
+class GoalPart:
+    """One condition of a goal under its fixed binding: a compiled one-condition goal,
+    the binding, and the objects the condition is about."""
+
+    ca: CompiledAction
+    binding: tuple
+    objects: tuple[int, ...]
+
+
+def forced_binding(binder: Binder, ca: CompiledAction, view) -> tuple | None:
+    """The binding of a goal's roots when its types leave no choice but the order (a group
+    parameter over every object of its type, symbols over a whole group), else None."""
+    cs = ca.cs
+    free = replace(cs, conds=(), props=tuple(() for _ in cs.roots))
+    b = next(binder.bindings(free, view), None)
+    if b is None:
+        return None
+    bound = list(b)
+    for i, r in enumerate(cs.roots):  # every root's candidates must be exactly its family
+        if cs.base[i] is not None:
+            n_roots = sum(1 for x in cs.roots if x.kind == "param" and x.index == r.index)
+            n_cands = len(cs.base[i])
+        else:
+            owner = binder.obj_of(cs.sym_owner[i][0], bound)
+            same = [j for j in range(len(cs.roots)) if cs.sym_owner[j] == cs.sym_owner[i]]
+            n_roots = len(same)
+            n_cands = len(binder.candidates(free, i, bound, view) or ()) if owner is not None else 0
+        if n_roots != n_cands:
+            return None
+    return b
+
+
+def goal_parts(program: Program, binder: Binder, goals: list[CompiledAction]) -> tuple[GoalPart, ...] | None:
+    view = StateView(program, program.initial_state())
+    parts = []
+    for ca in goals:
+        b = forced_binding(binder, ca, view)
+        if b is None:
+            return None
+        for cond in ca.cs.conds:
+            objs = []
+            for t in (cond[1], cond[2]):
+                if t[0] == "c":
+                    continue
+                o = binder.obj_of(t, b)
+                if o is None:
+                    return None
+                objs.append(o)
+            one = CompiledAction(replace(ca.cs, conds=(cond,)), ())
+            parts.append(GoalPart(one, b, tuple(objs)))
+    return tuple(parts)
+
+
+@dataclass
+class _Context:
+    """What one state's quotient is: the colouring, the representatives and their counts."""
+
+    state: tuple
+    colour: list
+    allowed: frozenset
+    mult: dict  # representative -> members it stands for (goal-carrying classes; default 1)
+    parts: list  # goal parts on representatives
+    view: StateView
+
+
+class QuotientSpace(LazySpace):
+    mode = "quotient"
+    goal_on_expand = True  # the real goal test binds a goal schema: once per expansion, not per child
+
+    def __init__(self, program: Program, structure: Structure, colourer: Canonicalizer,
+                 parts: tuple[GoalPart, ...]):
+        super().__init__(program, structure, optimal=False, canonicalizer=None)
+        self.colourer = colourer
+        self.parts = parts
+        st = self.structure
+        self.parent = tuple(s[0] if s is not None else -1 for s in st.slot)
+        self.obj_vars = tuple(tuple(v for _, v in vs) for vs in st.vars_of)
+        self.is_ref = tuple(not v.type.is_bool for v in program.variables)
+        self.quota = self._quotas()
+        self._ctx: _Context | None = None
+
+    @classmethod
+    def build(cls, program: Program, structure: Structure, colourer: Canonicalizer) -> "QuotientSpace | None":
+        """The quotient space, or None when a goal's binding is a real choice."""
+        binder = Binder(program, structure)
+        from .ground import compile_action
+        parts = goal_parts(program, binder, [compile_action(program, g) for g in program.goals])
+        if parts is None:
+            return None
+        return cls(program, structure, colourer, parts)
+
+    def _quotas(self) -> tuple[int, ...]:
+        """Per object: how many members of its class one action binding can use (at least 1)."""
+        program = self.program
+        need: list[tuple[str, int]] = []
+        for a in program.actions:
+            counts: dict = {}
+            for p in a.params:
+                counts[p.type] = counts.get(p.type, 0) + (p.size or 1)
+            for s in a.symbols:
+                counts[s.type] = counts.get(s.type, 0) + 1
+            need.extend(counts.items())
+        by_type: dict = {}
+        for o in program.objects:
+            q = by_type.get(o.type)
+            if q is None:
+                q = by_type[o.type] = max([1] + [n for t, n in need if program.is_subtype(o.type, t)])
+        return tuple(by_type[o.type] for o in program.objects)
+
+    # -- the quotient of a state
+    def context(self, state: tuple) -> _Context:
+        ctx = self._ctx
+        if ctx is not None and ctx.state == state:
+            return ctx
+        colour = self.colourer.colours(state)
+        full = StateView(self.program, state)
+        check = self.binder.check
+        unsat = [p for p in self.parts if not check(p.ca.cs.conds[0], p.binding, full)]
+        goal_objs: dict = {}  # colour -> unsatisfied goal members, in id order
+        for p in unsat:
+            for o in p.objects:
+                members = goal_objs.setdefault(colour[o], [])
+                if o not in members:
+                    members.append(o)
+        parent, quota = self.parent, self.quota
+        fixed, groups = self.structure.fixed, self.structure.groups
+        n = len(colour)
+        allowed = bytearray(n)
+
+        def subtree(o: int) -> None:  # o, its fixed sub-objects, and per group and class its quota
+            allowed[o] = 1
+            for child in fixed[o].values():
+                if not allowed[child]:
+                    subtree(child)
+            for members in groups[o].values():
+                taken: dict = {}
+                for m in members:
+                    if allowed[m]:
+                        taken[colour[m]] = taken.get(colour[m], 0) + 1
+                for m in members:
+                    if not allowed[m]:
+                        t = taken.get(colour[m], 0)
+                        if t < quota[m]:
+                            taken[colour[m]] = t + 1
+                            subtree(m)
+
+        def admit(o: int) -> None:  # o and the owners it needs, each with its own representatives
+            chain = []
+            while o >= 0 and not allowed[o]:
+                chain.append(o)
+                o = parent[o]
+            for x in reversed(chain):
+                if not allowed[x]:
+                    subtree(x)
+
+        subtree(0)
+        for c, members in goal_objs.items():  # every goal-carrying class keeps a goal member
+            if not any(allowed[o] for o in members):
+                admit(members[0])
+        done = 0
+        while True:  # and what the representatives refer to
+            current = [o for o in range(n) if allowed[o]]
+            if len(current) == done:
+                break
+            done = len(current)
+            for o in current:
+                for v in self.obj_vars[o]:
+                    x = state[v]
+                    if self.is_ref[v] and x is not None and not allowed[x]:
+                        admit(x)
+        mult: dict = {}
+        for c, members in goal_objs.items():
+            reps = [o for o in members if allowed[o]]
+            for o in reps:
+                mult[o] = len(members) / len(reps)
+        for o in range(1, n):  # sub-objects stand for as many as their owner
+            if allowed[o]:
+                m = mult.get(parent[o])
+                if m is not None and m > mult.get(o, 1):
+                    mult[o] = m
+        keep = frozenset(o for o in range(n) if allowed[o])
+        parts = [p for p in unsat if all(o in keep for o in p.objects)]
+        ctx = _Context(state, colour, keep, mult, parts, StateView(self.program, state, keep))
+        self._ctx = ctx
+        return ctx
+
+    # -- the space
+    def successors(self, state: tuple, symmetry: bool = True) -> list[tuple[tuple, tuple]]:
+        ctx = self.context(state)
+        view, colour = ctx.view, ctx.colour
+        out = []
+        seen_sig = set()
+        seen = set()
+        for ai, ca in enumerate(self.actions):
+            for b in self.binder.bindings(ca.cs, view):
+                sig = (ai, tuple(colour[o] if isinstance(o, int) else o for o in b))
+                if sig in seen_sig:
+                    continue
+                seen_sig.add(sig)
+                for _, eff in instantiate(self.binder, ca, b, view):
+                    new = list(state)
+                    for var, val in eff:
+                        new[var] = val
+                    new = tuple(new)
+                    if new != state and new not in seen:
+                        seen.add(new)
+                        out.append(((ai, b), new))
+        return out
+
+    def heuristic(self, state: tuple) -> tuple[float, frozenset]:
+        ctx = self.context(state)
+        if not ctx.parts:
+            return 0.0, frozenset()
+        view = _QuotientRelaxedView(self.program, state, ctx.allowed, self.obj_vars)
+        binder, parts = self.binder, ctx.parts
+
+        def goal_facts(v):
+            facts = []
+            for p in parts:
+                if not binder.check(p.ca.cs.conds[0], p.binding, v):
+                    return None
+                pre = first_instance(binder, p.ca, p.binding, v)
+                if pre is None:
+                    return None
+                facts.extend(pre)
+            return facts
+
+        found = self.explore(view, goal_facts)
+        if found is None:
+            return math.inf, frozenset()
+        achiever, goal_pres, _ = found
+        plan = relaxed_plan(achiever, goal_pres)
+        mult = ctx.mult
+        h = 0.0
+        for (ai, b) in plan:
+            h += max([1.0] + [mult.get(o, 1.0) for o in b if isinstance(o, int)])
+        helpful = frozenset(lab for lab, pre in plan.items() if all(state[v] == x for v, x in pre))
+        return h, helpful
+
+
+class _QuotientRelaxedView(RelaxedView):
+    """A relaxed view over the representatives only: their variables are indexed; any other
+    variable keeps its value in the state."""
+
+    def __init__(self, program: Program, state: tuple, allowed: frozenset, obj_vars):
+        self._program = program
+        self.state = state
+        self.allowed = allowed
+        self.allowed_cache: dict = {}
+        self.up_cache: dict = {}
+        self.sets: dict = {}
+        self.rev: dict = {}
+        variables = program.variables
+        for o in allowed:
+            for var in obj_vars[o]:
+                self.sets[var] = {state[var]}
+                self.rev.setdefault((variables[var].prop, state[var]), set()).add(o)
+
+    def values(self, var: int):
+        s = self.sets.get(var)
+        if s is None:
+            s = self.sets[var] = {self.state[var]}
+        return s
+
+    def add(self, var: int, value) -> bool:
+        s = self.values(var)
+        if value in s:
+            return False
+        s.add(value)
+        v = self._program.variables[var]
+        if v.object in self.allowed:
+            self.rev.setdefault((v.prop, value), set()).add(v.object)
+        return True
