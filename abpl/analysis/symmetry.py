@@ -44,7 +44,19 @@ def _code_value(v, colour) -> int:
 
 
 class Canonicalizer:
-    """Maps states to canonical symmetric images (a pure function of the state)."""
+    """Maps states to canonical symmetric images (a pure function of the state).
+
+    Implementation (same results as the plain definitions, see `reference_colours`):
+    the refinement keeps *cells* (the colour classes) labelled by integers that are
+    spaced apart, so a cell can split without renumbering the others; the labels are
+    always in the order of the reference colours, which is all a signature comparison
+    needs. Each round recomputes signatures only for objects next to an object whose
+    label changed (a worklist): the other members of a cell still share one signature.
+    When a cell splits, its largest part keeps the label (its members did not change).
+    The first round from the roles starts from the objects whose values or incoming
+    references differ from a fixed per-role baseline. Individualisation splits cells of
+    the current (stable) colouring and refines from the objects next to the split ones.
+    """
 
     def __init__(self, program: Program, structure: Structure | None = None, rounds: int = 8,
                  memo_size: int = 200_000):
@@ -66,73 +78,250 @@ class Canonicalizer:
         self.var_index = program._var_index
         self._memo: dict = {}
         self.memo_size = memo_size
+        self._setup()
 
     def _same_shape(self, members) -> bool:
         shapes = {tuple((self.st.role[x], self.program.objects[x].type) for x in self.st.layout[m]) for m in members}
         return len(shapes) == 1
+
+    # -- static tables of the fast paths
+    def _setup(self) -> None:
+        st, program = self.st, self.program
+        n, nv = len(program.objects), len(program.variables)
+        is_ref, own_vars = self.is_ref, self.own_vars
+        self._n = n
+        self._parent = tuple(-1 if s is None else s[0] for s in st.slot)
+        self._ref_vars = tuple(v for v in range(nv) if is_ref[v])
+        self._bool_vars = tuple(v for v in range(nv) if not is_ref[v])
+        self._own_refs = tuple(tuple(v for v in own_vars[o] if is_ref[v]) for o in range(n))
+        rc = self.role_colour
+        # per role: the same properties and the same children roles for every member, so that
+        # the members whose values are at the baseline share one first-round signature
+        rep: dict[int, int] = {}
+        always = []
+        uniform: dict[int, bool] = {}
+        static = []
+        for o in range(n):
+            s = (tuple(self.var_prop[v] for v in own_vars[o]),
+                 tuple(rc[c] for c in self.fixed_children[o]),
+                 tuple(tuple(sorted(rc[m] for m in g)) for g in self.group_children[o]))
+            static.append(s)
+            r = rep.setdefault(rc[o], o)
+            if static[r] != s:
+                uniform[rc[o]] = False
+        for o in range(n):
+            if not uniform.get(rc[o], True):
+                always.append(o)
+        self._always = frozenset(always)
+        init = program.initial_state()
+        base = [None] * nv
+        for o in range(n):
+            r = rep[rc[o]]
+            if len(own_vars[r]) == len(own_vars[o]):
+                for v, w in zip(own_vars[o], own_vars[r]):
+                    if not is_ref[v]:
+                        base[v] = init[w]
+        self._base_bools = tuple(base[v] for v in self._bool_vars)
+        # the role colouring as cells: spaced labels and their intervals
+        k = len(set(rc))
+        self._role_labels = tuple(c * _WIDTH + _HALF for c in rc)
+        # objects and variables of a subtree are contiguous ranges (depth-first numbering)?
+        self._contiguous = all(st.layout[m] == tuple(range(m, m + len(st.layout[m]))) for m in range(n))
+        var_ranges = []
+        if self._contiguous:
+            for m in range(n):
+                vs = [v for x in st.layout[m] for v in own_vars[x]]
+                if vs and vs != list(range(vs[0], vs[0] + len(vs))):
+                    self._contiguous = False
+                    break
+                var_ranges.append((vs[0], vs[0] + len(vs)) if vs else (0, 0))
+        self._var_range = tuple(var_ranges)
+        # per permutable instance: members' subtrees aligned variable by variable?
+        self._aligned = []
+        for gi, g in enumerate(st.instances):
+            ok = self._contiguous and self.permutable[gi]
+            if ok:
+                shapes = set()
+                for m in g.members:
+                    lo, _ = self._var_range[m]
+                    shapes.add(tuple((self.var_obj[v] - m, self.var_prop[v], is_ref[v])
+                                     for v in range(*self._var_range[m])))
+                ok = len(shapes) == 1
+            self._aligned.append(ok)
+        self._ref_pos = tuple(
+            tuple(i for i, v in enumerate(range(*self._var_range[m])) if is_ref[v]) if self._contiguous else ()
+            for m in range(n)) if self._contiguous else ()
+        self._inst_objects = tuple(frozenset(x for m in g.members for x in st.layout[m]) for g in st.instances)
+        inst_index = {(g.owner, g.name): i for i, g in enumerate(st.instances)}
+        self._group_slots = tuple(tuple((name, inst_index[(o, name)]) for name in st.groups[o]) for o in range(n))
+        self._fixed_slots = tuple(tuple(st.fixed[o].items()) for o in range(n))
+        # same properties in the same order for every object of a role: the fast image
+        self._same_props = all(static[rep[rc[o]]][0] == static[o][0] for o in range(n))
+        self._swaps: dict = {}
 
     # -- colours
     def colours(self, state: tuple, start: list[int] | None = None, incoming=None, prep=None) -> list[int]:
         """Colour refinement from `start` (default: the roles) to a stable colouring.
 
         Same result as `reference_colours` (the plain definition, kept for the
-        differential tests); the parts of a signature that do not depend on the
-        colouring (boolean and unset values) are computed once per state (`prep`)."""
-        n = len(self.program.objects)
-        colour = list(self.role_colour if start is None else start)
-        if prep is None:
-            prep = self._prepare(state, self.incoming(state) if incoming is None else incoming)
-        own_fixed, own_spec, inc = prep
-        fixed_children, group_children = self.fixed_children, self.group_children
-        count = len(set(colour))
-        for _ in range(self.rounds):
-            sigs = []
-            append = sigs.append
-            for o in range(n):
-                own = own_fixed[o]
-                if own is None:
-                    own = tuple(colour[x] if d else x for d, x in own_spec[o])
-                io = inc[o]
-                append((
-                    colour[o],
-                    own,
-                    tuple(sorted([(p, colour[x]) for p, x in io])) if io else (),
-                    tuple([colour[c] for c in fixed_children[o]]),
-                    tuple([tuple(sorted([colour[m] for m in g])) for g in group_children[o]]),
-                ))
-            rank = {s: i for i, s in enumerate(sorted(set(sigs)))}
-            colour = [rank[s] for s in sigs]
-            new_count = len(rank)
-            if new_count == count:
-                break
-            count = new_count
-        return colour
+        differential tests), computed on cells (see the class docstring)."""
+        if self.rounds <= 0:
+            return list(self.role_colour if start is None else start)
+        inc = prep if prep is not None else self._prepare(state, incoming)
+        cells = self._refined(state, inc, start)
+        return self._dense(cells)
 
-    def _prepare(self, state: tuple, incoming) -> tuple:
-        """Per state: each object's value codes (None when a reference needs a colour), the
-        value specs, and the references into it as (property, source object)."""
-        n = len(self.program.objects)
-        var_prop, var_obj = self.var_prop, self.var_obj
-        own_fixed: list = []
-        own_spec: list = []
-        for o in range(n):
-            spec = []
-            dynamic = False
-            for v in self.own_vars[o]:
-                x = state[v]
-                if x is None:
-                    spec.append((False, NONE_CODE))
-                elif x is True:
-                    spec.append((False, TRUE_CODE))
-                elif x is False:
-                    spec.append((False, FALSE_CODE))
+    def _prepare(self, state: tuple, incoming=None) -> dict:
+        """Per state: the references into each object, {object: [variables]} (referenced
+        objects only)."""
+        if incoming is not None:
+            return {o: list(vs) for o, vs in enumerate(incoming) if vs}
+        inc: dict = {}
+        for v in self._ref_vars:
+            x = state[v]
+            if x is not None:
+                lst = inc.get(x)
+                if lst is None:
+                    inc[x] = [v]
                 else:
-                    spec.append((True, x))
-                    dynamic = True
-            own_spec.append(tuple(spec))
-            own_fixed.append(None if dynamic else tuple(c for _, c in spec))
-        inc = [tuple((var_prop[v], var_obj[v]) for v in incoming[o]) for o in range(n)]
-        return own_fixed, own_spec, inc
+                    lst.append(v)
+        return inc
+
+    def _refined(self, state: tuple, inc: dict, start=None) -> "_Cells":
+        """The cells after refinement from `start` (default: the roles)."""
+        n = self._n
+        if start is None:
+            colour = list(self._role_labels)
+            # first round: only objects off the baseline can have another signature than
+            # the other members of their role
+            work = set(self._always)
+            for x, vs in inc.items():
+                work.add(x)
+                for v in vs:
+                    work.add(self.var_obj[v])
+            bools = self._bool_vars
+            if bools:
+                base = self._base_bools
+                if len(bools) == 1:
+                    if state[bools[0]] is not base[0]:
+                        work.add(self.var_obj[bools[0]])
+                else:
+                    vals = _getter(bools)(state)
+                    if vals != base:
+                        var_obj = self.var_obj
+                        for v, x, b in zip(bools, vals, base):
+                            if x is not b:
+                                work.add(var_obj[v])
+        else:
+            values = sorted(set(start))
+            rank = {c: i * _WIDTH + _HALF for i, c in enumerate(values)}
+            colour = [rank[c] for c in start]
+            work = range(n)
+        cells = _Cells(colour)
+        cells.stable = self._refine(state, inc, cells, work, self.rounds)
+        return cells
+
+    def _dense(self, cells: "_Cells") -> list[int]:
+        out = [0] * self._n
+        members = cells.members
+        for i, label in enumerate(sorted(members)):
+            for o in members[label]:
+                out[o] = i
+        return out
+
+    def _refine(self, state: tuple, inc: dict, cells: "_Cells", work, rounds: int) -> bool:
+        """Up to `rounds` synchronous refinement rounds; `work`: the objects that may have
+        another signature than the other members of their cell. True when stable."""
+        colour = cells.colour
+        members = cells.members
+        own_vars, is_ref = self.own_vars, self.is_ref
+        var_prop, var_obj = self.var_prop, self.var_obj
+        fixed_children, group_children = self.fixed_children, self.group_children
+
+        def signature(o):
+            ov = own_vars[o]
+            if ov:
+                own = []
+                for v in ov:
+                    x = state[v]
+                    if x is None:
+                        own.append(NONE_CODE)
+                    elif x is True:
+                        own.append(TRUE_CODE)
+                    elif x is False:
+                        own.append(FALSE_CODE)
+                    else:
+                        own.append(colour[x])
+                own = tuple(own)
+            else:
+                own = ()
+            io = inc.get(o)
+            fc = fixed_children[o]
+            gc = group_children[o]
+            return (own,
+                    tuple(sorted([(var_prop[v], colour[var_obj[v]]) for v in io])) if io else (),
+                    tuple([colour[c] for c in fc]) if fc else (),
+                    tuple([tuple(sorted([colour[m] for m in g])) for g in gc]) if gc else ())
+
+        for _ in range(rounds):
+            if not work:
+                return True
+            touched: dict = {}
+            for o in work:
+                label = colour[o]
+                t = touched.get(label)
+                if t is None:
+                    touched[label] = [o]
+                else:
+                    t.append(o)
+            splits = []
+            for label, objs in touched.items():
+                cell = members[label]
+                if len(cell) == 1:
+                    continue
+                parts: dict = {}
+                for o in objs:
+                    s = signature(o)
+                    p = parts.get(s)
+                    if p is None:
+                        parts[s] = [o]
+                    else:
+                        p.append(o)
+                if len(objs) < len(cell):
+                    in_work = work if isinstance(work, (set, frozenset)) else set(work)
+                    rest = [o for o in cell if o not in in_work]
+                    s = signature(rest[0])
+                    p = parts.get(s)
+                    if p is None:
+                        parts[s] = rest
+                    else:
+                        p.extend(rest)
+                if len(parts) > 1:
+                    splits.append((label, [parts[s] for s in sorted(parts)]))
+            if not splits:
+                return True
+            changed = cells.split(splits)
+            work = self._neighbours(state, inc, changed)
+        return False
+
+    def _neighbours(self, state: tuple, inc: dict, changed) -> set:
+        """The objects whose signature reads the colour of a changed object."""
+        parent, var_obj, own_refs = self._parent, self.var_obj, self._own_refs
+        out = set()
+        add = out.add
+        for x in changed:
+            p = parent[x]
+            if p >= 0:
+                add(p)
+            vs = inc.get(x)
+            if vs:
+                for v in vs:
+                    add(var_obj[v])
+            for v in own_refs[x]:
+                t = state[v]
+                if t is not None:
+                    add(t)
+        return out
 
     def reference_colours(self, state: tuple, start: list[int] | None = None, incoming=None) -> list[int]:
         """Colour refinement as defined (the reference for `colours`)."""
@@ -171,49 +360,164 @@ class Canonicalizer:
         """Members of each group instance in colour order; a tie between members that are
         linked to other objects is broken by individualising them in index order and
         refining again (individualisation-refinement), so that symmetric states agree."""
-        incoming = self.incoming(state)
-        prep = self._prepare(state, incoming)
-        colour = self.colours(state, None, incoming, prep)
+        return self._permutation(state, self._prepare(state))
+
+    def _permutation(self, state: tuple, inc: dict) -> tuple[int, ...]:
         st = self.st
-        orders: dict[int, list[int]] = {}
+        n = self._n
+        if self.rounds <= 0:
+            return self._permutation_plain(state, inc)
+        cells = self._refined(state, inc)
+        colour = cells.colour
+        layout = st.layout
+        orders: list = [None] * len(st.instances)
         for gi, g in enumerate(st.instances):
             members = g.members
             if not self.permutable[gi]:
-                orders[gi] = list(members)
+                orders[gi] = members
                 continue
             order = sorted(members, key=lambda m: (colour[m], m))
             orders[gi] = order
             tied = any(colour[a] == colour[b] for a, b in zip(order, order[1:]))
-            if tied and any(self._linked(m, state, incoming) for m in members):
+            if tied and any(self._linked(m, state, inc) for m in members):
+                # individualise: the members (and their subtrees) apart, in this order
+                key: dict = {}
+                for pos, m in enumerate(order):
+                    for x in layout[m]:
+                        key[x] = pos + 1
+                by_cell: dict = {}
+                for x in key:
+                    label = colour[x]
+                    t = by_cell.get(label)
+                    if t is None:
+                        by_cell[label] = [x]
+                    else:
+                        t.append(x)
+                splits = []
+                for label, xs in by_cell.items():
+                    cell = cells.members[label]
+                    parts: dict = {}
+                    for x in xs:
+                        k = key[x]
+                        p = parts.get(k)
+                        if p is None:
+                            parts[k] = [x]
+                        else:
+                            p.append(x)
+                    if len(xs) < len(cell):
+                        parts[0] = [o for o in cell if o not in key]
+                    if len(parts) > 1:
+                        splits.append((label, [parts[k] for k in sorted(parts)]))
+                changed = cells.split(splits)
+                work = self._neighbours(state, inc, changed) if cells.stable else range(n)
+                cells.stable = self._refine(state, inc, cells, work, self.rounds)
+        return self._place(orders)
+
+    def _permutation_plain(self, state: tuple, inc: dict) -> tuple[int, ...]:
+        """`rounds` <= 0: the colouring is the start colouring (as the definition)."""
+        incoming = [inc.get(o, []) for o in range(self._n)]
+        st = self.st
+        colour = self.colours(state, None, incoming)
+        orders: list = [None] * len(st.instances)
+        for gi, g in enumerate(st.instances):
+            members = g.members
+            if not self.permutable[gi]:
+                orders[gi] = members
+                continue
+            order = sorted(members, key=lambda m: (colour[m], m))
+            orders[gi] = order
+            tied = any(colour[a] == colour[b] for a, b in zip(order, order[1:]))
+            if tied and any(self._linked(m, state, inc) for m in members):
                 start = [c * (len(members) + 1) for c in colour]
                 for pos, m in enumerate(order):
                     start[m] += pos + 1
                     for x in st.layout[m][1:]:
                         start[x] += pos + 1
-                colour = self.colours(state, _rerank(start), incoming, prep)
-        n = len(self.program.objects)
-        perm = list(range(n))
-        inst_index = {(g.owner, g.name): i for i, g in enumerate(st.instances)}
+                colour = self.colours(state, _rerank(start), incoming)
+        return self._place(orders)
 
-        def place(src: int, tgt: int) -> None:
+    def _place(self, orders) -> tuple[int, ...]:
+        st = self.st
+        perm = list(range(self._n))
+        fixed_slots, group_slots, fixed, groups = self._fixed_slots, self._group_slots, st.fixed, st.groups
+        stack = [(0, 0)]
+        pop, push = stack.pop, stack.append
+        while stack:
+            src, tgt = pop()
             perm[src] = tgt
-            for name, child in st.fixed[src].items():
-                place(child, st.fixed[tgt][name])
-            for name, targets in st.groups[tgt].items():
-                for pos, m in enumerate(orders[inst_index[(src, name)]]):
-                    place(m, targets[pos])
-
-        place(0, 0)
+            for name, child in fixed_slots[src]:
+                push((child, fixed[tgt][name]))
+            for name, gi in group_slots[src]:
+                targets = groups[tgt][name]
+                for pos, m in enumerate(orders[gi]):
+                    push((m, targets[pos]))
         return tuple(perm)
 
     def _linked(self, m: int, state: tuple, incoming) -> bool:
+        """Is a member's subtree referenced from, or referring to, any object?
+        `incoming`: the list of `incoming` or the dict of `_prepare`."""
+        get = incoming.get if isinstance(incoming, dict) else (lambda x: incoming[x])
+        if self._contiguous:
+            for x in range(m, m + len(self.st.layout[m])):
+                if get(x):
+                    return True
+            lo = self._var_range[m][0]
+            for i in self._ref_pos[m]:
+                if state[lo + i] is not None:
+                    return True
+            return False
         for x in self.st.layout[m]:
-            if incoming[x]:
+            if get(x):
                 return True
             for v in self.own_vars[x]:
                 if self.is_ref[v] and state[v] is not None:
                     return True
         return False
+
+    # -- member swaps (state_swaps)
+    def _member_swap(self, a: int, b: int) -> dict[int, int]:
+        tau = self._swaps.get((a, b))
+        if tau is None:
+            tau = self._swaps[(a, b)] = member_swap(self.st, a, b)
+        return dict(tau)
+
+    def _swap_fixes(self, gi: int, a: int, b: int, state: tuple, inc: dict) -> bool:
+        """Does the swap of members a and b of instance gi fix the state? (as `_fixes`)"""
+        if not self._aligned[gi]:
+            incoming = _IncomingList(inc)
+            return _fixes(member_swap(self.st, a, b), state, incoming, self.var_index, self.var_obj,
+                          self.var_prop, self.is_ref, self.own_vars)
+        s = len(self.st.layout[a])
+        a_end, b_end = a + s, b + s
+        var_obj = self.var_obj
+        for first in (a, b):
+            for x in range(first, first + s):
+                vs = inc.get(x)
+                if vs:
+                    for v in vs:
+                        src = var_obj[v]
+                        if not (a <= src < a_end or b <= src < b_end):
+                            return False
+        va, va_end = self._var_range[a]
+        vb = self._var_range[b][0]
+        sa = state[va:va_end]
+        sb = state[vb:vb + (va_end - va)]
+        refs = self._ref_pos[a]
+        if sa == sb:
+            for i in refs:
+                x = sa[i]
+                if x is not None and (a <= x < a_end or b <= x < b_end):
+                    return False
+            return True
+        mapped = list(sa)
+        for i in refs:
+            x = mapped[i]
+            if x is not None:
+                if a <= x < a_end:
+                    mapped[i] = x - a + b
+                elif b <= x < b_end:
+                    mapped[i] = x - b + a
+        return tuple(mapped) == sb
 
     def canonical(self, state: tuple) -> tuple[tuple, tuple[int, ...]]:
         """The canonical image and the permutation; memoised per state (a pure function of it)."""
@@ -221,10 +525,119 @@ class Canonicalizer:
         if hit is not None:
             return hit
         perm = self.permutation(state)
-        out = (permute_state(self.program, state, perm, self.var_obj, self.var_prop, self.is_ref), perm)
+        out = (self._image(state, perm), perm)
         if len(self._memo) < self.memo_size:
             self._memo[state] = out
         return out
+
+    def _image(self, state: tuple, perm) -> tuple:
+        """`permute_state` with the tables of this canonicaliser."""
+        if not self._same_props:
+            return permute_state(self.program, state, perm, self.var_obj, self.var_prop, self.is_ref)
+        own_vars = self.own_vars
+        new = list(state)
+        for o, t in enumerate(perm):
+            if o != t:
+                for v, w in zip(own_vars[o], own_vars[t]):
+                    new[w] = state[v]
+        for w in self._ref_vars:
+            x = new[w]
+            if x is not None:
+                new[w] = perm[x]
+        return tuple(new)
+
+
+_WIDTH = 1 << 40  # spacing of the initial cell labels
+_HALF = _WIDTH >> 1
+
+
+def _getter(indices):
+    from operator import itemgetter
+    return itemgetter(*indices)
+
+
+class _Cells:
+    """A colouring as cells: `colour[o]` is the label of o's cell, `members[label]` its
+    objects, `bounds[label]` the interval [lo, hi) the cell may use for its parts. Labels
+    (and intervals) are in the order of the reference colours."""
+
+    __slots__ = ("colour", "members", "bounds", "stable")
+
+    def __init__(self, colour: list[int]):
+        self.colour = colour
+        members: dict = {}
+        for o, label in enumerate(colour):
+            m = members.get(label)
+            if m is None:
+                members[label] = [o]
+            else:
+                m.append(o)
+        self.members = members
+        self.bounds = {label: (label - _HALF, label + _HALF) for label in members}
+        self.stable = True
+
+    def split(self, splits) -> list[int]:
+        """Replace cells by their parts: splits = [(label, [part, ...] in order)]. The
+        largest part keeps the label; the objects that got a new label are returned."""
+        plans = []
+        for label, parts in splits:
+            plan = self._plan(label, parts)
+            if plan is None:
+                self._respace()
+                return self.split([(self.colour[parts[0][0]], parts) for _, parts in splits])
+            plans.append(plan)
+        colour, members, bounds = self.colour, self.members, self.bounds
+        changed: list[int] = []
+        for label, parts, keep, intervals in plans:
+            for i, part in enumerate(parts):
+                lo, hi = intervals[i]
+                if i == keep:
+                    members[label] = part
+                    bounds[label] = (lo, hi)
+                    continue
+                new = (lo + hi) >> 1
+                members[new] = part
+                bounds[new] = (lo, hi)
+                for o in part:
+                    colour[o] = new
+                changed.extend(part)
+        return changed
+
+    def _plan(self, label: int, parts):
+        lo, hi = self.bounds[label]
+        k = len(parts)
+        keep = max(range(k), key=lambda i: len(parts[i]))
+        below, above = keep, k - 1 - keep
+        # [lo, label) in below+1 pieces (the last one is the kept part's), likewise (label, hi)
+        wb = (label - lo) // (below + 1) if below else 0
+        wa = (hi - label - 1) // (above + 1) if above else 0
+        if (below and wb < 1) or (above and wa < 1):
+            return None
+        intervals = []
+        for i in range(below):
+            intervals.append((lo + i * wb, lo + (i + 1) * wb))
+        k_lo = lo + below * wb
+        k_hi = label + 1 + wa if above else hi
+        intervals.append((k_lo, k_hi))
+        for i in range(above):
+            a = k_hi + i * wa
+            intervals.append((a, a + wa if i < above - 1 else hi))
+        return label, parts, keep, intervals
+
+    def _respace(self) -> None:
+        """Fresh, evenly spaced labels in the same order."""
+        colour = self.colour
+        members: dict = {}
+        bounds: dict = {}
+        for i, label in enumerate(sorted(self.members)):
+            new = i * _WIDTH + _HALF
+            objs = self.members[label]
+            members[new] = objs
+            bounds[new] = (new - _HALF, new + _HALF)
+            for o in objs:
+                colour[o] = new
+        self.members = members
+        self.bounds = bounds
 
 
 def _rerank(values: list[int]) -> list[int]:
@@ -415,27 +828,28 @@ def state_swaps(canon: Canonicalizer, state: tuple, relevant: set[int] | None = 
     two subtrees only, so it fixes the state iff each moved object's values are the images
     of its partner's and no unmoved object refers into the moved ones."""
     st = canon.st
-    program = canon.program
-    index = program._var_index
-    var_obj, var_prop, is_ref = canon.var_obj, canon.var_prop, canon.is_ref
-    incoming = canon.incoming(state)
+    inc = canon._prepare(state)
     colour = None
     out = []
     for gi, g in enumerate(st.instances):
         if not canon.permutable[gi] or len(g.members) < 2:
             continue
-        if relevant is not None and not any(x in relevant for m in g.members for x in st.layout[m]):
+        if relevant is not None and canon._inst_objects[gi].isdisjoint(relevant):
             continue
         if colour is None:
-            colour = canon.colours(state, None, incoming)
+            colour = canon._refined(state, inc).colour if canon.rounds > 0 else canon.colours(state)
         classes: dict[int, list[int]] = {}
         for m in g.members:
-            classes.setdefault(colour[m], []).append(m)
+            c = colour[m]
+            cls = classes.get(c)
+            if cls is None:
+                classes[c] = [m]
+            else:
+                cls.append(m)
         for members in classes.values():
             for a, b in zip(members, members[1:]):
-                tau = member_swap(st, a, b)
-                if _fixes(tau, state, incoming, index, var_obj, var_prop, is_ref, canon.own_vars):
-                    out.append(tau)
+                if canon._swap_fixes(gi, a, b, state, inc):
+                    out.append(canon._member_swap(a, b))
     return out
 
 
@@ -451,3 +865,15 @@ def _fixes(tau, state, incoming, index, var_obj, var_prop, is_ref, own_vars) -> 
             if state[index[(y, var_prop[v])]] != val:
                 return False
     return True
+
+
+class _IncomingList:
+    """`incoming[x]` over the dict of `Canonicalizer._prepare`."""
+
+    __slots__ = ("inc",)
+
+    def __init__(self, inc: dict):
+        self.inc = inc
+
+    def __getitem__(self, x: int):
+        return self.inc.get(x, ())
