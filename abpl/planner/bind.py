@@ -148,6 +148,38 @@ def compile_schema(program: Program, schema: Schema) -> CompiledSchema:
                           order, tuple(tuple(p) for p in props), families)
 
 
+def _setup(cs: CompiledSchema, ordered: bool) -> tuple:
+    """Per schema (cached on it): each root's conditions, distinctness and order constraints,
+    the transitive closure of the order, and which roots are free (no condition, no symbol)."""
+    cache = cs.__dict__.setdefault("_setup", {})
+    hit = cache.get(ordered)
+    if hit is not None:
+        return hit
+    n = len(cs.roots)
+    order = cs.order if ordered else ()
+    by_root_conds = [[c for c in cs.conds if i in c[3]] for i in range(n)]
+    by_root_distinct = [[(a, b) for a, b in cs.distinct if i in (a, b)] for i in range(n)]
+    by_root_order = [[(a, b) for a, b in order if i in (a, b)] for i in range(n)]
+    # the order constraints are transitive: a root is above every root below it in a chain
+    below = [set() for _ in range(n)]
+    changed = bool(order)
+    for a, b in order:
+        below[b].add(a)
+    while changed:
+        changed = False
+        for i in range(n):
+            extra = set().union(*(below[j] for j in below[i])) - below[i] if below[i] else set()
+            if extra:
+                below[i] |= extra
+                changed = True
+    order_closure = [[(a, i) for a in sorted(below[i])] + [(i, b) for b in range(n) if i in below[b]]
+                     for i in range(n)]
+    owners = {so[0][1] for so in cs.sym_owner if so is not None and so[0][0] != "c"}
+    free_root = [not by_root_conds[i] and i not in owners for i in range(n)]
+    hit = cache[ordered] = (by_root_conds, by_root_distinct, by_root_order, order_closure, free_root)
+    return hit
+
+
 class Binder:
     """Finds the bindings of compiled schemas in a view (pure given its inputs)."""
 
@@ -253,8 +285,12 @@ class Binder:
         return tuple(x for x in base if x in allowed)
 
     def bindings(self, cs: CompiledSchema, view, partial: dict[Root, int] | None = None,
-                 use_order: bool = True, first: frozenset | None = None, prune=None) -> Iterator[tuple]:
+                 use_order: bool = True, first: frozenset | None = None, prune=None,
+                 defer_free: bool = False) -> Iterator[tuple]:
         """Every binding (a tuple aligned with cs.roots) satisfying the preconditions in view.
+
+        `defer_free`: bind the roots that no condition mentions (and that own no symbol)
+        after the others; the same bindings, in another order, with less backtracking.
 
         With `first` (root indices), those roots are bound first; once they all are,
         `prune(bound)` may reject the partial binding, and only one completion of it
@@ -274,23 +310,7 @@ class Binder:
             if a in pre_bound and b in pre_bound and bound[a] == bound[b]:
                 return
         order = cs.order if use_order and not partial else ()
-        by_root_conds = [[c for c in cs.conds if i in c[3]] for i in range(n)]
-        by_root_distinct = [[(a, b) for a, b in cs.distinct if i in (a, b)] for i in range(n)]
-        by_root_order = [[(a, b) for a, b in order if i in (a, b)] for i in range(n)]
-        # the order constraints are transitive: a root is above every root below it in a chain
-        below = [set() for _ in range(n)]
-        changed = bool(order)
-        for a, b in order:
-            below[b].add(a)
-        while changed:
-            changed = False
-            for i in range(n):
-                extra = set().union(*(below[j] for j in below[i])) - below[i] if below[i] else set()
-                if extra:
-                    below[i] |= extra
-                    changed = True
-        order_closure = [[(a, i) for a in sorted(below[i])] + [(i, b) for b in range(n) if i in below[b]]
-                         for i in range(n)]
+        by_root_conds, by_root_distinct, by_root_order, order_closure, free_root = _setup(cs, bool(order))
         # static candidate set for symbols whose owner is the world is computed lazily by candidates()
 
         def ok(i: int) -> bool:
@@ -353,10 +373,12 @@ class Binder:
                     continue
                 c = filtered(i, c)
                 cands[i] = c
-                if best_c is None or len(c) < len(best_c):
+                if not c:
+                    return
+                if defer_free and free_root[i] and best_c is not None and not free_root[best]:
+                    continue
+                if best_c is None or len(c) < len(best_c) or (defer_free and free_root[best] and not free_root[i]):
                     best, best_c = i, c
-                    if not c:
-                        return
             if best_c is None:
                 return
             for f in cs.families:  # pigeonhole: the unbound members of a family need as many objects

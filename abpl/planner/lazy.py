@@ -25,6 +25,7 @@ from .task import PlanStep
 
 class LazySpace:
     mode = "lazy"
+    defer_free = False  # binder root order (same bindings); the quotient search defers free roots
 
     def __init__(self, program: Program, structure: Structure | None = None, optimal: bool = False,
                  canonicalizer: Canonicalizer | None = None):
@@ -137,7 +138,7 @@ class LazySpace:
                     continue
                 first = self.effect_roots[ai]
                 prune = self._pruner(ca, view, pending) if first is not None else None
-                for b in binder.bindings(ca.cs, view, first=first, prune=prune):
+                for b in binder.bindings(ca.cs, view, first=first, prune=prune, defer_free=self.defer_free):
                     for pre, eff in instantiate(binder, ca, b, view):
                         for fact in eff:
                             if fact[1] not in view.values(fact[0]) and fact not in pending:

@@ -55,6 +55,7 @@ class GoalPart:
     ca: CompiledAction
     binding: tuple
     objects: tuple[int, ...]
+    resolved: tuple  # (op, left, right), terms ("c", value) | ("o", object) | ("p", object, prop)
 
 
 def forced_binding(binder: Binder, ca: CompiledAction, view) -> tuple | None:
@@ -80,25 +81,53 @@ def forced_binding(binder: Binder, ca: CompiledAction, view) -> tuple | None:
     return b
 
 
-def goal_parts(program: Program, binder: Binder, goals: list[CompiledAction]) -> tuple[GoalPart, ...] | None:
+def exact_binding(ca: CompiledAction) -> bool:
+    """Whether a forced binding is the only one up to the goal's own symmetry: every root
+    family (a group parameter, symbols of one group) is ordered end to end by the schema's
+    symmetry-breaking constraints, so any satisfying binding is a reordering of one family
+    that the conditions cannot tell apart from the forced one."""
+    cs = ca.cs
+    in_family = {i for f in cs.families for i in f}
+    for i, r in enumerate(cs.roots):
+        if i in in_family:
+            continue
+        if r.kind == "symbol" or r.element is not None:  # a member of an unordered family
+            return False
+    order = set(cs.order)
+    for f in cs.families:
+        f = sorted(f)
+        if not all((a, b) in order for a, b in zip(f, f[1:])):
+            return False
+    return True
+
+
+def goal_parts(program: Program, binder: Binder, goals: list[CompiledAction]
+               ) -> tuple[tuple[GoalPart, ...], bool] | None:
+    """The goals' conditions under their forced bindings, and whether those bindings are exact
+    (then the goal holds exactly when every part does); None if a binding is a real choice."""
     view = StateView(program, program.initial_state())
     parts = []
+    exact = True
     for ca in goals:
         b = forced_binding(binder, ca, view)
         if b is None:
             return None
+        exact = exact and exact_binding(ca)
         for cond in ca.cs.conds:
             objs = []
+            terms = []
             for t in (cond[1], cond[2]):
                 if t[0] == "c":
+                    terms.append(("c", t[1]))
                     continue
                 o = binder.obj_of(t, b)
                 if o is None:
                     return None
                 objs.append(o)
+                terms.append(("o", o) if t[0] == "o" else ("p", o, t[3]))
             one = CompiledAction(replace(ca.cs, conds=(cond,)), ())
-            parts.append(GoalPart(one, b, tuple(objs)))
-    return tuple(parts)
+            parts.append(GoalPart(one, b, tuple(objs), (cond[0], terms[0], terms[1])))
+    return tuple(parts), exact
 
 
 @dataclass
@@ -115,13 +144,18 @@ class _Context:
 
 class QuotientSpace(LazySpace):
     mode = "quotient"
+    defer_free = True
     goal_on_expand = True  # the real goal test binds a goal schema: once per expansion, not per child
 
     def __init__(self, program: Program, structure: Structure, colourer: Canonicalizer,
-                 parts: tuple[GoalPart, ...]):
+                 parts: tuple[GoalPart, ...], exact_goal: bool = False):
         super().__init__(program, structure, optimal=False, canonicalizer=None)
         self.colourer = colourer
         self.parts = parts
+        self.exact_goal = exact_goal  # the goal test is "every part holds"
+        self.families = tuple(tuple(tuple(sorted(f)) for f in ca.cs.families) for ca in self.actions)
+        self.memo: dict = {}  # quotient key -> relaxed plan in key positions (or None: unreachable)
+        self.memo_hits = 0
         st = self.structure
         self.parent = tuple(s[0] if s is not None else -1 for s in st.slot)
         self.obj_vars = tuple(tuple(v for _, v in vs) for vs in st.vars_of)
@@ -134,10 +168,10 @@ class QuotientSpace(LazySpace):
         """The quotient space, or None when a goal's binding is a real choice."""
         binder = Binder(program, structure)
         from .ground import compile_action
-        parts = goal_parts(program, binder, [compile_action(program, g) for g in program.goals])
-        if parts is None:
+        found = goal_parts(program, binder, [compile_action(program, g) for g in program.goals])
+        if found is None:
             return None
-        return cls(program, structure, colourer, parts)
+        return cls(program, structure, colourer, *found)
 
     def _quotas(self) -> tuple[int, ...]:
         """Per object: how many members of its class one action binding can use (at least 1)."""
@@ -235,6 +269,23 @@ class QuotientSpace(LazySpace):
         return ctx
 
     # -- the space
+    def is_goal(self, state: tuple) -> bool:
+        if not self.exact_goal:
+            return super().is_goal(state)
+        view = StateView(self.program, state)
+        check = self.binder.check
+        return all(check(p.ca.cs.conds[0], p.binding, view) for p in self.parts)
+
+    def signature(self, label, colour) -> tuple:
+        """A binding by the colours of its objects, each root family's in sorted order."""
+        ai, b = label
+        sig = [colour[o] if isinstance(o, int) else o for o in b]
+        for f in self.families[ai]:
+            vals = sorted(sig[i] for i in f)
+            for i, v in zip(f, vals):
+                sig[i] = v
+        return (ai, tuple(sig))
+
     def successors(self, state: tuple, symmetry: bool = True) -> list[tuple[tuple, tuple]]:
         ctx = self.context(state)
         view, colour = ctx.view, ctx.colour
@@ -242,8 +293,8 @@ class QuotientSpace(LazySpace):
         seen_sig = set()
         seen = set()
         for ai, ca in enumerate(self.actions):
-            for b in self.binder.bindings(ca.cs, view):
-                sig = (ai, tuple(colour[o] if isinstance(o, int) else o for o in b))
+            for b in self.binder.bindings(ca.cs, view, defer_free=True):
+                sig = self.signature((ai, b), colour)
                 if sig in seen_sig:
                     continue
                 seen_sig.add(sig)
@@ -261,7 +312,31 @@ class QuotientSpace(LazySpace):
         ctx = self.context(state)
         if not ctx.parts:
             return 0.0, frozenset()
-        view = _QuotientRelaxedView(self.program, state, ctx.allowed, self.obj_vars)
+        key, order = self._key(ctx)
+        pos = {o: i for i, o in enumerate(order)}
+        if key in self.memo:  # an isomorphic quotient was seen: its relaxed plan, renamed
+            self.memo_hits += 1
+            stored = self.memo[key]
+            if stored is None:
+                return math.inf, frozenset()
+            plan = [self._unmap(lab, pre, order) for lab, pre in stored]
+        else:
+            plan = self._relaxed_plan(ctx)
+            if plan is None:
+                self.memo[key] = None
+                return math.inf, frozenset()
+            self.memo[key] = tuple(self._map(lab, pre, pos) for lab, pre in plan)
+        mult = ctx.mult
+        h = 0.0
+        helpful = set()
+        for lab, pre in plan:
+            h += max([1.0] + [mult.get(o, 1.0) for o in lab[1] if isinstance(o, int)])
+            if all(state[v] == x for v, x in pre):
+                helpful.add(lab)
+        return h, frozenset(helpful)
+
+    def _relaxed_plan(self, ctx: _Context) -> list | None:
+        view = _QuotientRelaxedView(self.program, ctx.state, ctx.allowed, self.obj_vars)
         binder, parts = self.binder, ctx.parts
 
         def goal_facts(v):
@@ -277,15 +352,47 @@ class QuotientSpace(LazySpace):
 
         found = self.explore(view, goal_facts)
         if found is None:
-            return math.inf, frozenset()
+            return None
         achiever, goal_pres, _ = found
-        plan = relaxed_plan(achiever, goal_pres)
-        mult = ctx.mult
-        h = 0.0
-        for (ai, b) in plan:
-            h += max([1.0] + [mult.get(o, 1.0) for o in b if isinstance(o, int)])
-        helpful = frozenset(lab for lab, pre in plan.items() if all(state[v] == x for v, x in pre))
-        return h, helpful
+        return list(relaxed_plan(achiever, goal_pres).items())
+
+    def _key(self, ctx: _Context) -> tuple[tuple, list]:
+        """The quotient up to renaming: its objects in (colour, id) order, each with its
+        colour, its owner's position and its values (references by position), and the goal
+        parts in those positions. Equal keys: isomorphic quotients (same relaxed plans)."""
+        colour, state = ctx.colour, ctx.state
+        order = sorted(ctx.allowed, key=lambda o: (colour[o], o))
+        pos = {o: i for i, o in enumerate(order)}
+        parent, obj_vars, is_ref = self.parent, self.obj_vars, self.is_ref
+        objs = []
+        for o in order:
+            vals = []
+            for v in obj_vars[o]:
+                x = state[v]
+                vals.append(("r", pos[x]) if is_ref[v] and x is not None and x in pos
+                            else (("x", colour[x]) if is_ref[v] and x is not None else x))
+            objs.append((colour[o], pos.get(parent[o], -1), tuple(vals)))
+
+        def term(t):
+            return t if t[0] == "c" else (t[0], pos[t[1]]) + t[2:]
+
+        parts = tuple(sorted((p.resolved[0], term(p.resolved[1]), term(p.resolved[2])) for p in ctx.parts))
+        return (tuple(objs), parts), order
+
+    def _map(self, lab, pre, pos) -> tuple:
+        variables = self.program.variables
+        ai, b = lab
+        mb = tuple(("r", pos[o]) if isinstance(o, int) else o for o in b)
+        mpre = tuple((pos[variables[v].object], variables[v].prop,
+                      ("r", pos[x]) if self.is_ref[v] and x is not None and x in pos else x) for v, x in pre)
+        return (ai, mb), mpre
+
+    def _unmap(self, lab, pre, order) -> tuple:
+        var_of = self.program._var_index
+        ai, mb = lab
+        b = tuple(order[o[1]] if isinstance(o, tuple) else o for o in mb)
+        upre = tuple((var_of[(order[p], prop)], order[x[1]] if isinstance(x, tuple) else x) for p, prop, x in pre)
+        return (ai, b), upre
 
 
 class _QuotientRelaxedView(RelaxedView):

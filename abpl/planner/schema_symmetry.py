@@ -39,8 +39,77 @@ def signature(schema: Schema, m: dict) -> frozenset:
     return frozenset(out)
 
 
+class _Swaps:
+    """Whether a renaming of roots maps the schema onto itself, touching only what it moves:
+    a fact about a moved root stays about a moved root, so the signature is unchanged
+    exactly when the facts about the moved roots are (same answer as comparing
+    `signature(schema, m)` with `signature(schema, {})`, in time linear in those facts)."""
+
+    def __init__(self, schema: Schema):
+        self.items: list = []  # (kind, object)
+        by_root: dict = {}
+        for c in schema.pre:
+            self._add(("pre", c), (c.left, c.right), by_root)
+        for e in getattr(schema, "post", ()):
+            self._add(("post", e), (e.target, e.value), by_root)
+        for sy in schema.symbols:
+            i = self._add(("sym", sy), (sy.owner,), by_root)
+            by_root.setdefault(Root.symbol(sy.id), set()).add(i)
+        for a, b in schema.distinct:
+            i = len(self.items)
+            self.items.append(("distinct", (a, b)))
+            by_root.setdefault(a, set()).add(i)
+            by_root.setdefault(b, set()).add(i)
+        self.by_root = by_root
+        self.base = [self._entry(i, {}) for i in range(len(self.items))]
+
+    def _add(self, item, terms, by_root) -> int:
+        i = len(self.items)
+        self.items.append(item)
+        for t in terms:
+            root = _root(t)
+            if root is not None:
+                by_root.setdefault(root, set()).add(i)
+        return i
+
+    def _entry(self, i: int, m: dict):
+        kind, x = self.items[i]
+        if kind == "pre":
+            return ("pre", x.op, tuple(sorted((_term(x.left, m), _term(x.right, m)), key=repr)))
+        if kind == "post":
+            return ("post", _term(x.target, m), _term(x.value, m))
+        if kind == "sym":
+            r = Root.symbol(x.id)
+            return ("sym", m.get(r, r), _term(x.owner, m), x.group, x.type)
+        a, b = x
+        return ("distinct", frozenset((m.get(a, a), m.get(b, b))))
+
+    def fixes(self, m: dict) -> bool:
+        touched = set()
+        for r in m:
+            touched |= self.by_root.get(r, set())
+        return ({self._entry(i, m) for i in touched} == {self.base[i] for i in touched})
+
+
+def _root(t):
+    if isinstance(t, Const):
+        return None
+    if isinstance(t, ObjTerm):
+        return t.root
+    return t.obj.root
+
+
 def order_constraints(schema: Schema) -> tuple[tuple[Root, Root], ...]:
+    return _order_constraints(schema, _Swaps(schema).fixes)
+
+
+def reference_order_constraints(schema: Schema) -> tuple[tuple[Root, Root], ...]:
+    """The same, comparing whole signatures (the plain definition, for differential tests)."""
     base = signature(schema, {})
+    return _order_constraints(schema, lambda m: signature(schema, m) == base)
+
+
+def _order_constraints(schema: Schema, fixes) -> tuple[tuple[Root, Root], ...]:
     out: list[tuple[Root, Root]] = []
     moved_groups: set = set()
     by_group: dict = {}
@@ -54,12 +123,12 @@ def order_constraints(schema: Schema) -> tuple[tuple[Root, Root], ...]:
         for i in range(p.size - 1):
             a, b = Root.param(pi, i), Root.param(pi, i + 1)
             swap = {a: b, b: a}
-            if signature(schema, swap) == base:
+            if fixes(swap):
                 out.append((a, b))
                 continue
             for s, t in sym_pairs:
                 swap2 = {a: b, b: a, s: t, t: s}
-                if signature(schema, swap2) == base:
+                if fixes(swap2):
                     out.append((a, b))
                     moved_groups.add(group_of[s])
                     break
@@ -67,6 +136,6 @@ def order_constraints(schema: Schema) -> tuple[tuple[Root, Root], ...]:
         if key in moved_groups:
             continue
         for a, b in zip(g, g[1:]):
-            if signature(schema, {a: b, b: a}) == base:
+            if fixes({a: b, b: a}):
                 out.append((a, b))
     return tuple(out)
