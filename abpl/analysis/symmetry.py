@@ -158,6 +158,18 @@ class Canonicalizer:
         # same properties in the same order for every object of a role: the fast image
         self._same_props = all(static[rep[rc[o]]][0] == static[o][0] for o in range(n))
         self._swaps: dict = {}
+        # the same child slots in the same order for every object of a role: place by position
+        slot_names = {}
+        self._aligned_slots = True
+        for o in range(n):
+            names = (tuple(st.fixed[o]), tuple(st.groups[o]))
+            if slot_names.setdefault(rc[o], names) != names:
+                self._aligned_slots = False
+        self._sig_plan = tuple((own_vars[o], all(is_ref[v] for v in own_vars[o]), self.fixed_children[o],
+                                self.group_children[o]) for o in range(n))
+        role_cells = _Cells(list(self._role_labels))
+        self._role_members = role_cells.members
+        self._role_bounds = role_cells.bounds
 
     # -- colours
     def colours(self, state: tuple, start: list[int] | None = None, incoming=None, prep=None) -> list[int]:
@@ -217,7 +229,10 @@ class Canonicalizer:
             rank = {c: i * _WIDTH + _HALF for i, c in enumerate(values)}
             colour = [rank[c] for c in start]
             work = range(n)
-        cells = _Cells(colour)
+        if start is None:
+            cells = _Cells(colour, dict(self._role_members), dict(self._role_bounds))
+        else:
+            cells = _Cells(colour)
         cells.stable = self._refine(state, inc, cells, work, self.rounds)
         return cells
 
@@ -238,28 +253,27 @@ class Canonicalizer:
         var_prop, var_obj = self.var_prop, self.var_obj
         fixed_children, group_children = self.fixed_children, self.group_children
 
+        plans = self._sig_plan
+
         def signature(o):
-            ov = own_vars[o]
-            if ov:
-                own = []
-                for v in ov:
-                    x = state[v]
-                    if x is None:
-                        own.append(NONE_CODE)
-                    elif x is True:
-                        own.append(TRUE_CODE)
-                    elif x is False:
-                        own.append(FALSE_CODE)
-                    else:
-                        own.append(colour[x])
-                own = tuple(own)
-            else:
+            ov, all_ref, fc, gc = plans[o]
+            if not ov:
                 own = ()
+            elif all_ref:
+                own = tuple([NONE_CODE if (x := state[v]) is None else colour[x] for v in ov])
+            else:
+                own = tuple([NONE_CODE if (x := state[v]) is None else TRUE_CODE if x is True
+                             else FALSE_CODE if x is False else colour[x] for v in ov])
             io = inc.get(o)
-            fc = fixed_children[o]
-            gc = group_children[o]
-            return (own,
-                    tuple(sorted([(var_prop[v], colour[var_obj[v]]) for v in io])) if io else (),
+            if io:
+                if len(io) == 1:
+                    v = io[0]
+                    io = ((var_prop[v], colour[var_obj[v]]),)
+                else:
+                    io = tuple(sorted([(var_prop[v], colour[var_obj[v]]) for v in io]))
+            else:
+                io = ()
+            return (own, io,
                     tuple([colour[c] for c in fc]) if fc else (),
                     tuple([tuple(sorted([colour[m] for m in g])) for g in gc]) if gc else ())
 
@@ -288,9 +302,13 @@ class Canonicalizer:
                     else:
                         p.append(o)
                 if len(objs) < len(cell):
-                    in_work = work if isinstance(work, (set, frozenset)) else set(work)
-                    rest = [o for o in cell if o not in in_work]
-                    s = signature(rest[0])
+                    for r in cell:
+                        if r not in work:
+                            break
+                    s = signature(r)
+                    if len(parts) == 1 and s in parts:
+                        continue  # the cell does not split
+                    rest = [o for o in cell if o not in work]
                     p = parts.get(s)
                     if p is None:
                         parts[s] = rest
@@ -437,8 +455,24 @@ class Canonicalizer:
         return self._place(orders)
 
     def _place(self, orders) -> tuple[int, ...]:
-        st = self.st
         perm = list(range(self._n))
+        if self._aligned_slots:
+            fixed_children, group_children, slots = self.fixed_children, self.group_children, self._group_slots
+            srcs, tgts = [0], [0]
+            i = 0
+            while i < len(srcs):
+                src, tgt = srcs[i], tgts[i]
+                i += 1
+                perm[src] = tgt
+                fc = fixed_children[src]
+                if fc:
+                    srcs.extend(fc)
+                    tgts.extend(fixed_children[tgt])
+                for (_, gi), targets in zip(slots[src], group_children[tgt]):
+                    srcs.extend(orders[gi])
+                    tgts.extend(targets)
+            return tuple(perm)
+        st = self.st
         fixed_slots, group_slots, fixed, groups = self._fixed_slots, self._group_slots, st.fixed, st.groups
         stack = [(0, 0)]
         pop, push = stack.pop, stack.append
@@ -536,10 +570,9 @@ class Canonicalizer:
             return permute_state(self.program, state, perm, self.var_obj, self.var_prop, self.is_ref)
         own_vars = self.own_vars
         new = list(state)
-        for o, t in enumerate(perm):
-            if o != t:
-                for v, w in zip(own_vars[o], own_vars[t]):
-                    new[w] = state[v]
+        for o in [o for o, t in zip(range(self._n), perm) if o != t]:
+            for v, w in zip(own_vars[o], own_vars[perm[o]]):
+                new[w] = state[v]
         for w in self._ref_vars:
             x = new[w]
             if x is not None:
@@ -563,9 +596,13 @@ class _Cells:
 
     __slots__ = ("colour", "members", "bounds", "stable")
 
-    def __init__(self, colour: list[int]):
+    def __init__(self, colour: list[int], members: dict | None = None, bounds: dict | None = None):
         self.colour = colour
-        members: dict = {}
+        self.stable = True
+        if members is not None:  # (the lists are never changed in place)
+            self.members, self.bounds = members, bounds
+            return
+        members = {}
         for o, label in enumerate(colour):
             m = members.get(label)
             if m is None:
@@ -606,7 +643,22 @@ class _Cells:
     def _plan(self, label: int, parts):
         lo, hi = self.bounds[label]
         k = len(parts)
-        keep = max(range(k), key=lambda i: len(parts[i]))
+        if k == 2:
+            if len(parts[0]) >= len(parts[1]):  # keep the first: (label, hi) for the second
+                if hi - label < 2:
+                    return None
+                mid = (label + 1 + hi) >> 1
+                return label, parts, 0, ((lo, mid), (mid, hi))
+            if label - lo < 1:
+                return None
+            mid = (lo + label + 1) >> 1
+            if mid > label:
+                mid = label
+            return label, parts, 1, ((lo, mid), (mid, hi))
+        keep, best = 0, -1
+        for i, part in enumerate(parts):
+            if len(part) > best:
+                keep, best = i, len(part)
         below, above = keep, k - 1 - keep
         # [lo, label) in below+1 pieces (the last one is the kept part's), likewise (label, hi)
         wb = (label - lo) // (below + 1) if below else 0
