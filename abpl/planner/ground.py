@@ -139,13 +139,105 @@ def first_instance(binder: Binder, ca: CompiledAction, bound: tuple, view) -> tu
     return tuple(sorted(pre.items()))
 
 
+def _instance_reads(binder: Binder, ca: CompiledAction, bound: tuple) -> tuple[int, ...]:
+    """The variables whose relaxed value sets `instantiate` reads for a binding (value sets
+    only grow, so the same sizes mean the same sets and the same ground forms)."""
+    out = []
+    for _, left, right, _ in ca.cs.conds:
+        if left[0] == "p":
+            v = binder.var_of(left, bound)
+            if v is not None:
+                out.append(v)
+        if right[0] == "p":
+            v = binder.var_of(right, bound)
+            if v is not None:
+                out.append(v)
+    for _, value in ca.effects:
+        if value[0] == "p":
+            v = binder.var_of(value, bound)
+            if v is not None:
+                out.append(v)
+    return tuple(out)
+
+
+class _Instances:
+    """instantiate() memoised per binding, keyed by the sizes of the value sets it reads."""
+
+    def __init__(self, binder: Binder, view: RelaxedView):
+        self.binder, self.view = binder, view
+        self.memo: dict = {}  # (action index, binding) -> (reads, sizes, instances)
+
+    def get(self, ai: int, ca: CompiledAction, b: tuple) -> tuple[list, bool]:
+        """(the ground forms, whether they may differ from the last call for this binding)."""
+        sets = self.view.sets
+        hit = self.memo.get((ai, b))
+        if hit is not None:
+            reads, sizes, inst = hit
+            now = tuple(len(sets[v]) for v in reads)
+            if now == sizes:
+                return inst, False
+        else:
+            reads = _instance_reads(self.binder, ca, b)
+            now = tuple(len(sets[v]) for v in reads)
+        inst = instantiate(self.binder, ca, b, self.view)
+        self.memo[(ai, b)] = (reads, now, inst)
+        return inst, True
+
+
 def relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAction], state: tuple,
-                      max_bindings: int | None = None, symmetries: tuple = ()) -> tuple[RelaxedView, dict]:
+                      max_bindings: int | None = None, symmetries: tuple = (),
+                      _instances: list | None = None) -> tuple[RelaxedView, dict]:
     """The relaxed-reachable facts from state, and the reachable bindings of each action.
 
     `symmetries`: object permutations (generators) under which the fact set is
     closed, so that the operators also cover every symmetric image of a state
-    (the search runs on canonical images, analysis.symmetry)."""
+    (the search runs on canonical images, analysis.symmetry). The closure is a
+    worklist: only facts added since are mapped by the generators (each fact
+    once per generator), see `reference_relaxed_reachable` for the plain fixpoint.
+    The result is the least fixpoint, whatever the order facts are found in."""
+    view = RelaxedView(program, state)
+    found: dict[tuple[int, tuple], None] = {}
+    var_maps = [(perm, var_permutation(program, perm)) for perm in symmetries]
+    is_ref = [not v.type.is_bool for v in program.variables]
+    inst = _Instances(binder, view)
+    if _instances is not None:
+        _instances.append(inst)
+    add = view.add
+    pending = [(var, val) for var, s in enumerate(view.sets) for val in s] if var_maps else []
+    changed = True
+    while changed:
+        changed = False
+        while pending:
+            var, val = pending.pop()
+            ref = is_ref[var] and val is not None
+            for perm, vmap in var_maps:
+                img = perm[val] if ref else val
+                t = vmap[var]
+                if add(t, img):
+                    pending.append((t, img))
+        for ai, ca in enumerate(actions):
+            for b in binder.bindings(ca.cs, view):
+                if (ai, b) not in found:
+                    found[(ai, b)] = None
+                    if max_bindings is not None and len(found) > max_bindings:
+                        raise GroundingTooLarge(f"more than {max_bindings} reachable action instances")
+                forms, fresh = inst.get(ai, ca, b)
+                if not fresh:
+                    continue  # the same effects as last time, already added
+                for _, eff in forms:
+                    for var, val in eff:
+                        if add(var, val):
+                            changed = True
+                            if var_maps:
+                                pending.append((var, val))
+    return view, found
+
+
+def reference_relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAction], state: tuple,
+                                max_bindings: int | None = None,
+                                symmetries: tuple = ()) -> tuple[RelaxedView, dict]:
+    """Reference for relaxed_reachable: the plain fixpoint (close every fact under every
+    generator until nothing changes, instantiate every binding in every round)."""
     view = RelaxedView(program, state)
     found: dict[tuple[int, tuple], None] = {}
     var_maps = [(perm, var_permutation(program, perm)) for perm in symmetries]
@@ -175,18 +267,177 @@ def relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAc
     return view, found
 
 
+def _chain(component: list[int], order: tuple) -> list[int] | None:
+    """The roots of a component in the order of a chain a < b < c … covering it, if its
+    order constraints are one."""
+    succ, pred = {}, {}
+    cset = set(component)
+    for a, b in order:
+        if a in cset:
+            if a in succ or b in pred:
+                return None
+            succ[a], pred[b] = b, a
+    if len(succ) != len(component) - 1:
+        return None
+    heads = [r for r in component if r not in pred]
+    if len(heads) != 1:
+        return None
+    out = [heads[0]]
+    while out[-1] in succ:
+        out.append(succ[out[-1]])
+    return out if len(out) == len(component) else None
+
+
+def _increasing(domains: list[tuple], budget: int) -> list[tuple] | None:
+    """Every x0 < x1 < … with x_j in domains[j] (sorted), or None above budget. Each value tried
+    is at most the latest one that still leaves room for the rest, so no branch fails."""
+    m = len(domains)
+    latest = [None] * m
+    nxt = None
+    for j in range(m - 1, -1, -1):
+        cands = [v for v in domains[j] if nxt is None or v < nxt]
+        if not cands:
+            return []
+        latest[j] = nxt = cands[-1]
+    out: list[tuple] = []
+    seq: list = []
+
+    def rec(j: int, lo) -> bool:
+        if j == m:
+            out.append(tuple(seq))
+            return len(out) <= budget
+        for v in domains[j]:
+            if lo is not None and v <= lo:
+                continue
+            if v > latest[j]:
+                break
+            seq.append(v)
+            ok = rec(j + 1, v)
+            seq.pop()
+            if not ok:
+                return False
+        return True
+
+    if m > 500:
+        return None
+    return out if rec(0, None) else None
+
+
+def _simple_goal_alternatives(binder: Binder, ca: CompiledAction, view, limit: int | None,
+                              budget: int = 4096) -> tuple | None:
+    """The ground alternatives of a goal without the general binder, when that is easy and the
+    answer's order cannot matter; None: use the binder.
+
+    Easy: every root is a parameter, every condition mentions at most one root, and the
+    roots tied by `distinct` / order constraints form chains r0 < r1 < … (a group parameter
+    under schema symmetry), so the bindings are increasing sequences over per-root candidate
+    sets. The binder enumerates the same bindings (the differential tests check it) in
+    another order, so the answer is used only when it has at most one alternative."""
+    cs = ca.cs
+    n = len(cs.roots)
+    if any(b is None for b in cs.base) or any(a == b for a, b in cs.distinct):
+        return None
+    bound: list = [None] * n
+    unary: list[list] = [[] for _ in range(n)]
+    for cond in cs.conds:
+        roots = cond[3]
+        if len(roots) > 1:
+            return None
+        if not roots:
+            if not binder.check(cond, bound, view):
+                return ()
+            continue
+        (r,) = roots
+        unary[r].append(cond)
+    domains = []
+    for i in range(n):
+        d = []
+        for o in cs.base[i]:
+            bound[i] = o
+            if all(binder.check(c, bound, view) for c in unary[i]):
+                d.append(o)
+        bound[i] = None
+        domains.append(tuple(sorted(d)))
+    # components of the constraint graph (distinct and order pairs)
+    parent = list(range(n))
+
+    def find(x):
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+
+    for a, b in tuple(cs.distinct) + tuple(cs.order):
+        parent[find(a)] = find(b)
+    comps: dict = {}
+    for i in range(n):
+        comps.setdefault(find(i), []).append(i)
+    per_comp = []  # (roots in chain order, their value tuples)
+    for comp in comps.values():
+        if len(comp) == 1:
+            (r,) = comp
+            if any(a == b for a, b in cs.order):  # r < r
+                return None
+            per_comp.append(([r], [(o,) for o in domains[r]]))
+            continue
+        chain = _chain(comp, cs.order)
+        if chain is None:
+            return None
+        cset = set(comp)
+        dset = {frozenset(p) for p in cs.distinct if p[0] in cset}
+        if any(len(p) < 2 for p in dset):
+            return ()  # a root distinct from itself
+        seqs = _increasing([domains[r] for r in chain], budget)
+        if seqs is None:
+            return None
+        per_comp.append((chain, seqs))
+    total = 1
+    for _, seqs in per_comp:
+        total *= len(seqs)
+    if total > budget:
+        return None
+    alts: dict[tuple, None] = {}
+    b = [None] * n
+    for combo in itertools.product(*(seqs for _, seqs in per_comp)):
+        for (chain, _), values in zip(per_comp, combo):
+            for r, v in zip(chain, values):
+                b[r] = v
+        for pre, _ in instantiate(binder, ca, tuple(b), view, limit):
+            alts[pre] = None
+            if len(alts) > 1:
+                return None
+    if limit is not None and len(alts) > limit:
+        raise GroundingTooLarge(f"goal {cs.schema.name} has more than {limit} ground forms")
+    return tuple(alts)
+
+
 def ground_goals(program: Program, binder: Binder, view, max_alternatives: int | None = None):
     out = []
     for goal in program.goals:
         ca = compile_action(program, goal)
-        alts: dict[tuple, None] = {}
-        for b in binder.bindings(ca.cs, view):
-            for pre, _ in instantiate(binder, ca, b, view, max_alternatives):
-                alts[pre] = None
-                if max_alternatives is not None and len(alts) > max_alternatives:
-                    raise GroundingTooLarge(f"goal {goal.name} has more than {max_alternatives} ground forms")
-        out.append(tuple(alts))
+        fast = _simple_goal_alternatives(binder, ca, view, max_alternatives)
+        if fast is not None:
+            out.append(fast)
+            continue
+        out.append(_goal_alternatives(binder, ca, view, max_alternatives))
     return tuple(out)
+
+
+def _goal_alternatives(binder: Binder, ca: CompiledAction, view, max_alternatives: int | None) -> tuple:
+    """The ground alternatives of a goal in the binder's order (the reference for the fast path)."""
+    alts: dict[tuple, None] = {}
+    for b in binder.bindings(ca.cs, view):
+        for pre, _ in instantiate(binder, ca, b, view, max_alternatives):
+            alts[pre] = None
+            if max_alternatives is not None and len(alts) > max_alternatives:
+                raise GroundingTooLarge(f"goal {ca.cs.schema.name} has more than {max_alternatives} ground forms")
+    return tuple(alts)
+
+
+def reference_ground_goals(program: Program, binder: Binder, view, max_alternatives: int | None = None):
+    """Reference for ground_goals: every goal through the binder."""
+    return tuple(_goal_alternatives(binder, compile_action(program, g), view, max_alternatives)
+                 for g in program.goals)
 
 
 def ground(program: Program, max_operators: int | None = 100_000, structure: Structure | None = None,
@@ -200,12 +451,14 @@ def ground(program: Program, max_operators: int | None = 100_000, structure: Str
     actions = [compile_action(program, a) for a in program.actions]
     init = program.initial_state()
     gens = generators(program, structure) if symmetric else ()
-    view, found = relaxed_reachable(program, binder, actions, init, max_operators, gens)
+    memo: list = []
+    view, found = relaxed_reachable(program, binder, actions, init, max_operators, gens, memo)
+    inst = memo[0]
     ops = []
     for ai, b in sorted(found, key=lambda k: (k[0], k[1])):
         ca = actions[ai]
         binding = tuple(zip(ca.cs.roots, b))
-        for pre, eff in instantiate(binder, ca, b, view):
+        for pre, eff in inst.get(ai, ca, b)[0]:
             ops.append(Operator(program.actions[ai].name, binding, pre, eff))
             if max_operators is not None and len(ops) > max_operators:
                 raise GroundingTooLarge(f"more than {max_operators} operators")

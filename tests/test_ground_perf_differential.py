@@ -1,0 +1,194 @@
+"""Differential tests of the optimised ground mode against the reference implementations beside it.
+
+- grounding: the worklist relaxed reachability (symmetry closure of new facts only,
+  memoised instantiation) against the plain fixpoint; the easy-goal fast path against
+  the binder; the whole task against one built from the reference pieces;
+- heuristics: the integer-keyed exploration against the (cost, fact) Dijkstra (same
+  costs and supporters), h_FF / helpful actions against the reference relaxed plan,
+  h_max / h_add against the naive fixpoints;
+- the increasing-sequence enumeration against the brute-force cross product.
+
+Programs: the planner's example programs and the benchmark generators at several k.
+"""
+
+from __future__ import annotations
+
+import itertools
+import random
+import sys
+from pathlib import Path
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from abpl.analysis.structure import Structure
+from abpl.analysis.symmetry import generators
+from abpl.driver import compile_paths, compile_text
+from abpl.planner.bind import Binder
+from abpl.planner.ground import (_increasing, _simple_goal_alternatives, compile_action, ground, ground_goals,
+                                 instantiate, reference_ground_goals, reference_relaxed_reachable,
+                                 relaxed_reachable)
+from abpl.planner.heuristics import HAdd, HFF, HMax, RelaxedTask, naive_hadd, naive_hmax, reference_hff
+from abpl.planner.planner import plan
+from abpl.planner.search import SearchConfig
+from abpl.planner.space import SuccessorGenerator, naive_successors
+from abpl.planner.task import Operator, Task
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+from planner import gripper_text, lack_text, shelf_text  # noqa: E402
+
+DATA = ROOT / "tests" / "planner" / "data"
+FILES = {
+    "lack_example": ROOT / "examples" / "lack_table" / "blueprint.abpl",
+    "gripper_example": DATA / "gripper.abpl",
+    "shelf_example": DATA / "shelf.abpl",
+    "lack_broken": DATA / "lack_broken.abpl",
+    "no_flip": DATA / "no_flip.abpl",
+    "exclusive": DATA / "exclusive.abpl",
+}
+GENERATED = {f"lack{k}": (lack_text, k) for k in (1, 2)}
+GENERATED |= {f"gripper{k}": (gripper_text, k) for k in (1, 2, 4, 8)}
+GENERATED |= {f"shelf{k}": (shelf_text, k) for k in (1, 2)}
+NAMES = list(FILES) + list(GENERATED)
+
+_cache: dict = {}
+
+
+def program_of(name):
+    if name not in _cache:
+        if name in FILES:
+            result = compile_paths([str(FILES[name])])
+        else:
+            fn, k = GENERATED[name]
+            result = compile_text(fn(k), f"{name}.abpl")
+        assert result.ok, [d.message for d in result.errors]
+        _cache[name] = result.program
+    return _cache[name]
+
+
+def walk(program, task, n=30, seed=0):
+    rng = random.Random(seed)
+    gen = SuccessorGenerator(task)
+    state = program.initial_state()
+    out = [state]
+    for _ in range(n):
+        succ = gen(state)
+        if not succ:
+            state = program.initial_state()
+            continue
+        state = rng.choice(succ)[1]
+        out.append(state)
+    return out
+
+
+def reference_ground(program, symmetric=True):
+    """The task from the reference pieces (plain fixpoint, every goal through the binder)."""
+    structure = Structure.of(program)
+    binder = Binder(program, structure)
+    actions = [compile_action(program, a) for a in program.actions]
+    init = program.initial_state()
+    gens = generators(program, structure) if symmetric else ()
+    view, found = reference_relaxed_reachable(program, binder, actions, init, None, gens)
+    ops = []
+    for ai, b in sorted(found):
+        ca = actions[ai]
+        for pre, eff in instantiate(binder, ca, b, view):
+            ops.append(Operator(program.actions[ai].name, tuple(zip(ca.cs.roots, b)), pre, eff))
+    return Task(program, init, tuple(ops), reference_ground_goals(program, binder, view))
+
+
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("symmetric", [True, False])
+def test_relaxed_reachability_matches_the_plain_fixpoint(name, symmetric):
+    program = program_of(name)
+    structure = Structure.of(program)
+    binder = Binder(program, structure)
+    actions = [compile_action(program, a) for a in program.actions]
+    gens = generators(program, structure) if symmetric else ()
+    init = program.initial_state()
+    view, found = relaxed_reachable(program, binder, actions, init, None, gens)
+    rview, rfound = reference_relaxed_reachable(program, binder, actions, init, None, gens)
+    assert view.sets == rview.sets
+    assert set(found) == set(rfound)
+    assert {k: v for k, v in view.rev.items() if v} == {k: v for k, v in rview.rev.items() if v}
+
+
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("symmetric", [True, False])
+def test_ground_task_matches_the_reference_task(name, symmetric):
+    program = program_of(name)
+    task = ground(program, None, symmetric=symmetric)
+    ref = reference_ground(program, symmetric)
+    assert task.operators == ref.operators
+    assert task.goals == ref.goals
+    assert task.init == ref.init
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_goal_fast_path_matches_the_binder(name):
+    program = program_of(name)
+    structure = Structure.of(program)
+    binder = Binder(program, structure)
+    actions = [compile_action(program, a) for a in program.actions]
+    view, _ = relaxed_reachable(program, binder, actions, program.initial_state(), None,
+                                generators(program, structure))
+    assert ground_goals(program, binder, view) == reference_ground_goals(program, binder, view)
+    for goal in program.goals:
+        ca = compile_action(program, goal)
+        fast = _simple_goal_alternatives(binder, ca, view, None)
+        if fast is not None:
+            assert fast == reference_ground_goals(program, binder, view)[program.goals.index(goal)]
+
+
+@pytest.mark.parametrize("name", ["lack1", "lack2", "gripper4", "gripper8", "lack_example"])
+def test_goal_fast_path_is_taken_for_group_goals(name):
+    """The benchmark goals (a group parameter, one condition per element) skip the binder."""
+    program = program_of(name)
+    binder = Binder(program, Structure.of(program))
+    actions = [compile_action(program, a) for a in program.actions]
+    view, _ = relaxed_reachable(program, binder, actions, program.initial_state())
+    for goal in program.goals:
+        assert _simple_goal_alternatives(binder, compile_action(program, goal), view, None) is not None
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_exploration_and_hff_match_the_reference(name):
+    program = program_of(name)
+    task = ground(program, None)
+    rt = RelaxedTask(task)
+    hff, hmax, hadd = HFF(task, rt), HMax(task, rt), HAdd(task, rt)
+    for state in walk(program, task, n=25, seed=len(name)):
+        assert rt.state_facts(state) == [rt.fid[(v, x)] for v, x in enumerate(state) if (v, x) in rt.fid]
+        for use_max in (False, True):
+            for stop in (False, True):
+                assert rt.explore(state, use_max, stop) == rt.reference_explore(state, use_max, stop)
+        assert hff.evaluate(state) == reference_hff(task, state, rt)
+        assert hmax(state) == naive_hmax(task, state)
+        assert hadd(state) == naive_hadd(task, state)
+        assert {i for i, _ in SuccessorGenerator(task)(state)} == {i for i, _ in naive_successors(task, state)}
+
+
+@pytest.mark.parametrize("name", ["lack1", "gripper4", "shelf2", "lack_example", "gripper_example"])
+@pytest.mark.parametrize("optimal", [False, True])
+def test_ground_search_is_deterministic(name, optimal):
+    program = program_of(name)
+    runs = [plan(program, SearchConfig(optimal=optimal), mode="ground") for _ in range(2)]
+    a, b = runs
+    assert a.solved and (a.plan, a.expanded, a.generated, a.evaluated) == (b.plan, b.expanded, b.generated,
+                                                                           b.evaluated)
+
+
+def brute_increasing(domains):
+    return sorted(t for t in itertools.product(*domains) if all(x < y for x, y in zip(t, t[1:])))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.lists(st.integers(0, 9), max_size=6).map(lambda d: tuple(sorted(set(d)))),
+                min_size=1, max_size=5))
+def test_increasing_sequences_match_brute_force(domains):
+    got = _increasing(domains, 10_000)
+    assert got is not None and sorted(got) == brute_increasing(domains)
+    small = _increasing(domains, 2)
+    assert small is None or sorted(small) == brute_increasing(domains)
