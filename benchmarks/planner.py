@@ -1,13 +1,18 @@
 """Planner benchmark: scaled symmetric domains, native planner vs Fast Downward and pyperplan.
 
     .venv/bin/python benchmarks/planner.py [--ks 1,2,4,8,16,32,64] [--timeout 60] [--domains lack,gripper,shelf]
-                                           [--no-external] [--markdown]
+                                           [--fd-timeout 120] [--fd-memory-mb 4000] [--fd-always 8,64]
+                                           [--no-external]
 
 Per row: native time (compile + plan, in process), plan length, expansions,
 peak memory of a fresh process running the native planner, Fast Downward
 (`lama-first`, adl profile) and pyperplan (gbf/h_FF, strips profile) on the
 emitted PDDL, each with a per-run timeout, and the ABPL/PDDL size ratio.
-Never run by the tests.
+Fast Downward is skipped on a domain after its first timeout, except at the
+k listed in --fd-always (the targets' comparison points), where it always
+runs; a timeout is a lower bound on its time, so the speed-up column
+(Fast Downward's whole-process time over the native whole process) is then
+a lower bound too. Never run by the tests.
 """
 
 from __future__ import annotations
@@ -219,7 +224,9 @@ def fmt_time(res) -> str:
         return "–"
     if res.status == "solved":
         return f"{res.time_s:.2f}"
-    return f">{res.time_s:.0f} ({res.status})" if res.status == "timeout" else res.status
+    if res.status == "timeout":
+        return f">{res.time_s:.0f} (timeout)"
+    return f"{res.status} after {res.time_s:.0f} s ({res.message[:60]})" if res.message else res.status
 
 
 def main() -> int:
@@ -228,15 +235,20 @@ def main() -> int:
     ap.add_argument("--domains", default="lack,gripper,shelf")
     ap.add_argument("--timeout", type=float, default=60.0)
     ap.add_argument("--no-external", action="store_true")
+    ap.add_argument("--fd-timeout", type=float, default=None, help="Fast Downward's timeout (default: --timeout)")
+    ap.add_argument("--fd-memory-mb", type=int, default=4000, help="Fast Downward's overall memory limit")
+    ap.add_argument("--fd-always", default="8,64", help="k at which Fast Downward runs even after a timeout")
     ap.add_argument("--pyperplan-max", type=int, default=2, help="largest k given to pyperplan")
     args = ap.parse_args()
     from abpl.backends.pddl import emit_pddl, read_pddl_plan
     from abpl.planner.external import run_fast_downward, run_pyperplan
     from abpl.planner.validate import execute_plan
 
+    fd_timeout = args.fd_timeout or args.timeout
+    fd_always = {int(x) for x in args.fd_always.split(",") if x}
     print("| domain | k | native in-process s | length | expanded | mode | native process s | peak MB "
-          "| FD lama-first s | FD length | pyperplan s | ABPL bytes | PDDL bytes | ABPL/PDDL |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| FD lama-first s | FD length | FD / native | pyperplan s | ABPL bytes | PDDL bytes | ABPL/PDDL |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     fd_dead = {}
     for domain in args.domains.split(","):
         native_dead = False
@@ -253,8 +265,8 @@ def main() -> int:
                 dom, prob = emit_pddl(program, "adl")
                 fd = pp = None
                 fd_len = "–"
-                if not args.no_external and not fd_dead.get(domain):
-                    fd = run_fast_downward(dom, prob, "lama-first", timeout=args.timeout)
+                if not args.no_external and (not fd_dead.get(domain) or k in fd_always):
+                    fd = run_fast_downward(dom, prob, "lama-first", timeout=fd_timeout, memory_mb=args.fd_memory_mb)
                     if fd.status == "solved":
                         steps = read_pddl_plan(program, fd.plan_text)
                         fd_len = str(len(steps)) if execute_plan(program, steps).ok else "invalid"
@@ -264,10 +276,16 @@ def main() -> int:
                     sd, sp = emit_pddl(program, "strips")
                     pp = run_pyperplan(sd, sp, timeout=args.timeout)
                 size_pddl = len(dom) + len(prob)
+                ratio = "–"
+                if fd is not None and proc.get("wall_s") and proc.get("status") == "solved":
+                    if fd.status == "solved":
+                        ratio = f"{fd.time_s / proc['wall_s']:.1f}×"
+                    elif fd.status == "timeout":
+                        ratio = f">{fd.time_s / proc['wall_s']:.0f}×"
                 native_dead = native["status"] != "solved"
                 print(f"| {domain} | {k} | {native['time_s']:.3f}{'' if native['status'] == 'solved' else ' (' + native['status'] + ')'} | {native['length']} | {native['expanded']} "
                       f"| {native['mode']} | {proc.get('wall_s', 0):.2f} | {proc.get('peak_mb', 0):.0f} "
-                      f"| {fmt_time(fd) if fd or args.no_external else 'skipped (timed out at smaller k)'} | {fd_len} "
+                      f"| {fmt_time(fd) if fd or args.no_external else 'skipped (timed out at smaller k)'} | {fd_len} | {ratio} "
                       f"| {fmt_time(pp)} | {len(text)} | {size_pddl} | {len(text) / size_pddl:.2f} |", flush=True)
     return 0
 

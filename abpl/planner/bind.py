@@ -44,8 +44,10 @@ class StateView:
     def holders(self, prop: str, value) -> Iterable[int]:
         if self._rev is None:
             rev: dict = {}
+            state, allowed = self.state, self.allowed
             for v in self._program.variables:
-                rev.setdefault((v.prop, self.state[v.id]), []).append(v.object)
+                if allowed is None or v.object in allowed:  # a restricted view binds only its objects
+                    rev.setdefault((v.prop, state[v.id]), []).append(v.object)
             self._rev = rev
         return self._rev.get((prop, value), ())
 

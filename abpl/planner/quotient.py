@@ -56,6 +56,7 @@ class GoalPart:
     binding: tuple
     objects: tuple[int, ...]
     resolved: tuple  # (op, left, right), terms ("c", value) | ("o", object) | ("p", object, prop)
+    fast: tuple  # (op, left, right), terms ("v", state variable) | ("k", value): the test in a state
 
 
 def forced_binding(binder: Binder, ca: CompiledAction, view) -> tuple | None:
@@ -126,7 +127,10 @@ def goal_parts(program: Program, binder: Binder, goals: list[CompiledAction]
                 objs.append(o)
                 terms.append(("o", o) if t[0] == "o" else ("p", o, t[3]))
             one = CompiledAction(replace(ca.cs, conds=(cond,)), ())
-            parts.append(GoalPart(one, b, tuple(objs), (cond[0], terms[0], terms[1])))
+            fast = tuple(("k", t[1]) if t[0] in "co" else ("v", program.var_of(t[1], t[2])) for t in terms)
+            if any(f == ("v", None) for f in fast):
+                return None
+            parts.append(GoalPart(one, b, tuple(objs), (cond[0], terms[0], terms[1]), (cond[0],) + fast))
     return tuple(parts), exact
 
 
@@ -197,9 +201,7 @@ class QuotientSpace(LazySpace):
         if ctx is not None and ctx.state == state:
             return ctx
         colour = self.colourer.colours(state)
-        full = StateView(self.program, state)
-        check = self.binder.check
-        unsat = [p for p in self.parts if not check(p.ca.cs.conds[0], p.binding, full)]
+        unsat = [p for p in self.parts if not self._holds(p, state)]
         goal_objs: dict = {}  # colour -> unsatisfied goal members, in id order
         for p in unsat:
             for o in p.objects:
@@ -272,9 +274,13 @@ class QuotientSpace(LazySpace):
     def is_goal(self, state: tuple) -> bool:
         if not self.exact_goal:
             return super().is_goal(state)
-        view = StateView(self.program, state)
-        check = self.binder.check
-        return all(check(p.ca.cs.conds[0], p.binding, view) for p in self.parts)
+        return all(self._holds(p, state) for p in self.parts)
+
+    def _holds(self, part: GoalPart, state: tuple) -> bool:
+        op, left, right = part.fast
+        lv = state[left[1]] if left[0] == "v" else left[1]
+        rv = state[right[1]] if right[0] == "v" else right[1]
+        return (lv == rv) == (op == "==")
 
     def signature(self, label, colour) -> tuple:
         """A binding by the colours of its objects, each root family's in sorted order."""
