@@ -158,6 +158,24 @@ class Canonicalizer:
         # same properties in the same order for every object of a role: the fast image
         self._same_props = all(static[rep[rc[o]]][0] == static[o][0] for o in range(n))
         self._swaps: dict = {}
+        # per instance: its members' subtrees as one range of objects, and their reference variables
+        spans = []
+        for g in st.instances:
+            objs = sorted(x for m in g.members for x in st.layout[m])
+            if objs and objs == list(range(objs[0], objs[0] + len(objs))):
+                spans.append((objs[0], objs[0] + len(objs),
+                              tuple(v for x in objs for v in own_vars[x] if is_ref[v])))
+            else:
+                spans.append(None)
+        self._inst_span = tuple(spans)
+        self._ascending = all(list(g.members) == sorted(g.members) for g in st.instances)  # ties: index order
+        # subtrees without groups (fixed sub-objects only): placed as a whole range
+        has_groups = [bool(st.groups[o]) for o in range(n)]
+        for o in reversed(range(n)):
+            if not has_groups[o] and any(has_groups[c] for c in self.fixed_children[o]):
+                has_groups[o] = True
+        self._flat = tuple(self._contiguous and not has_groups[o] for o in range(n))
+        self._size = tuple(len(st.layout[o]) for o in range(n))
         # the same child slots in the same order for every object of a role: place by position
         slot_names = {}
         self._aligned_slots = True
@@ -293,6 +311,13 @@ class Canonicalizer:
                 cell = members[label]
                 if len(cell) == 1:
                     continue
+                if len(objs) == 1 and len(cell) == 2:  # a pair: same signature or apart
+                    o = objs[0]
+                    r = cell[1] if cell[0] == o else cell[0]
+                    s, t = signature(o), signature(r)
+                    if s != t:
+                        splits.append((label, [[o], [r]] if s < t else [[r], [o]]))
+                    continue
                 parts: dict = {}
                 for o in objs:
                     s = signature(o)
@@ -325,20 +350,20 @@ class Canonicalizer:
     def _neighbours(self, state: tuple, inc: dict, changed) -> set:
         """The objects whose signature reads the colour of a changed object."""
         parent, var_obj, own_refs = self._parent, self.var_obj, self._own_refs
-        out = set()
+        out = {parent[x] for x in changed}
+        out.discard(-1)
         add = out.add
         for x in changed:
-            p = parent[x]
-            if p >= 0:
-                add(p)
             vs = inc.get(x)
             if vs:
                 for v in vs:
                     add(var_obj[v])
-            for v in own_refs[x]:
-                t = state[v]
-                if t is not None:
-                    add(t)
+            vs = own_refs[x]
+            if vs:
+                for v in vs:
+                    t = state[v]
+                    if t is not None:
+                        add(t)
         return out
 
     def reference_colours(self, state: tuple, start: list[int] | None = None, incoming=None) -> list[int]:
@@ -394,38 +419,42 @@ class Canonicalizer:
             if not self.permutable[gi]:
                 orders[gi] = members
                 continue
-            order = sorted(members, key=lambda m: (colour[m], m))
+            if len(members) < 2:
+                orders[gi] = members
+                continue
+            order = sorted(members, key=colour.__getitem__ if self._ascending else lambda m: (colour[m], m))
             orders[gi] = order
-            tied = any(colour[a] == colour[b] for a, b in zip(order, order[1:]))
-            if tied and any(self._linked(m, state, inc) for m in members):
+            if len({colour[m] for m in members}) < len(members) and self._instance_linked(gi, state, inc):
                 # individualise: the members (and their subtrees) apart, in this order
-                key: dict = {}
-                for pos, m in enumerate(order):
-                    for x in layout[m]:
-                        key[x] = pos + 1
                 by_cell: dict = {}
-                for x in key:
-                    label = colour[x]
-                    t = by_cell.get(label)
-                    if t is None:
-                        by_cell[label] = [x]
-                    else:
-                        t.append(x)
-                splits = []
-                for label, xs in by_cell.items():
-                    cell = cells.members[label]
-                    parts: dict = {}
-                    for x in xs:
-                        k = key[x]
-                        p = parts.get(k)
-                        if p is None:
-                            parts[k] = [x]
+                count: dict = {}
+                inside = set()
+                for pos, m in enumerate(order, 1):
+                    sub = layout[m]
+                    inside.update(sub)
+                    for x in sub:
+                        label = colour[x]
+                        d = by_cell.get(label)
+                        if d is None:
+                            by_cell[label] = {pos: [x]}
+                            count[label] = 1
                         else:
-                            p.append(x)
-                    if len(xs) < len(cell):
-                        parts[0] = [o for o in cell if o not in key]
-                    if len(parts) > 1:
-                        splits.append((label, [parts[k] for k in sorted(parts)]))
+                            count[label] += 1
+                            p = d.get(pos)
+                            if p is None:
+                                d[pos] = [x]
+                            else:
+                                p.append(x)
+                splits = []
+                cell_members = cells.members
+                for label, parts in by_cell.items():
+                    cell = cell_members[label]
+                    if count[label] < len(cell):
+                        parts[0] = [o for o in cell if o not in inside]
+                    elif len(parts) == 1:
+                        continue
+                    # parts were added in position order; 0 (the others) goes first
+                    splits.append((label, [parts[k] for k in sorted(parts)]))
                 changed = cells.split(splits)
                 work = self._neighbours(state, inc, changed) if cells.stable else range(n)
                 cells.stable = self._refine(state, inc, cells, work, self.rounds)
@@ -460,9 +489,17 @@ class Canonicalizer:
             fixed_children, group_children, slots = self.fixed_children, self.group_children, self._group_slots
             srcs, tgts = [0], [0]
             i = 0
+            flat, size = self._flat, self._size
             while i < len(srcs):
                 src, tgt = srcs[i], tgts[i]
                 i += 1
+                if flat[src]:
+                    k = size[src]
+                    if k == 1:
+                        perm[src] = tgt
+                    else:
+                        perm[src:src + k] = range(tgt, tgt + k)
+                    continue
                 perm[src] = tgt
                 fc = fixed_children[src]
                 if fc:
@@ -486,6 +523,25 @@ class Canonicalizer:
                 for pos, m in enumerate(orders[gi]):
                     push((m, targets[pos]))
         return tuple(perm)
+
+    def _instance_linked(self, gi: int, state: tuple, inc: dict) -> bool:
+        """any(self._linked(m, ...) for m in the members of instance gi)."""
+        span = self._inst_span[gi]
+        if span is None:
+            return any(self._linked(m, state, inc) for m in self.st.instances[gi].members)
+        lo, hi, refs = span
+        if len(inc) < hi - lo:
+            for x in inc:
+                if lo <= x < hi:
+                    return True
+        else:
+            for x in range(lo, hi):
+                if x in inc:
+                    return True
+        for v in refs:
+            if state[v] is not None:
+                return True
+        return False
 
     def _linked(self, m: int, state: tuple, incoming) -> bool:
         """Is a member's subtree referenced from, or referring to, any object?
@@ -514,6 +570,76 @@ class Canonicalizer:
         if tau is None:
             tau = self._swaps[(a, b)] = member_swap(self.st, a, b)
         return dict(tau)
+
+    def _class_swaps(self, gi: int, members: list[int], state: tuple, inc: dict, out: list) -> None:
+        """The verified swaps of consecutive members (of one colour class of instance gi)."""
+        if not self._aligned[gi]:
+            for a, b in zip(members, members[1:]):
+                if self._swap_fixes(gi, a, b, state, inc):
+                    out.append(self._member_swap(a, b))
+            return
+        size = self._size[members[0]]
+        ranges = self._var_range
+        lo0, hi0 = ranges[members[0]]
+        t = hi0 - lo0
+        refs = self._ref_pos[members[0]]
+        var_obj = self.var_obj
+        prev = None
+        for b in members:
+            b_end = b + size
+            ext = None  # sources outside b's subtree of references into it
+            if inc:
+                for x in range(b, b_end):
+                    vs = inc.get(x)
+                    if vs:
+                        for v in vs:
+                            src = var_obj[v]
+                            if not b <= src < b_end:
+                                if ext is None:
+                                    ext = [src]
+                                else:
+                                    ext.append(src)
+            if prev is None:
+                prev = (b, ext)
+                continue
+            a, exa = prev
+            prev = (b, ext)
+            a_end = a + size
+            ok = True
+            if exa is not None:
+                for src in exa:
+                    if not b <= src < b_end:
+                        ok = False
+                        break
+            if ok and ext is not None:
+                for src in ext:
+                    if not a <= src < a_end:
+                        ok = False
+                        break
+            if not ok:
+                continue
+            va = ranges[a][0]
+            vb = ranges[b][0]
+            sa = state[va:va + t]
+            sb = state[vb:vb + t]
+            if sa == sb:
+                for i in refs:
+                    x = sa[i]
+                    if x is not None and (a <= x < a_end or b <= x < b_end):
+                        ok = False
+                        break
+            else:
+                mapped = list(sa)
+                for i in refs:
+                    x = mapped[i]
+                    if x is not None:
+                        if a <= x < a_end:
+                            mapped[i] = x - a + b
+                        elif b <= x < b_end:
+                            mapped[i] = x - b + a
+                ok = tuple(mapped) == sb
+            if ok:
+                out.append(self._member_swap(a, b))
 
     def _swap_fixes(self, gi: int, a: int, b: int, state: tuple, inc: dict) -> bool:
         """Does the swap of members a and b of instance gi fix the state? (as `_fixes`)"""
@@ -573,11 +699,7 @@ class Canonicalizer:
         for o in [o for o, t in zip(range(self._n), perm) if o != t]:
             for v, w in zip(own_vars[o], own_vars[perm[o]]):
                 new[w] = state[v]
-        for w in self._ref_vars:
-            x = new[w]
-            if x is not None:
-                new[w] = perm[x]
-        return tuple(new)
+        return tuple([perm[x] if r and x is not None else x for x, r in zip(new, self.is_ref)])
 
 
 _WIDTH = 1 << 40  # spacing of the initial cell labels
@@ -899,9 +1021,8 @@ def state_swaps(canon: Canonicalizer, state: tuple, relevant: set[int] | None = 
             else:
                 cls.append(m)
         for members in classes.values():
-            for a, b in zip(members, members[1:]):
-                if canon._swap_fixes(gi, a, b, state, inc):
-                    out.append(canon._member_swap(a, b))
+            if len(members) > 1:
+                canon._class_swaps(gi, members, state, inc, out)
     return out
 
 
