@@ -235,3 +235,17 @@ def test_large_lack_states_match_the_reference():
         assert canon.colours(state) == canon.reference_colours(state)
         assert canon.canonical(state)[1] == reference_permutation(canon, state)
         assert state_swaps(canon, state) == reference_state_swaps(canon, state)
+
+
+@pytest.mark.parametrize("name", ["lack5", "blueprint", "gripper3"])
+def test_narrow_labels_force_respacing_with_the_same_results(name, monkeypatch):
+    """Cells with almost no room between labels: splits respace the labels (same order)."""
+    from abpl.analysis import symmetry
+    monkeypatch.setattr(symmetry, "_WIDTH", 4)
+    monkeypatch.setattr(symmetry, "_HALF", 2)
+    program = PROGRAMS.get(name) or PROGRAMS["lack5"]
+    canon = Canonicalizer(program, memo_size=0)
+    for state in states_of(program, seed=10)[::2]:
+        assert canon.colours(state) == canon.reference_colours(state)
+        assert canon.canonical(state)[1] == reference_permutation(canon, state)
+        assert state_swaps(canon, state) == reference_state_swaps(canon, state)

@@ -803,15 +803,19 @@ class _Cells:
         colour = self.colour
         members: dict = {}
         bounds: dict = {}
+        width = max(_WIDTH, 4 * (len(colour) + 1))  # room for any split of one cell
+        half = width >> 1
         for i, label in enumerate(sorted(self.members)):
-            new = i * _WIDTH + _HALF
+            new = i * width + half
             objs = self.members[label]
             members[new] = objs
-            bounds[new] = (new - _HALF, new + _HALF)
+            bounds[new] = (new - half, new + half)
             for o in objs:
                 colour[o] = new
-        self.members = members
-        self.bounds = bounds
+        self.members.clear()  # in place: callers hold these dicts
+        self.members.update(members)
+        self.bounds.clear()
+        self.bounds.update(bounds)
 
 
 def _rerank(values: list[int]) -> list[int]:
