@@ -192,3 +192,73 @@ def test_increasing_sequences_match_brute_force(domains):
     assert got is not None and sorted(got) == brute_increasing(domains)
     small = _increasing(domains, 2)
     assert small is None or sorted(small) == brute_increasing(domains)
+
+
+def _goal_program(n_items: int, size: int, conds: list[tuple[int, str]], extra_single: bool) -> str:
+    body = "\n".join(f"  x[{i}].{c};" for i, c in conds)
+    single = "goal one(y(Item)) {\n  y.flag == True;\n  y.at != None;\n}\n" if extra_single else ""
+    return f"""type Room {{}}
+type Item {{
+  property(Room) at = None;
+  property(bool) flag = False;
+}}
+object room_a(Room) {{}}
+object room_b(Room) {{}}
+group item(Item) [{n_items}] {{}}
+action place(i(Item), r(Room)) {{
+  pre {{ i.at == None; }}
+  post {{ i.at = r; }}
+}}
+action mark(i(Item), r(Room)) {{
+  pre {{ i.at == r; }}
+  post {{ i.flag = True; }}
+}}
+goal many(x(Item) [{size}]) {{
+{body}
+}}
+{single}"""
+
+
+CONDS = ["at == room_a", "at == room_b", "at != None", "at != room_a", "flag == True", "flag != False",
+         "flag == False"]
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.data())
+def test_goal_fast_path_matches_the_binder_on_generated_goals(data):
+    n_items = data.draw(st.integers(1, 5))
+    size = data.draw(st.integers(1, n_items))
+    symmetric = data.draw(st.booleans())
+    if symmetric:
+        cs = data.draw(st.lists(st.sampled_from(CONDS), min_size=1, max_size=2, unique=True))
+        conds = [(i, c) for i in range(size) for c in cs]
+    else:
+        conds = data.draw(st.lists(st.tuples(st.integers(0, size - 1), st.sampled_from(CONDS)),
+                                   min_size=1, max_size=5, unique=True))
+    result = compile_text(_goal_program(n_items, size, conds, data.draw(st.booleans())), "gen.abpl")
+    if not result.ok:
+        return
+    program = result.program
+    structure = Structure.of(program)
+    binder = Binder(program, structure)
+    actions = [compile_action(program, a) for a in program.actions]
+    for gens in ((), generators(program, structure)):
+        for state in (program.initial_state(),):
+            view, _ = relaxed_reachable(program, binder, actions, state, None, gens)
+            ref = reference_ground_goals(program, binder, view)
+            assert ground_goals(program, binder, view) == ref
+            for gi, goal in enumerate(program.goals):
+                fast = _simple_goal_alternatives(binder, compile_action(program, goal), view, None)
+                assert fast is None or fast == ref[gi]
+            for limit in (0, 1, 3):
+                try:
+                    got = ground_goals(program, binder, view, limit)
+                except Exception as e:  # noqa: BLE001
+                    got = type(e)
+                try:
+                    want = reference_ground_goals(program, binder, view, limit)
+                except Exception as e:  # noqa: BLE001
+                    want = type(e)
+                assert got == want
+    task = ground(program, None)
+    assert task.goals == reference_ground(program).goals and task.operators == reference_ground(program).operators

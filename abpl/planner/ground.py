@@ -198,11 +198,20 @@ def relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAc
     view = RelaxedView(program, state)
     found: dict[tuple[int, tuple], None] = {}
     var_maps = [(perm, var_permutation(program, perm)) for perm in symmetries]
-    is_ref = [not v.type.is_bool for v in program.variables]
+    variables = program.variables
+    is_ref = [not v.type.is_bool for v in variables]
+    prop_of = [v.prop for v in variables]
     inst = _Instances(binder, view)
     if _instances is not None:
         _instances.append(inst)
     add = view.add
+    # An action's bindings and ground forms read only the properties its conditions and copied
+    # values name; it is bound again only when a fact of one of them was added since it was
+    # last bound (`stamp`: a counter of additions, `touched[prop]`: the last addition to prop).
+    reads = [_read_props(ca) for ca in actions]
+    touched: dict = {}
+    stamp = 0
+    last_bound = [-1] * len(actions)
     pending = [(var, val) for var, s in enumerate(view.sets) for val in s] if var_maps else []
     changed = True
     while changed:
@@ -215,7 +224,15 @@ def relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAc
                 t = vmap[var]
                 if add(t, img):
                     pending.append((t, img))
+                    stamp += 1
+                    touched[prop_of[t]] = stamp
         for ai, ca in enumerate(actions):
+            since = last_bound[ai]
+            if since >= 0 and (reads[ai] is not None
+                               and all(touched.get(p, -1) < since for p in reads[ai])):
+                continue  # nothing it reads changed: the same bindings, the same effects
+            stamp += 1
+            last_bound[ai] = stamp
             for b in binder.bindings(ca.cs, view):
                 if (ai, b) not in found:
                     found[(ai, b)] = None
@@ -228,9 +245,29 @@ def relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAc
                     for var, val in eff:
                         if add(var, val):
                             changed = True
+                            stamp += 1
+                            touched[prop_of[var]] = stamp
                             if var_maps:
                                 pending.append((var, val))
     return view, found
+
+
+def _read_props(ca: CompiledAction) -> frozenset | None:
+    """The properties whose relaxed values a schema's bindings and ground forms depend on
+    (None: unknown, always bind again)."""
+    out = set()
+    for _, left, right, _ in ca.cs.conds:
+        for t in (left, right):
+            if t[0] == "p":
+                out.add(t[3])
+            elif t[0] not in ("c", "o"):
+                return None
+    for _, value in ca.effects:
+        if value[0] == "p":
+            out.add(value[3])
+        elif value[0] not in ("c", "o"):
+            return None
+    return frozenset(out)
 
 
 def reference_relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAction], state: tuple,
