@@ -16,6 +16,11 @@ individualisation and refinement; other ties keep the index order. The result is
 under a real permutation (always sound); symmetric states usually, not always,
 get the same image. `perm[o]` is the object o is mapped to.
 
+Cost: the refinement works on cells with a worklist (Canonicalizer's docstring);
+`reference_colours` is the plain definition, and the differential tests
+(tests/test_symmetry_perf_differential.py) check that colours, permutations,
+images and state swaps are the definitions' exactly.
+
 The analysis of the initial state reports (W0002) a member that an
 initial-state assignment singles out: its colour differs from its siblings'.
 """
@@ -123,7 +128,6 @@ class Canonicalizer:
                         base[v] = init[w]
         self._base_bools = tuple(base[v] for v in self._bool_vars)
         # the role colouring as cells: spaced labels and their intervals
-        k = len(set(rc))
         self._role_labels = tuple(c * _WIDTH + _HALF for c in rc)
         # objects and variables of a subtree are contiguous ranges (depth-first numbering)?
         self._contiguous = all(st.layout[m] == tuple(range(m, m + len(st.layout[m]))) for m in range(n))
@@ -143,7 +147,6 @@ class Canonicalizer:
             if ok:
                 shapes = set()
                 for m in g.members:
-                    lo, _ = self._var_range[m]
                     shapes.add(tuple((self.var_obj[v] - m, self.var_prop[v], is_ref[v])
                                      for v in range(*self._var_range[m])))
                 ok = len(shapes) == 1
@@ -185,6 +188,11 @@ class Canonicalizer:
                 self._aligned_slots = False
         self._sig_plan = tuple((own_vars[o], all(is_ref[v] for v in own_vars[o]), self.fixed_children[o],
                                 self.group_children[o]) for o in range(n))
+        labels = self._role_labels
+        self._static1 = tuple((tuple(labels[c] for c in self.fixed_children[o]),
+                               tuple(tuple(sorted(labels[m] for m in g)) for g in self.group_children[o]))
+                              for o in range(n))
+        self._pair1 = tuple((self.var_prop[v], labels[self.var_obj[v]]) for v in range(nv))
         role_cells = _Cells(list(self._role_labels))
         self._role_members = role_cells.members
         self._role_bounds = role_cells.bounds
@@ -251,7 +259,7 @@ class Canonicalizer:
             cells = _Cells(colour, dict(self._role_members), dict(self._role_bounds))
         else:
             cells = _Cells(colour)
-        cells.stable = self._refine(state, inc, cells, work, self.rounds)
+        cells.stable = self._refine(state, inc, cells, work, self.rounds, start is None)
         return cells
 
     def _dense(self, cells: "_Cells") -> list[int]:
@@ -262,15 +270,13 @@ class Canonicalizer:
                 out[o] = i
         return out
 
-    def _refine(self, state: tuple, inc: dict, cells: "_Cells", work, rounds: int) -> bool:
+    def _refine(self, state: tuple, inc: dict, cells: "_Cells", work, rounds: int, roles: bool = False) -> bool:
         """Up to `rounds` synchronous refinement rounds; `work`: the objects that may have
-        another signature than the other members of their cell. True when stable."""
+        another signature than the other members of their cell. True when stable.
+        `roles`: the cells are the roles' (the first round's signatures read static parts)."""
         colour = cells.colour
         members = cells.members
-        own_vars, is_ref = self.own_vars, self.is_ref
         var_prop, var_obj = self.var_prop, self.var_obj
-        fixed_children, group_children = self.fixed_children, self.group_children
-
         plans = self._sig_plan
 
         def signature(o):
@@ -295,6 +301,27 @@ class Canonicalizer:
                     tuple([colour[c] for c in fc]) if fc else (),
                     tuple([tuple(sorted([colour[m] for m in g])) for g in gc]) if gc else ())
 
+        static1, pair1 = self._static1, self._pair1
+
+        def signature1(o):  # `signature` while the colouring is the roles'
+            ov, all_ref, fc, gc = plans[o]
+            if not ov:
+                own = ()
+            elif all_ref:
+                own = tuple([NONE_CODE if (x := state[v]) is None else colour[x] for v in ov])
+            else:
+                own = tuple([NONE_CODE if (x := state[v]) is None else TRUE_CODE if x is True
+                             else FALSE_CODE if x is False else colour[x] for v in ov])
+            io = inc.get(o)
+            if io:
+                io = (pair1[io[0]],) if len(io) == 1 else tuple(sorted([pair1[v] for v in io]))
+            else:
+                io = ()
+            return (own, io) + static1[o]
+
+        general = signature
+        if roles:
+            signature = signature1
         for _ in range(rounds):
             if not work:
                 return True
@@ -303,14 +330,13 @@ class Canonicalizer:
                 label = colour[o]
                 t = touched.get(label)
                 if t is None:
-                    touched[label] = [o]
+                    if len(members[label]) > 1:
+                        touched[label] = [o]
                 else:
                     t.append(o)
             splits = []
             for label, objs in touched.items():
                 cell = members[label]
-                if len(cell) == 1:
-                    continue
                 if len(objs) == 1 and len(cell) == 2:  # a pair: same signature or apart
                     o = objs[0]
                     r = cell[1] if cell[0] == o else cell[0]
@@ -345,6 +371,7 @@ class Canonicalizer:
                 return True
             changed = cells.split(splits)
             work = self._neighbours(state, inc, changed)
+            signature = general
         return False
 
     def _neighbours(self, state: tuple, inc: dict, changed) -> set:
