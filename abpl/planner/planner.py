@@ -1,4 +1,4 @@
-"""The native planner's entry point: ground if the task is small enough, else search lazily."""
+"""The native planner's entry point: the quotient search, then the complete search (ground or lazy)."""
 
 from __future__ import annotations
 
@@ -17,8 +17,23 @@ from .unreachable import unreachable_goal_conditions
 
 def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators: int = 2_000,
          mode: str = "auto") -> SearchResult:
-    """Plan for every goal of the program. mode: "auto", "ground" or "lazy"."""
+    """Plan for every goal of the program. mode: "auto", "quotient", "ground" or "lazy".
+
+    auto: a satisficing search runs on the symmetry quotient first (quotient.py),
+    where the goals allow it; it is fast but not complete, so if its open list
+    runs empty the complete search decides: over the grounded task when that has
+    at most `max_operators` operators, else lazily from the lifted actions, both
+    on canonical states. --optimal (A*) always runs the complete search."""
     structure = Structure.of(program)
+    canon = Canonicalizer(program, structure) if config.symmetry else None
+    if canon is not None and not config.optimal and mode in ("auto", "quotient"):
+        quotient = QuotientSpace.build(program, structure, canon)
+        if quotient is not None:
+            result = search(quotient, None, config)
+            if result.status != "unsolvable":
+                return result
+            if config.time_limit is not None:
+                config = replace(config, time_limit=max(0.0, config.time_limit - result.time_s))
     space = None
     if mode in ("auto", "ground"):
         try:
@@ -26,21 +41,9 @@ def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators:
             space = GroundSpace(task, optimal=config.optimal)
         except GroundingTooLarge:
             space = None
-    canon = Canonicalizer(program, structure) if config.symmetry else None
-    result = None
-    if space is None and canon is not None and not config.optimal and mode in ("auto", "quotient"):
-        quotient = QuotientSpace.build(program, structure, canon)
-        if quotient is not None:  # fast, not complete: an exhausted open list falls back to the full search
-            result = search(quotient, None, config)
-            if result.status == "unsolvable":
-                spent = result.time_s
-                config = replace(config, time_limit=None if config.time_limit is None
-                                 else max(0.0, config.time_limit - spent))
-                result = None
-    if result is None:
-        if space is None:
-            space = LazySpace(program, structure, optimal=config.optimal, canonicalizer=canon)
-        result = search(space, canon, config)
+    if space is None:
+        space = LazySpace(program, structure, optimal=config.optimal, canonicalizer=canon)
+    result = search(space, canon, config)
     if result.status == "unsolvable":
         missing = unreachable_goal_conditions(program, structure)
         if missing:
