@@ -25,7 +25,7 @@ def lalr_parser() -> lark.Lark:
         lexer="basic",
         propagate_positions=True,
         maybe_placeholders=True,
-        cache=False,
+        cache=True,  # lark pickles the built tables in the temp dir (keyed by grammar hash); a failure just rebuilds
     )
     install_fast_callbacks(parser)
     return parser
