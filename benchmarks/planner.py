@@ -219,6 +219,35 @@ def native_process(path: str, timeout: float) -> dict:
     return out
 
 
+ONE_TABLE = r"""
+import json, statistics, sys, time
+sys.path.insert(0, sys.argv[1]); sys.path.insert(0, sys.argv[1] + "/benchmarks")
+from planner import lack_text
+from abpl.driver import compile_text
+from abpl.planner.planner import plan
+t = time.perf_counter()
+res = plan(compile_text(lack_text(1), "lack1.abpl").program)
+cold = time.perf_counter() - t
+assert res.solved
+warm = []
+for i in range(20):
+    text = lack_text(1) + f"// run {i}\n"  # a new text each time: no parse cache
+    t = time.perf_counter()
+    res = plan(compile_text(text, f"lack1_{i}.abpl").program)
+    warm.append(time.perf_counter() - t)
+    assert res.solved
+print(json.dumps({"cold": cold, "median": statistics.median(warm), "max": max(warm)}))
+"""
+
+
+def one_table() -> dict:
+    """Lack with one table, compiled and planned inside a fresh process after its imports:
+    the first run (cold caches) and the median of 20 more, each on a new text."""
+    proc = subprocess.run([sys.executable, "-c", ONE_TABLE, str(ROOT)], capture_output=True, text=True,
+                          timeout=120, check=True)
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
 def fmt_time(res) -> str:
     if res is None:
         return "–"
@@ -244,6 +273,10 @@ def main() -> int:
     from abpl.planner.external import run_fast_downward, run_pyperplan
     from abpl.planner.validate import execute_plan
 
+    one = one_table()
+    print(f"One table in process (compile + plan, interpreter start-up and imports excluded): first run "
+          f"{one['cold'] * 1000:.1f} ms, then median {one['median'] * 1000:.1f} ms, max {one['max'] * 1000:.1f} ms "
+          f"over 20 runs\n")
     fd_timeout = args.fd_timeout or args.timeout
     fd_always = {int(x) for x in args.fd_always.split(",") if x}
     print("| domain | k | native in-process s | length | expanded | mode | native process s | peak MB "
