@@ -28,6 +28,9 @@ def register(subparsers) -> None:
     p.add_argument("--memory-limit", type=float, default=None, metavar="MB", help="memory limit in MB")
     p.add_argument("--planner", choices=PLANNERS, default="native", help="which planner (default: native)")
     p.add_argument("--no-symmetry", action="store_true", help="native: search without group-symmetry reduction")
+    p.add_argument("--search", choices=("auto", "quotient", "ground", "lazy"), default="auto",
+                   help="native: auto (the symmetry quotient first, then the complete search), or one search "
+                        "space (quotient still falls back to the complete lazy search when it fails)")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of the plan")
     p.add_argument("--emit", choices=("recipe", "pddl-plan"), default="recipe", help="how the plan is printed")
     p.add_argument("-o", "--output", help="write the plan here (default: stdout)")
@@ -80,7 +83,7 @@ def plan_with(program, args):
 
         cfg = SearchConfig(optimal=args.optimal, time_limit=args.time_limit, memory_limit_mb=args.memory_limit,
                            symmetry=not getattr(args, "no_symmetry", False))
-        res = plan(program, cfg)
+        res = plan(program, cfg, mode=getattr(args, "search", "auto"))
         steps = res.plan
         summary = {"planner": "native", "status": res.status, "solved": res.solved, "mode": res.mode,
                    "expanded": res.expanded, "generated": res.generated, "evaluated": res.evaluated,

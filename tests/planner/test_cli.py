@@ -21,6 +21,14 @@ def test_plan_json(capsys):
     assert {"expanded", "time_s", "generated", "status"} <= set(out)
 
 
+@pytest.mark.parametrize("search", ["auto", "quotient", "ground", "lazy"])
+def test_plan_search_space(capsys, search):
+    assert main(["plan", LACK, "--json", "--search", search]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["solved"] and out["length"] == 9
+    assert out["mode"] == ("quotient" if search == "auto" else search)
+
+
 def test_plan_optimal_prints_a_recipe(capsys):
     assert main(["plan", LACK, "--optimal"]) == 0
     out = capsys.readouterr().out
