@@ -149,7 +149,7 @@ class _Context:
 class QuotientSpace(LazySpace):
     mode = "quotient"
     defer_free = True
-    goal_on_expand = True  # the real goal test binds a goal schema: once per expansion, not per child
+    memo_size = 200_000  # quotient keys kept (each a few hundred bytes)
 
     def __init__(self, program: Program, structure: Structure, colourer: Canonicalizer,
                  parts: tuple[GoalPart, ...], exact_goal: bool = False):
@@ -157,6 +157,8 @@ class QuotientSpace(LazySpace):
         self.colourer = colourer
         self.parts = parts
         self.exact_goal = exact_goal  # the goal test is "every part holds"
+        # otherwise the goal test binds a goal schema: once per expansion, not per child
+        self.goal_on_expand = not exact_goal
         self.families = tuple(tuple(tuple(sorted(f)) for f in ca.cs.families) for ca in self.actions)
         self.memo: dict = {}  # quotient key -> relaxed plan in key positions (or None: unreachable)
         self.memo_hits = 0
@@ -328,10 +330,10 @@ class QuotientSpace(LazySpace):
             plan = [self._unmap(lab, pre, order) for lab, pre in stored]
         else:
             plan = self._relaxed_plan(ctx)
+            if len(self.memo) < self.memo_size:
+                self.memo[key] = None if plan is None else tuple(self._map(lab, pre, pos) for lab, pre in plan)
             if plan is None:
-                self.memo[key] = None
                 return math.inf, frozenset()
-            self.memo[key] = tuple(self._map(lab, pre, pos) for lab, pre in plan)
         mult = ctx.mult
         h = 0.0
         helpful = set()
