@@ -50,6 +50,10 @@ class LazySpace:
         keys = [(ai, b) for ai, ca in enumerate(self.actions) for b in self.binder.bindings(ca.cs, view)]
         if self.canon is not None and symmetry and len(keys) > 1:
             keys = self._orbit_representatives(state, keys)
+        return self.apply(state, view, keys)
+
+    def apply(self, state: tuple, view, keys) -> list[tuple[tuple, tuple]]:
+        """(label, next state) for each binding's ground forms: new states only, in order."""
         out = []
         seen = set()
         for ai, b in keys:

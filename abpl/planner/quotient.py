@@ -43,7 +43,7 @@ from ..analysis.structure import Structure
 from ..analysis.symmetry import Canonicalizer
 from ..ir.model import Program
 from .bind import Binder, RelaxedView, StateView
-from .ground import CompiledAction, first_instance, instantiate
+from .ground import CompiledAction, first_instance
 from .lazy import LazySpace, relaxed_plan
 
 
@@ -297,24 +297,15 @@ class QuotientSpace(LazySpace):
     def successors(self, state: tuple, symmetry: bool = True) -> list[tuple[tuple, tuple]]:
         ctx = self.context(state)
         view, colour = ctx.view, ctx.colour
-        out = []
+        keys = []
         seen_sig = set()
-        seen = set()
         for ai, ca in enumerate(self.actions):
             for b in self.binder.bindings(ca.cs, view, defer_free=True):
                 sig = self.signature((ai, b), colour)
-                if sig in seen_sig:
-                    continue
-                seen_sig.add(sig)
-                for _, eff in instantiate(self.binder, ca, b, view):
-                    new = list(state)
-                    for var, val in eff:
-                        new[var] = val
-                    new = tuple(new)
-                    if new != state and new not in seen:
-                        seen.add(new)
-                        out.append(((ai, b), new))
-        return out
+                if sig not in seen_sig:
+                    seen_sig.add(sig)
+                    keys.append((ai, b))
+        return self.apply(state, view, keys)
 
     def heuristic(self, state: tuple) -> tuple[float, frozenset]:
         ctx = self.context(state)
