@@ -6,6 +6,7 @@
 - heuristics: the integer-keyed exploration against the (cost, fact) Dijkstra (same
   costs and supporters), h_FF / helpful actions against the reference relaxed plan,
   h_max / h_add against the naive fixpoints;
+- successors: the index on each operator's rarest precondition against testing every operator;
 - the increasing-sequence enumeration against the brute-force cross product.
 
 Programs: the planner's example programs and the benchmark generators at several k.
@@ -159,6 +160,7 @@ def test_exploration_and_hff_match_the_reference(name):
     task = ground(program, None)
     rt = RelaxedTask(task)
     hff, hmax, hadd = HFF(task, rt), HMax(task, rt), HAdd(task, rt)
+    gen = SuccessorGenerator(task)
     for state in walk(program, task, n=25, seed=len(name)):
         assert rt.state_facts(state) == [rt.fid[(v, x)] for v, x in enumerate(state) if (v, x) in rt.fid]
         for use_max in (False, True):
@@ -167,7 +169,7 @@ def test_exploration_and_hff_match_the_reference(name):
         assert hff.evaluate(state) == reference_hff(task, state, rt)
         assert hmax(state) == naive_hmax(task, state)
         assert hadd(state) == naive_hadd(task, state)
-        assert {i for i, _ in SuccessorGenerator(task)(state)} == {i for i, _ in naive_successors(task, state)}
+        assert gen(state) == naive_successors(task, state)
 
 
 @pytest.mark.parametrize("name", ["lack1", "gripper4", "shelf2", "lack_example", "gripper_example"])

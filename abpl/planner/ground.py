@@ -205,11 +205,13 @@ def relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAc
     if _instances is not None:
         _instances.append(inst)
     add = view.add
-    # An action's bindings and ground forms read only the properties its conditions and copied
-    # values name; it is bound again only when a fact of one of them was added since it was
-    # last bound (`stamp`: a counter of additions, `touched[prop]`: the last addition to prop).
-    reads = [_read_props(ca) for ca in actions]
+    # An action's bindings and ground forms read only the facts its conditions and copied values
+    # name (_read_keys); it is bound again only when one of them was added since it was last
+    # bound (`stamp`: a counter of additions; `touched[prop]`, `touched_fact[(prop, value)]`:
+    # the last addition to prop, of that fact).
+    reads = [_read_keys(ca) for ca in actions]
     touched: dict = {}
+    touched_fact: dict = {}
     stamp = 0
     last_bound = [-1] * len(actions)
     pending = [(var, val) for var, s in enumerate(view.sets) for val in s] if var_maps else []
@@ -225,11 +227,11 @@ def relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAc
                 if add(t, img):
                     pending.append((t, img))
                     stamp += 1
-                    touched[prop_of[t]] = stamp
+                    touched[prop_of[t]] = touched_fact[(prop_of[t], img)] = stamp
         for ai, ca in enumerate(actions):
-            since = last_bound[ai]
-            if since >= 0 and (reads[ai] is not None
-                               and all(touched.get(p, -1) < since for p in reads[ai])):
+            since, keys = last_bound[ai], reads[ai]
+            if (since >= 0 and keys is not None and all(touched.get(p, -1) < since for p in keys[0])
+                    and all(touched_fact.get(f, -1) < since for f in keys[1])):
                 continue  # nothing it reads changed: the same bindings, the same effects
             stamp += 1
             last_bound[ai] = stamp
@@ -246,28 +248,35 @@ def relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAc
                         if add(var, val):
                             changed = True
                             stamp += 1
-                            touched[prop_of[var]] = stamp
+                            touched[prop_of[var]] = touched_fact[(prop_of[var], val)] = stamp
                             if var_maps:
                                 pending.append((var, val))
     return view, found
 
 
-def _read_props(ca: CompiledAction) -> frozenset | None:
-    """The properties whose relaxed values a schema's bindings and ground forms depend on
-    (None: unknown, always bind again)."""
-    out = set()
-    for _, left, right, _ in ca.cs.conds:
-        for t in (left, right):
+def _read_keys(ca: CompiledAction) -> tuple[frozenset, frozenset] | None:
+    """What a schema's bindings and ground forms read of the relaxed values: the properties
+    any new value of which can change them, and the (property, value) facts that can (a
+    `p == constant` condition sees only that value). None: unknown, always bind again."""
+    any_value, one_value = set(), set()
+    for op, left, right, _ in ca.cs.conds:
+        for t, other in ((left, right), (right, left)):
             if t[0] == "p":
-                out.add(t[3])
+                if op == "==" and other[0] == "c":
+                    one_value.add((t[3], other[1]))
+                else:
+                    any_value.add(t[3])
             elif t[0] not in ("c", "o"):
                 return None
     for _, value in ca.effects:
         if value[0] == "p":
-            out.add(value[3])
+            any_value.add(value[3])
         elif value[0] not in ("c", "o"):
             return None
-    return frozenset(out)
+    try:
+        return frozenset(any_value), frozenset(one_value)
+    except TypeError:  # an unhashable constant
+        return None
 
 
 def reference_relaxed_reachable(program: Program, binder: Binder, actions: list[CompiledAction], state: tuple,

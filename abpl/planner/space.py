@@ -18,17 +18,31 @@ def naive_successors(task: Task, state: tuple) -> list[tuple[int, tuple]]:
 
 
 class SuccessorGenerator:
-    """Operators indexed by one precondition fact, so a state only tests operators that can apply."""
+    """Operators indexed by one precondition fact, so a state only tests operators that can apply.
+
+    Each operator is filed under its precondition fact shared by the fewest operators (the
+    first such in its precondition order), so that a state fact true in most states (a
+    table still upside down) does not make every operator needing it a candidate; the other
+    preconditions are tested. Successors come in operator order, as in `naive_successors`."""
 
     def __init__(self, task: Task):
         self.by_fact: dict = {}
         self.free: list[int] = []
+        uses: dict = {}
+        for op in task.operators:
+            for fact in op.pre:
+                uses[fact] = uses.get(fact, 0) + 1
+        self.rest: list[tuple] = []  # per operator: the preconditions tested after the lookup
         for i, op in enumerate(task.operators):
             if op.pre:
-                self.by_fact.setdefault(op.pre[0], []).append(i)
+                k = min(range(len(op.pre)), key=lambda j: uses[op.pre[j]])
+                self.by_fact.setdefault(op.pre[k], []).append(i)
+                self.rest.append(op.pre[:k] + op.pre[k + 1:])
             else:
                 self.free.append(i)
+                self.rest.append(())
         self.ops = task.operators
+        self._effs = [op.eff for op in task.operators]
 
     def __call__(self, state: tuple) -> list[tuple[int, tuple]]:
         found = list(self.free)
@@ -39,10 +53,16 @@ class SuccessorGenerator:
                 found.extend(lst)
         found.sort()
         out = []
+        rest, effs = self.rest, self._effs
         for i in found:
-            op = self.ops[i]
-            if all(state[v] == x for v, x in op.pre[1:]):
-                out.append((i, op.apply(state)))
+            for v, x in rest[i]:
+                if state[v] != x:
+                    break
+            else:
+                new = list(state)
+                for var, val in effs[i]:
+                    new[var] = val
+                out.append((i, tuple(new)))
         return out
 
 
