@@ -146,3 +146,22 @@ def test_a_goal_with_a_real_choice_has_no_quotient():
     assert q is None
     res = plan(result.program, mode="quotient")
     assert res.solved and res.mode == "lazy" and execute_plan(result.program, res.plan).ok
+
+
+def test_plans_do_not_depend_on_the_hash_seed():
+    import os
+    import subprocess
+    import sys
+    code = ("import sys; sys.path.insert(0, sys.argv[1]); import importlib.util as u; "
+            "s = u.spec_from_file_location('b', sys.argv[1] + '/benchmarks/planner.py'); b = u.module_from_spec(s); "
+            "s.loader.exec_module(b); from abpl.driver import compile_text; from abpl.planner.planner import plan; "
+            "from abpl.planner.task import step_text; "
+            "[print([step_text(p, x) for x in plan(p).plan]) for p in "
+            "(compile_text(b.DOMAINS[d](3), d).program for d in ('lack', 'gripper', 'shelf'))]")
+    outs = set()
+    for seed in ("1", "2"):
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        proc = subprocess.run([sys.executable, "-c", code, str(ROOT)], capture_output=True, text=True, env=env,
+                              check=True)
+        outs.add(proc.stdout)
+    assert len(outs) == 1 and outs.pop().count("pick") > 0
