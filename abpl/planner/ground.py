@@ -140,16 +140,21 @@ def first_instance(binder: Binder, ca: CompiledAction, bound: tuple, view) -> tu
 
 
 def _instance_reads(binder: Binder, ca: CompiledAction, bound: tuple) -> tuple[int, ...]:
-    """The variables whose relaxed value sets `instantiate` reads for a binding (value sets
-    only grow, so the same sizes mean the same sets and the same ground forms)."""
+    """The variables whose relaxed value sets `instantiate` reads for a binding: both sides of
+    a property-to-property comparison, the property of a `!=`, the source of a copied value
+    (a `p == constant` condition gives one fact whatever the view). Value sets only grow, so
+    the same sizes mean the same sets and the same ground forms."""
     out = []
-    for _, left, right, _ in ca.cs.conds:
-        if left[0] == "p":
-            v = binder.var_of(left, bound)
-            if v is not None:
-                out.append(v)
-        if right[0] == "p":
-            v = binder.var_of(right, bound)
+    for op, left, right, _ in ca.cs.conds:
+        lp, rp = left[0] == "p", right[0] == "p"
+        if lp and rp:
+            terms = (left, right)
+        elif (lp or rp) and op != "==":
+            terms = (left if lp else right,)
+        else:
+            continue
+        for t in terms:
+            v = binder.var_of(t, bound)
             if v is not None:
                 out.append(v)
     for _, value in ca.effects:
