@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import re
 
+from ..analysis.goal_binding import ground_binding
 from ..analysis.structure import Structure
 from ..ir.evaluate import apply_effects, eval_obj
 from ..ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
@@ -29,8 +30,10 @@ PROFILES = ("adl", "strips")
 class _Builder:
     """Builds the variables, preconditions and effects of one schema."""
 
-    def __init__(self, program: Program, names: Names, schema: Schema, profile: str, ne_types: set):
+    def __init__(self, program: Program, names: Names, schema: Schema, profile: str, ne_types: set,
+                 binding: dict | None = None):
         self.p, self.n, self.schema, self.profile = program, names, schema, profile
+        self.ground = binding is not None  # roots fixed to objects: every object term is a constant
         self.strips = profile == "strips"
         self.ne_types = ne_types
         self.vars: list[AuxVar] = []
@@ -40,6 +43,11 @@ class _Builder:
         self.eff_vars: set[int] = set()
         self.constants: set[int] = set()
         self.abpl_type: dict[int, str] = {}
+        if binding is not None:
+            for r in schema.roots():
+                self.memo[(r, ())] = self._const(binding[r])
+            self.n_roots = 0
+            return  # symbol membership and distinctness hold by construction
         for r in schema.roots():
             if r.kind == "symbol":
                 s = schema.symbols[r.index]
@@ -62,6 +70,15 @@ class _Builder:
             self.pre.append(self.neq(self.vars[self.memo[(a, ())]].name, self.vars[self.memo[(b, ())]].name,
                                      self._root_type(a), self._root_type(b)))
 
+    def _const(self, oid: int) -> int:
+        key = ("const", oid)
+        if key not in self.memo:
+            self.memo[key] = len(self.vars)
+            self.abpl_type[len(self.vars)] = self.p.objects[oid].type
+            self.vars.append(AuxVar(self.n.obj(oid), "const", parent=oid))
+            self.constants.add(oid)
+        return self.memo[key]
+
     def _root_type(self, r: Root) -> str:
         return self.vars[self.memo[(r, ())]].type
 
@@ -74,18 +91,15 @@ class _Builder:
     # -- object terms
     def obj_index(self, term: ObjTerm) -> int:
         if term.root.kind == "world":
-            oid = eval_obj(self.p, term, {})
-            key = ("const", oid)
-            if key not in self.memo:
-                self.memo[key] = len(self.vars)
-                self.abpl_type[len(self.vars)] = self.p.objects[oid].type
-                self.vars.append(AuxVar(self.n.obj(oid), "const", parent=oid))
-                self.constants.add(oid)
-            return self.memo[key]
+            return self._const(eval_obj(self.p, term, {}))
         key = (term.root, term.path)
         if key in self.memo:
             return self.memo[key]
         parent = self.obj_index(ObjTerm(term.root, term.path[:-1], "", ""))
+        if self.vars[parent].kind == "const":  # a fixed sub-object of a known object
+            idx = self._const(self.p.objects[self.vars[parent].parent].member(term.path[-1]).objects[0])
+            self.memo[key] = idx
+            return idx
         name = f"{self.vars[parent].name}_{sanitize(term.path[-1])}"
         ptype = self.abpl_type.get(parent)
         sub = self.p.type(ptype).subobject(term.path[-1]) if ptype and self.p.has_type(ptype) else None
@@ -106,7 +120,7 @@ class _Builder:
         key = ("val", prop.obj.root, prop.obj.path, prop.prop)
         if key not in self.memo:
             parent = self.obj_index(prop.obj)
-            name = f"{self.vars[parent].name}_{sanitize(prop.prop)}"
+            name = f"?{self.vars[parent].name.lstrip('?')}_{sanitize(prop.prop)}"  # a constant's name has no `?`
             self.vars.append(AuxVar(name, "val", parent=parent, prop=prop.prop))
             self.memo[key] = len(self.vars) - 1
             self.pre.append(f"({self.n.pred(prop.prop, False)} {self.vars[parent].name} {name})")
@@ -167,7 +181,12 @@ class _Builder:
             if (lv == rv) != eq:
                 self.pre.append("(and (abpl_false))" if not self.strips else "(abpl_false)")
             return
-        a, b = self.obj(left), self.obj(right)
+        ia, ib = self.obj_index(left), self.obj_index(right)
+        if self.vars[ia].kind == "const" and self.vars[ib].kind == "const":  # static: decided here
+            if (ia == ib) != eq:
+                self.pre.append("(abpl_false)")
+            return
+        a, b = self.vars[ia].name, self.vars[ib].name
         if eq:
             if self.strips:
                 raise PddlUnsupported("object identity `==` between parameters needs the adl profile")
@@ -258,6 +277,50 @@ def build_action(program: Program, names: Names, action, profile: str, ne_types:
     return b, _layout(b, profile == "adl")
 
 
+def ground_goal(program: Program, names: Names, goal, profile: str, ne_types: set,
+                structure: Structure | None = None):
+    """A goal whose binding is forced and exact (analysis/goal_binding.py), stated ground:
+    (literals for the problem's goal, auxiliary actions), or None when it keeps `reach_GOAL`.
+
+    The literals are the goal's preconditions with every root a constant. A condition
+    that still needs a variable (the value read by `!=` in strips or by a comparison of
+    two properties) or that is not a literal (`or`) goes to a small action
+    `reach_GOAL_i`, one per group of conditions sharing such variables, whose
+    parameters are only those values: (name, builder, parameter indices, preconditions)."""
+    binding = ground_binding(program, goal, structure)
+    if binding is None:
+        return None
+    b = _Builder(program, names, goal, profile, ne_types, binding)
+    for c in goal.pre:
+        b.condition(c)
+    literals, rest = [], []
+    for text in dict.fromkeys(b.pre):
+        if "?" in text or text.startswith("(or ") or text.startswith("(and "):
+            rest.append(text)
+        else:
+            literals.append(text)
+    var_names = {v.name: i for i, v in enumerate(b.vars) if v.kind == "val"}
+    parent: dict = {}
+
+    def find(x):
+        while parent.setdefault(x, x) != x:
+            x = parent[x]
+        return x
+    groups: dict = {}
+    for k, text in enumerate(rest):
+        vs = [t for t in re.findall(r"\?[^\s()]+", text)]
+        for v in vs:
+            parent[find(v)] = find(("pre", k))
+        find(("pre", k))
+    for k, text in enumerate(rest):
+        groups.setdefault(find(("pre", k)), []).append(text)
+    aux = []
+    for i, pre in enumerate(groups.values()):
+        idx = sorted({var_names[t] for text in pre for t in re.findall(r"\?[^\s()]+", text)})
+        aux.append((f"reach_{sanitize(goal.name)}_{i}", b, idx, pre))
+    return literals, aux
+
+
 def layouts(program: Program, profile: str) -> dict[str, Layout]:
     names = Names(program)
     return {a.name: build_action(program, names, a, profile, set())[1] for a in program.actions}
@@ -297,7 +360,24 @@ def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -
             f"    :precondition {pre}\n"
             f"    :effect {_conj(b.eff)})")
     goal_parts, goal_preds = [], []
+    structure = Structure.of(program)
     for g in program.goals:
+        ground = ground_goal(program, names, g, profile, ne_types, structure)
+        if ground is not None:
+            literals, aux = ground
+            goal_parts.extend(literals)
+            for aname, b, idx, pre in aux:
+                pred = f"goal_{aname[len('reach_'):]}"
+                goal_preds.append(f"({pred})")
+                used = {t for text in pre for t in re.findall(r"[^\s()]+", text)}
+                constants |= {o for o in b.constants if names.obj(o) in used}
+                action_texts.append(
+                    f"  (:action {aname}\n"
+                    f"    :parameters ({_typed(b.vars, idx)})\n"
+                    f"    :precondition {_conj(pre)}\n"
+                    f"    :effect (and ({pred})))")
+                goal_parts.append(f"({pred})")
+            continue
         b = _Builder(program, names, g, profile, ne_types)
         for c in g.pre:
             b.condition(c)
@@ -334,7 +414,7 @@ def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -
     if ne_types:
         preds.add("(ne ?a - object ?b - object)")
     preds |= {p[:-1].strip() + ")" for p in goal_preds}
-    if any("abpl_false" in t for t in action_texts):
+    if any("abpl_false" in t for t in action_texts + goal_parts):
         preds.add("(abpl_false)")
     # types
     type_lines = []
@@ -425,10 +505,17 @@ def _goal_steps(program: Program, names: Names, state: tuple, profile: str) -> l
     from ..planner.bind import Binder, StateView
     from ..planner.ground import compile_action
 
-    binder = Binder(program, Structure.of(program))
+    structure = Structure.of(program)
+    binder = Binder(program, structure)
     out = []
     for g in program.goals:
         if not g.roots():
+            continue
+        ground = ground_goal(program, names, g, profile, set(), structure)
+        if ground is not None:
+            for aname, bb, idx, _ in ground[1]:
+                args = Layout(bb.vars, idx).values(program, structure, {}, state, names)
+                out.append(f"({aname}{''.join(' ' + a for a in args)})")
             continue
         ca = compile_action(program, g)
         b = next(binder.bindings(ca.cs, StateView(program, state)), None)

@@ -7,11 +7,9 @@
     gripper - object
     room - object)
   (:constants
-    abpl_none - abpl_none_t
-    room_b - room)
+    abpl_none - abpl_none_t)
   (:predicates
     (at ?o - object ?v - object)
-    (goal_delivered)
     (grp_gripper ?p - object ?m - object)
     (holding ?o - object ?v - object)
     (ne ?a - object ?b - object)
@@ -28,8 +26,4 @@
     :parameters (?r - carrier ?b - ball ?room - room ?r_gripper_0 - gripper)
     :precondition (and (grp_gripper ?r ?r_gripper_0) (at ?r ?room) (at ?b ?room) (holding ?r_gripper_0 abpl_none))
     :effect (and (not (at ?b ?room)) (at ?b abpl_none) (not (holding ?r_gripper_0 abpl_none)) (holding ?r_gripper_0 ?b)))
-  (:action reach_delivered
-    :parameters (?b0 - ball ?b1 - ball ?b2 - ball ?b3 - ball)
-    :precondition (and (ne ?b0 ?b1) (ne ?b0 ?b2) (ne ?b0 ?b3) (ne ?b1 ?b2) (ne ?b1 ?b3) (ne ?b2 ?b3) (at ?b0 room_b) (at ?b1 room_b) (at ?b2 room_b) (at ?b3 room_b))
-    :effect (and (goal_delivered)))
 )

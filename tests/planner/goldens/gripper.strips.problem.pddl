@@ -2,6 +2,7 @@
   (:domain gripper)
   (:objects
     room_a - room
+    room_b - room
     robby - carrier
     robby_gripper_0 - gripper
     robby_gripper_1 - gripper
@@ -113,5 +114,5 @@
     (ne room_b robby_gripper_0)
     (ne room_b robby_gripper_1)
     (ne room_b room_a))
-  (:goal (and (goal_delivered)))
+  (:goal (and (at ball_0 room_b) (at ball_1 room_b) (at ball_2 room_b) (at ball_3 room_b)))
 )

@@ -46,5 +46,5 @@
     (attached_to leg_3_hole abpl_none)
     (holding robot_0_arm abpl_none)
     (holding robot_1_arm abpl_none))
-  (:goal (and (goal_assembly)))
+  (:goal (and (not (upside_down table_top))))
 )

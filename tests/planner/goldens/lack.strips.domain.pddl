@@ -11,7 +11,6 @@
     abpl_none - abpl_none_t)
   (:predicates
     (attached_to ?o - object ?v - object)
-    (goal_assembly)
     (grp_hole ?p - object ?m - object)
     (holding ?o - object ?v - object)
     (ne ?a - object ?b - object)
@@ -33,8 +32,4 @@
     :parameters (?robot - robot ?leg - leg ?robot_arm - robot_arm ?leg_hole - attachmentspot)
     :precondition (and (sub_arm ?robot ?robot_arm) (holding ?robot_arm abpl_none) (sub_hole ?leg ?leg_hole) (attached_to ?leg_hole abpl_none))
     :effect (and (not (holding ?robot_arm abpl_none)) (holding ?robot_arm ?leg)))
-  (:action reach_assembly
-    :parameters (?table_top - tabletop)
-    :precondition (and (not_upside_down ?table_top))
-    :effect (and (goal_assembly)))
 )

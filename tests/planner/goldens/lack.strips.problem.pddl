@@ -116,5 +116,5 @@
     (ne table_top_hole_3 table_top_hole_0)
     (ne table_top_hole_3 table_top_hole_1)
     (ne table_top_hole_3 table_top_hole_2))
-  (:goal (and (goal_assembly)))
+  (:goal (and (not_upside_down table_top)))
 )
