@@ -27,7 +27,7 @@ from abpl.analysis.structure import Structure
 from abpl.analysis.symmetry import generators
 from abpl.driver import compile_paths, compile_text
 from abpl.planner.bind import Binder
-from abpl.planner.ground import (_increasing, _simple_goal_alternatives, compile_action, ground, ground_goals,
+from abpl.planner.ground import (_combine, _disjoint_product, _increasing, _simple_goal_alternatives, compile_action, ground, ground_goals,
                                  instantiate, reference_ground_goals, reference_relaxed_reachable,
                                  relaxed_reachable)
 from abpl.planner.heuristics import HAdd, HFF, HMax, RelaxedTask, naive_hadd, naive_hmax, reference_hff
@@ -161,14 +161,16 @@ def test_exploration_and_hff_match_the_reference(name):
     rt = RelaxedTask(task)
     hff, hmax, hadd = HFF(task, rt), HMax(task, rt), HAdd(task, rt)
     gen = SuccessorGenerator(task)
-    for state in walk(program, task, n=25, seed=len(name)):
+    size = len(task.operators) + sum(len(g) for g in task.goals)
+    for state in walk(program, task, n=25 if size < 2000 else 6, seed=len(name)):
         assert rt.state_facts(state) == [rt.fid[(v, x)] for v, x in enumerate(state) if (v, x) in rt.fid]
         for use_max in (False, True):
             for stop in (False, True):
                 assert rt.explore(state, use_max, stop) == rt.reference_explore(state, use_max, stop)
         assert hff.evaluate(state) == reference_hff(task, state, rt)
-        assert hmax(state) == naive_hmax(task, state)
-        assert hadd(state) == naive_hadd(task, state)
+        if size < 2000:  # the naive fixpoints are quadratic
+            assert hmax(state) == naive_hmax(task, state)
+            assert hadd(state) == naive_hadd(task, state)
         assert gen(state) == naive_successors(task, state)
 
 
@@ -264,3 +266,51 @@ def test_goal_fast_path_matches_the_binder_on_generated_goals(data):
                 assert got == want
     task = ground(program, None)
     assert task.goals == reference_ground(program).goals and task.operators == reference_ground(program).operators
+
+
+_values = st.sampled_from([None, True, False, 0, 1, 2, 3])
+
+
+@st.composite
+def _choices(draw):
+    """Choices of ground forms as instantiate builds them: per choice, alternatives naming the
+    same variables (sometimes different ones, sometimes shared between choices)."""
+    out = []
+    for _ in range(draw(st.integers(0, 4))):
+        pv = draw(st.lists(st.integers(0, 7), max_size=2, unique=True))
+        ev = draw(st.lists(st.integers(0, 7), max_size=2, unique=True))
+        alts = []
+        for _ in range(draw(st.integers(0, 4))):
+            if draw(st.integers(0, 9)) == 0:  # now and then an alternative on other variables
+                pv2 = draw(st.lists(st.integers(0, 7), max_size=2, unique=True))
+            else:
+                pv2 = pv
+            alts.append((tuple((v, draw(_values)) for v in pv2), tuple((v, draw(_values)) for v in ev)))
+        out.append(alts)
+    return out
+
+
+@settings(max_examples=400, deadline=None)
+@given(_choices())
+def test_disjoint_product_matches_the_general_combination(choices):
+    fast = _disjoint_product(choices)
+    assert fast is None or fast == _combine(choices)
+
+
+def test_disjoint_product_is_taken_for_a_disjunctive_goal(monkeypatch):
+    import abpl.planner.ground as ground_module
+
+    program = program_of("shelf2")
+    binder = Binder(program, Structure.of(program))
+    actions = [compile_action(program, a) for a in program.actions]
+    view, _ = relaxed_reachable(program, binder, actions, program.initial_state())
+    goal = compile_action(program, program.goals[0])
+    (b,) = list(binder.bindings(goal.cs, view))
+
+    def general(choices):
+        raise AssertionError("the general combination ran")
+
+    monkeypatch.setattr(ground_module, "_combine", general)
+    forms = instantiate(binder, goal, b, view)
+    assert len(forms) > 1 and all(not eff for _, eff in forms)
+    assert len(set(forms)) == len(forms)

@@ -13,6 +13,7 @@ search lazily (lazy.py) instead.
 from __future__ import annotations
 
 import itertools
+import operator
 from dataclasses import dataclass
 
 from ..analysis.structure import Structure
@@ -88,6 +89,16 @@ def instantiate(binder: Binder, ca: CompiledAction, bound: tuple, view,
             total *= len(c)
         if total > limit:
             raise GroundingTooLarge(f"one binding of {ca.cs.schema.name} has {total} ground forms")
+    fast = _disjoint_product(choices)
+    if fast is not None:
+        return fast
+    return _combine(choices)
+
+
+def _combine(choices: list) -> list[tuple[tuple, tuple]]:
+    """The ground forms of a binding from its choices (the reference for _disjoint_product): per
+    combination, the union of the precondition facts (dropped if two disagree on a variable)
+    and of the effect facts (a later one wins), each sorted by variable."""
     out = []
     for combo in itertools.product(*choices):
         pre: dict = {}
@@ -102,6 +113,51 @@ def instantiate(binder: Binder, ca: CompiledAction, bound: tuple, view,
         if ok:
             out.append((tuple(sorted(pre.items())), tuple(sorted(eff.items()))))
     return out
+
+
+def _disjoint_product(choices: list) -> list[tuple[tuple, tuple]] | None:
+    """_combine when every alternative of a choice names the same variables in the same places and
+    no variable is named by two choices (a goal of six `!= None` conditions): no combination
+    conflicts or overwrites, so each form is its facts in one fixed order. None: otherwise."""
+    if len(choices) < 2:
+        return None
+    pre_vars: list = []
+    eff_vars: list = []
+    pre_parts, eff_parts = [], []
+    for alts in choices:
+        if not alts:
+            return []
+        p0, e0 = alts[0]
+        pv, ev = tuple(v for v, _ in p0), tuple(v for v, _ in e0)
+        for p, e in alts:
+            if len(p) != len(pv) or len(e) != len(ev) or any(f[0] != v for f, v in zip(p, pv)) \
+                    or any(f[0] != v for f, v in zip(e, ev)):
+                return None
+        pre_vars.extend(pv)
+        eff_vars.extend(ev)
+        pre_parts.append([p for p, _ in alts])
+        eff_parts.append([e for _, e in alts])
+    if len(set(pre_vars)) != len(pre_vars) or len(set(eff_vars)) != len(eff_vars):
+        return None
+    if not all(isinstance(v, int) for v in pre_vars + eff_vars):
+        return None
+    pre_order = sorted(range(len(pre_vars)), key=pre_vars.__getitem__)
+    eff_order = sorted(range(len(eff_vars)), key=eff_vars.__getitem__)
+    chain = itertools.chain.from_iterable
+
+    def arrange(order):
+        if order == list(range(len(order))):
+            return lambda parts: tuple(chain(parts))
+        if len(order) == 1:
+            return lambda parts: tuple(chain(parts))
+        get = operator.itemgetter(*order)
+        return lambda parts: get(tuple(chain(parts)))
+
+    pre_of, eff_of = arrange(pre_order), arrange(eff_order)
+    if not eff_vars:
+        return [(pre_of(combo), ()) for combo in itertools.product(*pre_parts)]
+    return [(pre_of(pc), eff_of(ec)) for pc, ec in
+            zip(itertools.product(*pre_parts), itertools.product(*eff_parts))]
 
 
 def first_instance(binder: Binder, ca: CompiledAction, bound: tuple, view) -> tuple | None:
