@@ -1,0 +1,178 @@
+"""PDDL goals: a goal whose binding is forced and exact is stated ground in `(:goal …)`; a goal
+with a real choice keeps its `reach_GOAL` action. Both validate (unified-planning), Fast
+Downward solves the ground encoding, and its plans map back and execute."""
+
+from __future__ import annotations
+
+import importlib.util
+import random
+import re
+
+import pytest
+
+from abpl.analysis.goal_binding import forced_binding, ground_binding, is_exact
+from abpl.backends.pddl import emit_pddl, read_pddl_plan, write_pddl_plan
+from abpl.driver import compile_text
+from abpl.ir.evaluate import holds
+from abpl.planner.external import fast_downward_script, run_fast_downward
+from abpl.planner.planner import plan
+from abpl.planner.search import SearchConfig
+from abpl.planner.validate import execute_plan, goals_unmet
+
+from planner_cases import ROOT
+from test_pddl import up_validate
+
+_spec = importlib.util.spec_from_file_location("abpl_bench_planner", ROOT / "benchmarks" / "planner.py")
+bench = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(bench)
+
+needs_fd = pytest.mark.skipif(fast_downward_script() is None, reason="up-fast-downward is not installed")
+
+
+def compile_(text: str):
+    result = compile_text(text, "x.abpl")
+    assert result.ok, [d.message for d in result.errors]
+    return result.program
+
+
+def with_goal(text: str, goal: str) -> str:
+    """The program text with its (last) goal replaced."""
+    return text[:text.rindex("\ngoal ") + 1] + goal + "\n"
+
+
+TWO_ROOMS = """type Room {}
+type Ball { property(Room) at = None; }
+group room(Room) [2] {}
+group ball(Ball) [2] {}
+action put(b(Ball), r(Room)) { pre { b.at == None; } post { b.at = r; } }
+"""
+
+GROUND = {
+    "lack1": bench.lack_text(1),
+    "lack2": bench.lack_text(2),
+    "gripper2": bench.gripper_text(2),
+    "shelf1": bench.shelf_text(1),
+    "shelf2": bench.shelf_text(2),
+}
+CHOICE = {
+    # a single parameter with two candidates
+    "one_of_two_tables": with_goal(bench.lack_text(2), "goal g(t(TableTop)) { t.upside_down == False; }"),
+    # the elements are told apart by the conditions
+    "asymmetric": with_goal(bench.lack_text(2),
+                            "goal g(t(TableTop) [2]) { t[0].upside_down == False; t[1].upside_down == True; }"),
+    # fewer elements than objects
+    "two_of_four_balls": with_goal(bench.gripper_text(2),
+                                   "goal delivered(b(Ball) [2]) { b[0].at == room_b; b[1].at == room_b; }"),
+    # fewer symbols than members
+    "two_of_four_holes": with_goal(bench.shelf_text(2),
+                                   "goal filled(b(Board)) { b.hole[0].attached_to != None; "
+                                   "b.hole[1].attached_to != None; }"),
+    # forced, but the balls and the rooms are only symmetric together: ball_0 in room_1 and
+    # ball_1 in room_0 also satisfies it
+    "swap_only_together": TWO_ROOMS + "goal g(b(Ball) [2]) { b[0].at == room[0]; b[1].at == room[1]; }\n",
+}
+
+
+def reach_actions(domain: str) -> dict[str, str]:
+    """reach_ action name -> its parameter list."""
+    return dict(re.findall(r"\(:action (reach_\w+)\n\s*:parameters \(([^)]*)\)", domain))
+
+
+@pytest.mark.parametrize("profile", ["adl", "strips"])
+@pytest.mark.parametrize("name", sorted(GROUND))
+def test_forced_exact_goals_are_ground(name, profile):
+    program = compile_(GROUND[name])
+    assert all(ground_binding(program, g) is not None for g in program.goals)
+    domain, problem = emit_pddl(program, profile)
+    goal = problem[problem.index("(:goal"):]
+    reach = reach_actions(domain)
+    if profile == "strips" and name.startswith("shelf"):
+        # `hole.attached_to != None` needs the value as a variable in strips (`ne`): one
+        # one-parameter action per hole, none with a parameter for a goal root
+        n_holes = int(name[-1]) * 2
+        assert len(reach) == n_holes
+        assert all(re.fullmatch(r"\?board_hole_\d+_attached_to - object", p) for p in reach.values())
+        return
+    assert not reach
+    assert "goal_" not in goal and "?" not in goal
+    if name.startswith("gripper"):
+        assert all(f"(at ball_{i} room_b)" in goal for i in range(4))
+    if name.startswith("lack"):
+        neg = "(not (upside_down table_top_{}))" if profile == "adl" else "(not_upside_down table_top_{})"
+        assert all(neg.format(i) in goal for i in range(int(name[-1])))
+    if name.startswith("shelf"):
+        assert "(not (attached_to board_hole_0 abpl_none))" in goal
+
+
+@pytest.mark.parametrize("profile", ["adl", "strips"])
+@pytest.mark.parametrize("name", sorted(CHOICE))
+def test_goals_with_a_choice_keep_the_reach_action(name, profile):
+    program = compile_(CHOICE[name])
+    goal = program.goals[0]
+    assert ground_binding(program, goal) is None
+    assert (forced_binding(program, goal) is not None) == (name in ("asymmetric", "swap_only_together"))
+    assert is_exact(goal) == (name not in ("asymmetric", "swap_only_together"))
+    domain, problem = emit_pddl(program, profile)
+    assert list(reach_actions(domain)) == [f"reach_{goal.name}"]
+    assert f"(:goal (and (goal_{goal.name})))" in problem
+
+
+def _perturbed_states(program, state, n=60, seed=0):
+    """The state and variants of it with a few variables changed at random."""
+    rng = random.Random(seed)
+    out = [state]
+    for _ in range(n):
+        s = list(state)
+        for var in rng.sample(program.variables, min(len(program.variables), rng.randint(1, 3))):
+            s[var.id] = rng.choice(program.domain(var))
+        out.append(tuple(s))
+    return out
+
+
+@pytest.mark.parametrize("name", sorted(GROUND))
+def test_ground_goal_holds_exactly_when_some_binding_does(name):
+    program = compile_(GROUND[name])
+    result = plan(program)
+    assert result.solved
+    state = program.initial_state()
+    from abpl.ir.evaluate import apply_effects
+    for step in result.plan:
+        state = apply_effects(program, program.action(step.action), step.as_dict(), state)
+    seen = set()
+    for s in _perturbed_states(program, state) + _perturbed_states(program, program.initial_state(), 20, 1):
+        native = not goals_unmet(program, s)
+        ground = all(all(holds(program, c, ground_binding(program, g), s) for c in g.pre) for g in program.goals)
+        assert native == ground
+        seen.add(native)
+    assert seen == {True, False}
+
+
+@pytest.mark.parametrize("profile", ["adl", "strips"])
+@pytest.mark.parametrize("name", ["lack1", "gripper2", "shelf1", "one_of_two_tables", "two_of_four_balls"])
+def test_native_plans_validate_against_emitted_pddl(name, profile, tmp_path):
+    program = compile_({**GROUND, **CHOICE}[name])
+    domain, problem = emit_pddl(program, profile)
+    for optimal in (False, True):
+        result = plan(program, SearchConfig(optimal=optimal))
+        assert result.solved
+        text = write_pddl_plan(program, result.plan, profile)
+        assert up_validate(domain, problem, text, tmp_path) == "VALID"
+        assert read_pddl_plan(program, text, profile) == result.plan
+        if result.plan:  # without its last step the plan leaves the goal unmet
+            lines = text.splitlines()
+            last = max(i for i, line in enumerate(lines) if not line.startswith("(reach_"))
+            cut = "\n".join(lines[:last] + lines[last + 1:]) + "\n"
+            assert up_validate(domain, problem, cut, tmp_path) == "INVALID"
+
+
+@needs_fd
+@pytest.mark.parametrize("name, text", [("gripper4", bench.gripper_text(4)), ("lack1", bench.lack_text(1))])
+def test_fast_downward_solves_ground_goals(name, text):
+    program = compile_(text)
+    domain, problem = emit_pddl(program, "adl")
+    assert not reach_actions(domain)
+    fd = run_fast_downward(domain, problem, "lama-first", timeout=120, memory_mb=4000)
+    assert fd.status == "solved", fd.message
+    steps = read_pddl_plan(program, fd.plan_text)
+    assert steps and all(not s.action.startswith("reach_") for s in steps)
+    assert execute_plan(program, steps).ok
