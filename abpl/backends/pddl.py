@@ -5,10 +5,11 @@ Profiles:
   auxiliary variables that only preconditions read, which
   then need no action parameter), conditional effects only for copied bools.
 - "strips": what pyperplan accepts: typed STRIPS. Negation becomes a
-  complement predicate `not_p`, inequality a static `ne` relation, and each
-  goal with parameters an action `reach_GOAL` adding `(goal_GOAL)` (both profiles: this
-  keeps the goal free of axioms, so optimal planners such as LM-cut accept it;
-  `read_pddl_plan` drops these steps).
+  complement predicate `not_p`, inequality a static `ne` relation.
+Goals (both profiles): a goal with parameters whose binding is forced and exact
+(analysis/goal_binding.py) is stated ground in `(:goal …)` (see `ground_goal`); any
+other becomes an action `reach_GOAL` adding `(goal_GOAL)`, which keeps the goal free of
+axioms, so optimal planners such as LM-cut accept it; `read_pddl_plan` drops these steps.
 Output is deterministic: sorted declarations, objects in program order.
 See pddl_model.py for the naming and the parameter layout of actions.
 """
