@@ -61,25 +61,33 @@ class GoalPart:
 
 def forced_binding(binder: Binder, ca: CompiledAction, view) -> tuple | None:
     """The binding of a goal's roots when its types leave no choice but the order (a group
-    parameter over every object of its type, symbols over a whole group), else None."""
+    parameter over every object of its type, symbols over a whole group), else None: each
+    family's members, in id order (the order its symmetry breaking keeps)."""
     cs = ca.cs
     free = replace(cs, conds=(), props=tuple(() for _ in cs.roots))
-    b = next(binder.bindings(free, view), None)
-    if b is None:
-        return None
-    bound = list(b)
-    for i, r in enumerate(cs.roots):  # every root's candidates must be exactly its family
+    n = len(cs.roots)
+    bound: list = [None] * n
+    size: dict = {}
+    for i, r in enumerate(cs.roots):
+        key = ("p", r.index) if cs.base[i] is not None else ("s", cs.sym_owner[i])
+        size[key] = size.get(key, 0) + 1
+    taken: dict = {}
+    for i, r in enumerate(cs.roots):  # parameters first, so symbol owners are bound
         if cs.base[i] is not None:
-            n_roots = sum(1 for x in cs.roots if x.kind == "param" and x.index == r.index)
-            n_cands = len(cs.base[i])
+            key, cands = ("p", r.index), cs.base[i]
         else:
-            owner = binder.obj_of(cs.sym_owner[i][0], bound)
-            same = [j for j in range(len(cs.roots)) if cs.sym_owner[j] == cs.sym_owner[i]]
-            n_roots = len(same)
-            n_cands = len(binder.candidates(free, i, bound, view) or ()) if owner is not None else 0
-        if n_roots != n_cands:
+            key = ("s", cs.sym_owner[i])
+            cands = binder.candidates(free, i, bound, view)
+            if cands is None:
+                return None
+        if len(cands) != size[key]:
             return None
-    return b
+        t = taken.get(key, 0)
+        bound[i] = cands[t]
+        taken[key] = t + 1
+    if any(bound[a] == bound[b] for a, b in cs.distinct):
+        return None
+    return tuple(bound)
 
 
 def exact_binding(ca: CompiledAction) -> bool:
@@ -172,12 +180,13 @@ class QuotientSpace(LazySpace):
     @classmethod
     def build(cls, program: Program, structure: Structure, colourer: Canonicalizer) -> "QuotientSpace | None":
         """The quotient space, or None when a goal's binding is a real choice."""
-        binder = Binder(program, structure)
-        from .ground import compile_action
-        found = goal_parts(program, binder, [compile_action(program, g) for g in program.goals])
+        space = cls(program, structure, colourer, (), False)
+        found = goal_parts(program, space.binder, space.goals)
         if found is None:
             return None
-        return cls(program, structure, colourer, *found)
+        space.parts, space.exact_goal = found
+        space.goal_on_expand = not space.exact_goal
+        return space
 
     def _quotas(self) -> tuple[int, ...]:
         """Per object: how many members of its class one action binding can use (at least 1)."""

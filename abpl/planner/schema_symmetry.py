@@ -55,11 +55,10 @@ class _Swaps:
         for sy in schema.symbols:
             i = self._add(("sym", sy), (sy.owner,), by_root)
             by_root.setdefault(Root.symbol(sy.id), set()).add(i)
+        self.differ: dict = {}  # root -> the roots it must differ from (distinctness, as neighbours)
         for a, b in schema.distinct:
-            i = len(self.items)
-            self.items.append(("distinct", (a, b)))
-            by_root.setdefault(a, set()).add(i)
-            by_root.setdefault(b, set()).add(i)
+            self.differ.setdefault(a, set()).add(b)
+            self.differ.setdefault(b, set()).add(a)
         self.by_root = by_root
         self.base = [self._entry(i, {}) for i in range(len(self.items))]
 
@@ -78,13 +77,16 @@ class _Swaps:
             return ("pre", x.op, tuple(sorted((_term(x.left, m), _term(x.right, m)), key=repr)))
         if kind == "post":
             return ("post", _term(x.target, m), _term(x.value, m))
-        if kind == "sym":
-            r = Root.symbol(x.id)
-            return ("sym", m.get(r, r), _term(x.owner, m), x.group, x.type)
-        a, b = x
-        return ("distinct", frozenset((m.get(a, a), m.get(b, b))))
+        r = Root.symbol(x.id)
+        return ("sym", m.get(r, r), _term(x.owner, m), x.group, x.type)
 
     def fixes(self, m: dict) -> bool:
+        # distinctness pairs map onto themselves iff each moved root's neighbours map onto
+        # its image's neighbours (pairs without a moved root stay as they are)
+        empty: set = set()
+        for r, img in m.items():
+            if {m.get(y, y) for y in self.differ.get(r, empty)} != self.differ.get(img, empty):
+                return False
         touched = set()
         for r in m:
             touched |= self.by_root.get(r, set())
