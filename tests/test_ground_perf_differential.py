@@ -34,7 +34,7 @@ from abpl.planner.heuristics import HAdd, HFF, HMax, RelaxedTask, naive_hadd, na
 from abpl.planner.planner import plan
 from abpl.planner.search import SearchConfig
 from abpl.planner.space import SuccessorGenerator, naive_successors
-from abpl.planner.task import Operator, Task
+from abpl.planner.task import Operator, Task, _GoalTrie
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -172,6 +172,7 @@ def test_exploration_and_hff_match_the_reference(name):
             assert hmax(state) == naive_hmax(task, state)
             assert hadd(state) == naive_hadd(task, state)
         assert gen(state) == naive_successors(task, state)
+        assert task.is_goal(state) == task.naive_is_goal(state)
 
 
 @pytest.mark.parametrize("name", ["lack1", "gripper4", "shelf2", "lack_example", "gripper_example"])
@@ -314,3 +315,23 @@ def test_disjoint_product_is_taken_for_a_disjunctive_goal(monkeypatch):
     forms = instantiate(binder, goal, b, view)
     assert len(forms) > 1 and all(not eff for _, eff in forms)
     assert len(set(forms)) == len(forms)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.lists(st.tuples(st.integers(0, 4), _values), max_size=4).map(
+           lambda fs: tuple(sorted(dict(fs).items()))), max_size=12),
+       st.lists(st.tuples(_values, _values, _values, _values, _values), min_size=1, max_size=8))
+def test_goal_trie_matches_testing_every_alternative(alternatives, states):
+    trie = _GoalTrie(alternatives)
+    for state in states:
+        assert trie.holds(state) == any(all(state[v] == x for v, x in alt) for alt in alternatives)
+
+
+def test_goal_trie_is_used_for_many_alternatives():
+    program = program_of("shelf2")
+    task = ground(program, None)
+    assert max(len(g) for g in task.goals) > 16
+    for state in walk(program, task, n=20, seed=4):
+        assert task.is_goal(state) == task.naive_is_goal(state)
+    assert any(isinstance(t, _GoalTrie) for t in task.__dict__["_goal_tests"])
+    assert task == Task(task.program, task.init, task.operators, task.goals)  # the index is no field

@@ -41,7 +41,58 @@ class Task:
     goals: tuple[tuple[tuple[Fact, ...], ...], ...]  # per goal: its alternatives
 
     def is_goal(self, state: tuple) -> bool:
+        tests = self.__dict__.get("_goal_tests")
+        if tests is None:
+            tests = tuple(_GoalTrie(goal) if len(goal) > _TRIE_MIN else goal for goal in self.goals)
+            object.__setattr__(self, "_goal_tests", tests)  # derived, not a field: eq/hash unchanged
+        for t in tests:
+            if isinstance(t, _GoalTrie):
+                if not t.holds(state):
+                    return False
+            elif not any(all(state[v] == x for v, x in alt) for alt in t):
+                return False
+        return True
+
+    def naive_is_goal(self, state: tuple) -> bool:
+        """Reference for is_goal: every alternative of every goal tested."""
         return all(any(all(state[v] == x for v, x in alt) for alt in goal) for goal in self.goals)
+
+
+_TRIE_MIN = 16  # goals with more alternatives are tested through a trie
+
+
+class _GoalTrie:
+    """The alternatives of one goal as a trie over their facts (each alternative in its own
+    order): a node maps a variable to {value: child}, so a state follows at most one child per
+    variable, and the goal holds when it reaches the end of an alternative. A goal of six
+    `!= None` conditions over eight values (8^6 alternatives) is tested in six steps."""
+
+    __slots__ = ("root",)
+
+    def __init__(self, alternatives):
+        root: list = [False, {}]  # [ends an alternative, {var: {value: node}}]
+        for alt in alternatives:
+            node = root
+            for var, val in alt:
+                by_val = node[1].setdefault(var, {})
+                child = by_val.get(val)
+                if child is None:
+                    child = by_val[val] = [False, {}]
+                node = child
+            node[0] = True
+        self.root = root
+
+    def holds(self, state: tuple) -> bool:
+        stack = [self.root]
+        while stack:
+            end, children = stack.pop()
+            if end:
+                return True
+            for var, by_val in children.items():
+                child = by_val.get(state[var])
+                if child is not None:
+                    stack.append(child)
+        return False
 
 
 @dataclass(frozen=True)
