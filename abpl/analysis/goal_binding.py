@@ -119,7 +119,7 @@ def forced_binding(program: Program, schema: Schema, structure: Structure | None
             return None
         seen_instances.add(instance)
         binding.update(zip(fam, members))
-    if set(binding) != set(schema.roots()):
+    if set(binding) != set(schema.roots()) or any(binding[a] == binding[b] for a, b in schema.distinct):
         return None
     return binding
 

@@ -170,7 +170,9 @@ class _Builder:
             pred, o, v = self.n.pred(left.prop, False), self.obj(left.obj), self.value_text(right)
             if eq:
                 self.pre.append(f"({pred} {o} {v})")
-            elif self.strips:
+            elif self.strips or self.ground:
+                # ground goals too: Fast Downward multiplies a negated multi-valued fact out
+                # into the disjunction of its other values, one factor per goal condition
                 self.pre.append(self.neq(self.value_var(left), v))
             else:
                 self.pre.append(f"(not ({pred} {o} {v}))")

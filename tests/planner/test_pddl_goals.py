@@ -86,12 +86,14 @@ def test_forced_exact_goals_are_ground(name, profile):
     domain, problem = emit_pddl(program, profile)
     goal = problem[problem.index("(:goal"):]
     reach = reach_actions(domain)
-    if profile == "strips" and name.startswith("shelf"):
-        # `hole.attached_to != None` needs the value as a variable in strips (`ne`): one
-        # one-parameter action per hole, none with a parameter for a goal root
+    if name.startswith("shelf"):
+        # `hole.attached_to != None` reads the value into a variable (strips: `ne`; adl too, as
+        # Fast Downward multiplies a negated multi-valued goal fact out into a disjunction of
+        # the other values): one one-value action per hole, none with a goal root as parameter
         n_holes = int(name[-1]) * 2
-        assert len(reach) == n_holes
+        assert sorted(reach) == sorted(f"reach_filled_{i}" for i in range(n_holes))
         assert all(re.fullmatch(r"\?board_hole_\d+_attached_to - object", p) for p in reach.values())
+        assert goal == "(:goal (and " + " ".join(f"(goal_filled_{i})" for i in range(n_holes)) + "))\n)\n"
         return
     assert not reach
     assert "goal_" not in goal and "?" not in goal
@@ -100,8 +102,6 @@ def test_forced_exact_goals_are_ground(name, profile):
     if name.startswith("lack"):
         neg = "(not (upside_down table_top_{}))" if profile == "adl" else "(not_upside_down table_top_{})"
         assert all(neg.format(i) in goal for i in range(int(name[-1])))
-    if name.startswith("shelf"):
-        assert "(not (attached_to board_hole_0 abpl_none))" in goal
 
 
 @pytest.mark.parametrize("profile", ["adl", "strips"])
@@ -166,11 +166,12 @@ def test_native_plans_validate_against_emitted_pddl(name, profile, tmp_path):
 
 
 @needs_fd
-@pytest.mark.parametrize("name, text", [("gripper4", bench.gripper_text(4)), ("lack1", bench.lack_text(1))])
+@pytest.mark.parametrize("name, text", [("gripper4", bench.gripper_text(4)), ("lack1", bench.lack_text(1)),
+                                        ("shelf4", bench.shelf_text(4))])
 def test_fast_downward_solves_ground_goals(name, text):
     program = compile_(text)
     domain, problem = emit_pddl(program, "adl")
-    assert not reach_actions(domain)
+    assert all(not params or "board_hole" in params for params in reach_actions(domain).values())
     fd = run_fast_downward(domain, problem, "lama-first", timeout=120, memory_mb=4000)
     assert fd.status == "solved", fd.message
     steps = read_pddl_plan(program, fd.plan_text)
