@@ -10,7 +10,7 @@ value (a reverse index of the view), so joins cost what the facts allow.
 
 Schema symmetry: elements of a group parameter (and symbols of one group)
 that the schema treats alike give the same ground action in every order; the
-search can keep one order only (`order` constraints, see schema_symmetry.py).
+search can keep one order only (`order` constraints, see analysis/schema_symmetry.py).
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 from ..analysis.structure import Structure
 from ..ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
-from .schema_symmetry import order_constraints
+from ..analysis.schema_symmetry import order_constraints
 
 WORLD_ROOT = -1
 

@@ -12,7 +12,7 @@ from abpl.driver import compile_text
 from abpl.planner.lazy import LazySpace
 from abpl.planner.planner import plan
 from abpl.planner.quotient import QuotientSpace
-from abpl.planner.schema_symmetry import order_constraints, reference_order_constraints
+from abpl.analysis.schema_symmetry import order_constraints, reference_order_constraints
 from abpl.planner.search import SearchConfig
 from abpl.planner.validate import execute_plan
 from planner_cases import ROOT, SOLVABLE, UNSOLVABLE, walk_states
