@@ -286,8 +286,8 @@ def ground_goal(program: Program, names: Names, goal, profile: str, ne_types: se
     (literals for the problem's goal, auxiliary actions), or None when it keeps `reach_GOAL`.
 
     The literals are the goal's preconditions with every root a constant. A condition
-    that still needs a variable (the value read by `!=` in strips or by a comparison of
-    two properties) or that is not a literal (`or`) goes to a small action
+    that still needs a variable (the value read by a reference `!=` constant, or by a
+    comparison of two properties) or that is not a literal (`or`) goes to a small action
     `reach_GOAL_i`, one per group of conditions sharing such variables, whose
     parameters are only those values: (name, builder, parameter indices, preconditions)."""
     binding = ground_binding(program, goal, structure)
@@ -302,24 +302,22 @@ def ground_goal(program: Program, names: Names, goal, profile: str, ne_types: se
             rest.append(text)
         else:
             literals.append(text)
-    var_names = {v.name: i for i, v in enumerate(b.vars) if v.kind == "val"}
-    parent: dict = {}
+    var_index = {v.name: i for i, v in enumerate(b.vars) if v.kind == "val"}
+    parent: dict = {}  # union-find over conditions and the variables they mention
 
     def find(x):
         while parent.setdefault(x, x) != x:
             x = parent[x]
         return x
-    groups: dict = {}
     for k, text in enumerate(rest):
-        vs = [t for t in re.findall(r"\?[^\s()]+", text)]
-        for v in vs:
+        for v in re.findall(r"\?[^\s()]+", text):
             parent[find(v)] = find(("pre", k))
-        find(("pre", k))
+    groups: dict = {}
     for k, text in enumerate(rest):
         groups.setdefault(find(("pre", k)), []).append(text)
     aux = []
     for i, pre in enumerate(groups.values()):
-        idx = sorted({var_names[t] for text in pre for t in re.findall(r"\?[^\s()]+", text)})
+        idx = sorted({var_index[t] for text in pre for t in re.findall(r"\?[^\s()]+", text)})
         aux.append((f"reach_{sanitize(goal.name)}_{i}", b, idx, pre))
     return literals, aux
 

@@ -177,3 +177,20 @@ def test_fast_downward_solves_ground_goals(name, text):
     steps = read_pddl_plan(program, fd.plan_text)
     assert steps and all(not s.action.startswith("reach_") for s in steps)
     assert execute_plan(program, steps).ok
+
+
+@pytest.mark.parametrize("profile", ["adl", "strips"])
+def test_ground_goal_comparing_properties_reads_values_in_one_action(profile, tmp_path):
+    program = compile_(TWO_ROOMS + "goal g(b(Ball) [2]) { b[0].at == b[1].at; b[0].at != None; b[1].at != None; }\n")
+    assert ground_binding(program, program.goals[0]) is not None
+    domain, problem = emit_pddl(program, profile)
+    # one action per group of conditions sharing a value
+    assert reach_actions(domain) == {"reach_g_0": "?ball_0_at - object", "reach_g_1": "?ball_1_at - object"}
+    assert "(:goal (and (goal_g_0) (goal_g_1)))" in problem
+    assert "(at ball_1 ?ball_0_at)" in domain
+    result = plan(program)
+    assert result.solved
+    text = write_pddl_plan(program, result.plan, profile)
+    assert [line.split()[0] for line in text.splitlines()[-2:]] == ["(reach_g_0", "(reach_g_1"]
+    assert up_validate(domain, problem, text, tmp_path) == "VALID"
+    assert read_pddl_plan(program, text, profile) == result.plan
