@@ -11,7 +11,7 @@ under one canonical binding, so a backend can state them ground.
   group of their type. Elements of one family must be pairwise `distinct`.
 - Exact: for each family (the elements of one group parameter; the symbols of one
   owner term and group), every adjacent transposition on its own maps the
-  schema onto itself (the symmetry test of planner/schema_symmetry.py, without
+  schema onto itself (`signature` of schema_symmetry.py, without
   the combined parameter-and-symbol swaps, which tie two families together).
   The transpositions generate every permutation of each family, and a
   forced binding differs from the canonical one by exactly such permutations.
@@ -22,33 +22,14 @@ IR only: this module imports nothing from the planner.
 
 from __future__ import annotations
 
-from ..ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
+from ..ir.model import Program, Root, Schema
+from .schema_symmetry import signature
 from .structure import Structure
 
 
-def _term(t, m: dict):
-    if isinstance(t, Const):
-        return ("c", t.value)
-    if isinstance(t, ObjTerm):
-        return ("o", m.get(t.root, t.root), t.path)
-    assert isinstance(t, PropTerm)
-    return ("p", m.get(t.obj.root, t.obj.root), t.obj.path, t.prop)
-
-
-def signature(schema: Schema, m: dict) -> frozenset:
-    """The schema as a set of facts about its roots, renamed by m (as in schema_symmetry)."""
-    out = set()
-    for c in schema.pre:
-        sides = sorted((_term(c.left, m), _term(c.right, m)), key=repr)
-        out.add(("pre", c.op, tuple(sides)))
-    for e in getattr(schema, "post", ()):
-        out.add(("post", _term(e.target, m), _term(e.value, m)))
-    for s in schema.symbols:
-        r = Root.symbol(s.id)
-        out.add(("sym", m.get(r, r), _term(s.owner, m), s.group, s.type))
-    for a, b in schema.distinct:
-        out.add(("distinct", frozenset((m.get(a, a), m.get(b, b)))))
-    return frozenset(out)
+def _owner_key(s) -> str:
+    t = s.owner
+    return repr(("o", t.root, t.path))
 
 
 def families(schema: Schema) -> list[list[Root]]:
@@ -59,7 +40,7 @@ def families(schema: Schema) -> list[list[Root]]:
             out.append([Root.param(pi, k) for k in range(p.size)])
     by_group: dict = {}
     for s in schema.symbols:
-        by_group.setdefault((repr(_term(s.owner, {})), s.group, s.type), []).append(Root.symbol(s.id))
+        by_group.setdefault((_owner_key(s), s.group, s.type), []).append(Root.symbol(s.id))
     out.extend(by_group.values())
     return out
 
@@ -102,7 +83,7 @@ def forced_binding(program: Program, schema: Schema, structure: Structure | None
         binding.update(zip(fam, sorted(objs)))
     groups: dict = {}  # (owner term, group, type) -> symbols, in order
     for s in schema.symbols:
-        groups.setdefault((repr(_term(s.owner, {})), s.group, s.type), []).append(s)
+        groups.setdefault((_owner_key(s), s.group, s.type), []).append(s)
     seen_instances: set = set()
     for syms in groups.values():  # symbols are listed so that an owner mentions only earlier ones
         s0 = syms[0]
