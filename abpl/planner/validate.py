@@ -57,10 +57,23 @@ def false_conditions(program: Program, action, binding: dict, state: tuple) -> t
 
 
 def goals_unmet(program: Program, state: tuple, binder: Binder | None = None) -> tuple[str, ...]:
+    """The goals no binding satisfies in state. A goal whose binding is forced and exact
+    (quotient.py) is tested under that one binding, as its conditions; any other is bound."""
+    from .quotient import exact_binding, forced_binding
+
     binder = binder or Binder(program, Structure.of(program))
     view = StateView(program, state)
-    return tuple(g.name for g in program.goals
-                 if next(binder.bindings(compile_action(program, g).cs, view), None) is None)
+    out = []
+    for g in program.goals:
+        ca = compile_action(program, g)
+        b = forced_binding(binder, ca, view) if exact_binding(ca) else None
+        if b is not None:
+            met = all(binder.check(c, b, view) for c in ca.cs.conds)
+        else:
+            met = next(binder.bindings(ca.cs, view), None) is not None
+        if not met:
+            out.append(g.name)
+    return tuple(out)
 
 
 def execute_plan(program: Program, plan: tuple[PlanStep, ...]) -> Execution:
