@@ -23,7 +23,7 @@ IR only: this module imports nothing from the planner.
 from __future__ import annotations
 
 from ..ir.model import Program, Root, Schema
-from .schema_symmetry import signature
+from .schema_symmetry import Swaps, signature
 from .structure import Structure
 
 
@@ -46,7 +46,15 @@ def families(schema: Schema) -> list[list[Root]]:
 
 
 def is_exact(schema: Schema) -> bool:
-    """Every adjacent transposition of every family is, on its own, a symmetry of the schema."""
+    """Every adjacent transposition of every family is, on its own, a symmetry of the schema
+    (checked on the facts it moves: schema_symmetry.Swaps, same answer as comparing
+    signatures, see `reference_is_exact`)."""
+    fixes = Swaps(schema).fixes
+    return all(fixes({a: b, b: a}) for fam in families(schema) for a, b in zip(fam, fam[1:]))
+
+
+def reference_is_exact(schema: Schema) -> bool:
+    """The plain definition: whole signatures compared (for the differential tests)."""
     base = signature(schema, {})
     for fam in families(schema):
         for a, b in zip(fam, fam[1:]):

@@ -39,7 +39,7 @@ def signature(schema: Schema, m: dict) -> frozenset:
     return frozenset(out)
 
 
-class _Swaps:
+class Swaps:
     """Whether a renaming of roots maps the schema onto itself, touching only what it moves:
     a fact about a moved root stays about a moved root, so the signature is unchanged
     exactly when the facts about the moved roots are (same answer as comparing
@@ -102,7 +102,7 @@ def _root(t):
 
 
 def order_constraints(schema: Schema) -> tuple[tuple[Root, Root], ...]:
-    return _order_constraints(schema, _Swaps(schema).fixes)
+    return _order_constraints(schema, Swaps(schema).fixes)
 
 
 def reference_order_constraints(schema: Schema) -> tuple[tuple[Root, Root], ...]:

@@ -39,6 +39,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 
+from ..analysis.goal_binding import forced_binding, is_exact
 from ..analysis.structure import Structure
 from ..analysis.symmetry import Canonicalizer
 from ..ir.model import Program
@@ -59,69 +60,19 @@ class GoalPart:
     fast: tuple  # (op, left, right), terms ("v", state variable) | ("k", value): the test in a state
 
 
-def forced_binding(binder: Binder, ca: CompiledAction, view) -> tuple | None:
-    """The binding of a goal's roots when its types leave no choice but the order (a group
-    parameter over every object of its type, symbols over a whole group), else None: each
-    family's members, in id order (the order its symmetry breaking keeps)."""
-    cs = ca.cs
-    free = replace(cs, conds=(), props=tuple(() for _ in cs.roots))
-    n = len(cs.roots)
-    bound: list = [None] * n
-    size: dict = {}
-    for i, r in enumerate(cs.roots):
-        key = ("p", r.index) if cs.base[i] is not None else ("s", cs.sym_owner[i])
-        size[key] = size.get(key, 0) + 1
-    taken: dict = {}
-    for i, r in enumerate(cs.roots):  # parameters first, so symbol owners are bound
-        if cs.base[i] is not None:
-            key, cands = ("p", r.index), cs.base[i]
-        else:
-            key = ("s", cs.sym_owner[i])
-            cands = binder.candidates(free, i, bound, view)
-            if cands is None:
-                return None
-        if len(cands) != size[key]:
-            return None
-        t = taken.get(key, 0)
-        bound[i] = cands[t]
-        taken[key] = t + 1
-    if any(bound[a] == bound[b] for a, b in cs.distinct):
-        return None
-    return tuple(bound)
-
-
-def exact_binding(ca: CompiledAction) -> bool:
-    """Whether a forced binding is the only one up to the goal's own symmetry: every root
-    family (a group parameter, symbols of one group) is ordered end to end by the schema's
-    symmetry-breaking constraints, so any satisfying binding is a reordering of one family
-    that the conditions cannot tell apart from the forced one."""
-    cs = ca.cs
-    in_family = {i for f in cs.families for i in f}
-    for i, r in enumerate(cs.roots):
-        if i in in_family:
-            continue
-        if r.kind == "symbol" or r.element is not None:  # a member of an unordered family
-            return False
-    order = set(cs.order)
-    for f in cs.families:
-        f = sorted(f)
-        if not all((a, b) in order for a, b in zip(f, f[1:])):
-            return False
-    return True
-
-
 def goal_parts(program: Program, binder: Binder, goals: list[CompiledAction]
                ) -> tuple[tuple[GoalPart, ...], bool] | None:
-    """The goals' conditions under their forced bindings, and whether those bindings are exact
-    (then the goal holds exactly when every part does); None if a binding is a real choice."""
-    view = StateView(program, program.initial_state())
+    """The goals' conditions under their forced bindings (analysis.goal_binding), and whether
+    every binding is also exact (then the goal holds exactly when every part does); None if
+    a binding is a real choice."""
     parts = []
     exact = True
     for ca in goals:
-        b = forced_binding(binder, ca, view)
-        if b is None:
+        forced = forced_binding(program, ca.cs.schema, binder.structure)
+        if forced is None:
             return None
-        exact = exact and exact_binding(ca)
+        b = tuple(forced[r] for r in ca.cs.roots)
+        exact = exact and is_exact(ca.cs.schema)
         for cond in ca.cs.conds:
             objs = []
             terms = []

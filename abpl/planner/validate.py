@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..analysis.goal_binding import ground_binding
 from ..analysis.structure import Structure
 from ..ir.evaluate import apply_effects, holds
 from ..ir.model import Program, Root, Step
@@ -58,19 +59,16 @@ def false_conditions(program: Program, action, binding: dict, state: tuple) -> t
 
 def goals_unmet(program: Program, state: tuple, binder: Binder | None = None) -> tuple[str, ...]:
     """The goals no binding satisfies in state. A goal whose binding is forced and exact
-    (quotient.py) is tested under that one binding, as its conditions; any other is bound."""
-    from .quotient import exact_binding, forced_binding
-
+    (analysis.goal_binding) is tested under that one binding; any other is bound."""
     binder = binder or Binder(program, Structure.of(program))
     view = StateView(program, state)
     out = []
     for g in program.goals:
-        ca = compile_action(program, g)
-        b = forced_binding(binder, ca, view) if exact_binding(ca) else None
+        b = ground_binding(program, g, binder.structure)
         if b is not None:
-            met = all(binder.check(c, b, view) for c in ca.cs.conds)
+            met = not false_conditions(program, g, b, state)
         else:
-            met = next(binder.bindings(ca.cs, view), None) is not None
+            met = next(binder.bindings(compile_action(program, g).cs, view), None) is not None
         if not met:
             out.append(g.name)
     return tuple(out)

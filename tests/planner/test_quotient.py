@@ -165,3 +165,14 @@ def test_plans_do_not_depend_on_the_hash_seed():
                               check=True)
         outs.add(proc.stdout)
     assert len(outs) == 1 and outs.pop().count("pick") > 0
+
+
+def test_fast_exactness_matches_the_reference(programs):
+    from abpl.analysis.goal_binding import is_exact, reference_is_exact
+    schemas = [sc for p in programs.values() for sc in list(p.actions) + list(p.goals)]
+    for name, k in SCALED + [("shelf", 5), ("gripper", 5)]:
+        p = scaled(name, k)
+        schemas.extend(list(p.actions) + list(p.goals))
+    assert any(is_exact(sc) for sc in schemas) and not all(is_exact(sc) for sc in schemas)
+    for sc in schemas:
+        assert is_exact(sc) == reference_is_exact(sc), sc.name
