@@ -175,6 +175,17 @@ def test_quick_fix_inserts_property_into_inline_type(tmp_path):
     assert analyse(doc.uri, doc.path, 2, "".join(fixed)).result.diagnostics == ()
 
 
+def test_quick_fix_declares_property_in_a_top_level_inline_object(tmp_path):
+    text = "object box {\n  property(bool) open = False;\n}\ngoal g() {\n  box.closed == True;\n}\n"
+    doc = doc_of(text, tmp_path)
+    add = next(a for a in code_actions.code_actions(doc, 0, len(text)) if "closed" in a.title)
+    (edit,) = add.edit.changes[doc.uri]
+    assert edit.new_text == "  property(bool) closed = False;\n" and edit.range.start.line == 2
+    fixed = text.splitlines(keepends=True)
+    fixed.insert(edit.range.start.line, edit.new_text)
+    assert analyse(doc.uri, doc.path, 2, "".join(fixed)).result.diagnostics == ()
+
+
 def test_did_you_mean_for_unknown_type(tmp_path):
     text = "type Robot {}\naction a(r(Robt)) {}\ngoal g() {}\n"
     doc = doc_of(text, tmp_path)

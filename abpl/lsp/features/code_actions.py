@@ -87,6 +87,8 @@ def _type_decl(doc: Document, type_name: str):
         return None
     if "." in type_name:
         container, _, name = type_name.rpartition(".")
+        if container == "<world>":  # the inline type of a top-level object: declared with no container
+            container = None
         return next((d for d in index.decls if d.kind == "object" and d.name == name and d.container == container), None)
     return next((d for d in index.decls if d.kind == "type" and d.name == type_name), None)
 
