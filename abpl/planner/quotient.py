@@ -125,6 +125,7 @@ class QuotientSpace(LazySpace):
         self.parent = tuple(s[0] if s is not None else -1 for s in st.slot)
         self.obj_vars = tuple(tuple(v for _, v in vs) for vs in st.vars_of)
         self.is_ref = tuple(not v.type.is_bool for v in program.variables)
+        self.var_owner = tuple(v.object for v in program.variables)
         self.quota = self._quotas()
         self._ctx: _Context | None = None
 
@@ -205,6 +206,11 @@ class QuotientSpace(LazySpace):
         for c, members in goal_objs.items():  # every goal-carrying class keeps a goal member
             if not any(allowed[o] for o in members):
                 admit(members[0])
+        # and whatever holds a goal part's subject (the gripper holding a ball to deliver)
+        reps = {t[1] for p in unsat for t in p.resolved[1:] if t[0] == "p" and allowed[t[1]]}
+        for v, x in enumerate(state):
+            if self.is_ref[v] and x in reps and not allowed[self.var_owner[v]]:
+                admit(self.var_owner[v])
         done = 0
         while True:  # and what the representatives refer to
             current = [o for o in range(n) if allowed[o]]

@@ -176,3 +176,25 @@ def test_fast_exactness_matches_the_reference(programs):
     assert any(is_exact(sc) for sc in schemas) and not all(is_exact(sc) for sc in schemas)
     for sc in schemas:
         assert is_exact(sc) == reference_is_exact(sc), sc.name
+
+
+@pytest.mark.parametrize("name,k,seed", [("lack", 2, 5), ("lack", 3, 6), ("gripper", 3, 7), ("shelf", 3, 8)])
+def test_from_walked_states_the_quotient_plans_like_the_complete_search(name, k, seed):
+    """From states along random walks: the quotient search solves what the complete search
+    solves, and its plans execute from there and reach the goal."""
+    from abpl.planner.search import search
+    from abpl.planner.validate import apply_effects, false_conditions, goals_unmet
+    program = scaled(name, k)
+    q, lazy = spaces(program)
+    canon = Canonicalizer(program)
+    for start in walk_states(program, lazy.successors, n=12, seed=seed)[1:]:
+        q.init = lazy.init = start
+        mine = search(q, None, SearchConfig(time_limit=60))
+        full = search(lazy, canon, SearchConfig(time_limit=60))
+        assert mine.solved == full.solved
+        s = start
+        for step in mine.plan or ():
+            action = program.action(step.action)
+            assert not false_conditions(program, action, step.as_dict(), s)
+            s = apply_effects(program, action, step.as_dict(), s)
+        assert not mine.solved or goals_unmet(program, s) == ()
