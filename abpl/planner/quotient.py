@@ -103,6 +103,7 @@ class _Context:
     mult: dict  # representative -> members it stands for (goal-carrying classes; default 1)
     parts: list  # goal parts on representatives
     view: StateView
+    key: tuple | None = None  # (key, order) of QuotientSpace._key, once computed
 
 
 class QuotientSpace(LazySpace):
@@ -121,6 +122,8 @@ class QuotientSpace(LazySpace):
         self.families = tuple(tuple(tuple(sorted(f)) for f in ca.cs.families) for ca in self.actions)
         self.memo: dict = {}  # quotient key -> relaxed plan in key positions (or None: unreachable)
         self.memo_hits = 0
+        self.succ_memo: dict = {}  # quotient key -> applicable bindings in key positions
+        self.succ_hits = 0
         st = self.structure
         self.parent = tuple(s[0] if s is not None else -1 for s in st.slot)
         self.obj_vars = tuple(tuple(v for _, v in vs) for vs in st.vars_of)
@@ -263,6 +266,12 @@ class QuotientSpace(LazySpace):
     def successors(self, state: tuple, symmetry: bool = True) -> list[tuple[tuple, tuple]]:
         ctx = self.context(state)
         view, colour = ctx.view, ctx.colour
+        key, order = self._key(ctx)
+        stored = self.succ_memo.get(key)
+        if stored is not None:  # an isomorphic quotient was seen: its bindings, renamed
+            self.succ_hits += 1
+            keys = [(ai, tuple(order[o] for o in b)) for ai, b in stored]
+            return self.apply(state, view, keys)
         keys = []
         seen_sig = set()
         for ai, ca in enumerate(self.actions):
@@ -271,6 +280,9 @@ class QuotientSpace(LazySpace):
                 if sig not in seen_sig:
                     seen_sig.add(sig)
                     keys.append((ai, b))
+        if len(self.succ_memo) < self.memo_size:
+            pos = {o: i for i, o in enumerate(order)}
+            self.succ_memo[key] = tuple((ai, tuple(pos[o] for o in b)) for ai, b in keys)
         return self.apply(state, view, keys)
 
     def heuristic(self, state: tuple) -> tuple[float, frozenset]:
@@ -324,7 +336,15 @@ class QuotientSpace(LazySpace):
     def _key(self, ctx: _Context) -> tuple[tuple, list]:
         """The quotient up to renaming: its objects in (colour, id) order, each with its
         colour, its owner's position and its values (references by position), and the goal
-        parts in those positions. Equal keys: isomorphic quotients (same relaxed plans)."""
+        parts in those positions. Equal keys: isomorphic quotients (same relaxed plans, and
+        the same bindings up to renaming; a representative only refers to representatives).
+        Computed once per context."""
+        if ctx.key is not None:
+            return ctx.key
+        ctx.key = self._compute_key(ctx)
+        return ctx.key
+
+    def _compute_key(self, ctx: _Context) -> tuple[tuple, list]:
         colour, state = ctx.colour, ctx.state
         order = sorted(ctx.allowed, key=lambda o: (colour[o], o))
         pos = {o: i for i, o in enumerate(order)}

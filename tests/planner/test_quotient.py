@@ -198,3 +198,25 @@ def test_from_walked_states_the_quotient_plans_like_the_complete_search(name, k,
             assert not false_conditions(program, action, step.as_dict(), s)
             s = apply_effects(program, action, step.as_dict(), s)
         assert not mine.solved or goals_unmet(program, s) == ()
+
+
+@pytest.mark.parametrize("name,k", [("lack", 3), ("gripper", 3), ("shelf", 3)])
+def test_memoised_successors_match_a_fresh_binding(name, k):
+    """Bindings reused from an isomorphic quotient give the same successors up to symmetry:
+    as many, applicable, with the same colour signatures."""
+    from abpl.planner.validate import false_conditions
+    program = scaled(name, k)
+    q, lazy = spaces(program)
+    states = walk_states(program, lazy.successors, n=60, seed=9)
+    for s in states:
+        q.successors(s)
+    assert q.succ_hits > 0
+    for s in states:
+        fresh, _ = spaces(program)
+        colour = q.context(s).colour
+        mine, theirs = q.successors(s), fresh.successors(s)
+        assert sorted(q.signature(lab, colour) for lab, _ in mine) == \
+            sorted(q.signature(lab, colour) for lab, _ in theirs)
+        for lab, _ in mine:
+            step = q.step(lab)
+            assert not false_conditions(program, program.action(step.action), step.as_dict(), s)
