@@ -279,15 +279,17 @@ class Canonicalizer:
         var_prop, var_obj = self.var_prop, self.var_obj
         plans = self._sig_plan
 
+        def own_codes(ov, all_ref) -> tuple:  # an object's values, references by colour
+            if not ov:
+                return ()
+            if all_ref:
+                return tuple([NONE_CODE if (x := state[v]) is None else colour[x] for v in ov])
+            return tuple([NONE_CODE if (x := state[v]) is None else TRUE_CODE if x is True
+                          else FALSE_CODE if x is False else colour[x] for v in ov])
+
         def signature(o):
             ov, all_ref, fc, gc = plans[o]
-            if not ov:
-                own = ()
-            elif all_ref:
-                own = tuple([NONE_CODE if (x := state[v]) is None else colour[x] for v in ov])
-            else:
-                own = tuple([NONE_CODE if (x := state[v]) is None else TRUE_CODE if x is True
-                             else FALSE_CODE if x is False else colour[x] for v in ov])
+            own = own_codes(ov, all_ref)
             io = inc.get(o)
             if io:
                 if len(io) == 1:
@@ -305,13 +307,7 @@ class Canonicalizer:
 
         def signature1(o):  # `signature` while the colouring is the roles'
             ov, all_ref, fc, gc = plans[o]
-            if not ov:
-                own = ()
-            elif all_ref:
-                own = tuple([NONE_CODE if (x := state[v]) is None else colour[x] for v in ov])
-            else:
-                own = tuple([NONE_CODE if (x := state[v]) is None else TRUE_CODE if x is True
-                             else FALSE_CODE if x is False else colour[x] for v in ov])
+            own = own_codes(ov, all_ref)
             io = inc.get(o)
             if io:
                 io = (pair1[io[0]],) if len(io) == 1 else tuple(sorted([pair1[v] for v in io]))

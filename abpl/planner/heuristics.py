@@ -244,25 +244,7 @@ def reference_hff(task: Task, state: tuple, relaxed: RelaxedTask | None = None) 
     """Reference for HFF.evaluate: the same relaxed plan over `reference_explore`."""
     rt = relaxed or RelaxedTask(task)
     cost, sup = rt.reference_explore(state, use_max=False)
-    if cost[rt.goal_fact] == INF:
-        return INF, ()
-    in_state = {rt.fid[(v, x)] for v, x in enumerate(state) if (v, x) in rt.fid}
-    plan: set[int] = set()
-    stack = [rt.goal_fact]
-    seen = set()
-    while stack:
-        f = stack.pop()
-        if f in seen or f in in_state:
-            continue
-        seen.add(f)
-        o = sup[f]
-        if o < 0:
-            continue
-        if o < rt.n_real:
-            plan.add(o)
-        stack.extend(rt.pres[o])
-    helpful = tuple(sorted(o for o in plan if all(p in in_state for p in rt.pres[o])))
-    return float(len(plan)), helpful
+    return _relaxed_plan(rt, state, cost, sup)
 
 
 def _naive(task: Task, state: tuple, combine) -> float:

@@ -117,8 +117,6 @@ class QuotientSpace(LazySpace):
         self.colourer = colourer
         self.parts = parts
         self.exact_goal = exact_goal  # the goal test is "every part holds"
-        # otherwise the goal test binds a goal schema: once per expansion, not per child
-        self.goal_on_expand = not exact_goal
         self.families = tuple(tuple(tuple(sorted(f)) for f in ca.cs.families) for ca in self.actions)
         self.memo: dict = {}  # quotient key -> relaxed plan in key positions (or None: unreachable)
         self.memo_hits = 0
@@ -140,8 +138,12 @@ class QuotientSpace(LazySpace):
         if found is None:
             return None
         space.parts, space.exact_goal = found
-        space.goal_on_expand = not space.exact_goal
         return space
+
+    @property
+    def goal_on_expand(self) -> bool:
+        """An inexact goal test binds a goal schema: once per expansion, not per child."""
+        return not self.exact_goal
 
     def _quotas(self) -> tuple[int, ...]:
         """Per object: how many members of its class one action binding can use (at least 1)."""
@@ -290,7 +292,6 @@ class QuotientSpace(LazySpace):
         if not ctx.parts:
             return 0.0, frozenset()
         key, order = self._key(ctx)
-        pos = {o: i for i, o in enumerate(order)}
         if key in self.memo:  # an isomorphic quotient was seen: its relaxed plan, renamed
             self.memo_hits += 1
             stored = self.memo[key]
@@ -300,6 +301,7 @@ class QuotientSpace(LazySpace):
         else:
             plan = self._relaxed_plan(ctx)
             if len(self.memo) < self.memo_size:
+                pos = {o: i for i, o in enumerate(order)}
                 self.memo[key] = None if plan is None else tuple(self._map(lab, pre, pos) for lab, pre in plan)
             if plan is None:
                 return math.inf, frozenset()

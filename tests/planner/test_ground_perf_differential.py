@@ -15,9 +15,7 @@ Programs: the planner's example programs and the benchmark generators at several
 from __future__ import annotations
 
 import itertools
-import random
 import sys
-from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
@@ -36,11 +34,11 @@ from abpl.planner.search import SearchConfig
 from abpl.planner.space import SuccessorGenerator, naive_successors
 from abpl.planner.task import Operator, Task, _GoalTrie
 
-ROOT = Path(__file__).resolve().parents[1]
+from planner_cases import DATA, ROOT, walk_states  # noqa: E402
+
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from planner import gripper_text, lack_text, shelf_text  # noqa: E402
 
-DATA = ROOT / "tests" / "planner" / "data"
 FILES = {
     "lack_example": ROOT / "examples" / "lack_table" / "blueprint.abpl",
     "gripper_example": DATA / "gripper.abpl",
@@ -70,18 +68,7 @@ def program_of(name):
 
 
 def walk(program, task, n=30, seed=0):
-    rng = random.Random(seed)
-    gen = SuccessorGenerator(task)
-    state = program.initial_state()
-    out = [state]
-    for _ in range(n):
-        succ = gen(state)
-        if not succ:
-            state = program.initial_state()
-            continue
-        state = rng.choice(succ)[1]
-        out.append(state)
-    return out
+    return walk_states(program, SuccessorGenerator(task), n=n, seed=seed)
 
 
 def reference_ground(program, symmetric=True):

@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import random
 import sys
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from planner_cases import DATA, ROOT, walk_states  # noqa: E402
+
 for p in (str(ROOT), str(ROOT / "benchmarks")):
     if p not in sys.path:
         sys.path.insert(0, p)
@@ -23,7 +23,6 @@ from abpl.driver import compile_paths, compile_text  # noqa: E402
 from abpl.planner.lazy import LazySpace  # noqa: E402
 from planner import gripper_text, lack_text, shelf_text  # noqa: E402
 
-DATA = ROOT / "tests" / "planner" / "data"
 
 
 def _programs():
@@ -49,17 +48,7 @@ PROGRAMS = _programs()
 def walked(program, n=60, seed=0):
     """Reachable states along a seeded random walk (restarting at dead ends)."""
     space = LazySpace(program)
-    rng = random.Random(seed)
-    state = program.initial_state()
-    states = [state]
-    for _ in range(n):
-        succ = space.successors(state, symmetry=False)
-        if not succ:
-            state = program.initial_state()
-            continue
-        state = rng.choice(succ)[1]
-        states.append(state)
-    return states
+    return walk_states(program, lambda state: space.successors(state, symmetry=False), n=n, seed=seed)
 
 
 def random_states(program, n=25, seed=0):
