@@ -1,0 +1,1 @@
+"""`ikeabot assemble`: the whole pipeline in one command, and its report."""

@@ -1,0 +1,1 @@
+"""See ikeabot/sim/__init__.py."""
