@@ -1,117 +1,230 @@
-"""The MJCF scene of a kit: a floor, one free body per part, a mocap gripper per robot, welds.
+"""The MuJoCo scene of a kit and a robot team, built with MuJoCo's model-editing API (MjSpec).
 
-Parts collide with the floor only (contype/conaffinity), so parts that are
-joined or carried through one another do not fight their weld constraints.
-Every pair of parts has a weld (`mate:A:B`) and every robot/part pair one
-(`hold:R:P`), all inactive; the executor turns them on and sets their
-relative pose when parts are attached or picked up.
+- a floor (and, with `Layout.platform`, the paper's raised platform of Section IX under the base
+  part);
+- one free body per part instance at its start pose: the base part where the assembly grows, in
+  its assembly-frame orientation (the Lack top upside down, holes up), the others lying on the
+  floor in a row in front of it, each moved and turned by the trial's noise
+  (`Noise.part_pos_m`, `part_yaw_deg`); a site per hole at its *true* position (the part file's
+  plus `Noise.hole_pos_m`), named `hole:<instance>:<k>`; masses from the kit (ikeabot.sim.kit);
+- one robot per team entry, added by the robot model (ikeabot.sim.crew adapts ikeabot.sim.robot)
+  with the name prefix `<robot name>/` at its start pose, its Torq tool docked on its base;
+- an inactive weld per pair of parts whose types mate in the target assembly (`mate:<a>:<b>`,
+  a < b), switched on by the screwing skill at the relative pose the parts have then.
+
+Everything that varies per run (noise draws) is decided here, from the seed, before the model
+exists; `Scene` records it. After this, nothing writes a part's or a robot's position
+(ikeabot.sim.world counts).
 """
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 
-from .kit import SimKit
+from .kit import SimKit, rotation_between
+from .noise import Noise
 
-TIMESTEP = 0.002
-WELD_SOLREF = "0.004 1"
-WELD_SOLIMP = "0.99 0.999 0.001"
+TIMESTEP = 0.004  # s, physics step
+CONTROL_STEPS = 5  # physics steps per control step (controllers run at 50 Hz)
+FRICTION = (0.9, 0.02, 0.0005)
+WELD_SOLREF = (0.01, 1.0)
+WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
+FLOOR_CONTYPE, FLOOR_CONAFFINITY = 2, 1  # collision bits (ikeabot.sim.robot.youbot: robots 4 / 7)
+PART_CONTYPE, PART_CONAFFINITY = 1, 1  # parts touch the floor, each other and the robots
+PART_RGBA = ((0.85, 0.78, 0.62, 1), (0.55, 0.42, 0.30, 1), (0.70, 0.70, 0.72, 1), (0.45, 0.55, 0.40, 1),
+             (0.75, 0.55, 0.45, 1), (0.50, 0.50, 0.62, 1))
 
 
 def mj_name(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_]", "_", text).strip("_") or "x"
+    return re.sub(r"[^A-Za-z0-9_./:\[\]-]", "_", text) or "x"
 
 
 def quat_of(R: np.ndarray) -> np.ndarray:
-    import mujoco
-
     q = np.zeros(4)
     mujoco.mju_mat2Quat(q, np.ascontiguousarray(R, float).reshape(9))
     return q
 
 
-@dataclass
+def yaw_matrix(deg: float) -> np.ndarray:
+    a = np.radians(deg)
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True)
+class Layout:
+    gap: float = 0.15  # m between parts lying on the floor
+    front: float = 0.35  # m between the base part and the first row of parts
+    platform: bool = False  # the raised platform of Section IX under the base part
+    platform_height: float = 0.10  # m (the paper does not give it)
+
+
+@dataclass(frozen=True)
 class Scene:
-    xml: str
-    part_body: dict[str, str]  # instance → body name
-    gripper_body: dict[str, str]  # robot path → mocap body name
-    mate_weld: dict[frozenset, str] = field(default_factory=dict)  # {inst a, inst b} → weld name
-    hold_weld: dict[tuple[str, str], str] = field(default_factory=dict)  # (robot, inst) → weld name
-    start_poses: dict[str, np.ndarray] = field(default_factory=dict)
-    gripper_home: dict[str, np.ndarray] = field(default_factory=dict)
+    spec: mujoco.MjSpec = field(repr=False)
+    part_body: dict  # instance -> body name
+    start_poses: dict  # instance -> 4x4 world pose at the start (noise included)
+    hole_sites: dict  # (instance, hole) -> site name
+    hole_offsets: dict  # (instance, hole) -> true position minus the part file's (m, part frame)
+    mate_welds: dict  # frozenset({a, b}) -> weld name
+    robots: tuple  # (robot name, prefix, (x, y, yaw_deg), RobotNames, Holds) per robot
+    platform: str | None = None  # geom name of the platform
+
+    def xml(self) -> str:
+        return self.spec.to_xml()
 
 
-def initial_layout(kit: SimKit, base: str, gap: float = 0.12) -> dict[str, np.ndarray]:
-    """Parts scattered on the floor: the base part as it starts (the assembly frame's
-    orientation, e.g. a table top upside down) at the origin, the others lying in
-    their own frame in rows in front of it."""
+def start_layout(kit: SimKit, layout: Layout) -> dict[str, np.ndarray]:
+    """Nominal start poses: the base part in its assembly-frame orientation with its footprint's
+    centre at the origin, resting on the floor (or the platform); the other parts lying in their own
+    frame, one row per part along -y in front of it."""
     poses = {}
-    base_pose = np.eye(4)
-    base_pose[:3, :3] = kit.poses.get(base, np.eye(4))[:3, :3]
-    corners = kit.part(base).corners() @ base_pose[:3, :3].T
-    base_pose[:3, 3] = [-corners[:, 0].mean(), -corners[:, 1].mean(), -corners[:, 2].min()]
-    poses[base] = base_pose
-    y = (corners[:, 1] + base_pose[1, 3]).min() - gap
-    for inst in sorted(i for i in kit.instances if i != base):
-        c = kit.part(inst).corners()
+    base = kit.base
+    B = np.eye(4)
+    B[:3, :3] = kit.poses.get(base, np.eye(4))[:3, :3]
+    c = kit.part(base).corners() @ B[:3, :3].T
+    lift = layout.platform_height if layout.platform else 0.0
+    B[:3, 3] = [-(c[:, 0].max() + c[:, 0].min()) / 2, -(c[:, 1].max() + c[:, 1].min()) / 2, lift - c[:, 2].min()]
+    poses[base] = B
+    y = c[:, 1].min() + B[1, 3] - layout.front
+    for inst, _ in kit.order:
+        if inst == base:
+            continue
+        pc = kit.part(inst).corners()
         T = np.eye(4)
-        T[:3, 3] = [-c[:, 0].mean(), y - c[:, 1].max(), -c[:, 2].min()]
+        T[:3, 3] = [-(pc[:, 0].max() + pc[:, 0].min()) / 2, y - pc[:, 1].max(), -pc[:, 2].min()]
         poses[inst] = T
-        y -= (c[:, 1].max() - c[:, 1].min()) + gap
+        y -= (pc[:, 1].max() - pc[:, 1].min()) + layout.gap
     return poses
 
 
-def build_scene(kit: SimKit, robots: list[str], base: str) -> Scene:
-    start = initial_layout(kit, base)
-    lines = ['<mujoco model="ikeabot">',
-             f'  <option timestep="{TIMESTEP}" integrator="implicitfast"/>',
-             '  <default><geom friction="0.9 0.005 0.0001" condim="3"/></default>',
-             '  <worldbody>',
-             '    <geom name="floor" type="plane" size="5 5 0.05" contype="2" conaffinity="1"/>']
-    part_body = {}
-    for inst in sorted(kit.instances):
-        part = kit.part(inst)
-        body = f"part_{mj_name(inst)}"
-        part_body[inst] = body
-        T = start[inst]
-        q = quat_of(T[:3, :3])
-        lines.append(f'    <body name="{body}" pos="{_v(T[:3, 3])}" quat="{_v(q)}">')
-        lines.append(f'      <freejoint name="{body}"/>')
-        for k, box in enumerate(part.boxes):
-            bq = quat_of(box.pose[:3, :3])
-            lines.append(f'      <geom name="{body}_{k}" type="box" size="{_v(np.asarray(box.size) / 2)}" '
-                         f'pos="{_v(box.pose[:3, 3])}" quat="{_v(bq)}" density="{part.density:g}" '
-                         f'contype="1" conaffinity="2"/>')
-        lines.append("    </body>")
-    gripper_body, home = {}, {}
-    for k, robot in enumerate(robots):
-        body = f"gripper_{mj_name(robot)}"
-        gripper_body[robot] = body
-        home[robot] = np.array([-1.0, -0.4 + 0.8 * k, 0.7])
-        lines.append(f'    <body name="{body}" mocap="true" pos="{_v(home[robot])}">'
-                     f'<site name="site_{mj_name(robot)}" size="0.02"/></body>')
-    lines.append("  </worldbody>")
-    lines.append("  <equality>")
-    mate, hold = {}, {}
-    insts = sorted(kit.instances)
+def default_robot_starts(names, kit: SimKit) -> list[tuple[float, float, float]]:
+    """Robots without a start pose in the team file wait beside the base part, facing it."""
+    c = kit.part(kit.base).corners()
+    half = float(np.max(c.max(axis=0) - c.min(axis=0))) / 2
+    out = []
+    for k, _ in enumerate(names):
+        side = -1 if k % 2 == 0 else 1
+        out.append((side * (half + 0.75 + 0.7 * (k // 2)), 0.0, 0.0 if side < 0 else 180.0))
+    return out
+
+
+def noisy_start(kit: SimKit, nominal: dict, noise: Noise, rng: np.random.Generator) -> dict:
+    """Each part other than the base moved (x, y) and turned about the vertical through its centre."""
+    out = {}
+    for inst, _ in kit.order:
+        T = nominal[inst].copy()
+        if inst != kit.base and (noise.part_pos_m > 0 or noise.part_yaw_deg > 0):
+            centre = T[:3, :3] @ kit.part(inst).corners().mean(axis=0) + T[:3, 3]
+            R = yaw_matrix(rng.normal(0.0, noise.part_yaw_deg) if noise.part_yaw_deg > 0 else 0.0)
+            D = np.eye(4)
+            D[:3, :3] = R
+            D[:3, 3] = centre - R @ centre
+            if noise.part_pos_m > 0:
+                D[:2, 3] += rng.normal(0.0, noise.part_pos_m, 2)
+            T = D @ T
+        out[inst] = T
+    return out
+
+
+def mating_pairs(kit: SimKit) -> list[tuple[str, str]]:
+    """Pairs of instances (a < b) whose types mate somewhere in the target assembly."""
+    kinds = {frozenset((kit.instances[a[0]], kit.instances[b[0]])) for a, b in kit.matings}
+    insts = [i for i, _ in kit.order]
+    out = []
     for i, a in enumerate(insts):
         for b in insts[i + 1:]:
-            name = f"mate_{mj_name(a)}__{mj_name(b)}"
-            mate[frozenset((a, b))] = name
-            lines.append(f'    <weld name="{name}" body1="{part_body[a]}" body2="{part_body[b]}" '
-                         f'active="false" solref="{WELD_SOLREF}" solimp="{WELD_SOLIMP}"/>')
-    for robot in robots:
-        for inst in insts:
-            name = f"hold_{mj_name(robot)}__{mj_name(inst)}"
-            hold[(robot, inst)] = name
-            lines.append(f'    <weld name="{name}" body1="{gripper_body[robot]}" body2="{part_body[inst]}" '
-                         f'active="false" solref="{WELD_SOLREF}" solimp="{WELD_SOLIMP}"/>')
-    lines.append("  </equality>")
-    lines.append("</mujoco>")
-    return Scene("\n".join(lines) + "\n", part_body, gripper_body, mate, hold, start, home)
+            if frozenset((kit.instances[a], kit.instances[b])) in kinds:
+                out.append(tuple(sorted((a, b))))
+    return out
 
 
-def _v(values) -> str:
-    return " ".join(f"{float(x):.9g}" for x in values)
+def build_scene(kit: SimKit, robots, noise: Noise = Noise(), seed: int = 0, layout: Layout = Layout(),
+                add_robot=None) -> Scene:
+    """The scene spec. `robots`: [(name, (x, y, yaw_deg) or None)]; `add_robot(spec, prefix, start,
+    part_bodies) -> (names, holds)` adds one robot model (ikeabot.sim.crew.add_robot by default)."""
+    if add_robot is None:
+        from .crew import add_robot
+    rng = np.random.default_rng(seed)
+    spec = mujoco.MjSpec()
+    spec.modelname = "ikeabot"
+    spec.option.timestep = TIMESTEP
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = 10.0
+    spec.option.enableflags |= mujoco.mjtEnableBit.mjENBL_SLEEP  # parts at rest cost nothing until touched
+    spec.visual.global_.offwidth = 1280
+    spec.visual.global_.offheight = 720
+    spec.stat.center = [0.0, -0.5, 0.3]
+    spec.stat.extent = 3.0
+    world = spec.worldbody
+    tex = spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+                           rgb1=[0.32, 0.34, 0.36], rgb2=[0.26, 0.28, 0.30], width=512, height=512)
+    spec.add_material(name="floor", textures=["", "grid"], texrepeat=[8, 8], reflectance=0.05)
+    del tex
+    world.add_light(name="sun", pos=[0, -1, 4], dir=[0, 0.25, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=[0.8, 0.8, 0.8])
+    world.add_light(name="fill", pos=[2, 2, 3], dir=[-0.5, -0.5, -1], diffuse=[0.3, 0.3, 0.3])
+    world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[6, 6, 0.05], material="floor",
+                   friction=list(FRICTION), contype=FLOOR_CONTYPE, conaffinity=FLOOR_CONAFFINITY)
+    nominal = start_layout(kit, layout)
+    platform = None
+    if layout.platform:
+        c = kit.part(kit.base).corners() @ nominal[kit.base][:3, :3].T + nominal[kit.base][:3, 3]
+        half = (c.max(axis=0) - c.min(axis=0))[:2] / 2 * 0.8
+        platform = "platform"
+        world.add_geom(name=platform, type=mujoco.mjtGeom.mjGEOM_BOX,
+                       size=[half[0], half[1], layout.platform_height / 2],
+                       pos=[0, 0, layout.platform_height / 2], rgba=[0.3, 0.3, 0.35, 1], friction=list(FRICTION),
+                       contype=FLOOR_CONTYPE, conaffinity=FLOOR_CONAFFINITY)
+    start = noisy_start(kit, nominal, noise, rng)
+    part_body, hole_sites, hole_offsets = {}, {}, {}
+    colours = {t: PART_RGBA[k % len(PART_RGBA)] for k, t in enumerate(dict.fromkeys(t for _, t in kit.order))}
+    for inst, t in kit.order:
+        part = kit.part(inst)
+        name = f"part:{inst}"
+        part_body[inst] = name
+        T = start[inst]
+        body = world.add_body(name=name, pos=T[:3, 3].tolist(), quat=quat_of(T[:3, :3]).tolist())
+        body.add_freejoint(name=name)
+        density = part.mass / max(part.volume(), 1e-12)
+        for k, g in enumerate(part.geoms):
+            kw = dict(name=f"{name}:{k}", pos=g.pose[:3, 3].tolist(), quat=quat_of(g.pose[:3, :3]).tolist(),
+                      density=density, rgba=list(colours[t]), friction=list(FRICTION), condim=4,
+                      contype=PART_CONTYPE, conaffinity=PART_CONAFFINITY)
+            if g.kind == "box":
+                body.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=(np.asarray(g.size) / 2).tolist(), **kw)
+            elif g.kind == "cylinder":
+                body.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[g.size[0], g.size[1] / 2, 0], **kw)
+            else:
+                mesh = f"mesh:{inst}:{k}"
+                spec.add_mesh(name=mesh, uservert=np.asarray(g.vertices, float).reshape(-1).tolist(),
+                              userface=np.asarray(g.faces, int).reshape(-1).tolist())
+                body.add_geom(type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh, **kw)
+        for k, h in enumerate(part.holes):
+            off = rng.normal(0.0, noise.hole_pos_m, 3) if noise.hole_pos_m > 0 else np.zeros(3)
+            hole_offsets[(inst, k)] = off
+            site = f"hole:{inst}:{k}"
+            hole_sites[(inst, k)] = site
+            body.add_site(name=site, pos=(np.asarray(h.position, float) + off).tolist(),
+                          quat=quat_of(rotation_between(np.array([0.0, 0.0, 1.0]), np.asarray(h.direction, float))).tolist(),
+                          size=[max(h.diameter / 2, 0.003), 0, 0], rgba=[0.9, 0.2, 0.2, 1], group=3)
+    mate_welds = {}
+    for a, b in mating_pairs(kit):
+        name = f"mate:{a}:{b}"
+        mate_welds[frozenset((a, b))] = name
+        spec.add_equality(name=name, type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY,
+                          name1=part_body[a], name2=part_body[b], active=False,
+                          solref=list(WELD_SOLREF), solimp=list(WELD_SOLIMP))
+    names = [n for n, _ in robots]
+    defaults = default_robot_starts(names, kit)
+    placed = []
+    for k, (name, pose) in enumerate(robots):
+        given = pose is not None and any(abs(float(x)) > 1e-12 for x in pose)  # (0, 0, 0): the team file's default
+        pose = tuple(float(x) for x in (pose if given else defaults[k]))
+        prefix = re.sub(r"[^A-Za-z0-9_]+", "_", name).strip("_") + "/"
+        names_, holds = add_robot(spec, prefix, pose, list(part_body.values()))
+        placed.append((name, prefix, pose, names_, holds))
+    return Scene(spec, part_body, start, hole_sites, hole_offsets, mate_welds, tuple(placed), platform)

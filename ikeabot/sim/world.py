@@ -1,209 +1,174 @@
-"""The running MuJoCo world: part poses, welds, and the kinematic operations of the steps.
+"""The running MuJoCo world of one simulation: model, data, time, and the one door for state writes.
 
-- `grasp(robot, part)`: the part (with whatever is welded to it) moves to the
-  robot's gripper site and is welded to the gripper;
-- `release(robot, part)`: the gripper weld is switched off;
-- `mate(fixed, hole, moving, hole)`: the moving part (the carried one, or the
-  smaller subassembly) moves to its mated pose through the hole frames, and
-  the weld between the two parts is activated at that relative pose;
-- `flip(part)`: the welded subassembly rotates 180° about a virtual hinge:
-  90° about its lowest edge, then the hinge moves to the next edge and it
-  turns another 90° (paper, Section VIII), in small kinematic increments;
-- `settle(t)`: mj_step for t seconds.
+    world = World(scene)            # compiles the scene spec
+    world.write_state(...)          # set-up only (e.g. a robot's initial arm pose), then
+    world.seal()                    # from here on every write counts as a teleport
+    world.step()                    # one control step: CONTROL_STEPS physics steps
+    world.pose("leg_0"); world.hole_frame("table_top", 2); world.join("leg_0", "table_top")
+
+Controllers (ikeabot.sim.skills) read `world.data` and write only `data.ctrl` and the activity
+of equality constraints (grasp welds, `join`); nothing in ikeabot.sim writes a part's or a robot's
+qpos/qvel/mocap after `seal()`, and the guard (ikeabot.sim.guard) counts it if anything does. The
+old kinematic operations (grasp / mate / flip by setting poses) are gone.
 """
 from __future__ import annotations
 
 import mujoco
 import numpy as np
 
-from .kit import SimKit, mate_pose
-from .scene import Scene, quat_of
+from .guard import Guard
+from .scene import CONTROL_STEPS, Scene, quat_of
 
 
-def axis_rotation(axis, angle: float) -> np.ndarray:
-    axis = np.asarray(axis, float) / np.linalg.norm(axis)
-    q = np.zeros(4)
-    mujoco.mju_axisAngle2Quat(q, axis, angle)
-    R = np.zeros(9)
-    mujoco.mju_quat2Mat(R, q)
-    return R.reshape(3, 3)
+def pose_of(data: mujoco.MjData, body: int) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = data.xmat[body].reshape(3, 3)
+    T[:3, 3] = data.xpos[body]
+    return T
 
 
 class World:
-    def __init__(self, kit: SimKit, scene: Scene):
-        self.kit = kit
+    def __init__(self, scene: Scene):
         self.scene = scene
-        self.model = mujoco.MjModel.from_xml_string(scene.xml)
+        self.model = scene.spec.compile()
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.body = {i: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b) for i, b in scene.part_body.items()}
-        self.qadr = {i: m.jnt_qposadr[m.body_jntadr[b]] for i, b in self.body.items()}
-        self.vadr = {i: m.jnt_dofadr[m.body_jntadr[b]] for i, b in self.body.items()}
-        self.mocap = {r: m.body_mocapid[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b)]
-                      for r, b in scene.gripper_body.items()}
-        self.eq = {n: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, n)
-                   for n in list(scene.mate_weld.values()) + list(scene.hold_weld.values())}
-        self.held: dict[str, str] = {}  # part → robot holding it
-        self.joined: set[frozenset] = set()  # active mate welds
-        self.log: list[str] = []
+        self.instance_of_body = {b: i for i, b in self.body.items()}
+        self.site = {k: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, s) for k, s in scene.hole_sites.items()}
+        self.weld = {pair: mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, n) for pair, n in scene.mate_welds.items()}
+        self.guard = Guard(m, self.data)
+        self.control_dt = CONTROL_STEPS * m.opt.timestep
+        self.joined: dict[frozenset, float] = {}  # pair -> time the weld was switched on
         mujoco.mj_forward(m, self.data)
 
-    # ------------------------------------------------------------ poses
-    def pose(self, inst: str) -> np.ndarray:
-        b = self.body[inst]
-        T = np.eye(4)
-        T[:3, :3] = self.data.xmat[b].reshape(3, 3)
-        T[:3, 3] = self.data.xpos[b]
-        return T
+    # ------------------------------------------------------------ time and stepping
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
 
-    def set_pose(self, inst: str, T: np.ndarray) -> None:
-        a, v = self.qadr[inst], self.vadr[inst]
-        self.data.qpos[a:a + 3] = T[:3, 3]
-        self.data.qpos[a + 3:a + 7] = quat_of(T[:3, :3])
-        self.data.qvel[v:v + 6] = 0.0
-
-    def gripper_pos(self, robot: str) -> np.ndarray:
-        return self.data.mocap_pos[self.mocap[robot]].copy()
-
-    def set_gripper(self, robot: str, pos, R=None) -> None:
-        self.data.mocap_pos[self.mocap[robot]] = pos
-        if R is not None:
-            self.data.mocap_quat[self.mocap[robot]] = quat_of(R)
-
-    def forward(self) -> None:
+    def seal(self) -> None:
         mujoco.mj_forward(self.model, self.data)
+        self.guard.seal()
+
+    def step(self, n: int = 1) -> None:
+        """n control steps of physics."""
+        for _ in range(n):
+            self.guard.before_step()
+            mujoco.mj_step(self.model, self.data, nstep=CONTROL_STEPS)
+            self.guard.after_step()
+
+    @property
+    def teleports(self) -> int:
+        return self.guard.teleports
+
+    # ------------------------------------------------------------ the one door for state writes
+    def write_state(self, joint: str, qpos=None, qvel=None) -> None:
+        """Set a joint's position and/or velocity (set-up before `seal`; counted after it)."""
+        j = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, joint)
+        if j < 0:
+            raise KeyError(f"no joint {joint!r}")
+        self.guard.door_write(f"joint {joint}")
+        n_q = {mujoco.mjtJoint.mjJNT_FREE: 7, mujoco.mjtJoint.mjJNT_BALL: 4}.get(self.model.jnt_type[j], 1)
+        n_v = {mujoco.mjtJoint.mjJNT_FREE: 6, mujoco.mjtJoint.mjJNT_BALL: 3}.get(self.model.jnt_type[j], 1)
+        if qpos is not None:
+            a = self.model.jnt_qposadr[j]
+            self.data.qpos[a:a + n_q] = np.asarray(qpos, float).reshape(n_q)
+        if qvel is not None:
+            a = self.model.jnt_dofadr[j]
+            self.data.qvel[a:a + n_v] = np.asarray(qvel, float).reshape(n_v)
+        mujoco.mj_forward(self.model, self.data)
+        self.guard.after_door_write()
+
+    # ------------------------------------------------------------ reading the state
+    def pose(self, inst: str) -> np.ndarray:
+        return pose_of(self.data, self.body[inst])
+
+    def hole_frame(self, inst: str, hole: int) -> tuple[np.ndarray, np.ndarray]:
+        """The true hole (noise included) in world coordinates: (position, inward axis)."""
+        s = self.site[(inst, hole)]
+        R = self.data.site_xmat[s].reshape(3, 3)
+        return self.data.site_xpos[s].copy(), R[:, 2].copy()
 
     def corners(self, insts) -> np.ndarray:
-        return np.vstack([self.kit.part(i).corners() @ self.pose(i)[:3, :3].T + self.pose(i)[:3, 3] for i in insts])
+        kit_points = self.scene_points
+        return np.vstack([kit_points[i] @ self.pose(i)[:3, :3].T + self.pose(i)[:3, 3] for i in insts])
 
-    # ------------------------------------------------------------ welds
-    def _weld(self, name: str, body1_pose: np.ndarray, body2_pose: np.ndarray, on: bool) -> None:
-        e = self.eq[name]
-        if on:
-            rel = np.linalg.inv(body1_pose) @ body2_pose  # body2 in body1's frame
-            self.model.eq_data[e, 0:3] = 0.0
-            self.model.eq_data[e, 3:6] = rel[:3, 3]
-            self.model.eq_data[e, 6:10] = quat_of(rel[:3, :3])
-            self.model.eq_data[e, 10] = 1.0
-        self.data.eq_active[e] = on
+    @property
+    def scene_points(self) -> dict:
+        if not hasattr(self, "_points"):
+            pts = {}
+            m = self.model
+            for inst, b in self.body.items():
+                out = []
+                for g in range(m.body_geomadr[b], m.body_geomadr[b] + m.body_geomnum[b]):
+                    out.append(_geom_points(m, g))
+                pts[inst] = np.vstack(out)
+            self._points = pts
+        return self._points
 
-    def _gripper_pose(self, robot: str) -> np.ndarray:
-        T = np.eye(4)
-        R = np.zeros(9)
-        mujoco.mju_quat2Mat(R, self.data.mocap_quat[self.mocap[robot]])
-        T[:3, :3] = R.reshape(3, 3)
-        T[:3, 3] = self.data.mocap_pos[self.mocap[robot]]
-        return T
+    def mass(self, inst: str) -> float:
+        return float(self.model.body_mass[self.body[inst]])
+
+    def contacts(self) -> list[tuple[int, int, float]]:
+        """(body 1, body 2, distance) of every active contact."""
+        m, d = self.model, self.data
+        return [(int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2]), float(c.dist)) for c in d.contact[:d.ncon]]
+
+    # ------------------------------------------------------------ joints between parts
+    def join(self, a: str, b: str) -> None:
+        """Fix two parts together with their weld at the relative pose they have now (screwing's end)."""
+        pair = frozenset((a, b))
+        e = self.weld.get(pair)
+        if e is None:
+            raise KeyError(f"no weld between {a} and {b}: their types do not mate in the target assembly")
+        n1 = self.model.eq_obj1id[e]
+        n2 = self.model.eq_obj2id[e]
+        rel = np.linalg.inv(pose_of(self.data, n1)) @ pose_of(self.data, n2)
+        self.model.eq_data[e, 0:3] = 0.0
+        self.model.eq_data[e, 3:6] = rel[:3, 3]
+        self.model.eq_data[e, 6:10] = quat_of(rel[:3, :3])
+        self.model.eq_data[e, 10] = 1.0
+        self.data.eq_active[e] = 1
+        self.joined[pair] = self.time
+
+    def weld_active(self, a: str, b: str) -> bool:
+        e = self.weld.get(frozenset((a, b)))
+        return e is not None and bool(self.data.eq_active[e])
+
+    def active_joins(self) -> list[tuple[str, str]]:
+        return sorted(tuple(sorted(p)) for p, e in self.weld.items() if self.data.eq_active[e])
 
     def cluster(self, inst: str) -> set[str]:
         """The parts welded to `inst`, directly or through others."""
+        pairs = self.active_joins()
         seen, todo = {inst}, [inst]
         while todo:
             x = todo.pop()
-            for pair in self.joined:
-                if x in pair:
-                    (y,) = pair - {x}
-                    if y not in seen:
-                        seen.add(y)
-                        todo.append(y)
+            for a, b in pairs:
+                y = b if a == x else a if b == x else None
+                if y is not None and y not in seen:
+                    seen.add(y)
+                    todo.append(y)
         return seen
 
-    def move_rigidly(self, insts, delta: np.ndarray) -> None:
-        for i in insts:
-            self.set_pose(i, delta @ self.pose(i))
-        self.forward()
 
-    # ------------------------------------------------------------ operations
-    def grasp(self, robot: str, inst: str) -> None:
-        giver = self.held.get(inst)
-        if giver is not None:
-            self.release(giver, inst)
-            target = self.gripper_pos(robot)
-            how = f"handed from {giver} to {robot}"
-        else:
-            # the gripper comes to the part and lifts it to carrying height
-            target = self.gripper_pos(robot)
-            how = f"picked up by {robot}"
-        group = self.cluster(inst)
-        centre = self.corners([inst]).mean(axis=0)
-        delta = np.eye(4)
-        delta[:3, 3] = target - centre
-        self.move_rigidly(group, delta)
-        self._weld(self.scene.hold_weld[(robot, inst)], self._gripper_pose(robot), self.pose(inst), True)
-        self.held[inst] = robot
-        self.log.append(f"{inst} {how}")
-
-    def release(self, robot: str, inst: str) -> None:
-        if self.held.get(inst) == robot:
-            self._weld(self.scene.hold_weld[(robot, inst)], None, None, False)
-            del self.held[inst]
-
-    def relative_target(self, fixed: str, fixed_hole: int, moving: str, moving_hole: int) -> np.ndarray:
-        """The moving part's pose in the fixed part's frame when the two holes are mated.
-
-        From the target assembly if it mates parts of these types at these holes
-        (identical parts are interchangeable), else from the hole frames."""
-        kit = self.kit
-        tf, tm = kit.instances[fixed], kit.instances[moving]
-        for a, b in kit.matings:
-            for (i, hi), (j, hj) in ((a, b), (b, a)):
-                if kit.instances[i] == tf and hi == fixed_hole and kit.instances[j] == tm and hj == moving_hole \
-                        and i in kit.poses and j in kit.poses:
-                    return np.linalg.inv(kit.poses[i]) @ kit.poses[j]
-        return mate_pose(kit.types[tf], fixed_hole, kit.types[tm], moving_hole)
-
-    def mate(self, a: str, a_hole: int, b: str, b_hole: int) -> tuple[str, str]:
-        """Join two parts at their holes; returns (fixed, moving)."""
-        if b in self.held or (a not in self.held and len(self.cluster(b)) <= len(self.cluster(a))):
-            fixed, fh, moving, mh = a, a_hole, b, b_hole
-        else:
-            fixed, fh, moving, mh = b, b_hole, a, a_hole
-        if moving in self.held:
-            self.release(self.held[moving], moving)
-        target = self.pose(fixed) @ self.relative_target(fixed, fh, moving, mh)
-        delta = target @ np.linalg.inv(self.pose(moving))
-        self.move_rigidly(self.cluster(moving), delta)
-        self._weld(self.scene.mate_weld[frozenset((fixed, moving))], *self._body_order(fixed, moving), True)
-        self.joined.add(frozenset((fixed, moving)))
-        self.log.append(f"{moving} hole {mh} attached to {fixed} hole {fh}")
-        return fixed, moving
-
-    def _body_order(self, x: str, y: str):
-        # the weld's body1 is the alphabetically first instance (scene.build_scene)
-        a, b = sorted((x, y))
-        return self.pose(a), self.pose(b)
-
-    def flip(self, inst: str, robots=(), increments: int = 9, settle_s: float = 0.2) -> None:
-        """Turn the subassembly over: two 90° turns about a virtual hinge on the floor."""
-        group = sorted(self.cluster(inst))
-        for r in robots:  # the team grips the subassembly
-            held = [p for p, h in self.held.items() if h == r]
-            for p in held:
-                self.release(r, p)
-        for quarter in range(2):
-            c = self.corners(group)
-            hinge = np.array([0.0, c[:, 1].min(), c[:, 2].min()])  # the lowest edge on the -y side, along x
-            top = c[:, 2].max()
-            grips = [np.array([c[:, 0].min() + (c[:, 0].max() - c[:, 0].min()) * (k + 1) / (len(robots) + 1),
-                               c[:, 1].max(), top]) for k in range(len(robots))]
-            start = {i: self.pose(i) for i in group}
-            for step in range(1, increments + 1):
-                R = axis_rotation([1.0, 0.0, 0.0], np.pi / 2 * step / increments)
-                D = np.eye(4)
-                D[:3, :3] = R
-                D[:3, 3] = hinge - R @ hinge
-                for i in group:
-                    self.set_pose(i, D @ start[i])
-                for r, g in zip(robots, grips):
-                    self.set_gripper(r, D[:3, :3] @ g + D[:3, 3])
-                self.forward()
-                self.settle(0.01)
-            self.settle(settle_s)
-            self.log.append(f"{'+'.join(group)} turned 90° about the hinge edge y={hinge[1]:.3f} m, z={hinge[2]:.3f} m")
-        for r in robots:
-            self.set_gripper(r, self.scene.gripper_home[r])
-        self.forward()
-
-    def settle(self, seconds: float) -> None:
-        for _ in range(max(1, int(round(seconds / self.model.opt.timestep)))):
-            mujoco.mj_step(self.model, self.data)
+def _geom_points(m: mujoco.MjModel, g: int) -> np.ndarray:
+    """Points spanning a geom, in its body's frame."""
+    size = m.geom_size[g]
+    t = m.geom_type[g]
+    if t == mujoco.mjtGeom.mjGEOM_BOX:
+        local = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * size
+    elif t == mujoco.mjtGeom.mjGEOM_CYLINDER:
+        a = np.linspace(0, 2 * np.pi, 12, endpoint=False)
+        ring = np.stack([size[0] * np.cos(a), size[0] * np.sin(a), np.zeros_like(a)], axis=1)
+        local = np.vstack([ring - [0, 0, size[1]], ring + [0, 0, size[1]]])
+    elif t == mujoco.mjtGeom.mjGEOM_MESH:
+        mid = m.geom_dataid[g]
+        adr, n = m.mesh_vertadr[mid], m.mesh_vertnum[mid]
+        local = m.mesh_vert[adr:adr + n].astype(float)
+    else:
+        local = np.zeros((1, 3))
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, m.geom_quat[g])
+    return local @ R.reshape(3, 3).T + m.geom_pos[g]
