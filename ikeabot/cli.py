@@ -19,7 +19,7 @@ import os
 import sys
 from pathlib import Path
 
-PLUGIN_MODULES = ("ikeabot.dispatch.cli", "ikeabot.sim.cli")
+PLUGIN_MODULES = ("ikeabot.dispatch.cli", "ikeabot.sim.cli", "ikeabot.assemble.command")
 EXIT_OK, EXIT_USER, EXIT_INTERNAL = 0, 1, 3
 
 

@@ -1,0 +1,213 @@
+"""OUT/report.html: the whole run on one self-contained page.
+
+Sections, each shown when its stage's files are there: the summary and
+the failure (if any); the assembly picture (preplan); the blueprint with
+syntax colouring (blueprint, compile); the plan as a partial-order graph and
+the recipe (plan); the Gantt chart (dispatch); the simulation's key frames,
+video and checks (simulate); the time per stage and the list of files.
+Pictures and the video are embedded as data URIs, so the page can be mailed
+or attached to an issue on its own.
+"""
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+
+from .files import write_text
+from .pipeline import RunRecord
+from .stages import STAGES
+from .summary import error_lines, headline, key_figures, timings
+from .template import PAGE
+
+MIME = {".png": "image/png", ".jpg": "image/jpeg", ".jpeg": "image/jpeg", ".svg": "image/svg+xml",
+        ".mp4": "video/mp4", ".webm": "video/webm"}
+
+
+def data_uri(path: Path) -> str:
+    return f"data:{MIME[path.suffix.lower()]};base64," + base64.b64encode(path.read_bytes()).decode("ascii")
+
+
+def _esc(value) -> str:
+    return html.escape(str(value))
+
+
+def _section(title: str, body: str, file: str | None = None, anchor: str = "") -> str:
+    f = f"<span class='file'>{_esc(file)}</span>" if file else ""
+    return f"<section id='{anchor}'><h2>{_esc(title)}{f}</h2>\n{body}\n</section>"
+
+
+def _json(path: Path):
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+
+
+def _files_of(rec: RunRecord, stage: str) -> list[str]:
+    r = rec.get(stage)
+    return [] if r is None else list(r.get("files", []))
+
+
+class Page:
+    """Builds the sections from OUT and the run record (pure: reads files, returns text)."""
+
+    def __init__(self, out: Path, rec: RunRecord, last: str):
+        self.out, self.rec, self.last = Path(out), rec, last
+
+    def has(self, stage: str, name: str) -> Path | None:
+        p = self.out / name
+        return p if name in _files_of(self.rec, stage) and p.exists() else None
+
+    # --------------------------------------------------------------- sections
+    def summary(self) -> str:
+        cells = "".join(f"<div class='figure'><div class='k'>{_esc(k)}</div><div class='v'>{_esc(v)}</div></div>"
+                        for k, v in key_figures(self.rec))
+        total = sum(t for _, _, t in timings(self.rec))
+        cells += f"<div class='figure'><div class='k'>time</div><div class='v'>{total:.1f} s</div></div>"
+        body = f"<div class='figures'>{cells}</div>"
+        errors = error_lines(self.rec)
+        if errors:
+            body += f"<p><div class='error'>{_esc(chr(10).join(errors))}</div></p>"
+        notes = [f"{s}: {n}" for s, r in self.rec.stages for n in r.get("notes", [])]
+        if notes:
+            body += "".join(f"<p class='note'>⚠ {_esc(n)}</p>" for n in notes)
+        return _section("Summary", body, anchor="summary")
+
+    def assembly(self) -> str:
+        png = self.has("preplan", "assembly.png")
+        if png is None:
+            return ""
+        m = (self.rec.get("preplan") or {}).get("metrics", {})
+        rows = "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(v)}</td></tr>" for k, v in m.items())
+        body = (f"<div class='grid2'><div><img class='picture' alt='the assembled furniture, as the preplanner "
+                f"deduced it' src='{data_uri(png)}'></div><div><p>The geometric preplanner deduced how the parts "
+                f"fit from their shapes and holes alone: green holes are mated, red ones free.</p>"
+                f"<table>{rows}</table></div></div>")
+        return _section("Assembly (preplanner)", body, "assembly.json, assembly.png", "assembly")
+
+    def blueprint(self) -> str:
+        path = self.has("blueprint", "blueprint.abpl")
+        if path is None:
+            return ""
+        from .highlight import highlight_html
+
+        m = (self.rec.get("compile") or {}).get("metrics", {})
+        facts = ", ".join(f"{v} {k}" for k, v in m.items())
+        lead = f"<p>The blueprint compiles: {_esc(facts)}.</p>" if facts else ""
+        return _section("Blueprint", f"{lead}<pre class='code abpl'>{highlight_html([path], path)}</pre>",
+                        "blueprint.abpl", "blueprint")
+
+    def plan(self) -> str:
+        recipe, plan_json = self.has("plan", "recipe.abpl"), self.has("plan", "plan.json")
+        if recipe is None or plan_json is None:
+            return ""
+        from .graphs import plan_svg
+        from .highlight import highlight_html
+
+        data = _json(plan_json) or {}
+        svg = plan_svg(data.get("steps", []), [tuple(e) for e in data.get("order", [])])
+        blue = self.out / "blueprint.abpl"
+        text = highlight_html([blue, recipe], recipe)
+        lead = (f"<p>{len(data.get('steps', []))} steps found by the {_esc(data.get('planner'))} planner in "
+                f"{data.get('time_s', 0):.3f} s. An arrow means the lower step must wait for the upper one; steps "
+                f"side by side may run at the same time.</p>")
+        return _section("Plan (partial order)", f"{lead}<div class='scroll'>{svg}</div><h3>Recipe</h3>"
+                        f"<pre class='code abpl'>{text}</pre>", "plan.json, recipe.abpl", "plan")
+
+    def schedule(self) -> str:
+        path = self.has("dispatch", "schedule.json")
+        if path is None:
+            return ""
+        from .graphs import gantt_svg
+
+        data = _json(path) or {}
+        steps = data.get("steps", [])
+        robots = list(data.get("utilization", {})) or sorted({r for s in steps for r in s["robots"]})
+        util = "".join(f"<tr><td><code>{_esc(r)}</code></td><td class='num'>{100 * u:.0f} %</td>"
+                       f"<td><span class='bar' style='width:{200 * u:.0f}px'></span></td></tr>"
+                       for r, u in data.get("utilization", {}).items())
+        body = (f"<p>Makespan {data.get('makespan_s', 0):g} s. Hover over a bar for the step.</p>"
+                f"<div class='scroll'>{gantt_svg(robots, steps)}</div>"
+                f"<table><tr><th>robot</th><th>busy</th><th></th></tr>{util}</table>")
+        if data.get("failure"):
+            body += f"<div class='error'>{_esc(data['failure'])}</div>"
+        return _section("Schedule (dispatcher)", body, "schedule.json", "schedule")
+
+    def simulation(self) -> str:
+        path = self.has("simulate", "sim.json")
+        if path is None:
+            return ""
+        data = _json(path) or {}
+        parts = []
+        frames = sorted((self.out / "frames").glob("*.png")) if "frames" in " ".join(_files_of(self.rec, "simulate")) else []
+        if frames:
+            figs = "".join(f"<figure><img alt='{_esc(f.stem)}' src='{data_uri(f)}'><figcaption>{_esc(f.stem)}"
+                           f"</figcaption></figure>" for f in frames)
+            parts.append(f"<h3>Key frames</h3><div class='frames'>{figs}</div>")
+        video = self.has("simulate", "run.mp4")
+        if video is not None:
+            parts.append(f"<h3>Video</h3><video controls muted preload='metadata' src='{data_uri(video)}'></video>")
+        checks = data.get("checks") or []
+        if checks:
+            rows = "".join(f"<tr><td>{_esc(c.get('name'))}</td><td class='{'ok' if c.get('ok') else 'bad'}'>"
+                           f"{'pass' if c.get('ok') else 'FAIL'}</td><td>{_esc(c.get('detail', ''))}</td></tr>"
+                           for c in checks)
+            parts.append(f"<h3>Checks</h3><table><tr><th>check</th><th></th><th>detail</th></tr>{rows}</table>")
+        errs = data.get("parts") or {}
+        if errs:
+            rows = "".join(f"<tr><td><code>{_esc(k)}</code></td><td class='num'>{1000 * float(v.get('pos_error_m', 0)):.2f} mm"
+                           f"</td><td class='num'>{float(v.get('angle_error_deg', 0)):.3f}°</td></tr>"
+                           for k, v in sorted(errs.items()))
+            parts.append(f"<h3>Pose errors against assembly.json</h3><table><tr><th>part</th><th>position</th>"
+                         f"<th>angle</th></tr>{rows}</table>")
+        scalars = {k: data[k] for k in ("success", "goal_met", "sim_time_s", "wall_time_s", "teleports",
+                                         "collisions", "makespan") if k in data}
+        if scalars:
+            parts.append("<table>" + "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(v)}</td></tr>"
+                                             for k, v in scalars.items()) + "</table>")
+        for p in data.get("problems") or []:
+            parts.append(f"<div class='error'>{_esc(p)}</div>")
+        return _section("Simulation (MuJoCo)", "".join(parts), "sim.json", "simulation")
+
+    def timing(self) -> str:
+        rows = timings(self.rec)
+        if not rows:
+            return ""
+        longest = max(t for _, _, t in rows) or 1.0
+        body = "".join(f"<tr><td>{_esc(s)}</td><td class='{'ok' if st == 'ok' else 'bad'}'>{_esc(st)}</td>"
+                       f"<td class='num'>{t:.2f} s</td><td><span class='bar' style='width:{300 * t / longest:.0f}px'>"
+                       f"</span></td></tr>" for s, st, t in rows)
+        skipped = [s for s in STAGES if self.rec.get(s) is None]
+        tail = f"<p class='note'>not run: {_esc(', '.join(skipped))}</p>" if skipped else ""
+        return _section("Time per stage", f"<table><tr><th>stage</th><th>status</th><th>time</th><th></th></tr>"
+                        f"{body}</table>{tail}", "run.json", "timing")
+
+    def files(self) -> str:
+        rows = []
+        for stage, r in self.rec.stages:
+            for name in r.get("files", []):
+                p = self.out / name
+                size = p.stat().st_size if p.is_file() else sum(f.stat().st_size for f in p.glob("*")) if p.is_dir() else 0
+                rows.append(f"<tr><td>{_esc(stage)}</td><td><a href='{_esc(name)}'><code>{_esc(name)}</code></a></td>"
+                            f"<td class='num'>{size / 1024:.1f} KiB</td></tr>")
+        return _section("Files", "<table><tr><th>stage</th><th>file</th><th>size</th></tr>" + "".join(rows)
+                        + "</table>", anchor="files")
+
+    def render(self) -> str:
+        body = "\n".join(s for s in (self.summary(), self.assembly(), self.blueprint(), self.plan(),
+                                     self.schedule(), self.simulation(), self.timing(), self.files()) if s)
+        failed = self.rec.failed
+        badge = "bad" if failed else ("ok" if self.rec.assembled else "partial")
+        spec = Path(self.rec.spec)
+        title = f"{spec.parent.name or spec.stem}: ikeabot assemble"
+        sub = f"{_esc(self.rec.spec)}" + (f" · team {_esc(self.rec.team)}" if self.rec.team else "")
+        return PAGE.substitute(title=_esc(title), subtitle=sub, headline=_esc(headline(self.rec, self.last)),
+                               badge_class=badge, body=body)
+
+
+def write_report(out: Path, rec: RunRecord, last: str) -> Path:
+    path = Path(out) / "report.html"
+    write_text(path, Page(out, rec, last).render())
+    return path
