@@ -54,6 +54,7 @@ class Outcome:
     cause: str | None = None  # short and stable for failures: 'missed hole', 'dropped part', 'joint limit', 'robot stopped', ...
     detail: str = ""  # one sentence for a person
     state_kept: bool = True  # False when the physical state no longer matches the step's pre-state (see module doc)
+    state: tuple | None = None  # with state_kept False: the symbolic state read back from the world, if the executor can
 
 
 class Executor(Protocol):

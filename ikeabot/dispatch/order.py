@@ -11,6 +11,14 @@ presents each step with the same values as the recipe's own order.
 
 `abpl.planner.partial_order(program, steps)` is used instead when the planner
 provides it.
+
+With dynamic allocation (robots interchangeable) `relax` drops the edges that
+only sequence one robot's work: those whose shared variables all belong to
+robots (an arm that must be free again), unless the earlier step gives a robot
+something the later one needs (a precondition comparing that variable with
+something other than None: a pick-up before the hand-off of that part).
+Which robot does a step is then decided at run time, with its preconditions
+re-checked.
 """
 from __future__ import annotations
 
@@ -68,3 +76,82 @@ def _planner_order():
     except ImportError:
         return None
     return fn if callable(fn) else getattr(fn, "partial_order", None)
+
+
+def robot_variables(program: Program, robots) -> frozenset[int]:
+    """The state variables of the robots and their sub-objects (an arm's `holding`)."""
+    robots = set(robots)
+
+    def owned(obj: int | None) -> bool:
+        while obj is not None:
+            if obj in robots:
+                return True
+            obj = program.objects[obj].parent
+        return False
+
+    return frozenset(v.id for v in program.variables if owned(v.object))
+
+
+def _gives(program: Program, step) -> frozenset[int]:
+    """Variables the step may set to something other than None/False (it gives an object)."""
+    from abpl.ir.model import Const
+
+    from .bind import root_possibilities, _var
+
+    action = program.action(step.action)
+    poss = root_possibilities(program, action, step)
+    out = set()
+    for eff in action.post:
+        if isinstance(eff.value, Const) and eff.value.value in (None, False):
+            continue
+        root = eff.target.obj.root
+        objs = [None] if root.kind == "world" else sorted(poss.get(root, ()))
+        for o in objs:
+            v = _var(program, eff.target, {} if o is None else {root: o})
+            if v is not None:
+                out.add(v)
+    return frozenset(out)
+
+
+def _needs(program: Program, step) -> frozenset[int]:
+    """Variables the step's preconditions compare with something other than None/False (a part it must hold)."""
+    from abpl.ir.model import Const, PropTerm
+
+    from .bind import root_possibilities, _var
+
+    action = program.action(step.action)
+    poss = root_possibilities(program, action, step)
+    out = set()
+    for cond in action.pre:
+        for term, other in ((cond.left, cond.right), (cond.right, cond.left)):
+            if not isinstance(term, PropTerm) or (isinstance(other, Const) and other.value in (None, False)):
+                continue
+            root = term.obj.root
+            objs = [None] if root.kind == "world" else sorted(poss.get(root, ()))
+            for o in objs:
+                v = _var(program, term, {} if o is None else {root: o})
+                if v is not None:
+                    out.add(v)
+    return frozenset(out)
+
+
+def relax(program: Program, steps, order: nx.DiGraph, robot_vars: frozenset[int]) -> nx.DiGraph:
+    """`order` without the edges that only sequence robots (see the module doc), transitively reduced."""
+    steps = list(steps)
+    access = [possible_accesses(program, program.action(s.action), s) for s in steps]
+    gives = [_gives(program, s) for s in steps]
+    needs = [_needs(program, s) for s in steps]
+    closure = nx.transitive_closure_dag(order)
+    graph = nx.DiGraph()
+    graph.add_nodes_from(range(len(steps)))
+    for i, j in closure.edges:
+        ri, wi = access[i]
+        rj, wj = access[j]
+        shared = (wi & rj) | (wj & ri) | (wi & wj)
+        if not shared or (shared - robot_vars) or (wi & rj & robot_vars & gives[i] & needs[j]):
+            graph.add_edge(i, j, **order.edges[i, j]) if order.has_edge(i, j) else graph.add_edge(i, j, reason="implied")
+    reduced = nx.transitive_reduction(graph)
+    reduced.add_nodes_from(graph.nodes)
+    for u, v in reduced.edges:
+        reduced.edges[u, v].update(graph.edges[u, v])
+    return reduced

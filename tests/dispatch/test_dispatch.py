@@ -48,8 +48,10 @@ def check_timeline(result):
 
 
 def test_listing3_fails_at_step_2_naming_the_holding_condition():
+    # with the recipe's robots kept (--keep-robots); with dynamic allocation the robot that holds
+    # leg[1] attaches it (test_listing3_runs_with_dynamic_allocation)
     program = program_of(BLUEPRINT, LISTING3)
-    result = dispatch(program)
+    result = dispatch(program, keep_robots=True)
     assert not result.ok
     first = result.failure.first
     assert first.step == 1  # the second line: attach_leg_to_top(robot[1], leg[1], table_top)
@@ -68,6 +70,18 @@ def test_listing3_fails_at_step_2_naming_the_holding_condition():
     # only the first pick-up ran; the flip is reported as blocked, not run
     assert [e.step for e in result.timeline.executions] == [0]
     assert 8 in result.failure.blocked
+
+
+def test_listing3_runs_with_dynamic_allocation():
+    program = program_of(BLUEPRINT, LISTING3)
+    result = dispatch(program)
+    assert result.ok, result.failure.render()
+    assert result.goal_met
+    for e in result.timeline.executions:
+        if e.action == "attach_leg_to_top":
+            pick = next(p for p in result.timeline.executions
+                        if p.action == "pick_up_leg" and dict(p.binding)["leg"] == dict(e.binding)["leg"])
+            assert pick.robots == e.robots  # whoever picked the leg up attaches it
 
 
 def test_correct_recipe_assembles_the_table_in_parallel():
@@ -120,7 +134,7 @@ def test_delivery_robot_gets_no_singleton_attachment():
     overlay = {str(TEAM_BLUEPRINT): TEAM_BLUEPRINT.read_text()}
     result = compile_text(TEAM_BLUEPRINT.read_text() + "\n" + bad, path=str(TEAM_BLUEPRINT), overlay=overlay)
     assert result.ok, [d.message for d in result.errors]
-    res = dispatch(result.program)
+    res = dispatch(result.program, keep_robots=True)
     assert not res.ok
     assert res.failure.first.step == 1
     assert res.failure.first.reason == "role"
@@ -170,7 +184,7 @@ step f: flip_table(robot, leg, table_top) after a3;
     result = compile_text(src, path=str(BLUEPRINT))
     assert result.ok, [d.message for d in result.errors]
     table = DurationTable().with_overrides([("inspect", 100.0)])
-    res = dispatch(result.program, durations=table)
+    res = dispatch(result.program, durations=table, keep_robots=True)
     assert res.ok, res.failure.render()
     by_step = {e.step: e for e in res.timeline.executions}
     assert by_step[7].end == 312.0  # the last attachment: the flip's preconditions hold from here
@@ -234,14 +248,14 @@ def test_command_success_json(capsys):
 
 
 def test_command_failure_text(capsys):
-    args = _args(["dispatch", str(BLUEPRINT), str(LISTING3)])
+    args = _args(["dispatch", str(BLUEPRINT), str(LISTING3), "--keep-robots"])
     assert run(args) == 1
     err = capsys.readouterr().err
     assert "step 2" in err and "robot.arm.holding == leg" in err
 
 
 def test_command_failure_json(capsys):
-    args = _args(["dispatch", str(BLUEPRINT), str(LISTING3), "--json"])
+    args = _args(["dispatch", str(BLUEPRINT), str(LISTING3), "--json", "--keep-robots"])
     assert run(args) == 1
     data = json.loads(capsys.readouterr().out)
     assert data["ok"] is False

@@ -1,0 +1,69 @@
+"""What to claim next (Section VIII's greedy allocation), computed from a ledger.
+
+`propose(ledger)` returns the claims the team should make now, in the order
+they should be applied: eligible steps by priority (team actions first, then
+recipe order); for each, the first completion of its binding (dispatch.bind)
+whose robots may do it — idle robots first, then the robot the recipe named,
+then team order — and that does not conflict with what is claimed or running
+or with the claims proposed before it in the same round. A team action whose
+preconditions hold claims its robots even when they are still busy (they
+finish first). Every robot process in distributed mode computes the same
+proposals from the same ledger and sends those it leads (its robot is the
+claim's first robot).
+"""
+from __future__ import annotations
+
+from abpl.ir.model import Root
+
+from .bind import accesses, complete
+from .core import Claim, Ledger
+
+
+def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(), skip_robots=()) -> list[Claim]:
+    program, alloc = ledger.program, ledger.alloc
+    live = ledger.live() - set(skip_robots)
+    taken: set[int] = set(skip_robots)  # robots claimed in this round
+    extra: list[tuple[frozenset, frozenset]] = []  # accesses of this round's claims
+    out: list[Claim] = []
+    eligible = [k for k in ledger.eligible() if k not in skip_steps]
+    eligible.sort(key=lambda k: alloc.priority(program.action(ledger.steps[k].action), k))
+    for k in eligible:
+        step = ledger.steps[k]
+        action = program.action(step.action)
+        team = alloc.is_team(action)
+        roots = alloc.robot_roots(action)
+        if not roots:
+            continue
+        open_step, named = alloc.open_step(step)
+        allowed = {r: set(alloc.candidates(action, r, named.get(r), live)) for r in roots}
+        if any(not allowed[r] for r in roots):
+            continue
+
+        def accept(b, action=action, team=team) -> bool:
+            robots = alloc.robots_of(action, b)
+            for root, r in zip(roots, robots):
+                if r not in allowed[root] or r in taken or r in ledger.reserved:
+                    return False
+                if not team and r in ledger.busy:
+                    return False
+            if not alloc.role_ok(action, robots):
+                return False
+            reads, writes = accesses(program, action, b)
+            if ledger.conflicts(reads, writes):
+                return False
+            return not any((writes & (r2 | w2)) or (reads & w2) for r2, w2 in extra)
+
+        def rank(root: Root, obj: int):
+            if root in allowed:
+                return (obj in ledger.busy, obj != named.get(root), alloc.robots.index(obj) if obj in alloc.robots else obj)
+            return (0, 0, obj)
+
+        binding = next(complete(program, action, open_step, ledger.state, accept=accept, rank=rank), None)
+        if binding is None:
+            continue
+        robots = alloc.robots_of(action, binding)
+        taken.update(robots)
+        extra.append(accesses(program, action, binding))
+        out.append(Claim(f"{proposer}:{first_id + len(out)}", k, tuple(sorted(binding.items())), robots,
+                         ledger.attempt_of(k)))
+    return out
