@@ -8,9 +8,11 @@ What is emitted:
 - the part objects and groups (the base part starts installed), the robots;
 - ``pick_up_<part>`` (delivery robots), ``hand_off`` (stdlib),
   ``attach_<part>_to_<other>`` per kind of mating by which a part joins,
-  ``fasten_<part>_to_<other>`` for further matings between installed parts,
+  ``fasten_<part>_to_<other>`` for further matings between installed parts
+  (both need the assembly robot's Torq tool coupled: stdlib ``undock_tool``),
   and a team re-orientation action (``flip_<base>``) when the assembly's
-  stable resting pose differs from how the base part lies at the start;
+  stable resting pose differs from how the base part lies at the start (both
+  robots' grippers free: stdlib ``dock_tool`` first);
 - a goal saying that every mating is made (and the furniture stands right).
 """
 from __future__ import annotations
@@ -195,6 +197,7 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
         else:
             w("    robot.arm.holding == None;")
             w(f"    {vb}.installed == True;")
+        w("    robot.tool_coupled == True;")
         w(f"    {va}.installed == True;")
         w(f"    {spot_a}.attached_to == None;")
         w(f"    {spot_b}.attached_to == None;")
@@ -218,6 +221,8 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
         w("  pre {")
         w("    robot[0].arm.holding == None;")
         w("    robot[1].arm.holding == None;")
+        w("    robot[0].tool_coupled == False;")
+        w("    robot[1].tool_coupled == False;")
         w(f"    {base_var}.{prop} == True;")
         w("  }")
         w("  post {")
@@ -274,7 +279,7 @@ def witness_recipe(kit: Kit, asm, rest: Rest) -> str:
         t = asm.type_of(inst)
         return _hole_ref(groups[t], i, lambda j: kit.part(t).holes[j].through)
 
-    steps, joined = [], set()
+    steps, joined = ["step undock_tool(assembly_robot[0]);"], set()
     for m in asm.matings:
         ta, tb = asm.type_of(m.a[0]), asm.type_of(m.b[0])
         ga, _ = hole_of(*m.a)
@@ -293,6 +298,7 @@ def witness_recipe(kit: Kit, asm, rest: Rest) -> str:
         joined.add(m.b[0])
     if rest.reorientation:
         act = f"flip_{base_type}" if rest.reorientation == "flip" else f"stand_{base_type}_upright"
+        steps.append("step dock_tool(assembly_robot[0]);")
         steps.append(f"step {act}([delivery_robot[0], assembly_robot[0]], {member[asm.placed[0].instance]});")
     return "\n".join(steps) + "\n"
 
