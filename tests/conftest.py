@@ -25,12 +25,12 @@ def golden(update_goldens):
 
     def check(path: Path, actual: str) -> None:
         path = Path(path)
-        if update_goldens or not path.exists():
+        if update_goldens:
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(actual, encoding="utf-8")
-            if not update_goldens:
-                pytest.fail(f"golden file {path} did not exist; written now — review it and rerun")
             return
+        if not path.exists():  # never written behind the tester's back: a missing golden is a failure
+            pytest.fail(f"golden file {path} does not exist; run pytest --update-goldens and review it")
         expected = path.read_text(encoding="utf-8")
         assert actual == expected, f"output differs from {path} (run pytest --update-goldens and review git diff)"
 

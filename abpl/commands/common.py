@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import sys
 
 from ..diagnostics.render_json import render_json
@@ -15,10 +16,32 @@ EXIT_BAD_USAGE = 2
 EXIT_INTERNAL = 3
 
 
+DEFAULT_MAX_ERRORS = 50
+
+
 def add_format_option(parser) -> None:
     parser.add_argument("--format", choices=("text", "json"), default="text",
                         help="how diagnostics are printed (default: text)")
     parser.add_argument("--color", choices=("auto", "always", "never"), default="auto", help="colour text diagnostics")
+    add_max_errors_option(parser)
+
+
+def add_max_errors_option(parser) -> None:
+    parser.add_argument("--max-errors", type=_count, default=DEFAULT_MAX_ERRORS, metavar="N",
+                        help=f"print at most N diagnostics as text, then how many more there are "
+                             f"(default {DEFAULT_MAX_ERRORS}; 0: all)")
+
+
+def _count(text: str) -> int:
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {text!r}")
+    return value
 
 
 def report(result: CompileResult, args, stream=None) -> None:
@@ -30,7 +53,8 @@ def report(result: CompileResult, args, stream=None) -> None:
         return
     stream = stream or sys.stderr
     color = {"always": True, "never": False}.get(getattr(args, "color", "auto"), stream.isatty())
-    print(render_all(result.diagnostics, result.sources, color=color), file=stream)
+    print(render_all(result.diagnostics, result.sources, color=color,
+                     max_shown=getattr(args, "max_errors", DEFAULT_MAX_ERRORS) or None), file=stream)
 
 
 def compile_and_report(args, quiet_json: bool = False) -> tuple[CompileResult, int]:
@@ -45,14 +69,17 @@ def dump_json(value) -> str:
 
 
 def write_output(text: str, output: str | None) -> int:
-    """Write `text` to the file `output`, or to stdout for None or `-`."""
+    """Write `text` to the file `output` (creating its missing folders), or to stdout for None or `-`."""
     if output in (None, "-"):
         sys.stdout.write(text)
         return EXIT_OK
     try:
+        parent = os.path.dirname(output)
+        if parent:
+            os.makedirs(parent, exist_ok=True)
         with open(output, "w", encoding="utf-8") as handle:
             handle.write(text)
     except OSError as exc:
-        print(f"error: cannot write {output}: {exc.strerror}", file=sys.stderr)
+        print(f"error: cannot write {output}: {exc.strerror or exc}", file=sys.stderr)
         return EXIT_USER_ERROR
     return EXIT_OK

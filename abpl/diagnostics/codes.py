@@ -49,6 +49,8 @@ SYNTAX_UNEXPECTED_EOF = _code("E0003", "unexpected end of file")
 SYNTAX_MISSING_SEMICOLON = _code("E0004", "missing `;`")
 SYNTAX_UNTERMINATED_COMMENT = _code("E0005", "unterminated block comment")
 SYNTAX_BAD_INTEGER = _code("E0006", "invalid integer")
+SYNTAX_UNTERMINATED_STRING = _code("E0007", "unterminated string")
+SYNTAX_TOO_DEEP = _code("E0008", "blocks nested too deeply")
 
 # --- E01xx: names and declarations --------------------------------------------
 UNKNOWN_TYPE = _code("E0101", "unknown type")
@@ -104,6 +106,7 @@ STEP_DISTINCT = _code("E0505", "members of a group parameter must be distinct")
 IMPORT_NOT_FOUND = _code("E0601", "imported file not found")
 IMPORT_CYCLE = _code("E0602", "import cycle")
 FILE_UNREADABLE = _code("E0603", "file cannot be read")
+FILE_TOO_LARGE = _code("E0604", "file too large")
 
 # --- E07xx: planning and execution ------------------------------------------------------
 RECIPE_STEP_FAILS = _code("E0701", "recipe step not executable")

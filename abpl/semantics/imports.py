@@ -20,8 +20,9 @@ from ..diagnostics.suggest import did_you_mean
 from ..syntax import ast
 from ..syntax.incremental import reparse
 from ..syntax.parser import ParseResult, parse
+from ..syntax.source_text import SourceError, read_source
 
-Reader = Callable[[str], str]  # path → text; raises OSError if unreadable
+Reader = Callable[[str], str]  # path → text; raises OSError or SourceError if unreadable
 # path → the last parse of that file: reused if the text is the same, else the base of an
 # incremental parse (abpl.syntax.incremental), then replaced by the new parse.
 ParseCache = MutableMapping[str, ParseResult]
@@ -39,8 +40,8 @@ def stdlib_modules() -> list[str]:
 
 
 def read_disk(path: str) -> str:
-    with open(path, encoding="utf-8") as handle:
-        return handle.read()
+    """The text of a file: UTF-8 (a byte-order mark is dropped), at most MAX_SOURCE_BYTES."""
+    return read_source(path)
 
 
 @dataclass(frozen=True)
@@ -70,17 +71,8 @@ def load_program(paths: list[str], sink: DiagnosticSink, read: Reader = read_dis
             return
         try:
             text = read(path)
-        except (OSError, UnicodeDecodeError) as exc:
-            if isinstance(exc, UnicodeDecodeError):
-                reason = f"not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start})"
-            else:
-                reason = exc.strerror if exc.strerror else str(exc)
-            if via is not None:
-                sink.error(codes.IMPORT_NOT_FOUND, f"cannot import `{via.target}`: {reason}", via.span,
-                           f"looked for {path}")
-            else:
-                empty = SourceFile(path, "")
-                sink.error(codes.FILE_UNREADABLE, f"cannot read `{path}`: {reason}", empty.span(0, 0))
+        except (OSError, UnicodeDecodeError, SourceError) as exc:
+            _unreadable(path, via, exc, sink, sources)
             state[k] = "done"
             return
         state[k] = "loading"
@@ -110,6 +102,32 @@ def load_program(paths: list[str], sink: DiagnosticSink, read: Reader = read_dis
         load(path, None, None, [])
     del load  # the recursive closure refers to itself: break the cycle (freed at once, not by the GC)
     return Loaded(tuple(modules), sources)
+
+
+def _unreadable(path: str, via: ast.Import | None, exc: Exception, sink: DiagnosticSink,
+                sources: dict[str, SourceFile]) -> None:
+    """The diagnostic for a file that cannot be read: at the byte that is not UTF-8, else
+    at the `import` that names the file, else at the start of the file named on the command line."""
+    if isinstance(exc, UnicodeDecodeError):  # from a reader that decodes itself
+        exc = SourceError(f"not UTF-8 text (byte 0x{exc.object[exc.start]:02x} at offset {exc.start})")
+    if isinstance(exc, SourceError):
+        reason = exc.reason
+    else:
+        reason = exc.strerror if exc.strerror else str(exc)
+        if isinstance(exc, IsADirectoryError) or os.path.isdir(path):
+            reason = "it is a directory, not a file"
+    code = codes.FILE_TOO_LARGE if isinstance(exc, SourceError) and exc.too_large else None
+    if isinstance(exc, SourceError) and exc.text is not None:
+        source = SourceFile(path, exc.text)
+        sources[path] = source
+        sink.error(codes.FILE_UNREADABLE, f"cannot read `{path}`: {reason}", source.span(exc.offset, exc.offset + 1),
+                   "not UTF-8", secondary=[Label(via.span, "imported here")] if via is not None else [],
+                   help="save the file as UTF-8 text")
+    elif via is not None:
+        sink.error(code or codes.IMPORT_NOT_FOUND, f"cannot import `{via.target}`: {reason}", via.span,
+                   f"looked for {path}")
+    else:
+        sink.error(code or codes.FILE_UNREADABLE, f"cannot read `{path}`: {reason}", SourceFile(path, "").span(0, 0))
 
 
 def resolve_import(item: ast.Import, importer: str) -> str | None:

@@ -34,12 +34,19 @@ _CLOSERS = ("SEMICOLON", "RBRACE", "RPAR", "RSQB")
 _COMPLETIONS = _CLOSERS + ("NONE", "EQUAL", "COMPARE", "LBRACE", "NAME", "INT")
 
 
+MAX_NESTING = 64
+"""The deepest nesting of `{ … }` blocks parsed (E0008 beyond it): the tree is built and
+checked recursively, so a bound keeps any input from exhausting the stack."""
+
+
 def parse(text: str, path: str = "<input>") -> ParseResult:
     source = SourceFile(path, text)
     lexed = tokenize(text)
-    diagnostics: list[Diagnostic] = _bad_characters(source, lexed.bad_chars)
+    tokens, strings = _unterminated_strings(text, lexed.tokens, lexed.bad_chars)
+    diagnostics: list[Diagnostic] = [_unterminated_string(source, start, end) for start, end in strings.items()]
+    diagnostics += _bad_characters(source, tuple(t for t in lexed.bad_chars if t.start_pos not in strings))
     syntax: list[Diagnostic] = []
-    tree = _parse_tokens(lexed.tokens, source, syntax)
+    tree = _parse_tokens(tokens, source, syntax)
     # A stray character is reported once: not also as the `;` the parser had to insert before it.
     # Nor as the token after it, split from its neighbour (`rоbot`: `r`, `о`, `bot`).
     bad_starts = {d.span.start for d in diagnostics}
@@ -47,7 +54,7 @@ def parse(text: str, path: str = "<input>") -> ParseResult:
     for d in syntax:
         if d.code is codes.SYNTAX_MISSING_SEMICOLON and _next_non_space(text, d.span.end) in bad_starts:
             continue
-        if d.span.start in bad_ends:
+        if d.span.start in bad_ends or any(start <= d.span.start <= end for start, end in strings.items()):
             continue
         diagnostics.append(d)
     comments = tuple(
@@ -55,6 +62,81 @@ def parse(text: str, path: str = "<input>") -> ParseResult:
     )
     module = ToAst(source).module(tree, comments)
     return ParseResult(module, source, tuple(diagnostics))
+
+
+def _unterminated_strings(text: str, tokens: tuple[Token, ...], bad: tuple[Token, ...]):
+    """Tokens with each unterminated string (a `"` the lexer could not match: no closing `"`
+    on its line) read as a string up to where it most likely ends, the first `;` on the line
+    or else the line's end (`import "parts.abpl;` → `"parts.abpl"` `;`); and those strings,
+    start → end offset."""
+    strings: dict[int, int] = {}
+    for tok in bad:
+        if str(tok) == '"' and not any(start <= tok.start_pos < end for start, end in strings.items()):
+            eol = text.find("\n", tok.start_pos)
+            eol = len(text) if eol == -1 else eol
+            semicolon = text.find(";", tok.start_pos, eol)
+            strings[tok.start_pos] = len(text[:eol if semicolon == -1 else semicolon].rstrip())
+    if not strings:
+        return tokens, strings
+    out: list[Token] = []
+    for start, end in strings.items():
+        line = text.count("\n", 0, start) + 1
+        line_start = text.rfind("\n", 0, start) + 1
+        out.append(Token("STRING", f'"{text[start + 1:end]}"', start_pos=start, line=line,
+                         column=start - line_start + 1, end_line=line, end_column=end - line_start + 1, end_pos=end))
+    kept = [t for t in tokens if not any(start <= t.start_pos < end for start, end in strings.items())]
+    return tuple(sorted(kept + out, key=lambda t: t.start_pos)), strings
+
+
+def _unterminated_string(source: SourceFile, start: int, end: int) -> Diagnostic:
+    return error(codes.SYNTAX_UNTERMINATED_STRING, "unterminated string", source.span(start, max(start + 1, end)),
+                 "this string has no closing `\"` on its line",
+                 help="close the string with `\"`; a string cannot span lines (only `import \"file.abpl\";` takes one)")
+
+
+def _limit_nesting(tokens: tuple[Token, ...], source: SourceFile, diagnostics: list[Diagnostic]) -> tuple[Token, ...]:
+    """The tokens without the content of blocks nested deeper than MAX_NESTING (each such
+    block is parsed as empty, and reported once, E0008)."""
+    depth = 0
+    for tok in tokens:
+        if tok.type == "LBRACE":
+            depth += 1
+            if depth > MAX_NESTING:
+                break
+        elif tok.type == "RBRACE":
+            depth -= 1
+    else:
+        return tokens
+    out: list[Token] = []
+    depth = 0
+    skipping = 0  # > 0: inside a block too deep, at this many levels below the limit
+    for tok in tokens:
+        kind = tok.type
+        if skipping:
+            if kind == "LBRACE":
+                skipping += 1
+            elif kind == "RBRACE":
+                skipping -= 1
+                if skipping == 0:
+                    out.append(tok)
+                    depth -= 1
+            continue
+        if kind == "LBRACE":
+            depth += 1
+            if depth > MAX_NESTING:
+                diagnostics.append(error(
+                    codes.SYNTAX_TOO_DEEP, f"blocks nested more than {MAX_NESTING} deep", _token_span(source, tok),
+                    f"block at depth {depth}; its content is not read",
+                    help=f"ABPL reads blocks nested at most {MAX_NESTING} deep; declare the inner objects' types "
+                         "separately and refer to them by name"))
+                depth -= 1
+                skipping = 1
+                out.append(tok)
+                continue
+        elif kind == "RBRACE":
+            depth -= 1
+        out.append(tok)
+    return tuple(out)
 
 
 def _next_non_space(text: str, pos: int) -> int:
@@ -117,6 +199,7 @@ _SYNC = frozenset({"SEMICOLON", "RBRACE"})
 
 
 def _parse_tokens(tokens: tuple[Token, ...], source: SourceFile, diagnostics: list[Diagnostic]) -> Tree:
+    tokens = _limit_nesting(tokens, source, diagnostics)
     ip = lalr_parser().parse_interactive("")
     state = ip.parser_state
     panic = False  # after an error: report nothing until the broken statement is skipped

@@ -12,7 +12,6 @@ ERRORS = HERE / "errors"
 GOLDENS = HERE / "goldens"
 PROGRAMS = HERE / "programs"
 EXAMPLES = ROOT / "examples" / "lack_table"
-ABPLC = ROOT / ".venv" / "bin" / "abplc"
 
 EXPECT = re.compile(r"^//\s*expect:\s*(?P<code>[EW]\d{4})\s+(?:(?P<file>[^\s:]+):)?(?P<line>\d+):(?P<col>\d+)\s*$")
 

@@ -1,4 +1,4 @@
-"""The driver and the command line: `abpl.cli.main([...])` in process, and `.venv/bin/abplc` as a subprocess."""
+"""The driver and the command line: `abpl.cli.main([...])` in process, and `python -m abpl` as a subprocess."""
 
 from __future__ import annotations
 
@@ -12,7 +12,9 @@ import pytest
 from abpl.cli import main
 from abpl.driver import compile_paths, compile_text
 
-from .helpers import ABPLC, ERRORS, EXAMPLES, ROOT, rel
+from clis import ABPLC
+
+from .helpers import ERRORS, EXAMPLES, ROOT, rel
 
 BLUEPRINT = rel(EXAMPLES / "blueprint.abpl")
 RECIPE = rel(EXAMPLES / "recipe.abpl")
@@ -155,7 +157,7 @@ def test_cli_internal_errors_exit_3(monkeypatch, capsys):
 
 # ------------------------------------------------------------------ subprocess
 def _abplc(*args, env=None):
-    return subprocess.run([str(ABPLC), *args], cwd=ROOT, capture_output=True, text=True, env=env, timeout=60)
+    return subprocess.run([*ABPLC, *args], cwd=ROOT, capture_output=True, text=True, env=env, timeout=60)
 
 
 def test_abplc_subprocess_exit_codes():
@@ -198,7 +200,8 @@ def test_file_that_is_not_utf8(tmp_path):
     path = tmp_path / "latin1.abpl"
     path.write_bytes("type Pi\xe8ce {}\n".encode("latin-1"))
     (d,) = compile_paths([str(path)]).diagnostics
-    assert d.code.code == "E0603" and "not UTF-8 text (byte 0xe8 at offset 7)" in d.message
+    assert d.code.code == "E0603" and "not UTF-8 text: byte 0xe8" in d.message
+    assert (d.span.line, d.span.col) == (1, 8)  # at the byte itself
 
 
 def test_directory_named_as_a_file(capsys):

@@ -65,8 +65,9 @@ def _front_end_codes() -> set[str]:
 
 def test_every_front_end_code_has_an_error_case():
     covered = {code for case in CASES for code, *_ in case.expected}
-    # E0603 (a file named on the command line cannot be read) is covered by the CLI tests.
-    missing = _front_end_codes() - covered - {codes.FILE_UNREADABLE.code}
+    # E0603 (a file named on the command line cannot be read) is covered by the CLI tests,
+    # E0604 (a file over the size limit) by tests/hardening (a case would be 32 MiB).
+    missing = _front_end_codes() - covered - {codes.FILE_UNREADABLE.code, codes.FILE_TOO_LARGE.code}
     assert not missing, f"codes without an error case in {ERRORS}: {sorted(missing)}"
 
 

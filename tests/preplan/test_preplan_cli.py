@@ -5,13 +5,13 @@ import subprocess
 import pytest
 from PIL import Image
 
-from preplan_helpers import BIN, EXAMPLES, IKEA, abplc_check, needs_ikea
+from clis import IKEABOT, PYTHON
+from preplan_helpers import EXAMPLES, IKEA, abplc_check, needs_ikea
 
-IKEABOT = str(BIN / "ikeabot")
 
 
 def run(*args):
-    return subprocess.run([IKEABOT, *map(str, args)], capture_output=True, text=True)
+    return subprocess.run([*IKEABOT, *map(str, args)], capture_output=True, text=True)
 
 
 @pytest.fixture(scope="module")
@@ -81,7 +81,7 @@ def test_param_override_changes_the_search(tmp_path):
 
 
 def test_python_dash_m_ikeabot():
-    p = subprocess.run([str(BIN / "python"), "-m", "ikeabot", "--help"], capture_output=True, text=True)
+    p = subprocess.run([PYTHON, "-m", "ikeabot", "--help"], capture_output=True, text=True)
     assert p.returncode == 0 and "preplan" in p.stdout and "import-ikea-env" in p.stdout
 
 

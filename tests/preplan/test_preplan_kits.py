@@ -11,7 +11,8 @@ from ikeabot.preplan.search import plan_assembly
 from ikeabot.preplan.spec import load_kit
 from ikeabot.preplan.stable import resting_pose
 
-from preplan_helpers import BIN, EXAMPLES, abplc_check
+from clis import ABPLC
+from preplan_helpers import EXAMPLES, abplc_check
 
 KITS = ["lack_table", "lack_stool", "chair", "bench", "bookshelf"]
 
@@ -143,7 +144,7 @@ def test_blueprint_plans_to_its_goal(solved, tmp_path, kit_name):
     kit, asm, rest = solved[kit_name]
     bp = tmp_path / "blueprint.abpl"
     bp.write_text(generate_blueprint(kit, asm, rest))
-    p = subprocess.run([str(BIN / "abplc"), "plan", str(bp)], capture_output=True, text=True, timeout=600)
+    p = subprocess.run([*ABPLC, "plan", str(bp)], capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stdout + p.stderr
     steps = [l for l in p.stdout.splitlines() if l.startswith("step ")]
     n_joined = len({m.b[0] for m in asm.matings})
@@ -158,6 +159,6 @@ def test_witness_recipe_executes_to_the_goal(solved, tmp_path, kit_name):
     bp, rc = tmp_path / "blueprint.abpl", tmp_path / "recipe.abpl"
     bp.write_text(generate_blueprint(kit, asm, rest))
     rc.write_text(witness_recipe(kit, asm, rest))
-    p = subprocess.run([str(BIN / "abplc"), "check", "--execute", str(bp), str(rc)], capture_output=True, text=True)
+    p = subprocess.run([*ABPLC, "check", "--execute", str(bp), str(rc)], capture_output=True, text=True)
     assert p.returncode == 0, p.stdout + p.stderr
     assert "every goal holds" in p.stdout
