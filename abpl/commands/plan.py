@@ -56,7 +56,7 @@ def run(args) -> int:
     if steps is None:
         print(f"error: no plan: {summary['message']}", file=sys.stderr)
         return EXIT_USER_ERROR
-    print(f"plan: {len(steps)} steps ({summary['planner']}, {summary['time_s']:.3f} s)", file=sys.stderr)
+    print(f"plan: {len(steps)} step{'' if len(steps) == 1 else 's'} ({summary['planner']}, {summary['time_s']:.3f} s)", file=sys.stderr)
     return write_output(render_plan(program, steps, args.emit), args.output)
 
 
