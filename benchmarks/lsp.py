@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 from lsprotocol import types as lsp
-from pygls.lsp.client import BaseLanguageClient
+from pygls.lsp.client import LanguageClient
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -44,7 +44,7 @@ def generate(lines: int) -> str:
     return "\n".join(out) + "\n"
 
 
-class Client(BaseLanguageClient):
+class Client(LanguageClient):
     def __init__(self) -> None:
         super().__init__("abpl-bench", "1")
         self.published: dict[tuple[str, int], float] = {}
@@ -89,7 +89,7 @@ async def run(lines: int, repeat: int) -> list[tuple[str, list[float]]]:
         version += 1
         client.text_document_did_change(lsp.DidChangeTextDocumentParams(
             text_document=lsp.VersionedTextDocumentIdentifier(uri=uri, version=version),
-            content_changes=[lsp.TextDocumentContentChangeEvent_Type1(
+            content_changes=[lsp.TextDocumentContentChangePartial(
                 range=lsp.Range(start=lsp.Position(line=line, character=start), end=lsp.Position(line=line, character=end)),
                 text=new)]))
         return version

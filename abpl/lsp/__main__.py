@@ -2,6 +2,6 @@
 
 import sys
 
-from ..commands.lsp import main
+from .main import main
 
 sys.exit(main(sys.argv[1:]))

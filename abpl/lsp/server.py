@@ -1,22 +1,30 @@
 """The ABPL language server: pygls wiring only. Each handler turns protocol positions into
 offsets, takes the latest `Document` snapshot and calls one feature function.
 
-Every handler is wrapped: an exception is logged and answered with an empty result,
-so no input can bring the server down.
+Messages come in through `transport` (framing, JSON-RPC envelopes) and `protocol` (the
+lifecycle, parameter types), so a handler only ever sees well-typed parameters. A
+handler that fails all the same is a bug: it is logged with its traceback and the
+request is answered with an internal error (-32603), and the server goes on.
 """
 
 from __future__ import annotations
 
+import asyncio
 import functools
 import logging
+import sys
 import traceback
+from typing import BinaryIO
 
 from lsprotocol import types as lsp
-from pygls.server import LanguageServer
+from pygls.exceptions import FeatureRequestError, JsonRpcInternalError
+from pygls.lsp.server import LanguageServer
 
 from .convert import offset, path_of
 from .features import (code_actions, completion, definition, diagnostics, folding, formatting, hover, rename,
                        semantic_tokens, signature, symbols)
+from .protocol import AbplProtocol, strict_converter
+from .transport import serve, stdin_chunks, stream_chunks
 from .workspace import Debouncer, FileIndex, Workspace
 
 log = logging.getLogger("abpl.lsp")
@@ -25,8 +33,11 @@ DEBOUNCE_SECONDS = 0.015  # coalesces bursts of changes; a compilation takes a f
 
 
 class AbplServer(LanguageServer):
+    protocol: AbplProtocol
+
     def __init__(self, debounce: float = DEBOUNCE_SECONDS) -> None:
-        super().__init__("abpl-lsp", "0.1.0", text_document_sync_kind=lsp.TextDocumentSyncKind.Incremental)
+        super().__init__("abpl-lsp", "0.1.0", text_document_sync_kind=lsp.TextDocumentSyncKind.Incremental,
+                         protocol_cls=AbplProtocol, converter_factory=strict_converter)
         self.docs = Workspace()
         self.debounce = Debouncer(debounce)
         self.disk = FileIndex()
@@ -43,22 +54,81 @@ class AbplServer(LanguageServer):
         doc = self.docs.snapshot(uri)
         if doc is None or doc.version != self.docs.version(uri):
             return
-        self.publish_diagnostics(uri, diagnostics.diagnostics(doc), version=doc.version)
+        self.text_document_publish_diagnostics(
+            lsp.PublishDiagnosticsParams(uri=uri, diagnostics=diagnostics.diagnostics(doc), version=doc.version))
+
+    def warn(self, message: str) -> None:
+        self.window_show_message(lsp.ShowMessageParams(type=lsp.MessageType.Warning, message=message))
+
+    def report_server_error(self, error: Exception, source) -> None:
+        """An error outside a request (a failed notification handler, a message that could not be
+        sent): to the log and the client's log, never a pop-up. Failed requests are answered."""
+        log.error("%s: %s", source.__name__, error)
+        if source is not FeatureRequestError:
+            self.window_log_message(lsp.LogMessageParams(type=lsp.MessageType.Error, message=f"abplc lsp: {error}"))
+
+    # ------------------------------------------------------------ transports
+    def start_io(self, stdin: BinaryIO | None = None, stdout: BinaryIO | None = None) -> int:
+        """Serve over stdio until `exit` or the end of the input; the exit code (1: `exit` without `shutdown`)."""
+        self.protocol.set_writer(_Stdout(stdout or sys.stdout.buffer))
+        return self._run(serve(stdin_chunks(stdin or sys.stdin.buffer), self.protocol))
+
+    def start_tcp(self, host: str, port: int) -> int:
+        """Serve one client on host:port (for debugging)."""
+
+        async def one_client() -> None:
+            done = asyncio.Event()
+
+            async def connection(reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
+                self.protocol.set_writer(writer)
+                try:
+                    await serve(stream_chunks(reader), self.protocol)
+                finally:
+                    done.set()
+
+            server = await asyncio.start_server(connection, host, port)
+            log.info("listening on %s:%s", host, port)
+            async with server:
+                await done.wait()
+
+        return self._run(one_client())
+
+    def _run(self, main) -> int:
+        try:
+            asyncio.run(main)
+        except SystemExit as exc:  # the `exit` notification
+            return exc.code if isinstance(exc.code, int) else 0
+        except (BrokenPipeError, ConnectionError) as exc:
+            log.error("the connection to the client is lost: %s", exc)
+            return 1
+        return 0
 
 
-def _safe(default):
-    def wrap(fn):
-        @functools.wraps(fn)
-        def handler(ls, params):
-            try:
-                return fn(ls, params)
-            except Exception:  # the server must survive any input
-                log.error("%s failed:\n%s", fn.__name__, traceback.format_exc())
-                return default() if callable(default) else default
+class _Stdout:
+    def __init__(self, stream: BinaryIO) -> None:
+        self.stream = stream
 
-        return handler
+    def write(self, data: bytes) -> None:
+        self.stream.write(data)
+        self.stream.flush()
 
-    return wrap
+    def close(self) -> None:
+        self.stream.close()
+
+
+def _handler(method: str, fn):
+    """A feature handler that logs its own failure (with the traceback) and reports it as an internal error."""
+
+    @functools.wraps(fn)
+    def handler(ls, params):
+        try:
+            return fn(ls, params)
+        except Exception as exc:
+            log.error("%s failed:\n%s", method, traceback.format_exc())
+            raise JsonRpcInternalError(f"internal error in abplc lsp while handling `{method}`: "
+                                       f"{type(exc).__name__}: {exc} (the traceback is in the server's log)") from exc
+
+    return handler
 
 
 def _at(ls: AbplServer, params):
@@ -72,9 +142,15 @@ def _at(ls: AbplServer, params):
 def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
     server = AbplServer(debounce)
 
+    def feature(method: str, options=None):
+        def register(fn):
+            server.feature(method, options)(_handler(method, fn))
+            return fn
+
+        return register
+
     # ------------------------------------------------------------------ sync
-    @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
-    @_safe(None)
+    @feature(lsp.TEXT_DOCUMENT_DID_OPEN)
     def did_open(ls: AbplServer, params: lsp.DidOpenTextDocumentParams):
         item = params.text_document
         dependents = ls.docs.dependents(item.uri)
@@ -83,8 +159,7 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
         for other in dependents:
             ls.debounce.schedule(other, _publisher(ls, other))
 
-    @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
-    @_safe(None)
+    @feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
     def did_change(ls: AbplServer, params: lsp.DidChangeTextDocumentParams):
         uri = params.text_document.uri
         dependents = ls.docs.dependents(uri)
@@ -92,51 +167,44 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
         for target in [uri, *dependents]:
             ls.debounce.schedule(target, _publisher(ls, target))
 
-    @server.feature(lsp.WORKSPACE_DID_CHANGE_WATCHED_FILES)
-    @_safe(None)
+    @feature(lsp.WORKSPACE_DID_CHANGE_WATCHED_FILES)
     def did_change_files(ls: AbplServer, params: lsp.DidChangeWatchedFilesParams):
         ls.docs.invalidate()  # a file on disk that some program reads may have changed
         for uri in sorted(ls.docs.files):
             ls.debounce.schedule(uri, _publisher(ls, uri))
 
-    @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
-    @_safe(None)
+    @feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(ls: AbplServer, params: lsp.DidCloseTextDocumentParams):
         uri = params.text_document.uri
         dependents = ls.docs.dependents(uri)
         ls.debounce.cancel(uri)
         ls.docs.close(uri)
-        ls.publish_diagnostics(uri, [])
+        ls.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(uri=uri, diagnostics=[]))
         for other in dependents:  # they read the file from disk again
             ls.debounce.schedule(other, _publisher(ls, other))
 
     # -------------------------------------------------------------- features
-    @server.feature(lsp.TEXT_DOCUMENT_HOVER)
-    @_safe(None)
+    @feature(lsp.TEXT_DOCUMENT_HOVER)
     def on_hover(ls: AbplServer, params: lsp.HoverParams):
         doc, at = _at(ls, params)
         return hover.hover(doc, at) if doc else None
 
-    @server.feature(lsp.TEXT_DOCUMENT_DEFINITION)
-    @_safe(list)
+    @feature(lsp.TEXT_DOCUMENT_DEFINITION)
     def on_definition(ls: AbplServer, params: lsp.DefinitionParams):
         doc, at = _at(ls, params)
         return definition.definition(doc, at) if doc else []
 
-    @server.feature(lsp.TEXT_DOCUMENT_REFERENCES)
-    @_safe(list)
+    @feature(lsp.TEXT_DOCUMENT_REFERENCES)
     def on_references(ls: AbplServer, params: lsp.ReferenceParams):
         doc, at = _at(ls, params)
         return definition.references(doc, at, params.context.include_declaration) if doc else []
 
-    @server.feature(lsp.TEXT_DOCUMENT_DOCUMENT_HIGHLIGHT)
-    @_safe(list)
+    @feature(lsp.TEXT_DOCUMENT_DOCUMENT_HIGHLIGHT)
     def on_highlight(ls: AbplServer, params: lsp.DocumentHighlightParams):
         doc, at = _at(ls, params)
         return definition.highlights(doc, at) if doc else []
 
-    @server.feature(lsp.TEXT_DOCUMENT_PREPARE_RENAME)
-    @_safe(None)
+    @feature(lsp.TEXT_DOCUMENT_PREPARE_RENAME)
     def on_prepare_rename(ls: AbplServer, params: lsp.PrepareRenameParams):
         doc, at = _at(ls, params)
         if doc is None:
@@ -144,11 +212,10 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
         try:
             return rename.prepare_rename(doc, at)
         except rename.RenameError as exc:
-            ls.show_message(str(exc), lsp.MessageType.Warning)
+            ls.warn(str(exc))
             return None
 
-    @server.feature(lsp.TEXT_DOCUMENT_RENAME, lsp.RenameOptions(prepare_provider=True))
-    @_safe(None)
+    @feature(lsp.TEXT_DOCUMENT_RENAME, lsp.RenameOptions(prepare_provider=True))
     def on_rename(ls: AbplServer, params: lsp.RenameParams):
         doc, at = _at(ls, params)
         if doc is None:
@@ -157,31 +224,27 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
         try:
             return rename.rename(doc, at, params.new_name, others)
         except rename.RenameError as exc:
-            ls.show_message(str(exc), lsp.MessageType.Warning)
+            ls.warn(str(exc))
             return None
 
-    @server.feature(lsp.TEXT_DOCUMENT_COMPLETION, lsp.CompletionOptions(trigger_characters=[".", "(", ","]))
-    @_safe(list)
+    @feature(lsp.TEXT_DOCUMENT_COMPLETION, lsp.CompletionOptions(trigger_characters=[".", "(", ","]))
     def on_completion(ls: AbplServer, params: lsp.CompletionParams):
         doc, at = _at(ls, params)
         if doc is None:
             return []
         return lsp.CompletionList(is_incomplete=False, items=completion.complete(doc, at))
 
-    @server.feature(lsp.TEXT_DOCUMENT_SIGNATURE_HELP, lsp.SignatureHelpOptions(trigger_characters=["(", ","]))
-    @_safe(None)
+    @feature(lsp.TEXT_DOCUMENT_SIGNATURE_HELP, lsp.SignatureHelpOptions(trigger_characters=["(", ","]))
     def on_signature(ls: AbplServer, params: lsp.SignatureHelpParams):
         doc, at = _at(ls, params)
         return signature.signature_help(doc, at) if doc else None
 
-    @server.feature(lsp.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
-    @_safe(list)
+    @feature(lsp.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
     def on_document_symbols(ls: AbplServer, params: lsp.DocumentSymbolParams):
         doc = ls.docs.snapshot(params.text_document.uri)
         return symbols.document_symbols(doc.module, doc.source) if doc else []
 
-    @server.feature(lsp.WORKSPACE_SYMBOL)
-    @_safe(list)
+    @feature(lsp.WORKSPACE_SYMBOL)
     def on_workspace_symbols(ls: AbplServer, params: lsp.WorkspaceSymbolParams):
         files, seen = [], set()
         for doc in ls.docs.documents():
@@ -195,35 +258,23 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
                 files.append((path, parsed[0], parsed[1]))
         return symbols.workspace_symbols(files, params.query)
 
-    @server.feature(
-        lsp.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL,
-        lsp.SemanticTokensLegend(token_types=semantic_tokens.TOKEN_TYPES, token_modifiers=semantic_tokens.TOKEN_MODIFIERS),
-    )
-    @_safe(lambda: lsp.SemanticTokens(data=[]))
+    @feature(lsp.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL,
+             lsp.SemanticTokensLegend(token_types=semantic_tokens.TOKEN_TYPES, token_modifiers=semantic_tokens.TOKEN_MODIFIERS))
     def on_semantic_tokens(ls: AbplServer, params: lsp.SemanticTokensParams):
         doc = ls.docs.snapshot(params.text_document.uri)
         return lsp.SemanticTokens(data=semantic_tokens.semantic_tokens(doc) if doc else [])
 
-    @server.feature(lsp.TEXT_DOCUMENT_FOLDING_RANGE)
-    @_safe(list)
+    @feature(lsp.TEXT_DOCUMENT_FOLDING_RANGE)
     def on_folding(ls: AbplServer, params: lsp.FoldingRangeParams):
         doc = ls.docs.snapshot(params.text_document.uri)
         return folding.folding_ranges(doc.module) if doc else []
 
-    @server.feature(lsp.TEXT_DOCUMENT_FORMATTING)
-    @_safe(list)
+    @feature(lsp.TEXT_DOCUMENT_FORMATTING)
     def on_formatting(ls: AbplServer, params: lsp.DocumentFormattingParams):
         doc = ls.docs.snapshot(params.text_document.uri)
-        if doc is None:
-            return []
-        try:
-            return formatting.format_document(doc)
-        except formatting.FormatterUnavailable as exc:
-            ls.show_message(str(exc), lsp.MessageType.Warning)
-            return []
+        return formatting.format_document(doc) if doc else []
 
-    @server.feature(lsp.TEXT_DOCUMENT_CODE_ACTION, lsp.CodeActionOptions(code_action_kinds=[lsp.CodeActionKind.QuickFix]))
-    @_safe(list)
+    @feature(lsp.TEXT_DOCUMENT_CODE_ACTION, lsp.CodeActionOptions(code_action_kinds=[lsp.CodeActionKind.QuickFix]))
     def on_code_action(ls: AbplServer, params: lsp.CodeActionParams):
         doc = ls.docs.snapshot(params.text_document.uri)
         if doc is None:
@@ -239,7 +290,8 @@ def _publisher(ls: AbplServer, uri: str):
     async def job() -> None:
         try:
             ls.publish(uri)
-        except Exception:
-            log.error("publishing diagnostics failed:\n%s", traceback.format_exc())
+        except Exception as exc:  # a bug: logged, and the next change publishes again
+            log.error("publishing diagnostics of %s failed:\n%s", uri, traceback.format_exc())
+            ls.report_server_error(exc, JsonRpcInternalError)
 
     return job

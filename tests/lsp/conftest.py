@@ -58,7 +58,7 @@ class Session:
             while True:
                 for p in self.published:
                     if p.uri == uri and p.version == version:
-                        return p.diagnostics
+                        return list(p.diagnostics)
                 self.arrived.clear()
                 await self.arrived.wait()
 
@@ -71,7 +71,7 @@ class Session:
             while True:
                 for p in self.published[after:]:
                     if p.uri == uri:
-                        return p.diagnostics
+                        return list(p.diagnostics)
                 self.arrived.clear()
                 await self.arrived.wait()
 
@@ -96,7 +96,7 @@ class Session:
         return self.versions[uri]
 
     async def replace_all(self, name: str, text: str) -> list[lsp.Diagnostic]:
-        version = self.edit(name, [lsp.TextDocumentContentChangeEvent_Type2(text=text)])
+        version = self.edit(name, [lsp.TextDocumentContentChangeWholeDocument(text=text)])
         self.texts[self.uri(name)] = text
         return await self.diagnostics(self.uri(name), version)
 

@@ -52,10 +52,10 @@ def test_untitled_documents_keep_their_uri():
 
 def test_apply_incremental_changes():
     text = "type A {}\n\U0001F600 x\n"
-    change = lsp.TextDocumentContentChangeEvent_Type1(
+    change = lsp.TextDocumentContentChangePartial(
         range=lsp.Range(start=lsp.Position(line=1, character=2), end=lsp.Position(line=1, character=4)), text="yz")
     assert apply_change(text, change) == "type A {}\n\U0001F600yz\n"
-    assert apply_change(text, lsp.TextDocumentContentChangeEvent_Type2(text="new")) == "new"
+    assert apply_change(text, lsp.TextDocumentContentChangeWholeDocument(text="new")) == "new"
 
 
 def test_workspace_snapshot_is_never_stale(tmp_path):
@@ -64,7 +64,7 @@ def test_workspace_snapshot_is_never_stale(tmp_path):
     ws.open(uri, 1, "type A {}\n")
     first = ws.snapshot(uri)
     assert ws.snapshot(uri) is first  # cached while the version is the same
-    ws.change(uri, 2, [lsp.TextDocumentContentChangeEvent_Type2(text="type B {}\n")])
+    ws.change(uri, 2, [lsp.TextDocumentContentChangeWholeDocument(text="type B {}\n")])
     second = ws.snapshot(uri)
     assert second.version == 2 and second.text == "type B {}\n"
 

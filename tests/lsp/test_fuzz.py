@@ -79,7 +79,7 @@ async def replay(session, script):
     for where, length, insert in script:
         start = int(where * len(text))
         end = min(len(text), start + int(length * len(text)))
-        change = lsp.TextDocumentContentChangeEvent_Type1(
+        change = lsp.TextDocumentContentChangePartial(
             range=lsp.Range(start=lsp_position(text, start), end=lsp_position(text, end)), text=insert)
         text = text[:start] + insert + text[end:]
         session.edit(name, [change])

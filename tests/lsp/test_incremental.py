@@ -126,7 +126,7 @@ def test_the_parse_cache_reuses_only_unchanged_texts(tmp_path):
 def _change(line: int, start: int, end: int, text: str):
     from lsprotocol import types as lsp
 
-    return lsp.TextDocumentContentChangeEvent_Type1(
+    return lsp.TextDocumentContentChangePartial(
         range=lsp.Range(start=lsp.Position(line=line, character=start), end=lsp.Position(line=line, character=end)), text=text)
 
 

@@ -41,7 +41,7 @@ async def test_incremental_edits_and_only_latest_version_published(session):
     last = 0
     for i, ch in enumerate("xyz"):
         at = lsp.Position(line=end.line, character=end.character + i)
-        last = session.edit("blueprint.abpl", [lsp.TextDocumentContentChangeEvent_Type1(range=lsp.Range(start=at, end=at), text=ch)])
+        last = session.edit("blueprint.abpl", [lsp.TextDocumentContentChangePartial(range=lsp.Range(start=at, end=at), text=ch)])
     diags = await session.diagnostics(session.uri("blueprint.abpl"), last)
     uri = session.uri("blueprint.abpl")
     versions = [p.version for p in session.published if p.uri == uri]
@@ -103,7 +103,7 @@ async def test_requests_on_unknown_documents_and_positions_are_empty(session):
     ghost = lsp.TextDocumentIdentifier(uri=session.uri("never-opened.abpl"))
     far = lsp.Position(line=10_000, character=10_000)
     assert await session.client.text_document_hover_async(lsp.HoverParams(text_document=ghost, position=far)) is None
-    assert await session.client.text_document_definition_async(lsp.DefinitionParams(text_document=ghost, position=far)) == []
+    assert list(await session.client.text_document_definition_async(lsp.DefinitionParams(text_document=ghost, position=far))) == []
     await session.open("blueprint.abpl")
     doc = session.doc("blueprint.abpl")
     assert await session.client.text_document_hover_async(lsp.HoverParams(text_document=doc, position=far)) is None

@@ -39,14 +39,14 @@ def _target(doc: Document, offset: int) -> tuple[Decl, lsp.Range] | None:
     return None
 
 
-def prepare_rename(doc: Document, offset: int) -> lsp.PrepareRenameResult_Type1 | None:
+def prepare_rename(doc: Document, offset: int) -> lsp.PrepareRenamePlaceholder | None:
     found = _target(doc, offset)
     if found is None:
         return None
     decl, rng = found
     if _in_stdlib(decl.span.file):
         raise RenameError(f"`{decl.name}` is declared in the standard library and cannot be renamed here")
-    return lsp.PrepareRenameResult_Type1(range=rng, placeholder=decl.name)
+    return lsp.PrepareRenamePlaceholder(range=rng, placeholder=decl.name)
 
 
 def rename(doc: Document, offset: int, new_name: str, others: list[Document] = ()) -> lsp.WorkspaceEdit | None:
