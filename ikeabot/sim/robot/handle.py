@@ -64,6 +64,12 @@ class RobotHandle:
         self._jacp = np.zeros((3, model.nv))
         self._jacr = np.zeros((3, model.nv))
 
+    def scratch(self) -> mujoco.MjData:
+        """A private MjData for planning (never stepped, never the simulation's state)."""
+        if getattr(self, "_scratch", None) is None:
+            self._scratch = mujoco.MjData(self.model)
+        return self._scratch
+
     # --- base ---
     def base_pose(self) -> np.ndarray:
         """(x, y, yaw) of the base centre in the world."""
@@ -82,6 +88,11 @@ class RobotHandle:
         self._ctrl(self.base_act[0], c * vx + s * vy)
         self._ctrl(self.base_act[1], -s * vx + c * vy)
         self._ctrl(self.base_act[2], wz)
+
+    def set_base_joint_velocity(self, qv) -> None:
+        """Velocities of the planar joints themselves (slides along the start heading's axes, yaw)."""
+        for a, v in zip(self.base_act, qv):
+            self._ctrl(a, v)
 
     def stop_base(self) -> None:
         self.set_base_velocity(0.0, 0.0, 0.0)

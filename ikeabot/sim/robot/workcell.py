@@ -19,7 +19,7 @@ from . import youbot
 from .handle import PhysicsGuard, RobotHandle
 
 TIMESTEP = 0.002
-CONTROL_DT = 0.01  # skills tick every 5 physics steps
+CONTROL_DT = 0.02  # skills tick every 10 physics steps (50 Hz)
 
 
 @dataclass(frozen=True)

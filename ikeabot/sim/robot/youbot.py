@@ -74,7 +74,7 @@ RING_OFFSET = 0.045  # ring centre past the tcp, along the approach
 RING_RADIUS = 0.040
 RING_TORQUE = 3.0  # N·m (Section VII)
 RING_STROKE = 0.03  # ring travel along its axis each way
-DOCK_POS = (0.167, 0.135, 0.155)  # tool frame on the base, base_link frame (left of the arm, above the plate)
+DOCK_POS = (0.167, 0.25, 0.03)  # tool frame on the base_link frame: on a plate on the base's left side
 
 ROBOT_CONTYPE = 4
 ROBOT_CONAFFINITY = 7
@@ -218,9 +218,8 @@ def add_robot(spec: mujoco.MjSpec, prefix: str, start=(0.0, 0.0, 0.0)) -> RobotN
     _geom(base, p + "link0", G.mjGEOM_CYLINDER, [0.07, 0.048],
           pos=(ARM_MOUNT[0] + 0.024, 0, ARM_MOUNT[2] + 0.048), mass=LINK_MASS[0], rgba=orange)
     # dock plate (steel plate of Section VII.A.1) under the docked tool
-    _geom(base, p + "dock_plate", G.mjGEOM_BOX, [0.05, 0.04, 0.003],
-          pos=(DOCK_POS[0], DOCK_POS[1], BASE_SIZE[2] / 2 + 0.003), mass=0.1, rgba=(0.6, 0.6, 0.65, 1),
-          collide=False)
+    _geom(base, p + "dock_plate", G.mjGEOM_BOX, [0.06, 0.003, 0.05],
+          pos=(DOCK_POS[0], BASE_SIZE[1] / 2 + 0.003, 0.0), mass=0.1, rgba=(0.6, 0.6, 0.65, 1), collide=False)
     base.add_site(name=p + "dock", pos=list(DOCK_POS), size=[0.01, 0, 0])
 
     link1 = base.add_body()
@@ -351,6 +350,14 @@ def add_robot(spec: mujoco.MjSpec, prefix: str, start=(0.0, 0.0, 0.0)) -> RobotN
 def _tool_dock_rot() -> np.ndarray:
     """The docked tool's orientation in the base frame: approach (z) down, ring axis (x) along the base's x."""
     return np.array([[1.0, 0, 0], [0, -1.0, 0], [0, 0, -1.0]])
+
+
+def dock_in_base() -> np.ndarray:
+    """The docked tool frame (4×4) in the base body's frame."""
+    T = np.eye(4)
+    T[:3, :3] = _tool_dock_rot()
+    T[:3, 3] = DOCK_POS
+    return T
 
 
 def _dock_relpose() -> list[float]:

@@ -1,0 +1,367 @@
+"""Navigate: drive a base to a goal (x, y, yaw) around parts and robots (Section VI).
+
+    Navigate(robot, goal=(x, y, yaw), obstacles=[part body ids], others=[other RobotHandles])
+
+Planning (once at the start; again, with the robots that stand still as obstacles, when there is
+no progress for half of `stall`): an occupancy grid (`RES` m cells) over the floor, a cell blocked
+when the robot's disc (`RADIUS`, the base's half diagonal) around its centre would touch an
+obstacle's footprint (the convex hull of its geoms' projected boxes); A* on the free cells (networkx, 8-connected, Euclidean
+heuristic), then the path shortened by line of sight. When the goal itself is closer to a part than
+the disc allows (a pick-up pose beside a leg), the final stretch is a straight line from the
+nearest free cell along which the base RECTANGLE at the goal heading stays clear.
+
+Following: a carrot on the path gives the preferred velocity (≤ 0.8 m/s·speed, slowing down
+near the goal); reciprocal avoidance between moving robots picks, among sampled velocities, the
+one closest to the preferred that keeps out of the other robots' reciprocal velocity obstacles
+(a moving robot is assumed to take half of the avoidance, as in RVO, with a bias to pass on the
+right; a robot standing still is a plain velocity obstacle), and that stays on free cells; yaw turns to the goal heading on the way.
+
+Done within `tol` m and 1° of the goal. Failed: 'blocked' (no path, or no progress for
+`stall` s), 'timeout'.
+"""
+from __future__ import annotations
+
+import math
+
+import mujoco
+import networkx as nx
+import numpy as np
+
+from ..robot import youbot
+from ..robot.handle import RobotHandle
+from .status import DONE, RUNNING, Skill, failed
+
+RES = 0.05
+RADIUS = 0.34  # half diagonal of the 0.570 × 0.360 base (0.337)
+MARGIN = 0.03
+
+
+def wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _hull(points: np.ndarray) -> np.ndarray:
+    """Convex hull (counter-clockwise) of 2-D points, monotone chain."""
+    pts = sorted(set(map(tuple, np.round(points, 9))))
+    if len(pts) <= 2:
+        return np.asarray(pts)
+
+    def half(seq):
+        out = []
+        for p in seq:
+            while len(out) >= 2 and ((out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
+                                     - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])) <= 0:
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(reversed(pts))
+    return np.asarray(lower[:-1] + upper[:-1])
+
+
+def footprint(model, data, body: int) -> np.ndarray:
+    """The convex hull of the floor projection of a body's box/capsule/cylinder geoms (N×2)."""
+    pts = []
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] != body or (model.geom_contype[g] == 0 and model.geom_conaffinity[g] == 0):
+            continue
+        s = model.geom_size[g]
+        R = data.geom_xmat[g].reshape(3, 3)
+        c = data.geom_xpos[g]
+        t = model.geom_type[g]
+        if t == mujoco.mjtGeom.mjGEOM_BOX:
+            h = s
+        elif t == mujoco.mjtGeom.mjGEOM_SPHERE:
+            h = np.array([s[0]] * 3)
+        else:  # capsule/cylinder: radius, half length along z (box hull of it)
+            h = np.array([s[0], s[0], s[1] + (s[0] if t == mujoco.mjtGeom.mjGEOM_CAPSULE else 0)])
+        for sx in (-1, 1):
+            for sy in (-1, 1):
+                for sz in (-1, 1):
+                    pts.append((c + R @ (h * [sx, sy, sz]))[:2])
+    return _hull(np.asarray(pts)) if pts else np.zeros((0, 2))
+
+
+def poly_distance(poly: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Distance from each point (M×2) to a convex polygon (0 inside)."""
+    n = len(poly)
+    if n == 0:
+        return np.full(len(pts), np.inf)
+    inside = np.ones(len(pts), bool)
+    best = np.full(len(pts), np.inf)
+    for k in range(n):
+        a, b = poly[k], poly[(k + 1) % n]
+        e = b - a
+        w = pts - a
+        cr = e[0] * w[:, 1] - e[1] * w[:, 0]
+        inside &= cr >= 0
+        u = np.clip((w @ e) / max(e @ e, 1e-12), 0, 1)
+        best = np.minimum(best, np.linalg.norm(w - np.outer(u, e), axis=1))
+    return np.where(inside, 0.0, best)
+
+
+def base_rect(x: float, y: float, yaw: float, grow: float = 0.0) -> np.ndarray:
+    hx, hy = youbot.BASE_SIZE[0] / 2 + grow, youbot.BASE_SIZE[1] / 2 + grow
+    c, s = math.cos(yaw), math.sin(yaw)
+    corners = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
+    return corners @ np.array([[c, s], [-s, c]]) + [x, y]
+
+
+def polys_overlap(a: np.ndarray, b: np.ndarray) -> bool:
+    """Separating-axis test for two convex polygons."""
+    for poly in (a, b):
+        for k in range(len(poly)):
+            e = poly[(k + 1) % len(poly)] - poly[k]
+            axis = np.array([-e[1], e[0]])
+            pa, pb = a @ axis, b @ axis
+            if pa.max() < pb.min() or pb.max() < pa.min():
+                return False
+    return True
+
+
+class Grid:
+    """Occupancy of the floor for one robot's disc."""
+
+    def __init__(self, polys, lo, hi, radius=RADIUS + MARGIN):
+        self.polys = polys
+        self.lo = np.asarray(lo, float)
+        self.n = np.maximum(1, np.ceil((np.asarray(hi) - self.lo) / RES).astype(int) + 1)
+        xs = self.lo[0] + RES * np.arange(self.n[0])
+        ys = self.lo[1] + RES * np.arange(self.n[1])
+        X, Y = np.meshgrid(xs, ys, indexing="ij")
+        pts = np.column_stack([X.ravel(), Y.ravel()])
+        d = np.full(len(pts), np.inf)
+        for p in polys:
+            d = np.minimum(d, poly_distance(p, pts))
+        self.clear = d.reshape(self.n)  # distance to the nearest obstacle
+        self.free = self.clear > radius
+
+    def cell(self, p) -> tuple[int, int]:
+        i = min(max(int(round((p[0] - self.lo[0]) / RES)), 0), int(self.n[0]) - 1)
+        j = min(max(int(round((p[1] - self.lo[1]) / RES)), 0), int(self.n[1]) - 1)
+        return i, j
+
+    def point(self, c) -> np.ndarray:
+        return self.lo + RES * np.asarray(c, float)
+
+    def is_free(self, p) -> bool:
+        return bool(self.free[self.cell(p)])
+
+    def line_free(self, a, b) -> bool:
+        n = max(2, int(np.linalg.norm(np.asarray(b) - a) / (RES / 2)) + 1)
+        return all(self.is_free(a + (np.asarray(b) - a) * s) for s in np.linspace(0, 1, n))
+
+    def astar(self, start, goal):
+        free = self.free
+        G = nx.Graph()
+        idx = np.argwhere(free)
+        cells = set(map(tuple, idx))
+        for (i, j) in cells:
+            for di, dj, w in ((1, 0, 1.0), (0, 1, 1.0), (1, 1, math.sqrt(2)), (1, -1, math.sqrt(2))):
+                if (i + di, j + dj) in cells:
+                    G.add_edge((i, j), (i + di, j + dj), weight=w)
+        if start not in G or goal not in G:
+            return None
+        try:
+            path = nx.astar_path(G, start, goal, heuristic=lambda a, b: math.dist(a, b), weight="weight")
+        except nx.NetworkXNoPath:
+            return None
+        return [self.point(c) for c in path]
+
+
+def plan(grid: Grid, start: np.ndarray, goal: np.ndarray, goal_yaw: float, polys) -> list[np.ndarray] | None:
+    """Waypoints (x, y) from start to goal, or None."""
+    s = grid.cell(start)
+    if not grid.free[s]:  # starting next to a part (after a pick-up): leave by the nearest free cell
+        s = _nearest_free(grid, start, lambda c: True)
+        if s is None:
+            return None
+    pre = None
+    g = grid.cell(goal)
+    if not grid.free[g]:
+        rect = base_rect(goal[0], goal[1], goal_yaw, MARGIN / 2)
+        if any(polys_overlap(rect, p) for p in polys):
+            return None
+
+        def reach_goal(c):
+            a = grid.point(c)
+            for u in np.linspace(0, 1, max(2, int(np.linalg.norm(goal[:2] - a) / 0.04) + 1)):
+                q = a + (goal[:2] - a) * u
+                r = base_rect(q[0], q[1], goal_yaw, MARGIN / 2)
+                if any(polys_overlap(r, p) for p in polys):
+                    return False
+            return True
+
+        g = _nearest_free(grid, goal, reach_goal)
+        if g is None:
+            return None
+        pre = grid.point(g)
+    cells = grid.astar(s, g)
+    if cells is None:
+        return None
+    pts = [np.asarray(start[:2], float)] + cells[1:]
+    if pre is not None:
+        pts.append(np.asarray(goal[:2], float))
+    else:
+        pts[-1] = np.asarray(goal[:2], float)
+    # shorten by line of sight (the final straight stretch to a goal beside a part is kept)
+    out = [pts[0]]
+    k = 0
+    last_free = len(pts) - (2 if pre is not None else 1)
+    while k < last_free:
+        j = last_free
+        while j > k + 1 and not grid.line_free(pts[k], pts[j]):
+            j -= 1
+        out.append(pts[j])
+        k = j
+    if pre is not None:
+        out.append(pts[-1])
+    return out
+
+
+def _nearest_free(grid: Grid, p, ok, max_dist: float = 1.0):
+    c0 = np.array(grid.cell(p))
+    r = int(max_dist / RES)
+    best = []
+    for di in range(-r, r + 1):
+        for dj in range(-r, r + 1):
+            c = c0 + (di, dj)
+            if (c < 0).any() or (c >= grid.n).any() or not grid.free[tuple(c)]:
+                continue
+            best.append((di * di + dj * dj, tuple(int(v) for v in c)))
+    for _, c in sorted(best):
+        if ok(c):
+            return c
+    return None
+
+
+class Navigate(Skill):
+    def __init__(self, robot: RobotHandle, goal, obstacles=(), others=(), speed: float = 1.0,
+                 tol: float = 0.01, tol_deg: float = 1.0, timeout: float = 60.0, stall: float = 8.0,
+                 ignore=()):
+        super().__init__()
+        self.robot = robot
+        self.goal = np.asarray(goal, float)
+        self.obstacles = list(obstacles)
+        self.others = list(others)
+        self.vmax = youbot.BASE_SPEED * 0.5 * speed
+        self.tol, self.tol_yaw = tol, math.radians(tol_deg)
+        self.timeout, self.stall = timeout, stall
+        self.ignore = set(ignore)
+        self.path = None
+        self.k = 1
+        self.best = (math.inf, 0.0)
+        self.grid = None
+        self.replanned = False
+
+    def _plan(self, t, with_robots: bool = False):
+        m, d = self.robot.model, self.robot.data
+        polys = [footprint(m, d, b) for b in self.obstacles if b not in self.ignore]
+        goal_rect = base_rect(*self.goal)
+        for o in self.others if with_robots else ():
+            if np.linalg.norm(o.base_velocity()[:2]) < 0.02:
+                x, y, yaw = o.base_pose()
+                rect = base_rect(x, y, yaw)
+                if not polys_overlap(rect, goal_rect):
+                    polys.append(rect)
+        polys = [p for p in polys if len(p)]
+        here = self.robot.base_pose()
+        pts = np.vstack([here[:2], self.goal[:2]] + [p for p in polys])
+        self.grid = Grid(polys, pts.min(axis=0) - 1.0, pts.max(axis=0) + 1.0)
+        self.polys = polys
+        self.path = plan(self.grid, here, self.goal, self.goal[2], polys)
+        self.k = 1
+        self.replanned = with_robots
+
+    def step(self, t, dt):
+        r = self.robot
+        if self.path is None:
+            self._plan(t)
+            if self.path is None:
+                r.stop_base()
+                return failed("blocked", f"{r.names.prefix.rstrip('/')}: no collision-free path to "
+                                         f"({self.goal[0]:.2f}, {self.goal[1]:.2f})")
+        x, y, yaw = r.base_pose()
+        p = np.array([x, y])
+        dist = float(np.linalg.norm(self.goal[:2] - p))
+        eyaw = wrap(self.goal[2] - yaw)
+        if dist < self.best[0] - 0.02:
+            self.best = (dist, t)
+        if dist < self.tol and abs(eyaw) < self.tol_yaw:
+            r.stop_base()
+            return DONE
+        if self.elapsed(t) > self.timeout:
+            r.stop_base()
+            return failed("timeout", f"{r.names.prefix.rstrip('/')}: {dist:.2f} m from the goal after {self.timeout:g} s")
+        if dist > 0.05 and t - self.best[1] > self.stall / 2 and not self.replanned:
+            self._plan(t, with_robots=True)  # around robots that stand in the way
+            self.best = (dist, t)
+            if self.path is None:
+                r.stop_base()
+                return failed("blocked", f"{r.names.prefix.rstrip('/')}: robots stand in every way to the goal")
+        if dist > 0.05 and t - self.best[1] > self.stall:
+            r.stop_base()
+            return failed("blocked", f"{r.names.prefix.rstrip('/')}: no progress for {self.stall:g} s, "
+                                     f"{dist:.2f} m from the goal")
+        while self.k < len(self.path) - 1 and np.linalg.norm(self.path[self.k] - p) < 0.15:
+            self.k += 1
+        target = self.path[self.k]
+        to = target - p
+        n = float(np.linalg.norm(to))
+        remaining = n + sum(np.linalg.norm(self.path[i + 1] - self.path[i]) for i in range(self.k, len(self.path) - 1))
+        speed = min(self.vmax, math.sqrt(2 * 0.5 * remaining), 2.0 * remaining + 0.01)
+        v_pref = to / n * speed if n > 1e-9 else np.zeros(2)
+        v = self._avoid(p, v_pref)
+        wz = max(-1.0, min(1.0, 2.5 * eyaw))
+        r.set_base_velocity(v[0], v[1], wz)
+        return RUNNING
+
+    def _avoid(self, p, v_pref):
+        """Reciprocal velocity obstacles against the other robots that are near (candidates vectorised)."""
+        near = []
+        v_self = self.robot.base_velocity()[:2]
+        for o in self.others:
+            q = o.base_pose()[:2]
+            if np.linalg.norm(q - p) < 2.0:
+                near.append((q - p, o.base_velocity()[:2]))
+        if not near:
+            return v_pref
+        n = float(np.linalg.norm(v_pref))
+        speed = max(n, 0.05)
+        heading = math.atan2(v_pref[1], v_pref[0]) if n > 1e-9 else 0.0
+        a = heading + _ANGLES[:, None]
+        V = (speed * _SCALES[None, :])[..., None] * np.stack([np.cos(a), np.sin(a)], axis=-1)
+        V = V.reshape(-1, 2)
+        bias = np.repeat(np.where(_ANGLES > 0, 0.02, 0.0), len(_SCALES))
+        cost = np.linalg.norm(V - v_pref, axis=1) + bias
+        if self.grid is not None and self.grid.is_free(p):
+            ahead = p + V * 0.6
+            cells = np.clip(np.round((ahead - self.grid.lo) / RES).astype(int), 0, self.grid.n - 1)
+            cost = np.where(self.grid.free[cells[:, 0], cells[:, 1]], cost, np.inf)
+        R = 2 * RADIUS + MARGIN
+        for rel, vq in near:
+            # reciprocal with a moving robot (each takes half), plain VO with one standing still
+            U = 2 * V - v_self - vq if np.linalg.norm(vq) > 0.02 else V
+            tc = _time_to_collision(rel, U, R)
+            cost = cost + np.where(tc > 0, 2.0 / np.maximum(tc, 1e-9), 1e3)
+        k = int(np.argmin(cost))
+        return V[k] if np.isfinite(cost[k]) else np.zeros(2)
+
+
+_ANGLES = np.radians([0, -20, 20, -45, 45, -70, 70, -100, 100, 180])
+_SCALES = np.array([1.0, 0.6, 0.3])
+
+
+def _time_to_collision(rel: np.ndarray, U: np.ndarray, R: float) -> np.ndarray:
+    """For each velocity (rows of U) of a point leaving the origin: when it comes within R of `rel`
+    (0 if already overlapping and not moving apart, inf if never)."""
+    c = float(rel @ rel) - R * R
+    b = U @ rel
+    if c <= 0:
+        return np.where(b < 0, np.inf, 0.0)
+    a = np.einsum("ij,ij->i", U, U)
+    disc = b * b - a * c
+    ok = (a > 1e-12) & (b > 0) & (disc > 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = (b - np.sqrt(np.where(ok, disc, 0.0))) / np.where(ok, a, 1.0)
+    return np.where(ok, t, np.inf)

@@ -1,0 +1,339 @@
+"""Reach: move a frame on the robot (the tcp, or a point on a held part) to a goal by differential IK.
+
+    Reach(robot, Goal(pos, axis=None, rot=None), frame=Frame.tcp(robot), whole_body=False)
+
+A static goal reached by the arm alone is first PLANNED: damped least squares on a scratch copy
+of the state from a few starting postures (`plan_arm`; no posture within 1 cm / 5° fails at once
+with 'unreachable'), and the arm moves there in joint space at the joint speed limit; then:
+
+Each tick: task velocity v = gain * error (clipped to `speed` m/s and `ang_speed` rad/s); joint
+velocities by damped least squares on MuJoCo's Jacobian (mj_jac) of the frame, over the five arm
+joints (and the base's x, y, yaw when `whole_body`, with the base columns weighted by
+`base_weight`); a joint within 0.02 rad of a limit that the solution would push further is taken
+out and the solve repeated; joint speeds are capped at the youBot's π/2 rad/s. The arm's servo
+setpoints integrate the joint velocities (so gravity sag is driven out), the base gets velocity
+commands. Goals: a position, plus either a world direction for one axis of the frame (`axis`, 5-D
+task: rotation about that axis is free) or a full orientation (`rot`).
+
+Done once the error stays under (`tol` m, `tol_deg`) for `settle` s. Failed at `timeout` with
+'joint limit' (a joint at its limit blocks the error), 'blocked' (a joint servo at full torque:
+a contact, or a load too heavy), 'singular' (the task Jacobian's smallest singular value < 1e-3)
+or 'unreachable'.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from ..robot import youbot
+from ..robot.handle import RobotHandle
+from .status import DONE, RUNNING, Skill, failed
+
+LIMIT_MARGIN = 0.02
+
+
+def cross(a, b) -> np.ndarray:
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def norm(v) -> float:
+    return float(np.sqrt(np.dot(v, v)))
+
+
+@dataclass(frozen=True)
+class Goal:
+    pos: np.ndarray
+    axis: np.ndarray | None = None  # world direction for Frame.axis
+    rot: np.ndarray | None = None  # world orientation for the frame (3×3)
+
+
+@dataclass(frozen=True)
+class Frame:
+    """A frame fixed to a body: origin `point` and orientation `rot` in the body frame, controlled axis `axis`."""
+
+    body: int
+    point: np.ndarray
+    rot: np.ndarray
+    axis: np.ndarray  # in the frame
+
+    @staticmethod
+    def tcp(robot: RobotHandle, axis=(0.0, 0.0, 1.0)) -> "Frame":
+        m = robot.model
+        R = np.zeros(9)
+        mujoco.mju_quat2Mat(R, m.site_quat[robot.tcp_site])
+        return Frame(robot.palm_body, m.site_pos[robot.tcp_site].copy(), R.reshape(3, 3), np.asarray(axis, float))
+
+    @staticmethod
+    def on_body(robot: RobotHandle, body: int, world_pose: np.ndarray, axis=(0.0, 0.0, 1.0)) -> "Frame":
+        """A frame on `body` that is at `world_pose` (4×4) now."""
+        d = robot.data
+        Rb = d.xmat[body].reshape(3, 3)
+        point = Rb.T @ (world_pose[:3, 3] - d.xpos[body])
+        return Frame(body, point, Rb.T @ world_pose[:3, :3], np.asarray(axis, float))
+
+    def pose(self, data) -> tuple[np.ndarray, np.ndarray]:
+        Rb = data.xmat[self.body].reshape(3, 3)
+        return data.xpos[self.body] + Rb @ self.point, Rb @ self.rot
+
+
+def rot_error(R: np.ndarray, R_des: np.ndarray) -> np.ndarray:
+    """Rotation vector taking R to R_des, in the world frame."""
+    Re = R_des @ R.T
+    q = np.zeros(4)
+    mujoco.mju_mat2Quat(q, Re.reshape(9))
+    v = np.zeros(3)
+    mujoco.mju_quat2Vel(v, q, 1.0)
+    return v
+
+
+class DiffIK:
+    """One robot's differential IK state: the arm setpoints it integrates and its limits."""
+
+    def __init__(self, robot: RobotHandle, whole_body: bool = False, base_weight: float = 0.3,
+                 damping: float = 0.03, speed_factor: float = 1.0):
+        self.robot = robot
+        self.whole_body = whole_body
+        self.base_weight = base_weight
+        self.damping = damping
+        self.qmax = youbot.JOINT_SPEED * speed_factor
+        self.q_cmd = robot.arm_cmd()
+        self.blocked = np.zeros(5, bool)
+
+    def solve(self, jac: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Joint velocities [base (3 if whole body)] + arm (5) for task velocity v = jac @ dq."""
+        nb = 3 if self.whole_body else 0
+        w = np.ones(jac.shape[1])
+        if nb:
+            w[:3] = self.base_weight
+        q = self.robot.arm_q()
+        lo, hi = self.robot.arm_range[:, 0] + LIMIT_MARGIN, self.robot.arm_range[:, 1] - LIMIT_MARGIN
+        active = np.ones(jac.shape[1], bool)
+        self.blocked[:] = False
+        dq = np.zeros(jac.shape[1])
+        for _ in range(3):
+            Jw = jac[:, active] * w[active]
+            A = Jw @ Jw.T + self.damping ** 2 * np.eye(jac.shape[0])
+            dq = np.zeros(jac.shape[1])
+            dq[active] = w[active] * (Jw.T @ np.linalg.solve(A, v))
+            arm = dq[nb:]
+            push = ((q <= lo) & (arm < 0)) | ((q >= hi) & (arm > 0))
+            if not push.any():
+                break
+            self.blocked |= push
+            active[nb:][push] = False
+        self._last_jac = jac[:, nb:]
+        arm = dq[nb:]
+        top = np.max(np.abs(arm)) if len(arm) else 0.0
+        if top > self.qmax:
+            dq *= self.qmax / top
+        return dq
+
+    def apply(self, dq: np.ndarray, dt: float) -> None:
+        nb = 3 if self.whole_body else 0
+        r = self.robot
+        q = r.arm_q()
+        self.q_cmd = np.clip(self.q_cmd + dq[nb:] * dt, q - 0.2, q + 0.2)
+        self.q_cmd = np.clip(self.q_cmd, r.arm_range[:, 0], r.arm_range[:, 1])
+        r.set_arm(self.q_cmd)
+        if nb:
+            r.set_base_joint_velocity(dq[:3])
+
+    def singular(self) -> bool:
+        """Whether the last task Jacobian (arm columns) had a singular value under 1e-3."""
+        jac = getattr(self, "_last_jac", None)
+        return jac is not None and float(np.linalg.svd(jac, compute_uv=False)[-1]) < 1e-3
+
+    def at_limit(self) -> bool:
+        return bool(self.blocked.any())
+
+
+def task_jacobian(robot: RobotHandle, frame: Frame, goal: Goal, whole_body: bool):
+    """(J, R, p): the rows for the goal's task (3 position + 3 or 2 rotation rows)."""
+    p, R = frame.pose(robot.data)
+    jp, jr = robot.jacobian(frame.body, p, base=whole_body)
+    return jp, jr, p, R
+
+
+def task_error(frame: Frame, goal: Goal, p, R):
+    ep = goal.pos - p
+    if goal.rot is not None:
+        er = rot_error(R, goal.rot)
+    elif goal.axis is not None:
+        a = R @ frame.axis
+        b = np.asarray(goal.axis, float)
+        b = b / norm(b)
+        er = cross(a, b)
+        c = min(1.0, max(-1.0, float(np.dot(a, b))))
+        n = norm(er)
+        if n > 1e-9:
+            er *= np.arccos(c) / n
+        elif c < 0:  # opposite: any perpendicular axis
+            er = cross(a, [1.0, 0, 0]) if abs(a[0]) < 0.9 else cross(a, [0, 1.0, 0])
+            er *= np.pi / norm(er)
+    else:
+        er = np.zeros(3)
+    return ep, er
+
+
+def _palm_pose(data, body: int) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = data.xmat[body].reshape(3, 3)
+    T[:3, 3] = data.xpos[body]
+    return T
+
+
+def seeds(robot: RobotHandle, goal: Goal) -> list[np.ndarray]:
+    """Starting postures for the arm IK: where the arm is, and 'down'/'forward' shapes facing the goal."""
+    x, y, yaw = robot.base_pose()
+    a1 = np.array([x, y]) + (youbot.ARM_MOUNT[0] + youbot.A1_OFFSET[0]) * np.array([np.cos(yaw), np.sin(yaw)])
+    rel = np.asarray(goal.pos[:2]) - a1
+    az = float(np.clip(wrap_angle(np.arctan2(rel[1], rel[0]) - yaw), -2.9, 2.9))
+    out = [robot.arm_q()]
+    for shape in ((0.6, 1.5, 1.04), (0.3, 1.0, 0.27), (0.9, 1.2, 1.0), (-0.3, 1.8, 1.2), (0.2, 0.6, 0.6)):
+        out.append(np.array([az, *shape, 0.0]))
+    return out
+
+
+def wrap_angle(a: float) -> float:
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def plan_arm(robot: RobotHandle, frame: Frame, goal: Goal, iters: int = 80):
+    """Joint angles that put `frame` at `goal` with the base where it is, by damped least squares on a
+    scratch copy of the state (bodies welded to the hand, like a held part, move with the hand).
+    Returns (q, position error m, angle error rad) of the best of a few starting postures."""
+    m = robot.model
+    d = robot.scratch()
+    d.qpos[:] = robot.data.qpos
+    palm = robot.palm_body
+    p0, R0 = frame.pose(robot.data)
+    T_frame = np.eye(4)
+    T_frame[:3, :3], T_frame[:3, 3] = R0, p0
+    in_palm = np.linalg.inv(_palm_pose(robot.data, palm)) @ T_frame
+    lo, hi = robot.arm_range[:, 0] + 0.01, robot.arm_range[:, 1] - 0.01
+    hand = Frame(palm, in_palm[:3, 3], in_palm[:3, :3], frame.axis)
+    jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    best = (None, np.inf, np.inf)
+    for q in seeds(robot, goal):
+        q = np.clip(q, lo, hi)
+        for _ in range(iters):
+            d.qpos[robot.arm_qadr] = q
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            p, R = hand.pose(d)
+            ep, er = task_error(hand, goal, p, R)
+            mujoco.mj_jac(m, d, jacp, jacr, p, palm)
+            jp, jr = jacp[:, robot.arm_dofs], jacr[:, robot.arm_dofs]
+            if goal.rot is not None:
+                J, e = np.vstack([jp, 0.3 * jr]), np.concatenate([ep, 0.3 * er])
+            elif goal.axis is not None:
+                a = R @ hand.axis
+                P = np.eye(3) - np.outer(a, a)
+                J, e = np.vstack([jp, 0.3 * P @ jr]), np.concatenate([ep, 0.3 * er])
+            else:
+                J, e = jp, ep
+            if norm(ep) < 2e-4 and norm(er) < 2e-3:
+                break
+            dq = J.T @ np.linalg.solve(J @ J.T + 1e-4 * np.eye(len(e)), e)
+            n = np.max(np.abs(dq))
+            if n > 0.3:
+                dq *= 0.3 / n
+            q = np.clip(q + dq, lo, hi)
+        score = norm(ep) + 0.1 * norm(er)
+        if score < best[1] + 0.1 * best[2]:
+            best = (q.copy(), norm(ep), norm(er))
+        if best[1] < 1e-3 and best[2] < 0.01:
+            break
+    return best
+
+
+class Reach(Skill):
+    def __init__(self, robot: RobotHandle, goal, frame: Frame | None = None, whole_body: bool = False,
+                 tol: float = 0.003, tol_deg: float = 2.0, speed: float = 0.15, ang_speed: float = 0.8,
+                 timeout: float = 12.0, settle: float = 0.15, gain: float = 3.0, ik: DiffIK | None = None,
+                 plan: bool | None = None):
+        super().__init__()
+        self.plan = (not callable(goal) and not whole_body) if plan is None else plan
+        self.q_goal = None
+        self.robot = robot
+        self.goal_fn = goal if callable(goal) else (lambda t, g=goal: g)
+        self.frame = frame or Frame.tcp(robot)
+        self.whole_body = whole_body
+        self.tol, self.tol_ang = tol, np.radians(tol_deg)
+        self.speed, self.ang_speed = speed, ang_speed
+        self.timeout, self.settle, self.gain = timeout, settle, gain
+        self.ik = ik
+        self._good_since = None
+        self.err = (np.inf, np.inf)
+
+    def step(self, t, dt):
+        r = self.robot
+        if self.ik is None:
+            self.ik = DiffIK(r, self.whole_body)
+        goal = self.goal_fn(t)
+        if self.plan:  # first a joint-space move to a planned posture, then the Cartesian refinement
+            if self.q_goal is None:
+                q, ep, er = plan_arm(r, self.frame, goal)
+                if ep > 0.01 or er > np.radians(5):
+                    return failed("unreachable", f"{r.names.prefix.rstrip('/')}: no arm posture puts the hand within "
+                                                 f"{ep * 1000:.0f} mm and {np.degrees(er):.1f} deg of the goal")
+                self.q_goal = q
+            cmd = self.ik.q_cmd
+            step = self.ik.qmax * self.speed / 0.15 * dt
+            delta = self.q_goal - cmd
+            top = float(np.max(np.abs(delta)))
+            self.ik.q_cmd = cmd + (delta if top <= step else delta * step / top)
+            r.set_arm(self.ik.q_cmd)
+            if top > 1e-9 or float(np.max(np.abs(r.arm_q() - self.q_goal))) > 0.03:
+                if self.elapsed(t) <= self.timeout:
+                    return RUNNING
+            self.plan = False
+        jp, jr, p, R = task_jacobian(r, self.frame, goal, self.whole_body)
+        ep, er = task_error(self.frame, goal, p, R)
+        self.err = (norm(ep), norm(er))
+        if self.err[0] < self.tol and self.err[1] < self.tol_ang:
+            self._good_since = t if self._good_since is None else self._good_since
+            if t - self._good_since >= self.settle:
+                if self.whole_body:
+                    r.stop_base()
+                return DONE
+        else:
+            self._good_since = None
+        if self.elapsed(t) > self.timeout:
+            if self.whole_body:
+                r.stop_base()
+            where = f"{self.err[0] * 1000:.0f} mm and {np.degrees(self.err[1]):.1f} deg from the goal"
+            if self.ik.at_limit():
+                names = [r.names.arm_joints[k].removeprefix(r.names.prefix) for k in np.flatnonzero(self.ik.blocked)]
+                return failed("joint limit", f"{r.names.prefix.rstrip('/')}: {', '.join(names)} at a limit, {where}")
+            force = r.data.actuator_force[r.arm_act]
+            limit = r.model.actuator_forcerange[r.arm_act][:, 1]
+            if (np.abs(force) >= 0.98 * limit).any():
+                names = [r.names.arm_joints[k].removeprefix(r.names.prefix)
+                         for k in np.flatnonzero(np.abs(force) >= 0.98 * limit)]
+                return failed("blocked", f"{r.names.prefix.rstrip('/')}: {', '.join(names)} at full torque "
+                                         f"(a contact or too heavy a load), {where}")
+            if self.ik.singular():
+                return failed("singular", f"{r.names.prefix.rstrip('/')}: the arm is singular, {where}")
+            return failed("unreachable", f"{r.names.prefix.rstrip('/')}: {where} after {self.timeout:g} s")
+        v = self.gain * ep
+        n = norm(v)
+        if n > self.speed:
+            v *= self.speed / n
+        w = self.gain * er
+        n = norm(w)
+        if n > self.ang_speed:
+            w *= self.ang_speed / n
+        if goal.rot is not None:
+            J, task = np.vstack([jp, jr]), np.concatenate([v, w])
+        elif goal.axis is not None:
+            a = R @ self.frame.axis
+            P = np.eye(3) - np.outer(a, a)  # rotation about the axis is free
+            J, task = np.vstack([jp, P @ jr]), np.concatenate([v, P @ w])
+        else:
+            J, task = jp, v
+        dq = self.ik.solve(J, task)
+        self.ik.apply(dq, dt if dt > 0 else 0.0)
+        return RUNNING
