@@ -1,8 +1,9 @@
 """Running the stages in order, from `--from` to `--until`, and recording the run in OUT/run.json.
 
 run.json keeps, per stage that ran (in this run or in the run a `--from`
-resumes), its status (`ok`, `failed`: it could not run, `not assembled`: it
-ran and its result is a failure), seconds, figures, files and notes, so the
+resumes), its status (`ok`; `failed`: it could not run, or its result is a failure,
+such as a recipe the dispatcher cannot finish; `not assembled`: the
+simulation ran and the furniture does not stand assembled), seconds, figures, files and notes, so the
 summary and the report cover the whole pipeline even when only its end was
 re-run. Starting at a stage forgets that stage and every later one (their
 records and files), so nothing stale is reported.
@@ -78,7 +79,8 @@ def run_pipeline(inp: Inputs, first: str, last: str, progress: Progress) -> RunR
     clean_scratch(out)
     i, j = STAGES.index(first), STAGES.index(last)
     previous = load_record(out)
-    kept = [(s, r) for s, r in (previous.stages if previous else ()) if STAGES.index(s) < i]
+    # what an earlier run did before `first` (a stage that failed there left no files to resume from)
+    kept = [(s, r) for s, r in (previous.stages if previous else ()) if STAGES.index(s) < i and r["status"] == "ok"]
     _forget(out, previous, STAGES[i:])
     records = list(kept)
 
@@ -99,7 +101,8 @@ def run_pipeline(inp: Inputs, first: str, last: str, progress: Progress) -> RunR
                                     "metrics": {}, "notes": [], "error": {"file": exc.file, "cause": exc.problems}}))
             return save()
         seconds = time.perf_counter() - started
-        record = {"status": "ok" if outcome.failure is None else "not assembled", "seconds": round(seconds, 3),
+        status = "ok" if outcome.failure is None else ("not assembled" if stage == "simulate" else "failed")
+        record = {"status": status, "seconds": round(seconds, 3),
                   "files": list(outcome.files), "metrics": dict(outcome.metrics), "notes": list(outcome.notes)}
         if outcome.failure is not None:
             record["error"] = {"file": outcome.failure_file, "cause": [outcome.failure]}

@@ -33,8 +33,8 @@ class PlainProgress:
 
     MIN_GAP_S = 1.0  # stage messages more frequent than this are dropped (the preplanner's search is chatty)
 
-    def __init__(self, stages, stream: TextIO = sys.stderr):
-        self.stages, self.stream = tuple(stages), stream
+    def __init__(self, stages, stream: TextIO | None = None):
+        self.stages, self.stream = tuple(stages), stream or sys.stderr
         self._last = 0.0
 
     def _pos(self, stage: str) -> str:
@@ -66,11 +66,11 @@ class PlainProgress:
 class RichProgress:
     """A live table of the stages (rich.progress)."""
 
-    def __init__(self, stages, stream: TextIO = sys.stderr):
+    def __init__(self, stages, stream: TextIO | None = None):
         from rich.console import Console
         from rich.progress import Progress as Bar, SpinnerColumn, TextColumn, TimeElapsedColumn
 
-        self.console = Console(file=stream)
+        self.console = Console(file=stream or sys.stderr)
         self.bar = Bar(SpinnerColumn(finished_text=" "), TextColumn("{task.fields[mark]}"),
                        TextColumn("[bold]{task.description:<10}"), TimeElapsedColumn(),
                        TextColumn("{task.fields[message]}", markup=False),
@@ -98,7 +98,8 @@ class RichProgress:
         self.bar.stop()
 
 
-def make_progress(stages, quiet: bool = False, stream: TextIO = sys.stderr) -> Progress:
+def make_progress(stages, quiet: bool = False, stream: TextIO | None = None) -> Progress:
+    stream = stream or sys.stderr
     if quiet:
         return Quiet()
     if stream.isatty():

@@ -188,8 +188,11 @@ def assembly_from_json(kit, data: dict, path: Path, stage: str = "blueprint"):
             bad(f"parts.{name}", "expected {type, pose}")
         if instances.get(name) != p["type"]:
             bad(f"parts.{name}", f"not an instance of type {p['type']!r} in the part specification")
-        pose = np.asarray(p["pose"], dtype=float)
-        if pose.shape != (4, 4):
+        try:
+            pose = np.asarray(p["pose"], dtype=float)
+        except (TypeError, ValueError):
+            pose = None
+        if pose is None or pose.shape != (4, 4):
             bad(f"parts.{name}.pose", "expected a 4x4 matrix")
         placed[name] = Placed(name, p["type"], pose, b"")
     made = []

@@ -59,8 +59,9 @@ def error_lines(rec: RunRecord) -> list[str]:
         return []
     stage, r = failed
     err = r.get("error") or {}
-    causes = err.get("cause") or ["failed"]
-    first = f"stage {stage}: {err.get('file')}: {causes[0]}"
+    causes = [line for c in err.get("cause") or ["failed"] for line in str(c).splitlines() if line.strip()]
+    where = str(err.get("file") or "")
+    first = f"stage {stage}: {causes[0]}" if causes[0].startswith(where) else f"stage {stage}: {where}: {causes[0]}"
     return [first] + [f"  {c}" for c in causes[1:]]
 
 

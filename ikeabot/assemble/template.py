@@ -14,6 +14,12 @@ PAGE = Template("""<!DOCTYPE html>
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>$title</title>
+<script>
+var reportErrors = [];
+window.addEventListener("error", function (e) {
+  reportErrors.push(e.message ? String(e.message) : "cannot load " + (e.target && e.target.tagName || "a resource"));
+}, true);
+</script>
 <style>
 :root { --ink: #1f2430; --muted: #5a6272; --line: #e3e6ee; --ok: #2f8f4e; --bad: #c0392b; --bg: #f7f8fb; }
 * { box-sizing: border-box; }
@@ -74,9 +80,8 @@ $body
 </main>
 <script>
 (function () {
-  var errors = [];
-  window.addEventListener("error", function (e) { errors.push(String(e.message || e.type)); }, true);
   window.addEventListener("load", function () {
+    var errors = reportErrors;
     var images = Array.prototype.slice.call(document.images);
     var broken = images.filter(function (im) { return !im.complete || im.naturalWidth === 0; });
     var videos = Array.prototype.slice.call(document.querySelectorAll("video"));

@@ -1,0 +1,71 @@
+"""report.html in a real browser: headless Chromium loads it without errors and it draws something.
+
+Chromium is Debian's `chromium` package (.ci/run installs it); where it cannot be had the
+test is skipped with that reason.
+"""
+from __future__ import annotations
+
+import shutil
+import subprocess
+
+import pytest
+
+CHROMIUM = next((p for p in map(shutil.which, ("chromium", "chromium-browser", "google-chrome")) if p), None)
+pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="headless Chromium is not installed "
+                                                          "(Debian: apt-get install -y chromium)")
+
+
+def chromium(tmp_path, *args):
+    return subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                           "--enable-logging=stderr", "--v=0", f"--user-data-dir={tmp_path / 'profile'}",
+                           "--virtual-time-budget=10000", *args], capture_output=True, text=True, timeout=180)
+
+
+def console_messages(stderr: str) -> list[str]:
+    return [line for line in stderr.splitlines() if ":CONSOLE" in line]
+
+
+def load(tmp_path, page):
+    """(body attributes the page's own check wrote, console messages)."""
+    run = chromium(tmp_path, "--dump-dom", page.as_uri())
+    assert run.returncode == 0, run.stderr[-2000:]
+    body = run.stdout[run.stdout.find("<body"):].split(">", 1)[0]
+    return body, console_messages(run.stderr)
+
+
+def test_report_loads_without_errors(lack_run, tmp_path):
+    out, run = lack_run
+    assert run.code == 0, run.err
+    body, console = load(tmp_path, out / "report.html")
+    assert 'data-report-ok="yes"' in body, body
+    assert 'data-errors=""' in body and ", 0 broken" in body, body
+    assert console == []
+
+
+def test_the_check_sees_a_broken_page(tmp_path):
+    """The same check on a page with an undecodable image and a script error says so."""
+    from ikeabot.assemble.template import PAGE
+
+    page = tmp_path / "broken.html"
+    page.write_text(PAGE.substitute(title="t", subtitle="s", headline="h", badge_class="ok",
+                                    body="<img src='data:image/png;base64,AAAA'><script>missingFunction();</script>"))
+    body, console = load(tmp_path, page)
+    assert 'data-report-ok="no"' in body and "1 broken" in body and "missingFunction" in body, body
+    assert any("missingFunction" in line for line in console)
+
+
+def test_report_screenshot_is_not_blank(lack_run, tmp_path):
+    from PIL import Image
+
+    out, _ = lack_run
+    shot = tmp_path / "report.png"
+    run = chromium(tmp_path, "--window-size=1280,1800", f"--screenshot={shot}", (out / "report.html").as_uri())
+    assert run.returncode == 0 and shot.is_file(), run.stderr[-2000:]
+    assert console_messages(run.stderr) == []
+    image = Image.open(shot).convert("RGB")
+    assert image.size == (1280, 1800)
+    colours = image.getcolors(maxcolors=1 << 20)
+    assert colours is not None and len(colours) > 200  # text, pictures and diagrams, not an empty page
+    assert image.getpixel((5, 5)) == (0x20, 0x28, 0x3A)  # the header's colour: the style sheet applied
+    # the assembly picture (embedded PNG) is drawn: the area below the summary is not one flat colour
+    assert len(image.crop((60, 420, 640, 900)).getcolors(maxcolors=1 << 20)) > 50

@@ -1,0 +1,76 @@
+"""`ikeabot assemble` end to end with the real stages."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from ikeabot.assemble.stages import STAGES
+
+from .helpers import ROOT, assemble, leftovers
+
+ARTEFACTS = ("assembly.json", "assembly.png", "blueprint.abpl", "domain.pddl", "problem.pddl", "recipe.abpl",
+             "plan.json", "schedule.json", "sim.json", "run.json", "report.html")
+
+
+def check_assembled(out, run):
+    assert run.code == 0, run.err
+    for name in ARTEFACTS:
+        assert (out / name).is_file(), name
+    record = json.loads((out / "run.json").read_text())
+    assert list(record["stages"]) == list(STAGES)
+    assert {s: r["status"] for s, r in record["stages"].items()} == {s: "ok" for s in STAGES}
+    assert json.loads((out / "sim.json").read_text())["success"] is True
+    assert leftovers(out) == []
+    # the summary's figures are the files' figures
+    plan = json.loads((out / "plan.json").read_text())
+    schedule = json.loads((out / "schedule.json").read_text())
+    assert "ASSEMBLED" in run.out
+    assert f"{len(plan['steps'])} steps" in run.out
+    assert f"{schedule['makespan_s']:g} s on" in run.out
+    assert f"report: {out / 'report.html'}" in run.out
+    # the recipe is a recipe for the blueprint, with the plan's steps
+    from abpl.driver import compile_paths
+
+    compiled = compile_paths([str(out / "blueprint.abpl"), str(out / "recipe.abpl")])
+    assert compiled.ok and len(compiled.program.steps) == len(plan["steps"])
+    assert {s["step"] for s in schedule["steps"]} == set(range(1, len(plan["steps"]) + 1))
+    return record
+
+
+def test_lack_table_end_to_end(lack_run):
+    out, run = lack_run
+    record = check_assembled(out, run)
+    assert record["stages"]["preplan"]["metrics"]["parts"] == 5
+    # not a terminal: plain progress lines, one start and one end per stage
+    for k, stage in enumerate(STAGES, 1):
+        assert f"[{k}/6] {stage} ..." in run.err
+        assert f"[{k}/6] {stage}: ok in " in run.err
+
+
+def test_until_stops_early_and_says_so(tmp_path):
+    from .helpers import LACK
+
+    run = assemble(LACK, "-o", tmp_path, "--until", "plan", "-q")
+    assert run.code == 0, run.err
+    assert (tmp_path / "recipe.abpl").is_file() and not (tmp_path / "schedule.json").exists()
+    assert "stopped after stage plan (not simulated)" in run.out
+    assert list(json.loads((tmp_path / "run.json").read_text())["stages"]) == ["preplan", "blueprint", "compile", "plan"]
+    assert (tmp_path / "report.html").is_file()
+
+
+def test_command_line(tmp_path):
+    """The installed entry point: help lists the stages, contradictory options are a usage error (exit 2)."""
+    help_text = subprocess.run([sys.executable, "-m", "ikeabot", "assemble", "--help"], capture_output=True,
+                               text=True, cwd=ROOT)
+    assert help_text.returncode == 0
+    for stage in STAGES:
+        assert stage in help_text.stdout
+    bad = subprocess.run([sys.executable, "-m", "ikeabot", "assemble", "examples/lack_table/parts.yaml", "-o",
+                          str(tmp_path), "--from", "simulate", "--until", "plan"], capture_output=True, text=True,
+                         cwd=ROOT)
+    assert bad.returncode == 2
+    assert "--from simulate comes after --until plan" in bad.stderr
+    assert not any(tmp_path.iterdir())
