@@ -1,8 +1,12 @@
-"""`ikeabot simulate BLUEPRINT RECIPE [--assembly assembly.json] [--spec parts.yaml] [--json] [--save-xml F]`.
+"""`ikeabot simulate BLUEPRINT RECIPE --assembly assembly.json --spec parts.yaml [--team TEAM.yaml]
+-o OUT [--video] [--seed S] [--noise paper|none|FILE] [--json]`.
 
-Dispatches the recipe (ikeabot.dispatch), executes the steps in MuJoCo and
-checks the assembled furniture physically. Exit codes: 0 every check passed,
-1 a problem with the input, a step that cannot run, or a failed check.
+Builds the MuJoCo scene of the kit with one youBot per team entry, lets the dispatcher run the
+recipe on the physics executor, verifies the result from physics and writes OUT/sim.json (and
+with --video OUT/run.mp4 and key-frame PNGs). Exit codes: 0 assembled and verified; 1 a problem
+with the input (compile errors, a bad assembly.json, spec or team file, a kit lacking a part of
+the blueprint) or a run that failed (a step failed, the goal is not met in the physical state, a
+check failed), with the cause on stderr; 3 an internal error (ikeabot.cli reports it).
 """
 from __future__ import annotations
 
@@ -15,55 +19,94 @@ EXIT_OK, EXIT_USER = 0, 1
 
 def register(subparsers) -> None:
     p = subparsers.add_parser(
-        "simulate", help="execute a recipe in MuJoCo and check the assembled result",
-        description="Runs the dispatcher on the recipe, replays every executed step in a MuJoCo scene of the kit "
-                    "(parts scattered on the floor, pick-ups, hand-offs, attachments welded at the mated hole "
-                    "frames, the flip about a virtual hinge) and checks that the parts sit at their mated poses "
-                    "and the furniture stands upright and stable.")
-    p.add_argument("blueprint", help="ABPL blueprint")
-    p.add_argument("recipe", help="ABPL recipe for the blueprint")
-    p.add_argument("--assembly", help="assembly.json from `ikeabot preplan` (target poses and matings)")
-    p.add_argument("--spec", help="part specification (Listing 1 YAML) for the part shapes and holes; "
-                                  "default: the built-in Lack table kit")
-    p.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
-    p.add_argument("--save-xml", metavar="FILE", help="write the MJCF scene (initial state) to FILE")
+        "simulate", help="assemble the kit with youBots in MuJoCo and verify the result from physics",
+        description="Builds a MuJoCo scene of the kit (parts on the floor, one KUKA youBot with its Torq tool per "
+                    "robot of the team), runs the recipe through the dispatcher with robots acting concurrently "
+                    "in one physics world (no teleports: everything moves through actuators), reads the "
+                    "assembled state back from physics, evaluates the blueprint's goal on it and writes "
+                    "OUT/sim.json.")
+    p.add_argument("blueprint", help="ABPL blueprint (e.g. from `ikeabot preplan`)")
+    p.add_argument("recipe", help="ABPL recipe for the blueprint (e.g. `abplc plan BLUEPRINT --emit recipe`)")
+    p.add_argument("--assembly", required=True, help="assembly.json from `ikeabot preplan` (target poses and matings)")
+    p.add_argument("--spec", required=True, help="the part specification (Listing 1 YAML): shapes, holes, masses")
+    p.add_argument("--team", metavar="TEAM.yaml", help="team file (default: the blueprint's robots)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output directory for sim.json (and video)")
+    p.add_argument("--video", action="store_true", help="write OUT/run.mp4 and key-frame PNGs (headless)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the trial's noise (default 0)")
+    p.add_argument("--noise", default="none", metavar="paper|none|FILE",
+                   help="where reality differs from the model: none (default), paper, or a YAML/JSON file of "
+                        "ikeabot.sim.noise.Noise fields")
+    p.add_argument("--platform", action="store_true", help="put the base part on the raised platform (Section IX)")
+    p.add_argument("--recover", action="store_true", help="let the dispatcher retry failed steps and re-plan")
+    p.add_argument("--json", action="store_true", help="print sim.json on stdout too")
     p.set_defaults(func=run)
+
+
+def load_noise(text: str):
+    from .noise import Noise
+
+    if text == "none":
+        return Noise.none()
+    if text == "paper":
+        return Noise.paper()
+    import yaml
+
+    try:
+        data = yaml.safe_load(Path(text).read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise ValueError(f"--noise {text}: cannot read it ({exc.strerror or exc}); expected paper, none or a file")
+    except yaml.YAMLError as exc:
+        raise ValueError(f"--noise {text}: not YAML ({exc})")
+    return Noise.from_mapping(data, text)
 
 
 def run(args) -> int:
     from ikeabot.dispatch.command import compile_program
+    from ikeabot.dispatch.team import Team, TeamError, load_team
 
-    from .execute import simulate
-    from .kit import KitError, kit_from_spec, lack_kit, load_assembly
+    from .execute import Options, simulate
+    from .kit import KitError, kit_from_spec, load_assembly
+    from .mapping import build_mapping
+    from .scene import Layout
 
     def fail(lines) -> int:
         for line in lines:
             print(f"error: {line}", file=sys.stderr)
         return EXIT_USER
 
-    program, problems = compile_program(args.blueprint, args.recipe)
+    try:
+        noise = load_noise(args.noise)
+        team = load_team(args.team) if args.team else None
+    except (ValueError, TeamError) as exc:
+        return fail([str(exc)])
+    program, problems = compile_program(args.blueprint, args.recipe, team)
     if program is None:
         return fail(problems)
+    if team is None:
+        team = Team.from_program(program)
+    if not team.robots:
+        return fail([f"{args.blueprint}: the blueprint has no robot objects and no --team was given"])
     try:
-        kit = kit_from_spec(args.spec) if getattr(args, "spec", None) else lack_kit()
-        if getattr(args, "assembly", None):
-            kit = load_assembly(args.assembly, kit)
-        elif getattr(args, "spec", None):
-            return fail(["--spec needs --assembly (the preplanner's assembly.json) for the target assembly"])
-        result = simulate(program, kit)
+        kit = load_assembly(args.assembly, kit_from_spec(args.spec))
+        build_mapping(program, kit)
     except KitError as exc:
         return fail(exc.problems)
-    if getattr(args, "save_xml", None):
-        Path(args.save_xml).write_text(result.xml, encoding="utf-8")
+    out = Path(args.output)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        return fail([f"{out}: cannot create the output directory ({exc.strerror or exc})"])
+    options = Options(seed=args.seed, noise=noise, layout=Layout(platform=args.platform), recover=args.recover,
+                      video_dir=str(out) if args.video else None)
+    report = simulate(program, kit, team, options)
+    data = report.to_json()
+    (out / "sim.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
     if args.json:
-        print(json.dumps(result.to_json(), indent=2, sort_keys=True))
+        print(json.dumps(data, indent=2))
     else:
-        print(result.render())
-    if not result.ok:
-        if result.report:
-            print(result.report, file=sys.stderr)
-        for c in result.checks:
-            if not c.ok:
-                print(f"error: check failed: {c.name}: {c.detail}", file=sys.stderr)
-        return EXIT_USER
+        print(report.render_text())
+    print(f"simulate: wrote {out / 'sim.json'}" + (f", {report.render['message']}" if report.render else ""),
+          file=sys.stderr)
+    if not report.success:
+        return fail(report.causes or ["the run failed"])
     return EXIT_OK

@@ -24,3 +24,89 @@ def payload_kg() -> float:
     except ImportError:
         return 0.5
     return float(PAYLOAD_KG)
+
+
+class Crew:
+    """The team in a compiled world: a RobotHandle per robot name, its grasp welds, what it holds,
+    and the collisions robots have (contact onsets robot-robot, or a robot's base or arm links with
+    a part; fingers, pads and the Torq tool touching parts is their job)."""
+
+    def __init__(self, world, scene, team=None):
+        import mujoco
+
+        from .robot.handle import RobotHandle
+
+        self.world = world
+        m = world.model
+        self.handles, self.names, self.holds = {}, {}, {}
+        self.speed = {}
+        for name, _, _, names, holds in scene.robots:
+            self.handles[name] = RobotHandle(m, world.data, names)
+            self.names[name], self.holds[name] = names, holds
+            spec = team.robot(name) if team is not None else None
+            self.speed[name] = spec.speed if spec is not None else 1.0
+        self._part_of_body = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b): i for i, b in scene.part_body.items()}
+        self._welds = {}  # weld id -> (robot, instance)
+        for name, holds in self.holds.items():
+            for table in (holds.grip, holds.ring):
+                for body_name, weld in table.items():
+                    inst = next(i for i, b in scene.part_body.items() if b == body_name)
+                    self._welds[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, weld)] = (name, inst)
+        self._robot_of_body = {}
+        self._gripper_bodies = set()
+        for name, names in self.names.items():
+            for b in names.bodies:
+                self._robot_of_body[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b)] = name
+            for b in tuple(names.finger_bodies) + (names.palm, names.tool, names.ring):
+                self._gripper_bodies.add(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b))
+            for b in (names.tool, names.ring):
+                self._robot_of_body[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b)] = name
+        self.collisions = 0
+        self.collision_log: list[str] = []
+        self._touching: set = set()
+
+    def handle(self, robot: str):
+        return self.handles[robot]
+
+    def held_parts(self) -> dict[str, str]:
+        """robot -> the part its gripper or Torq ring holds (active grasp welds)."""
+        d = self.world.data
+        out = {}
+        for e, (robot, inst) in self._welds.items():
+            if d.eq_active[e]:
+                out[robot] = inst
+        return out
+
+    def strength(self, robot: str) -> float:
+        return 1.0
+
+    def halt(self, robot: str) -> None:
+        h = self.handles.get(robot)
+        if h is not None:
+            h.stop_base()
+
+    def hold_idle(self, busy) -> None:
+        for name, h in self.handles.items():
+            if name not in busy:
+                h.stop_base()
+
+    def count_collisions(self) -> None:
+        m, d = self.world.model, self.world.data
+        now = set()
+        for c in d.contact[:d.ncon]:
+            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+            r1, r2 = self._robot_of_body.get(b1), self._robot_of_body.get(b2)
+            if r1 is not None and r2 is not None and r1 != r2:
+                now.add((min(b1, b2), max(b1, b2)))
+            elif (r1 is None) != (r2 is None):
+                robot_body, other = (b1, b2) if r1 is not None else (b2, b1)
+                if other in self._part_of_body and robot_body not in self._gripper_bodies:
+                    now.add((min(b1, b2), max(b1, b2)))
+        for pair in now - self._touching:
+            self.collisions += 1
+            if len(self.collision_log) < 50:
+                import mujoco
+
+                a, b = (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, x) for x in pair)
+                self.collision_log.append(f"t={d.time:.2f} s: {a} touches {b}")
+        self._touching = now

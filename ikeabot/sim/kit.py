@@ -328,11 +328,11 @@ def assembly_from_data(data, kit: SimKit, source: str = "assembly.json") -> SimK
             problems.append(f"{source}: field \"rest_up\": expected a non-zero vector [x, y, z], got {rest!r}")
         else:
             rest = r / np.linalg.norm(r)
+    missing = sorted(set(kit.instances) - set(parts))
+    if missing:
+        problems.insert(0, f"{source}: field \"parts\": no pose for {', '.join(missing)} of the part specification")
     if problems:
         raise KitError(problems)
-    missing = sorted(set(kit.instances) - set(poses))
-    if missing:
-        raise KitError([f"{source}: field \"parts\": no pose for {', '.join(missing)} of the part specification"])
     return SimKit(kit.types, kit.instances, kit.order, kit.base, poses, tuple(out), rest)
 
 

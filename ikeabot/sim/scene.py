@@ -77,10 +77,10 @@ class Scene:
         return self.spec.to_xml()
 
 
-def start_layout(kit: SimKit, layout: Layout) -> dict[str, np.ndarray]:
+def start_layout(kit: SimKit, layout: Layout, side: int = -1) -> dict[str, np.ndarray]:
     """Nominal start poses: the base part in its assembly-frame orientation with its footprint's
     centre at the origin, resting on the floor (or the platform); the other parts lying in their own
-    frame, one row per part along -y in front of it."""
+    frame, one row per part on the `side` (-1: -y, +1: +y) of it."""
     poses = {}
     base = kit.base
     B = np.eye(4)
@@ -89,15 +89,17 @@ def start_layout(kit: SimKit, layout: Layout) -> dict[str, np.ndarray]:
     lift = layout.platform_height if layout.platform else 0.0
     B[:3, 3] = [-(c[:, 0].max() + c[:, 0].min()) / 2, -(c[:, 1].max() + c[:, 1].min()) / 2, lift - c[:, 2].min()]
     poses[base] = B
-    y = c[:, 1].min() + B[1, 3] - layout.front
+    edge = (c[:, 1].min() if side < 0 else c[:, 1].max()) + B[1, 3]
+    y = edge + side * layout.front  # the near edge of the next row
     for inst, _ in kit.order:
         if inst == base:
             continue
         pc = kit.part(inst).corners()
         T = np.eye(4)
-        T[:3, 3] = [-(pc[:, 0].max() + pc[:, 0].min()) / 2, y - pc[:, 1].max(), -pc[:, 2].min()]
+        near = pc[:, 1].max() if side < 0 else pc[:, 1].min()
+        T[:3, 3] = [-(pc[:, 0].max() + pc[:, 0].min()) / 2, y - near, -pc[:, 2].min()]
         poses[inst] = T
-        y -= (pc[:, 1].max() - pc[:, 1].min()) + layout.gap
+        y += side * ((pc[:, 1].max() - pc[:, 1].min()) + layout.gap)
     return poses
 
 
@@ -169,7 +171,9 @@ def build_scene(kit: SimKit, robots, noise: Noise = Noise(), seed: int = 0, layo
     world.add_light(name="fill", pos=[2, 2, 3], dir=[-0.5, -0.5, -1], diffuse=[0.3, 0.3, 0.3])
     world.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[6, 6, 0.05], material="floor",
                    friction=list(FRICTION), contype=FLOOR_CONTYPE, conaffinity=FLOOR_CONAFFINITY)
-    nominal = start_layout(kit, layout)
+    given = [tuple(p) for _, p in robots if p is not None and any(abs(float(x)) > 1e-12 for x in p)]
+    side = 1 if given and np.mean([p[1] for p in given]) < 0 else -1  # parts away from where robots wait
+    nominal = start_layout(kit, layout, side)
     platform = None
     if layout.platform:
         c = kit.part(kit.base).corners() @ nominal[kit.base][:3, :3].T + nominal[kit.base][:3, 3]
@@ -222,8 +226,8 @@ def build_scene(kit: SimKit, robots, noise: Noise = Noise(), seed: int = 0, layo
     defaults = default_robot_starts(names, kit)
     placed = []
     for k, (name, pose) in enumerate(robots):
-        given = pose is not None and any(abs(float(x)) > 1e-12 for x in pose)  # (0, 0, 0): the team file's default
-        pose = tuple(float(x) for x in (pose if given else defaults[k]))
+        has = pose is not None and any(abs(float(x)) > 1e-12 for x in pose)  # (0, 0, 0): the team file's default
+        pose = tuple(float(x) for x in (pose if has else defaults[k]))
         prefix = re.sub(r"[^A-Za-z0-9_]+", "_", name).strip("_") + "/"
         names_, holds = add_robot(spec, prefix, pose, list(part_body.values()))
         placed.append((name, prefix, pose, names_, holds))
