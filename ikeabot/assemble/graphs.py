@@ -1,12 +1,10 @@
-"""The report's two diagrams as inline SVG: the plan's partial order and the schedule's Gantt chart.
+"""The plan's partial order as an inline SVG for the report.
 
-Plan graph: one box per step, in layers by the longest chain of steps before
+One box per step, in layers by the longest chain of steps before
 it (a step sits below everything it waits for); edges are the transitive
 reduction of the order (an edge implied by two others is not drawn); within
 a layer, boxes are sorted by the mean position of their predecessors, which
-keeps most edges uncrossed. Gantt chart: one row per robot, one bar per step
-it works on (a team action is a bar in each of its robots' rows), time in
-schedule seconds. Both colour a step by its action, with one palette.
+keeps most edges uncrossed. A step's colour is its action's.
 """
 from __future__ import annotations
 
@@ -84,61 +82,5 @@ def plan_svg(steps: list[str], edges: list[tuple[int, int]]) -> str:
                    f"<tspan font-weight='bold'>s{n}</tspan> {html.escape(name)}</text>"
                    f"<text x='{x + 8:.1f}' y='{y + 29:.1f}' font-size='10' {FONT} fill='#556'>{html.escape(args)}</text>"
                    f"</g>")
-    out.append("</svg>")
-    return "".join(out)
-
-
-def _ticks(span: float, target: int = 8) -> float:
-    raw = max(span, 1e-9) / target
-    for step in (1, 2, 5, 10, 20, 25, 30, 50, 60, 100, 120, 200, 300, 500, 600, 1000, 1200, 1800, 3600):
-        if step >= raw:
-            return float(step)
-    return float(int(raw) + 1)
-
-
-def gantt_svg(robots: list[str], steps: list[dict]) -> str:
-    """`steps`: dicts with step (1-based), action, robots, start_s, end_s and optionally grounded."""
-    makespan = max((s["end_s"] for s in steps), default=0.0)
-    label_w = max((len(r) for r in robots), default=5) * CHAR_W + 20
-    plot_w, row_h, top, pad = 760.0, 30, 24, 10
-    total_w = label_w + plot_w + pad * 2
-    total_h = top + len(robots) * row_h + 48
-    scale = plot_w / makespan if makespan > 0 else 0.0
-    colours = action_colours(s["action"] for s in steps)
-    out = [f"<svg xmlns='http://www.w3.org/2000/svg' class='gantt' width='{total_w:.0f}' height='{total_h:.0f}' "
-           f"viewBox='0 0 {total_w:.0f} {total_h:.0f}' role='img' aria-label='schedule per robot'>"]
-    tick = _ticks(makespan)
-    t = 0.0
-    while t <= makespan + 1e-9:
-        x = label_w + t * scale
-        out.append(f"<line x1='{x:.1f}' y1='{top - 4}' x2='{x:.1f}' y2='{top + len(robots) * row_h}' stroke='#dde'/>"
-                   f"<text x='{x:.1f}' y='{top - 8}' font-size='10' text-anchor='middle' {FONT} fill='#556'>{t:g}</text>")
-        t += tick
-    for k, r in enumerate(robots):
-        y = top + k * row_h
-        out.append(f"<text x='{label_w - 8:.1f}' y='{y + row_h / 2 + 4:.1f}' font-size='11' text-anchor='end' "
-                   f"{FONT} fill='#223'>{html.escape(r)}</text>")
-        for s in steps:
-            if r not in s["robots"]:
-                continue
-            x, w = label_w + s["start_s"] * scale, max(1.0, (s["end_s"] - s["start_s"]) * scale)
-            c = colours[s["action"]]
-            team = len(s["robots"]) > 1
-            tip = f"s{s['step']}: {s.get('grounded') or s['action']}, {s['start_s']:g}–{s['end_s']:g} s" + \
-                  (" (team)" if team else "")
-            label = f"s{s['step']}" if w >= 26 else ""
-            out.append(f"<g class='bar'><title>{html.escape(tip)}</title>"
-                       f"<rect x='{x:.1f}' y='{y + 4}' width='{w:.1f}' height='{row_h - 8}' rx='3' fill='{c}' "
-                       f"stroke='{'#223' if team else c}' stroke-dasharray='{'3,2' if team else 'none'}'/>"
-                       f"<text x='{x + w / 2:.1f}' y='{y + row_h / 2 + 4:.1f}' font-size='10' text-anchor='middle' "
-                       f"{FONT} fill='#fff'>{label}</text></g>")
-    y = top + len(robots) * row_h + 18
-    out.append(f"<text x='{label_w + plot_w:.1f}' y='{y + 18}' font-size='10' text-anchor='end' {FONT} fill='#556'>"
-               f"schedule seconds · makespan {makespan:g} s · dashed outline: a team action</text>")
-    x = label_w
-    for a, c in colours.items():
-        out.append(f"<rect x='{x:.1f}' y='{y - 9}' width='10' height='10' fill='{c}'/>"
-                   f"<text x='{x + 14:.1f}' y='{y}' font-size='10' {FONT} fill='#334'>{html.escape(a)}</text>")
-        x += 24 + len(a) * CHAR_W
     out.append("</svg>")
     return "".join(out)

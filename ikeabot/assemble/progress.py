@@ -87,7 +87,7 @@ class RichProgress:
         self.bar.update(self.tasks[self.current], message=message[:90])
 
     def done(self, stage, seconds, line):
-        self.bar.update(self.tasks[stage], completed=1, mark="[green]✓", message=line)
+        self.bar.update(self.tasks[stage], completed=1, mark="[green]✓", message=f"{seconds:.2f} s  {line}")
         self.bar.stop_task(self.tasks[stage])
 
     def fail(self, stage, seconds, line):

@@ -120,20 +120,25 @@ class Page:
         path = self.has("dispatch", "schedule.json")
         if path is None:
             return ""
-        from .graphs import gantt_svg
-
         data = _json(path) or {}
-        steps = data.get("steps", [])
-        robots = list(data.get("utilization", {})) or sorted({r for s in steps for r in s["robots"]})
+        png = self.has("dispatch", "schedule.png")
+        chart = (f"<img class='picture' alt='Gantt chart of the schedule, one row per robot' src='{data_uri(png)}'>"
+                 if png is not None else "")
         util = "".join(f"<tr><td><code>{_esc(r)}</code></td><td class='num'>{100 * u:.0f} %</td>"
                        f"<td><span class='bar' style='width:{200 * u:.0f}px'></span></td></tr>"
-                       for r, u in data.get("utilization", {}).items())
-        body = (f"<p>Makespan {data.get('makespan_s', 0):g} s. Hover over a bar for the step.</p>"
-                f"<div class='scroll'>{gantt_svg(robots, steps)}</div>"
-                f"<table><tr><th>robot</th><th>busy</th><th></th></tr>{util}</table>")
-        if data.get("failure"):
-            body += f"<div class='error'>{_esc(data['failure'])}</div>"
-        return _section("Schedule (dispatcher)", body, "schedule.json", "schedule")
+                       for r, u in (data.get("utilization") or {}).items())
+        lead = f"Makespan {data.get('makespan_s', 0):g} s"
+        if data.get("critical_path_s"):
+            lead += f" (the longest chain of steps takes {data['critical_path_s']:g} s)"
+        body = (f"<p>{_esc(lead)}; the numbers in the bars are the recipe's steps.</p>{chart}"
+                f"<table class='narrow'><tr><th>robot</th><th>busy</th><th></th></tr>{util}</table>")
+        events = [e for e in data.get("events") or [] if e.get("event") in ("failed", "robot_stopped", "replan",
+                                                                             "replan_failed")]
+        if events:
+            rows = "".join(f"<tr><td class='num'>{float(e.get('t', 0)):g} s</td><td>{_esc(e['event'])}</td>"
+                           f"<td>{_esc(e.get('step', ''))}</td><td>{_esc(e.get('cause', ''))}</td></tr>" for e in events)
+            body += f"<h3>Events</h3><table><tr><th>time</th><th>event</th><th>step</th><th>cause</th></tr>{rows}</table>"
+        return _section("Schedule (dispatcher)", body, "schedule.json, schedule.png", "schedule")
 
     def simulation(self) -> str:
         path = self.has("simulate", "sim.json")

@@ -1,10 +1,10 @@
 """The six stages of `ikeabot assemble`, one adapter function each.
 
     preplan    PARTS.yaml                          -> assembly.json, assembly.png
-    blueprint  PARTS.yaml, assembly.json [, TEAM]  -> blueprint.abpl
+    blueprint  PARTS.yaml, assembly.json           -> blueprint.abpl
     compile    blueprint.abpl                      -> domain.pddl, problem.pddl
     plan       blueprint.abpl                      -> recipe.abpl, plan.json
-    dispatch   blueprint.abpl, recipe.abpl [, TEAM]-> schedule.json (+ schedule.png)
+    dispatch   blueprint.abpl, recipe.abpl [, TEAM]-> schedule.json, schedule.png
     simulate   the above, PARTS.yaml               -> sim.json, frames/*.png (+ run.mp4)
 
 Every stage reads its inputs from files (the user's, or those earlier stages
@@ -111,24 +111,13 @@ def load_kit(spec: Path, stage: str):
         raise StageError(stage, spec, exc.problems) from None
 
 
-def team_sizes(inp: Inputs, stage: str) -> tuple[int, int]:
-    """(delivery robots, assembly robots) for the blueprint: the team file's, else one of each."""
-    if inp.team is None:
-        return 1, 1
-    team = load_team(inp.team, stage)
-    roles = [r.role for r in team.robots]
-    return roles.count("delivery"), roles.count("assembly")
-
-
 def load_team(path: Path, stage: str):
-    from ikeabot.dispatch import team as team_module
+    """The team file (ikeabot.dispatch.team); its TeamError already says `file: field: problem`."""
+    from ikeabot.dispatch.team import TeamError, load_team as load
 
-    loader = getattr(team_module, "load_team", None)
-    if loader is None:
-        raise StageError(stage, path, "team files are not supported by this version of the dispatcher")
     try:
-        return loader(path)
-    except (ValueError, OSError) as exc:
+        return load(path)
+    except TeamError as exc:
         raise StageError(stage, path, str(exc)) from None
 
 
@@ -225,14 +214,12 @@ def blueprint(inp: Inputs, say: Say) -> StageOutcome:
     kit = load_kit(inp.spec, "blueprint")
     data = read_json(path, "blueprint")
     asm = assembly_from_json(kit, data, path)
-    delivery, assembly = team_sizes(inp, "blueprint")
     say("resting pose of the assembly")
     rest = resting_pose(kit, asm)
-    text = generate_blueprint(kit, asm, rest, spec_name=inp.spec.name, score=-asm.cost,
-                              delivery_robots=delivery, assembly_robots=assembly)
+    # one robot of each role, as in the paper: the dispatcher binds the team's robots to the steps
+    text = generate_blueprint(kit, asm, rest, spec_name=inp.spec.name, score=-asm.cost)
     write_text(inp.out / "blueprint.abpl", text)
-    return StageOutcome(("blueprint.abpl",), {"lines": text.count("\n"), "delivery robots": delivery,
-                                              "assembly robots": assembly})
+    return StageOutcome(("blueprint.abpl",), {"lines": text.count("\n")})
 
 
 # ------------------------------------------------------------------ compile
@@ -294,34 +281,35 @@ def _generations(order):
 
 # ------------------------------------------------------------------ dispatch
 def dispatch(inp: Inputs, say: Say) -> StageOutcome:
+    """The dispatcher's own calls (ikeabot.dispatch.command): the team file, robots it names added to the
+    blueprint, the timed executor, OUT/schedule.json and schedule.png (ikeabot.dispatch.schedule)."""
     from ikeabot.dispatch import dispatch as run_dispatch
+    from ikeabot.dispatch.command import compile_program as compile_with_team
+    from ikeabot.dispatch.schedule import write_schedule
+    from ikeabot.dispatch.team import Team
 
     blue, recipe = need(inp, "blueprint.abpl", "dispatch"), need(inp, "recipe.abpl", "dispatch")
-    if inp.team is not None:
-        load_team(inp.team, "dispatch")
-    program, _ = compile_program([blue, recipe], "dispatch")
-    if not program.steps:
-        raise StageError("dispatch", recipe, "the recipe has no steps")
-    say("timed executor")
+    team = load_team(inp.team, "dispatch") if inp.team is not None else None
+    compile_program([blue, recipe], "dispatch")  # compile errors in the stage's own words, with positions
+    program, problems = compile_with_team(str(blue), str(recipe), team)
+    if program is None:
+        raise StageError("dispatch", inp.team or recipe, problems)
+    team = team or Team.from_program(program)
+    if not team.robots:
+        raise StageError("dispatch", blue, "the blueprint has no robot objects and no --team was given")
+    say(f"timed executor, {len(team.robots)} robots")
     try:
-        result = run_dispatch(program)
+        result = run_dispatch(program, team=team)
     except ValueError as exc:
         raise StageError("dispatch", recipe, str(exc)) from None
-    makespan = result.makespan
-    tl = result.timeline
-    schedule = {
-        "makespan_s": makespan,
-        "steps": [{"step": e.step + 1, "action": e.action, "grounded": e.grounded, "robots": list(e.robots),
-                   "start_s": e.start, "end_s": e.end, "team": e.team} for e in tl.ordered()],
-        "utilization": {r: (tl.busy(r) / makespan if makespan else 0.0) for r in tl.robots},
-        "order": sorted([a + 1, b + 1] for a, b in result.order.edges),
-        "failure": None if result.failure is None else result.failure.render(),
-    }
-    write_text(inp.out / "schedule.json", json.dumps(schedule, indent=2) + "\n")
-    metrics = {"makespan s": makespan, "robots": len(tl.robots), "steps run": len(tl.executions)}
+    with staged_dir(inp.out) as scratch:
+        write_schedule(result, scratch)
+    metrics = {"makespan s": result.makespan, "critical path s": result.critical_path,
+               "robots": len(team.robots), "steps run": len(result.timeline.executions)}
+    files = ("schedule.json", "schedule.png")
     if result.failure is not None:
-        return StageOutcome(("schedule.json",), metrics, failure=result.failure.render(), failure_file=str(recipe))
-    return StageOutcome(("schedule.json",), metrics)
+        return StageOutcome(files, metrics, failure=result.failure.render(), failure_file=str(recipe))
+    return StageOutcome(files, metrics)
 
 
 # ------------------------------------------------------------------ simulate

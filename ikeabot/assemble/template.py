@@ -58,6 +58,7 @@ pre.code { margin: 0; padding: 12px 14px; background: #fafbfd; border: 1px solid
 .tok-operator { color: #444; } .tok-event { color: #c2185b; font-weight: 600; } .tok-label { color: #7a5b00; }
 .tok-enumMember { color: #2f7d32; font-weight: 600; } .mod-declaration { text-decoration: underline dotted #bbb; }
 table { border-collapse: collapse; width: 100%; font-size: 14px; }
+table.narrow { width: auto; min-width: 420px; }
 th, td { text-align: left; padding: 6px 10px; border-bottom: 1px solid var(--line); vertical-align: top; }
 th { color: var(--muted); font-weight: 600; font-size: 12px; text-transform: uppercase; letter-spacing: .04em; }
 td.ok { color: var(--ok); font-weight: 600; } td.bad { color: var(--bad); font-weight: 600; }

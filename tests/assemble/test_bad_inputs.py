@@ -38,7 +38,7 @@ def unreachable_goal(out):
 
 def recipe_picks_the_wrong_leg(out):
     text = (out / "recipe.abpl").read_text()
-    first = re.search(r"^step s1: pick_up_\w+\([^,]+, (\w+\[\d+\])\)", text, re.M)
+    first = re.search(r"^step s\d+: pick_up_\w+\([^,]+, (\w+\[\d+\])\)", text, re.M)
     assert first, text
     edit(out / "recipe.abpl", first.group(0), first.group(0).replace(first.group(1), "leg[3]"))
     return LACK, "dispatch", ["--from", "dispatch"], out / "recipe.abpl"

@@ -1,4 +1,4 @@
-"""The report's parts: self-contained, ABPL coloured with the compiler's tokens, the two diagrams."""
+"""The report's parts: self-contained, ABPL coloured with the compiler's tokens, the plan graph."""
 from __future__ import annotations
 
 import html
@@ -7,7 +7,7 @@ import re
 
 import pytest
 
-from ikeabot.assemble.graphs import gantt_svg, plan_svg
+from ikeabot.assemble.graphs import plan_svg
 from ikeabot.assemble.highlight import highlight_html, token_spans
 
 from .helpers import LACK, assemble
@@ -20,7 +20,7 @@ def test_report_is_self_contained(lack_run):
     assert sources and all(s.startswith("data:") for s in sources)
     assert "<link" not in text and "@import" not in text
     assert set(re.findall(r"url\((.)", text)) <= {"#"}  # only references inside the page (SVG markers)
-    assert text.count("<img") >= 2  # the assembly picture and at least one frame of the simulation
+    assert text.count("<img") >= 3  # the assembly picture, the Gantt chart, at least one frame of the simulation
     for section in ("Assembly (preplanner)", "Blueprint", "Plan (partial order)", "Schedule (dispatcher)",
                     "Simulation (MuJoCo)", "Checks", "Time per stage"):
         assert section in text, section
@@ -52,14 +52,6 @@ def test_plan_graph_draws_every_step_and_the_reduced_order():
     assert y[1] < y[2] == y[3] < y[4]  # layers by the longest chain before a step
     with pytest.raises(ValueError):
         plan_svg(steps[:2], [(1, 2), (2, 1)])
-
-
-def test_gantt_has_a_bar_per_robot_of_each_step():
-    steps = [{"step": 1, "action": "pick", "robots": ["r0"], "start_s": 0, "end_s": 20},
-             {"step": 2, "action": "flip", "robots": ["r0", "r1"], "start_s": 20, "end_s": 70}]
-    svg = gantt_svg(["r0", "r1"], steps)
-    assert svg.count("<g class='bar'>") == 3
-    assert "makespan 70 s" in svg and "(team)" in svg
 
 
 def test_blueprint_stage_rebuilds_the_preplanners_blueprint(lack_run, tmp_path):

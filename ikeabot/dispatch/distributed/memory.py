@@ -1,0 +1,98 @@
+"""Running the robots' nodes in one process over an in-memory bus that delays and reorders messages.
+
+Time is simulated: the harness advances every node to the next interesting
+moment (a message arriving, a job ending, a heartbeat), so a run is
+deterministic for a seed, and the bus's delays (uniform in [0, max_delay]
+schedule seconds, drawn per message and per receiver) reorder messages
+freely. `kills` stop a node at a time: it sends nothing more and its
+messages still in flight arrive; the others find it silent after `timeout`.
+"""
+from __future__ import annotations
+
+import heapq
+import random
+from dataclasses import dataclass, field
+
+from ..allocate import Allocator, Roles
+from ..core import Ledger
+from ..execute import result_of
+from ..timed import TimedExecutor
+from .protocol import Node, apply_message
+
+
+@dataclass
+class MemoryRun:
+    result: object  # DispatchResult rebuilt from the agreed order
+    logs: dict  # robot → the ordered messages it applied
+    messages: int  # messages sent
+
+
+def replay(program, team, steps, delivered, keep_robots=False, max_attempts=3, max_replans=2, replanner=None,
+           order=None):
+    """A fresh ledger fed the ordered messages: what every replica holds."""
+    alloc = Allocator(program, Roles(), team, keep_robots)
+    ledger = Ledger.create(program, steps, alloc, order, max_attempts, max_replans)
+    for msg in delivered:
+        apply_message(ledger, msg, None, replanner)
+    return ledger
+
+
+def run_in_memory(program, team, durations=None, faults=None, seed: int = 0, max_delay: float = 5.0,
+                  kills=(), keep_robots: bool = False, max_attempts: int = 3, max_replans: int = 2,
+                  replanner=None, timeout: float | None = None, horizon: float = 1e6) -> MemoryRun:
+    rng = random.Random(seed)
+    steps = tuple(program.steps)
+    names = tuple(r.name for r in team.robots)
+    timeout = timeout if timeout is not None else 4 * max_delay + 10.0
+    flight: list = []  # (arrival, n, receiver, message)
+    counter = [0]
+    nodes: dict[str, Node] = {}
+
+    def sender(me):
+        def send(msg):
+            for other in names:
+                if other != me:
+                    counter[0] += 1
+                    heapq.heappush(flight, (now[0] + rng.uniform(0, max_delay), counter[0], other, dict(msg)))
+        return send
+
+    now = [0.0]
+    for name in names:
+        alloc = Allocator(program, Roles(), team, keep_robots)
+        ledger = Ledger.create(program, steps, alloc, None, max_attempts, max_replans)
+        executor = TimedExecutor.for_team(program, team, durations, faults)
+        nodes[name] = Node(name, names, ledger, executor, sender(name), replanner, timeout=timeout,
+                           beat_every=max(1.0, max_delay))
+    kill_at = {name: float(t) for name, t in kills}
+    dead: set[str] = set()
+    while now[0] < horizon:
+        for name, node in nodes.items():
+            if name in dead:
+                continue
+            if name in kill_at and now[0] >= kill_at[name]:
+                dead.add(name)
+                continue
+            node.tick(now[0])
+        if all(n.finished for k, n in nodes.items() if k not in dead):
+            break
+        # the next moment: a message, a job's end, a heartbeat, a kill
+        moments = [flight[0][0]] if flight else []
+        for name, node in nodes.items():
+            if name in dead or node.finished:
+                continue
+            ends = [r.end for r in node.executor._running.values()]
+            moments.extend(ends)
+            moments.append(node.last_beat + node.beat_every)
+            if name in kill_at:
+                moments.append(kill_at[name])
+        nxt = max(now[0], min(moments)) if moments else now[0] + 1.0
+        now[0] = nxt
+        while flight and flight[0][0] <= now[0]:
+            _, _, receiver, msg = heapq.heappop(flight)
+            if receiver not in dead:
+                nodes[receiver].receive(msg, now[0])
+    logs = {name: node.delivered for name, node in nodes.items()}
+    longest = max((node.delivered for k, node in nodes.items() if k not in dead), key=len, default=[])
+    ledger = replay(program, team, steps, longest, keep_robots, max_attempts, max_replans, replanner)
+    result = result_of(ledger, mode="distributed (in-memory bus)")
+    return MemoryRun(result, logs, counter[0])
