@@ -48,7 +48,14 @@ def spec_of_another_kit(out):
     return ROOT / "examples" / "lack_stool" / "parts.yaml", "simulate", ["--from", "simulate"], out / "assembly.json"
 
 
-CASES = [bad_spec, bad_assembly, misspelt_member, unreachable_goal, recipe_picks_the_wrong_leg, spec_of_another_kit]
+def bad_team_file(out):
+    team = out.parent / "team.yaml"
+    team.write_text("robots:\n  - {name: deliverer, role: driver, type: DeliveryRobot}\n")
+    return LACK, "dispatch", ["--from", "dispatch", "--team", team], team
+
+
+CASES = [bad_spec, bad_assembly, misspelt_member, unreachable_goal, recipe_picks_the_wrong_leg, bad_team_file,
+         spec_of_another_kit]
 
 
 @pytest.mark.parametrize("case", CASES, ids=[c.__name__ for c in CASES])

@@ -74,3 +74,15 @@ def test_command_line(tmp_path):
     assert bad.returncode == 2
     assert "--from simulate comes after --until plan" in bad.stderr
     assert not any(tmp_path.iterdir())
+
+
+def test_team_file_is_the_dispatchers_team(lack_copy):
+    """--team: the dispatcher schedules the team file's robots (added to the blueprint's)."""
+    team = ROOT / "examples" / "lack_table" / "team.yaml"
+    run = assemble(ROOT / "examples" / "lack_table" / "parts.yaml", "-o", lack_copy, "--team", team,
+                   "--from", "dispatch", "--until", "dispatch", "-q")
+    assert run.code == 0, run.err
+    schedule = json.loads((lack_copy / "schedule.json").read_text())
+    assert set(schedule["utilization"]) == {"deliverer", "assembler"}
+    assert {r for s in schedule["steps"] for r in s["robots"]} == {"deliverer", "assembler"}
+    assert json.loads((lack_copy / "run.json").read_text())["team"] == str(team)
