@@ -39,12 +39,13 @@ class Crew:
         self.world = world
         m = world.model
         self.handles, self.names, self.holds = {}, {}, {}
-        self.speed = {}
+        self.speed, self.roles = {}, {}
         for name, _, _, names, holds in scene.robots:
             self.handles[name] = RobotHandle(m, world.data, names)
             self.names[name], self.holds[name] = names, holds
             spec = team.robot(name) if team is not None else None
             self.speed[name] = spec.speed if spec is not None else 1.0
+            self.roles[name] = spec.role if spec is not None else "assembly"
         self._part_of_body = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b): i for i, b in scene.part_body.items()}
         self._welds = {}  # weld id -> (robot, instance)
         for name, holds in self.holds.items():
@@ -61,6 +62,8 @@ class Crew:
                 self._gripper_bodies.add(mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b))
             for b in (names.tool, names.ring):
                 self._robot_of_body[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b)] = name
+        for h in self.handles.values():  # servo setpoints where the joints are: nothing moves at t = 0
+            h.set_arm(h.arm_q())
         self.collisions = 0
         self.collision_log: list[str] = []
         self._touching: set = set()
@@ -76,6 +79,9 @@ class Crew:
             if d.eq_active[e]:
                 out[robot] = inst
         return out
+
+    def role(self, robot: str) -> str:
+        return self.roles.get(robot, "assembly")
 
     def strength(self, robot: str) -> float:
         return 1.0

@@ -33,7 +33,7 @@ FRICTION = (0.9, 0.02, 0.0005)
 WELD_SOLREF = (0.01, 1.0)
 WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
 FLOOR_CONTYPE, FLOOR_CONAFFINITY = 2, 1  # collision bits (ikeabot.sim.robot.youbot: robots 4 / 7)
-PART_CONTYPE, PART_CONAFFINITY = 1, 1  # parts touch the floor, each other and the robots
+PART_CONTYPE, PART_CONAFFINITY = 1, 2 | 4  # parts touch the floor and the robots, not each other (welds join them)
 PART_RGBA = ((0.85, 0.78, 0.62, 1), (0.55, 0.42, 0.30, 1), (0.70, 0.70, 0.72, 1), (0.45, 0.55, 0.40, 1),
              (0.75, 0.55, 0.45, 1), (0.50, 0.50, 0.62, 1))
 
@@ -56,8 +56,10 @@ def yaw_matrix(deg: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Layout:
-    gap: float = 0.15  # m between parts lying on the floor
-    front: float = 0.35  # m between the base part and the first row of parts
+    gap: float = 0.45  # m between parts lying side by side (a base is 0.36 m wide)
+    front: float = 0.9  # m between the base part and the first row of parts (room for a robot)
+    row_length: float = 3.6  # m of parts in one row before the next row starts
+    row_gap: float = 0.9  # m between rows
     platform: bool = False  # the raised platform of Section IX under the base part
     platform_height: float = 0.10  # m (the paper does not give it)
 
@@ -80,7 +82,9 @@ class Scene:
 def start_layout(kit: SimKit, layout: Layout, side: int = -1) -> dict[str, np.ndarray]:
     """Nominal start poses: the base part in its assembly-frame orientation with its footprint's
     centre at the origin, resting on the floor (or the platform); the other parts lying in their own
-    frame, one row per part on the `side` (-1: -y, +1: +y) of it."""
+    frame turned so their longer horizontal side runs along x, side by side in rows along x on the
+    `side` (-1: -y, +1: +y) of the base, `layout.gap` apart: a robot can drive up to the middle of
+    each part from either long side without touching another."""
     poses = {}
     base = kit.base
     B = np.eye(4)
@@ -90,16 +94,35 @@ def start_layout(kit: SimKit, layout: Layout, side: int = -1) -> dict[str, np.nd
     B[:3, 3] = [-(c[:, 0].max() + c[:, 0].min()) / 2, -(c[:, 1].max() + c[:, 1].min()) / 2, lift - c[:, 2].min()]
     poses[base] = B
     edge = (c[:, 1].min() if side < 0 else c[:, 1].max()) + B[1, 3]
-    y = edge + side * layout.front  # the near edge of the next row
+    rows, row, width = [], [], 0.0
     for inst, _ in kit.order:
         if inst == base:
             continue
         pc = kit.part(inst).corners()
-        T = np.eye(4)
-        near = pc[:, 1].max() if side < 0 else pc[:, 1].min()
-        T[:3, 3] = [-(pc[:, 0].max() + pc[:, 0].min()) / 2, y - near, -pc[:, 2].min()]
-        poses[inst] = T
-        y += side * ((pc[:, 1].max() - pc[:, 1].min()) + layout.gap)
+        ext = pc.max(axis=0) - pc.min(axis=0)
+        R = np.eye(3) if ext[0] >= ext[1] else yaw_matrix(90.0)
+        size = (R @ pc.T).T
+        w = float(np.ptp(size[:, 0]))
+        if row and width + w > layout.row_length:
+            rows.append(row)
+            row, width = [], 0.0
+        row.append((inst, R, size))
+        width += w + layout.gap
+    if row:
+        rows.append(row)
+    y = edge + side * layout.front
+    for row in rows:
+        total = sum(float(np.ptp(sz[:, 0])) for _, _, sz in row) + layout.gap * (len(row) - 1)
+        x = -total / 2
+        depth = max(float(np.ptp(sz[:, 1])) for _, _, sz in row)
+        for inst, R, sz in row:
+            T = np.eye(4)
+            T[:3, :3] = R
+            near = sz[:, 1].max() if side < 0 else sz[:, 1].min()
+            T[:3, 3] = [x - sz[:, 0].min(), y - near + side * (depth - float(np.ptp(sz[:, 1]))) / 2, -sz[:, 2].min()]
+            poses[inst] = T
+            x += float(np.ptp(sz[:, 0])) + layout.gap
+        y += side * (depth + layout.row_gap)
     return poses
 
 

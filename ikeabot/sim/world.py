@@ -69,8 +69,9 @@ class World:
         if j < 0:
             raise KeyError(f"no joint {joint!r}")
         self.guard.door_write(f"joint {joint}")
-        n_q = {mujoco.mjtJoint.mjJNT_FREE: 7, mujoco.mjtJoint.mjJNT_BALL: 4}.get(self.model.jnt_type[j], 1)
-        n_v = {mujoco.mjtJoint.mjJNT_FREE: 6, mujoco.mjtJoint.mjJNT_BALL: 3}.get(self.model.jnt_type[j], 1)
+        kind = int(self.model.jnt_type[j])
+        n_q = {int(mujoco.mjtJoint.mjJNT_FREE): 7, int(mujoco.mjtJoint.mjJNT_BALL): 4}.get(kind, 1)
+        n_v = {int(mujoco.mjtJoint.mjJNT_FREE): 6, int(mujoco.mjtJoint.mjJNT_BALL): 3}.get(kind, 1)
         if qpos is not None:
             a = self.model.jnt_qposadr[j]
             self.data.qpos[a:a + n_q] = np.asarray(qpos, float).reshape(n_q)

@@ -1,0 +1,157 @@
+"""From a Task (ikeabot.sim.tasks) to the robots' action state machine (ikeabot.sim.skills.actions).
+
+The skills take plain data — robot handles, body ids, weld names, hole frames in a part's own
+frame — and this module supplies it from the kit and the scene:
+
+- grasps: a part is gripped on the middle of its top face as it lies, the tcp's x axis along the
+  axis of the hole it will be attached by (pointing at that hole's end, so it is presented standing
+  on it); the fingers close across its narrower horizontal side, which must fit the gripper's
+  largest gap (else the step fails with cause `cannot grasp`);
+- hand-off station: on that hole's axis, three quarters of the part's length from the hole, where
+  the taker's Torq ring (an assembly robot) or gripper takes it;
+- beliefs and truth: the skills aim at the holes of the part files, each target hole seen with the
+  trial's localisation error (`Noise.localization_m`) and each grasp off by `Noise.grasp_offset_m`;
+  the screw is captured (or misses) by the TRUE holes (part file + `Noise.hole_pos_m`, the scene's
+  hole sites);
+- obstacles: every part body (the skills ignore the one being handled); other robots: every other
+  robot of the team, for reciprocal avoidance.
+
+A task the robots have no skill for gives a failing action with cause `no skill` and says which.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .skills.status import Skill, Status
+
+
+
+@dataclass
+class Refusal(Skill):
+    """An action that fails at once with a cause of the simulator's own (not a skill's)."""
+
+    cause: str
+    detail: str
+
+    def __post_init__(self):
+        super().__init__()
+
+    def step(self, t, dt):
+        return Status("failed", self.cause, self.detail)
+
+
+def _max_gap() -> float:
+    from .robot import youbot
+
+    return youbot.FINGER_GAP0 + 2 * youbot.FINGER_TRAVEL
+
+
+def _attach_hole(ex, inst: str) -> int:
+    """The hole of `inst` by which it joins the assembly: the first hole it mates with in the target."""
+    kit = ex.kit
+    for a, b in kit.matings:
+        for (i, h), _ in ((a, b), (b, a)):
+            if i == inst:
+                return h
+    return 0
+
+
+def grasp_spec(ex, inst: str, rng):
+    """Where and how the fingers close on `inst`, or a Refusal."""
+    from .skills.actions import GraspSpec
+
+    part = ex.kit.part(inst)
+    c = part.corners()
+    lo, hi = c.min(axis=0), c.max(axis=0)
+    hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
+    axis = np.asarray(hole.direction, float) if hole is not None else np.array([1.0, 0.0, 0.0])
+    horizontal = np.array([axis[0], axis[1], 0.0])
+    if np.linalg.norm(horizontal) < 1e-6:  # the hole points up or down as the part lies: grip along x
+        horizontal = np.array([1.0, 0.0, 0.0])
+    horizontal /= np.linalg.norm(horizontal)
+    across = np.array([-horizontal[1], horizontal[0], 0.0])
+    width = float(np.ptp(c @ across))
+    if width > _max_gap() - 0.004:
+        return Refusal("cannot grasp", f"{inst} is {width * 1000:.0f} mm across where the fingers close; the "
+                                       f"youBot gripper opens {_max_gap() * 1000:.0f} mm")
+    point = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, hi[2]])
+    if ex.noise.grasp_offset_m > 0:
+        point[:2] += rng.normal(0.0, ex.noise.grasp_offset_m) * horizontal[:2]
+    return GraspSpec(tuple(point), tuple(-horizontal))
+
+
+def station(ex, inst: str):
+    """(station point, axis) in the part frame: where a taker takes the part, and the part's axis
+    pointing from its attachment hole to its free end."""
+    part = ex.kit.part(inst)
+    hole = part.holes[_attach_hole(ex, inst)]
+    p, a = np.asarray(hole.position, float), np.asarray(hole.direction, float)
+    length = float(np.max((part.corners() - p) @ a))
+    return tuple(p + 0.75 * length * a), tuple(a)
+
+
+def believed_hole(ex, inst: str, k: int, rng, sensed: bool) -> tuple:
+    """The hole as the robot believes it (part file; a sensed part with localisation error)."""
+    h = ex.kit.part(inst).holes[k]
+    p = np.asarray(h.position, float).copy()
+    if sensed and ex.noise.localization_m > 0:
+        p += rng.normal(0.0, ex.noise.localization_m, 3) * np.array([1.0, 1.0, 0.5])
+    return (p, np.asarray(h.direction, float))
+
+
+def true_hole(ex, inst: str, k: int) -> tuple:
+    h = ex.kit.part(inst).holes[k]
+    return (np.asarray(h.position, float) + ex.scene.hole_offsets[(inst, k)], np.asarray(h.direction, float))
+
+
+def make_action(task, ex) -> Skill:
+    from .skills import actions as A
+
+    crew, world, rng = ex.crew, ex.world, ex.rng
+    body = world.body
+    obstacles = list(body.values())
+
+    def others(*names):
+        return [h for n, h in crew.handles.items() if n not in names]
+
+    if task.kind == "pick_up":
+        (robot,) = task.robots
+        spec = grasp_spec(ex, task.part, rng)
+        if isinstance(spec, Skill):
+            return spec
+        weld = crew.holds[robot].grip[ex.scene.part_body[task.part]]
+        return A.pick_up(crew.handle(robot), body[task.part], spec, weld, obstacles, others(robot))
+    if task.kind == "hand_off":
+        giver, taker = task.robots
+        pb = ex.scene.part_body[task.part]
+        ring = crew.role(taker) == "assembly"
+        taker_weld = (crew.holds[taker].ring if ring else crew.holds[taker].grip)[pb]
+        st, axis = station(ex, task.part)
+        return A.hand_off(crew.handle(giver), crew.handle(taker), body[task.part], crew.holds[giver].grip[pb],
+                          taker_weld, st, axis, obstacles, with_ring=ring)
+    if task.kind == "attach":
+        (robot,) = task.robots
+        (part, ph), (target, th) = task.holes
+        joint = ex.scene.mate_welds.get(frozenset((part, target)))
+        if joint is None:
+            return Refusal("no skill", f"{part} and {target} do not mate in the target assembly")
+        return A.attach(crew.handle(robot), body[part], believed_hole(ex, part, ph, rng, False), body[target],
+                        believed_hole(ex, target, th, rng, True), joint,
+                        crew.holds[robot].ring[ex.scene.part_body[part]], obstacles, others(robot),
+                        true_part_hole=true_hole(ex, part, ph), true_target_hole=true_hole(ex, target, th))
+    if task.kind == "tool_undock":
+        return A.tool_undock(crew.handle(task.robots[0]))
+    if task.kind == "tool_dock":
+        return A.tool_dock(crew.handle(task.robots[0]))
+    if task.kind == "flip":
+        return _flip(task, ex, A)
+    return Refusal("no skill", f"the robots have no skill for {task.kind} ({task.text()})")
+
+
+def _flip(task, ex, A) -> Skill:
+    if not hasattr(A, "flip"):
+        return Refusal("no skill", "the robots have no flip skill yet")
+    return A.flip_task(ex, task) if hasattr(A, "flip_task") else A.flip(
+        [ex.crew.handle(r) for r in task.robots], ex.world.body[task.part])
