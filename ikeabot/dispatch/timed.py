@@ -5,7 +5,8 @@ by default, the team file's overrides first) divided by the slowest speed
 factor among its robots. `FaultModel` makes jobs fail, reproducibly: a
 per-action probability (drawn from a generator seeded with the model's seed
 and the job's step, attempt and action, so the same run fails the same way
-whatever else happens), or scripted failures (`FaultModel.script`). A failure
+whatever else happens), or scripted failures (`FaultModel.script`: the n-th
+job matching a pattern fails). A failure
 ends the job at the same time a success would, with its cause; a failure
 whose cause drops the part (`dropped part`) leaves the state off the step's
 pre-state: the robots' arms hold nothing (Outcome.state).
@@ -34,18 +35,28 @@ class Fault:
 
 @dataclass(frozen=True)
 class FaultModel:
-    """Which jobs fail. `faults`: (pattern, probability, cause), first matching pattern wins;
-    `script`: (grounded-text pattern, attempt) pairs that fail for sure with the given cause."""
+    """Which jobs fail. `faults`: per action-name pattern, the first that matches; `script`: (pattern
+    on Job.grounded — `*` any text, brackets literal —, n, cause): the n-th job that matches fails
+    for sure, whichever step it belongs to (a retry, or a step of a new recipe, counts on)."""
 
     faults: tuple[Fault, ...] = ()
     seed: int = 0
     script: tuple[tuple[str, int, str], ...] = ()  # (pattern on Job.grounded, attempt, cause)
 
-    def outcome(self, job: Job) -> str | None:
-        """The cause of the job's failure, or None when it succeeds."""
-        for pattern, attempt, cause in self.script:
-            if fnmatch.fnmatchcase(job.grounded, pattern) and job.attempt == attempt:
-                return cause
+    def outcome(self, job: Job, seen=None) -> str | None:
+        """The cause of the job's failure, or None when it succeeds. `seen`: a dict the caller keeps,
+        counting the jobs each script pattern matched so far."""
+        seen = {} if seen is None else seen
+        scripted = None
+        for pattern in dict.fromkeys(p for p, _, _ in self.script):
+            if fnmatch.fnmatchcase(job.grounded, pattern.replace("[", "[[]")):
+                seen[pattern] = seen.get(pattern, 0) + 1
+        for pattern, nth, cause in self.script:
+            if scripted is None and seen.get(pattern) == nth and \
+                    fnmatch.fnmatchcase(job.grounded, pattern.replace("[", "[[]")):
+                scripted = cause
+        if scripted is not None:
+            return scripted
         for f in self.faults:
             if fnmatch.fnmatchcase(job.action, f.action):
                 key = f"{self.seed}:{job.step}:{job.attempt}:{job.grounded}".encode()
@@ -85,6 +96,7 @@ class TimedExecutor:
     _now: float = 0.0
     _running: dict[int, _Running] = field(default_factory=dict)
     _stopped: set[str] = field(default_factory=set)
+    _seen: dict = field(default_factory=dict)
 
     @staticmethod
     def for_team(program: Program, team: Team | None, durations: DurationTable | None = None,
@@ -108,7 +120,7 @@ class TimedExecutor:
     def start(self, job: Job, state: tuple) -> None:
         if any(r in self._stopped for r in job.robots):
             raise ValueError(f"job {job.id}: a stopped robot cannot start {job.grounded}")
-        cause = self.faults.outcome(job) if self.faults is not None else None
+        cause = self.faults.outcome(job, self._seen) if self.faults is not None else None
         self._running[job.id] = _Running(job, self._now + self.duration(job), cause, state)
 
     def _outcome(self, r: _Running) -> Outcome:

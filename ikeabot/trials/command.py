@@ -39,10 +39,10 @@ def register(subparsers) -> None:
 
 def physics_available() -> bool:
     try:
-        from ikeabot.sim import executor as physics
+        from ikeabot.sim.executor import PhysicsExecutor  # noqa: F401
     except ImportError:
         return False
-    return callable(getattr(physics, "make_executor", None))
+    return True
 
 
 def run(args) -> int:
@@ -61,8 +61,10 @@ def run(args) -> int:
     executor = args.executor
     if executor == "auto":
         executor = "physics" if physics_available() and args.assembly and args.spec else "timed"
-    elif executor == "physics" and not physics_available():
-        return fail("--executor physics: the MuJoCo executor (ikeabot.sim.executor.make_executor) is not available")
+    elif executor == "physics" and not (args.assembly and args.spec):
+        return fail("--executor physics needs --assembly and --spec (the kit the robots assemble)")
+    if executor == "physics" and not physics_available():
+        return fail("--executor physics: the MuJoCo executor (ikeabot.sim.executor.PhysicsExecutor) is not available")
     config = TrialConfig(args.blueprint, args.recipe, args.team, args.assembly, args.spec, args.noise, executor,
                          args.max_attempts, args.max_replans)
     try:

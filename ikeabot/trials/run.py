@@ -82,9 +82,9 @@ def timed_faults(noise, seed: int):
 def make_executor(config: TrialConfig, program, team, noise, seed: int):
     """The executor of one run: the physics executor (ikeabot.sim.executor) or the timed one with faults."""
     if config.executor == "physics":
-        from ikeabot.sim import executor as physics  # the simulator engineer's executor
-        return physics.make_executor(program, team, noise=noise, seed=seed, assembly=config.assembly,
-                                     spec=config.spec)
+        from ikeabot.sim.executor import PhysicsExecutor
+        from ikeabot.sim.kit import kit_from_spec, load_assembly
+        return PhysicsExecutor(program, load_assembly(config.assembly, kit_from_spec(config.spec)), team, noise, seed)
     from ikeabot.dispatch.timed import TimedExecutor
     return TimedExecutor.for_team(program, team, faults=timed_faults(noise, seed))
 
