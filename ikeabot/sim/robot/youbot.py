@@ -20,7 +20,9 @@ Figures and their sources are in ../shared/YOUBOT.md and docs/robots.md. Use:
   coupled by a joint equality, one position actuator `gripper` (ctrl = finger travel in metres),
   high-friction pads `pad_l`/`pad_r`; site `tcp` between the pads (z = approach, y = closing);
 - the Torq tool: a separate free body `tool` whose frame coincides with `tcp` when coupled, with
-  a ring (`ring_slide` along the tool's x axis, the ring axis, and `ring_spin` about it), actuators
+  a ring 0.10 m ahead of the tcp whose axis is (x − z)/√2 in the tool frame (vertical when the
+  approach points 45° up, which keeps the wrist torque of a held 0.5 kg leg within A4's 2 N·m
+  and the fingers clear of the leg) (`ring_slide` along the ring axis and `ring_spin` about it), actuators
   `ring_slide` (position, m) and `ring_spin` (velocity, rad/s, ±3 N·m as in Section VII); welds
   `tool_dock` (tool ↔ base plate, ACTIVE at start) and `tool_couple` (tool ↔ wrist, inactive).
 
@@ -69,8 +71,9 @@ BASE_SPEED = 0.8  # m/s (LUHbots)
 BASE_YAW_RATE = 1.6  # rad/s (LUHbots)
 BASE_FORCE = 300.0  # N per planar axis, ours
 BASE_TORQUE = 100.0  # N·m, ours
-TOOL_MASS = 0.15  # housing; Torq figures not given in the paper
-RING_OFFSET = 0.045  # ring centre past the tcp, along the approach
+TOOL_MASS = 0.10  # housing; Torq figures not given in the paper
+RING_OFFSET = 0.10  # ring centre past the tcp, along the approach
+RING_TILT = math.pi / 4  # ring axis cos·x − sin·z in the tool frame: vertical with the approach 45° up
 RING_RADIUS = 0.040
 RING_TORQUE = 3.0  # N·m (Section VII)
 RING_STROKE = 0.03  # ring travel along its axis each way
@@ -300,6 +303,7 @@ def add_robot(spec: mujoco.MjSpec, prefix: str, start=(0.0, 0.0, 0.0)) -> RobotN
     slide = tool.add_body()
     slide.name = p + "ring_carrier"
     slide.pos = [0, 0, RING_OFFSET]
+    slide.quat = [math.cos(RING_TILT / 2), 0.0, math.sin(RING_TILT / 2), 0.0]  # ring axis = tool x turned about y
     _joint(slide, p + "ring_slide", J.mjJNT_SLIDE, (1, 0, 0), (-RING_STROKE, RING_STROKE), 5.0, 0.05)
     _geom(slide, p + "ring_carrier_g", G.mjGEOM_SPHERE, [0.004], mass=0.01, rgba=metal, collide=False)
     ring = slide.add_body()

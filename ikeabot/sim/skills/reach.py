@@ -73,6 +73,12 @@ class Frame:
         point = Rb.T @ (world_pose[:3, 3] - d.xpos[body])
         return Frame(body, point, Rb.T @ world_pose[:3, :3], np.asarray(axis, float))
 
+    @staticmethod
+    def held(robot: RobotHandle, world_pose: np.ndarray, axis=(1.0, 0.0, 0.0)) -> "Frame":
+        """A frame on something the hand holds rigidly (a part, the tool and its ring), fixed to the palm
+        where it is now: the arm's Jacobian then applies (the held body is a free body under a weld)."""
+        return Frame.on_body(robot, robot.palm_body, world_pose, axis)
+
     def pose(self, data) -> tuple[np.ndarray, np.ndarray]:
         Rb = data.xmat[self.body].reshape(3, 3)
         return data.xpos[self.body] + Rb @ self.point, Rb @ self.rot
@@ -191,8 +197,11 @@ def seeds(robot: RobotHandle, goal: Goal) -> list[np.ndarray]:
     rel = np.asarray(goal.pos[:2]) - a1
     az = float(np.clip(wrap_angle(np.arctan2(rel[1], rel[0]) - yaw), -2.9, 2.9))
     out = [robot.arm_q()]
-    for shape in ((0.6, 1.5, 1.04), (0.3, 1.0, 0.27), (0.9, 1.2, 1.0), (-0.3, 1.8, 1.2), (0.2, 0.6, 0.6)):
-        out.append(np.array([az, *shape, 0.0]))
+    for a2 in (0.3, 0.9, -0.3):
+        for a3 in (1.4, 0.6, 2.1):
+            for a4 in (0.0, -1.1, 1.1):
+                out.append(np.array([az, a2, a3, a4, 0.0]))
+    out += [np.array([az, 0.9, 1.2, a4, 2.6]) for a4 in (-1.0, 1.0)]
     return out
 
 
@@ -200,7 +209,7 @@ def wrap_angle(a: float) -> float:
     return (a + np.pi) % (2 * np.pi) - np.pi
 
 
-def plan_arm(robot: RobotHandle, frame: Frame, goal: Goal, iters: int = 80):
+def plan_arm(robot: RobotHandle, frame: Frame, goal: Goal, iters: int = 40):
     """Joint angles that put `frame` at `goal` with the base where it is, by damped least squares on a
     scratch copy of the state (bodies welded to the hand, like a held part, move with the hand).
     Returns (q, position error m, angle error rad) of the best of a few starting postures."""
@@ -286,9 +295,11 @@ class Reach(Skill):
             top = float(np.max(np.abs(delta)))
             self.ik.q_cmd = cmd + (delta if top <= step else delta * step / top)
             r.set_arm(self.ik.q_cmd)
-            if top > 1e-9 or float(np.max(np.abs(r.arm_q() - self.q_goal))) > 0.03:
-                if self.elapsed(t) <= self.timeout:
-                    return RUNNING
+            if top > 1e-9:
+                return RUNNING
+            self._arrived = self._arrived if getattr(self, "_arrived", None) is not None else t
+            if float(np.max(np.abs(r.arm_q() - self.q_goal))) > 0.05 and t - self._arrived < 0.5:
+                return RUNNING  # let the servos catch up, then refine (gravity sag included)
             self.plan = False
         jp, jr, p, R = task_jacobian(r, self.frame, goal, self.whole_body)
         ep, er = task_error(self.frame, goal, p, R)
@@ -336,4 +347,30 @@ class Reach(Skill):
             J, task = jp, v
         dq = self.ik.solve(J, task)
         self.ik.apply(dq, dt if dt > 0 else 0.0)
+        return RUNNING
+
+
+class MoveJoints(Skill):
+    """The arm to joint angles `q` in joint space, all joints arriving together at ≤ speed·π/2 rad/s."""
+
+    def __init__(self, robot: RobotHandle, q, speed: float = 0.8, tol: float = 0.05, timeout: float = 10.0):
+        super().__init__()
+        self.robot, self.q = robot, np.clip(np.asarray(q, float), robot.arm_range[:, 0], robot.arm_range[:, 1])
+        self.vmax = youbot.JOINT_SPEED * speed
+        self.tol, self.timeout = tol, timeout
+        self.cmd = None
+
+    def step(self, t, dt):
+        r = self.robot
+        if self.cmd is None:
+            self.cmd = r.arm_cmd()
+        delta = self.q - self.cmd
+        top = float(np.max(np.abs(delta)))
+        stepmax = self.vmax * dt
+        self.cmd = self.q.copy() if top <= stepmax else self.cmd + delta * stepmax / top
+        r.set_arm(self.cmd)
+        if top <= 1e-9 and float(np.max(np.abs(r.arm_q() - self.q))) < self.tol:
+            return DONE
+        if self.elapsed(t) > self.timeout:
+            return failed("blocked", f"{r.names.prefix.rstrip('/')}: the arm does not reach its posture")
         return RUNNING

@@ -1,0 +1,229 @@
+"""Action state machines composed from the skills, with the same `tick(t) -> Status` interface.
+
+Built from plain data (body ids, welds by name, hole frames in the part frame), so the physics
+executor can build one per job from a kit and a job and tick all running ones every control step
+in one world:
+
+    pick_up(robot, part, grasp, obstacles, others)            -> Skill
+    hand_off(giver, taker, part, giver_weld, taker_weld, station, axis, obstacles)
+    attach(robot, part, part_hole, target, target_hole, joint_weld, ring_weld, obstacles, others)
+    flip(robots, assembly, grasps, welds, direction)
+    tool_undock(robot), tool_dock(robot)
+
+`robot` arguments are robot.handle.RobotHandle; `part`/`target`/`assembly` are body ids;
+`obstacles` the body ids of parts the base must drive around (the held part is ignored);
+`others` the other robots (reciprocal avoidance). A grasp is a `Grasp` below (where on the part
+the fingers close, and which part axis the tcp's x axis follows). Failures carry the skills'
+causes ('missed hole', 'dropped part', 'joint limit', 'singular', 'unreachable', 'blocked',
+'timeout').
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..robot import youbot
+from ..robot.handle import RobotHandle, body_pose
+from . import tool as toolmod
+from .grasp import Grasp as GraspSkill
+from .grasp import Open
+from .handoff import HandOff
+from .navigate import Navigate, base_rect, footprint, polys_overlap
+from .reach import Goal, MoveJoints, Reach
+from .screw import Screw, hole_world
+from .status import RUNNING, Call, Sequence, Skill, failed
+
+A1_AHEAD = youbot.ARM_MOUNT[0] + youbot.A1_OFFSET[0]  # A1 axis ahead of the base centre
+PICK_REACH = 0.40  # grasp point ahead of the base centre for a pick from the floor
+LIFT = 0.15  # straight up after the grasp, before the part is turned
+PRESENT = (0.55, 0.16)  # part held up, tcp (ahead of the base centre, height), approach horizontal
+TURN = (0.55, 0.28)  # where the part is turned up before it is lowered to PRESENT
+SCREW_REACH = 0.64  # target hole ahead of the base centre when screwing
+HANDOFF_REACH = 0.65  # part ahead of the taker's base centre
+PARK = (0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class GraspSpec:
+    point: tuple[float, float, float]  # where the tcp goes, part frame
+    x_axis: tuple[float, float, float] = (-1.0, 0.0, 0.0)  # part-frame direction the tcp x axis follows
+    approach_height: float = 0.10  # pre-grasp above the grasp point
+
+
+def heading_to(frm, to) -> float:
+    return math.atan2(to[1] - frm[1], to[0] - frm[0])
+
+
+def standoff(robot: RobotHandle, point, reach: float, obstacles=(), ignore=(), headings=None, others=()):
+    """A base pose (x, y, yaw) with `point` `reach` m straight ahead, clear of the obstacles' footprints
+    and of other robots; the one nearest the robot. None if there is none."""
+    m, d = robot.model, robot.data
+    polys = [footprint(m, d, b) for b in obstacles if b not in set(ignore)]
+    for o in others:
+        polys.append(base_rect(*o.base_pose(), grow=0.05))
+    polys = [p for p in polys if len(p)]
+    here = robot.base_pose()
+    best = None
+    for h in headings if headings is not None else np.radians(np.arange(0, 360, 15)):
+        x, y = point[0] - reach * math.cos(h), point[1] - reach * math.sin(h)
+        if any(polys_overlap(base_rect(x, y, h, 0.02), p) for p in polys):
+            continue
+        cost = math.hypot(x - here[0], y - here[1]) + 0.1 * abs((h - here[2] + math.pi) % (2 * math.pi) - math.pi)
+        if best is None or cost < best[0]:
+            best = (cost, (x, y, float(h)))
+    return None if best is None else best[1]
+
+
+class Deferred(Skill):
+    """Builds a skill from the state when it starts (a standoff computed where the part is then)."""
+
+    def __init__(self, build):
+        super().__init__()
+        self.build = build
+        self.skill = None
+
+    def step(self, t, dt):
+        if self.skill is None:
+            self.skill = self.build()
+            if not isinstance(self.skill, Skill):
+                return self.skill  # a failed Status
+        return self.skill.tick(t)
+
+
+def drive_to(robot, point, reach, obstacles, others, ignore=(), headings=None) -> Skill:
+    def build():
+        pose = standoff(robot, point() if callable(point) else point, reach, obstacles, ignore, headings, others)
+        if pose is None:
+            return failed("blocked", f"{robot.names.prefix.rstrip('/')}: no free place for the base within "
+                                     f"reach of the part")
+        return Navigate(robot, pose, obstacles=obstacles, others=others, ignore=ignore)
+    return Deferred(build)
+
+
+def _world(robot, body, local):
+    T = body_pose(robot.data, body)
+    return T[:3, :3] @ np.asarray(local, float) + T[:3, 3]
+
+
+def _down_rot(x_world) -> np.ndarray:
+    x = np.array([x_world[0], x_world[1], 0.0])
+    x /= np.linalg.norm(x)
+    z = np.array([0.0, 0.0, -1.0])
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def forward_rot(robot: RobotHandle) -> np.ndarray:
+    """tcp orientation with the approach straight ahead of the base and the tcp x axis down."""
+    yaw = robot.base_pose()[2]
+    z = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    x = np.array([0.0, 0.0, -1.0])
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def ahead(robot: RobotHandle, dist: float, height: float) -> np.ndarray:
+    x, y, yaw = robot.base_pose()
+    return np.array([x + dist * math.cos(yaw), y + dist * math.sin(yaw), height])
+
+
+def present(robot: RobotHandle) -> Skill:
+    """The part held up in front of the base, the tcp's x axis down (a leg stands on its hole end)."""
+    return Sequence(
+        Deferred(lambda: Reach(robot, Goal(ahead(robot, *TURN), rot=forward_rot(robot)), speed=0.12, tol=0.01)),
+        Deferred(lambda: Reach(robot, Goal(ahead(robot, *PRESENT), rot=forward_rot(robot)), speed=0.08)))
+
+
+def pick_up(robot: RobotHandle, part: int, grasp: GraspSpec, weld: str, obstacles=(), others=()) -> Skill:
+    """Drive beside the part, grasp it from above at `grasp`, lift it, hold it up in front (`present`)."""
+    gp = lambda: _world(robot, part, grasp.point)  # noqa: E731
+
+    def rot():
+        T = body_pose(robot.data, part)
+        return _down_rot(T[:3, :3] @ np.asarray(grasp.x_axis, float))
+
+    return Sequence(
+        drive_to(robot, gp, PICK_REACH, obstacles, others),
+        Open(robot),
+        Deferred(lambda: Reach(robot, Goal(gp() + [0, 0, grasp.approach_height], rot=rot()))),
+        Deferred(lambda: Reach(robot, Goal(gp(), rot=rot()), speed=0.04, tol=0.002)),
+        GraspSkill(robot, part, weld),
+        Deferred(lambda: Reach(robot, Goal(gp() + [0, 0, LIFT], rot=rot()), speed=0.08, tol=0.01)),
+        present(robot),
+    )
+
+
+def hand_off(giver: RobotHandle, taker: RobotHandle, part: int, giver_weld: str, taker_weld: str,
+             station, axis=(1.0, 0.0, 0.0), obstacles=(), with_ring: bool = True) -> Skill:
+    """The taker drives to face the part the giver holds up (from the giver's far side), takes the Torq
+    tool if it needs it and has not, and takes the part; the giver lets go and backs off."""
+    def where():
+        p = _world(giver, part, station)
+        gx, gy, _ = giver.base_pose()
+        h = heading_to((p[0], p[1]), (gx, gy)) + math.pi  # continue from the giver through the part
+        return p, h
+
+    def drive():
+        p, h = where()
+        yaw = (h + 2 * math.pi) % (2 * math.pi) - math.pi  # facing back at the giver
+        return Navigate(taker, (p[0] + HANDOFF_REACH * math.cos(h), p[1] + HANDOFF_REACH * math.sin(h), yaw),
+                        obstacles=obstacles, others=[giver], ignore=[part])
+
+    steps = [Deferred(drive)]
+    if with_ring:
+        steps.append(Deferred(lambda: Sequence() if toolmod.coupled(taker) else toolmod.ToolUndock(taker)))
+    steps.append(HandOff(giver, taker, part, giver_weld, taker_weld, station, axis, with_ring=with_ring))
+    steps.append(park(giver))
+    return Sequence(*steps)
+
+
+def park(robot: RobotHandle) -> Skill:
+    """The arm straight up (q = 0, the upright pose): out of the way, the smallest footprint."""
+    return MoveJoints(robot, PARK)
+
+
+def _heading_vec(robot) -> np.ndarray:
+    yaw = robot.base_pose()[2]
+    return np.array([math.cos(yaw), math.sin(yaw), 0.0])
+
+
+def attach(robot: RobotHandle, part: int, part_hole, target: int, target_hole, joint_weld: str, ring_weld: str,
+           obstacles=(), others=(), true_part_hole=None, true_target_hole=None, **screw) -> Skill:
+    """With the part in the Torq ring: drive to face the target hole, align, screw, fix, pull the ring
+    off over the part's end (the base helps), and park the arm."""
+    def hole_point():
+        return hole_world(robot.data, target, target_hole)[0]
+
+    def lift_off():
+        d = robot.data
+        p, a = hole_world(d, part, part_hole)
+        ring = d.xpos[robot.ring_body]
+        # beyond the part's far end along its axis: the ring's distance from the hole plus clearance
+        along = float((ring - p) @ a)
+        frame = _ring_frame(robot)
+        return Reach(robot, Goal(ring + a * max(0.05, 0.45 - along), axis=-a), frame=frame, whole_body=True,
+                     speed=0.06, tol=0.01, tol_deg=5.0, timeout=20.0)
+
+    return Sequence(
+        drive_to(robot, hole_point, SCREW_REACH, obstacles, others, ignore=[part]),
+        Screw(robot, part, part_hole, target, target_hole, joint_weld, ring_weld, true_part_hole=true_part_hole,
+              true_target_hole=true_target_hole, **screw),
+        Deferred(lift_off),
+        park(robot),
+    )
+
+
+def _ring_frame(robot):
+    from .reach import Frame
+    from .screw import frame_from_axis
+    d = robot.data
+    R = d.xmat[robot.ring_body].reshape(3, 3)
+    return Frame.held(robot, frame_from_axis(d.xpos[robot.ring_body], R[:, 0]), axis=(1.0, 0.0, 0.0))
+
+
+def tool_undock(robot: RobotHandle) -> Skill:
+    return Sequence(toolmod.ToolUndock(robot), park(robot))
+
+
+def tool_dock(robot: RobotHandle) -> Skill:
+    return Sequence(toolmod.ToolDock(robot), park(robot))

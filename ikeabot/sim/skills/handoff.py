@@ -1,0 +1,118 @@
+"""Hand-off: the giver holds a part while the taker takes it, then the giver lets go.
+
+    HandOff(giver, taker, part, giver_weld, taker_weld, station, axis, with_ring=True)
+
+`station` is a point on the part's axis (part frame) where the taker takes it and `axis` the
+part's long axis (part frame). With the Torq ring (`with_ring`), the ring comes from `PRE` m
+beyond the station along +axis (over the part's free end) down onto the station, the ring's own
+axis along −axis; when the part's axis passes within `capture_m` of the ring centre the ring weld
+is switched on (the elastic cables close). With the gripper, the taker's tcp comes to the station
+with the approach perpendicular to the axis and grasps (grasp.Grasp). Then the giver releases
+(weld off, fingers open) and pulls its hand back along its approach (the base backs off with it). Failed 'dropped part' when
+the taker cannot close on the part; the giver still holds it then.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..robot.handle import RobotHandle, body_pose, eq_id, weld_now
+from .grasp import Grasp, Open, Release
+from .reach import Frame, Goal, Reach, norm
+from .screw import frame_from_axis
+from .status import DONE, RUNNING, Skill, failed
+
+PRE = 0.14
+BACK = 0.04
+
+
+class HandOff(Skill):
+    def __init__(self, giver: RobotHandle, taker: RobotHandle, part: int, giver_weld: str, taker_weld: str,
+                 station, axis=(1.0, 0.0, 0.0), with_ring: bool = True, capture_m: float = 0.005):
+        super().__init__()
+        self.giver, self.taker, self.part = giver, taker, part
+        self.giver_weld, self.taker_weld = giver_weld, taker_weld
+        self.station, self.axis = np.asarray(station, float), np.asarray(axis, float)
+        self.with_ring, self.capture_m = with_ring, capture_m
+        self.phase = "pre"
+        self.skill = None
+
+    def _station(self):
+        T = body_pose(self.taker.data, self.part)
+        return T[:3, :3] @ self.station + T[:3, 3], T[:3, :3] @ self.axis
+
+    def _ring_frame(self) -> Frame:
+        r = self.taker
+        d = r.data
+        R = d.xmat[r.ring_body].reshape(3, 3)
+        return Frame.held(r, frame_from_axis(d.xpos[r.ring_body], R[:, 0]), axis=(1.0, 0.0, 0.0))
+
+    def step(self, t, dt):
+        g, k = self.giver, self.taker
+        if self.phase == "pre":
+            if self.skill is None:
+                p, a = self._station()
+                if self.with_ring:
+                    self.skill = Reach(k, Goal(p + PRE * a, axis=-a), frame=self._ring_frame(), timeout=20.0)
+                else:
+                    self.skill = Open(k)
+            st = self.skill.tick(t)
+            if st.failed:
+                return st
+            if st.done:
+                self.phase, self.skill = "on", None
+            return RUNNING
+        if self.phase == "on":
+            if self.skill is None:
+                p, a = self._station()
+                if self.with_ring:
+                    self.skill = Reach(k, Goal(p, axis=-a), frame=self._ring_frame(), speed=0.04, tol=0.002,
+                                       timeout=20.0)
+                else:
+                    side = np.cross(a, [0.0, 0.0, 1.0])
+                    side = side / norm(side) if norm(side) > 1e-6 else np.array([1.0, 0.0, 0.0])
+                    x0, y0, _ = k.base_pose()
+                    to_part = np.array([p[0] - x0, p[1] - y0, 0.0])
+                    approach = side if float(side @ to_part) > 0 else -side
+                    R = np.column_stack([a, np.cross(approach, a), approach])
+                    self.skill = Reach(k, Goal(p, rot=R), timeout=20.0)
+            st = self.skill.tick(t)
+            if st.failed:
+                return st
+            if not st.done:
+                return RUNNING
+            if self.with_ring:
+                p, a = self._station()
+                c = k.data.xpos[k.ring_body]
+                off = norm((c - p) - float((c - p) @ a) * a)
+                if off > self.capture_m:
+                    return failed("dropped part", f"the Torq ring is {off * 1000:.1f} mm off the part's axis")
+                weld_now(k.model, k.data, eq_id(k.model, self.taker_weld))
+                self.phase, self.skill = "release", None
+            else:
+                self.phase, self.skill = "grasp", Grasp(k, self.part, self.taker_weld)
+            return RUNNING
+        if self.phase == "grasp":
+            st = self.skill.tick(t)
+            if st.failed:
+                return st
+            if st.done:
+                self.phase, self.skill = "release", None
+            return RUNNING
+        if self.phase == "release":
+            self.skill = self.skill or Release(g, self.giver_weld)
+            st = self.skill.tick(t)
+            if st.failed:
+                return st
+            if st.done:
+                self.phase, self.skill = "back", None
+            return RUNNING
+        if self.phase == "back":
+            if self.skill is None:
+                R = g.tcp_mat()
+                self.skill = Reach(g, Goal(g.tcp_pos() - BACK * R[:, 2], axis=R[:, 2]), speed=0.08, tol=0.01,
+                                   whole_body=True)  # the base backs off with the hand
+            st = self.skill.tick(t)
+            if st.failed:
+                return st
+            return DONE if st.done else RUNNING
+        return DONE

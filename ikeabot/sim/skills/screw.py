@@ -1,0 +1,140 @@
+"""Place and screw: a part held in the Torq ring is aligned with a hole and screwed in (Section VII).
+
+    Screw(robot, part, part_hole, target, target_hole, joint_weld, ring_weld)
+
+`part_hole` and `target_hole` are (position, direction into the part) in each body's own frame:
+what the robot BELIEVES; `true_part_hole`/`true_target_hole` (default: the same) are where the
+holes really are, and only they decide the capture. Steps:
+
+1. align: the part's hole frame (on the palm, since the part is welded to the ring and the tool to
+   the wrist) is brought, by Reach, to `approach` m then `engagement` m outside the target hole on
+   its axis, its direction opposite the target hole's (1 mm, 1°);
+2. capture: the TRUE holes must then be within `capture_m` of the same axis and `capture_deg` of
+   opposite directions, else failed 'missed hole' (the paper's main failure);
+3. screw: the ring turns at `rate` rev/s (velocity actuator, ≤ 3 N·m) while its slide advances
+   the part along the ring axis by `pitch` per turn, for engagement/pitch whole turns;
+4. fix: the joint weld part ↔ target is switched on at the pose reached, the ring weld off.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..robot.handle import RobotHandle, body_pose, eq_id, weld_now, weld_off
+from .reach import Frame, Goal, Reach, norm
+from .status import DONE, RUNNING, Skill, failed
+
+PITCH = 0.001  # M6 coarse thread
+ENGAGEMENT = 0.012  # screw length turned into the hole
+
+
+def hole_world(data, body: int, hole) -> tuple[np.ndarray, np.ndarray]:
+    T = body_pose(data, body)
+    return T[:3, :3] @ np.asarray(hole[0], float) + T[:3, 3], T[:3, :3] @ np.asarray(hole[1], float)
+
+
+def frame_from_axis(origin, x_axis) -> np.ndarray:
+    """A 4×4 pose with the given x axis (any perpendicular y)."""
+    x = np.asarray(x_axis, float) / norm(x_axis)
+    helper = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    y = np.cross(helper, x)
+    y /= norm(y)
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, y, np.cross(x, y), origin
+    return T
+
+
+class Screw(Skill):
+    def __init__(self, robot: RobotHandle, part: int, part_hole, target: int, target_hole, joint_weld: str,
+                 ring_weld: str, true_part_hole=None, true_target_hole=None, engagement: float = ENGAGEMENT,
+                 pitch: float = PITCH, rate: float = 1.0, approach: float = 0.04, capture_m: float = 0.004,
+                 capture_deg: float = 4.0, timeout: float = 60.0):
+        super().__init__()
+        self.robot, self.part, self.target = robot, part, target
+        self.part_hole, self.target_hole = part_hole, target_hole
+        self.true_part_hole = true_part_hole or part_hole
+        self.true_target_hole = true_target_hole or target_hole
+        self.joint = eq_id(robot.model, joint_weld)
+        self.ring = eq_id(robot.model, ring_weld)
+        self.engagement, self.pitch, self.rate = engagement, pitch, rate
+        self.capture_m, self.capture = capture_m, math.radians(capture_deg)
+        self.timeout = timeout
+        self.phase = "approach"
+        self.reach = None
+        self.approach = approach
+        self.turned = 0.0
+        self.result = {}
+
+    def _align(self, offset: float, speed: float, tol: float, tol_deg: float) -> Reach:
+        r, d = self.robot, self.robot.data
+        p, a = hole_world(d, self.part, self.part_hole)
+        h, n = hole_world(d, self.target, self.target_hole)
+        frame = Frame.held(r, frame_from_axis(p, a), axis=(1.0, 0.0, 0.0))
+        return Reach(r, Goal(h - offset * n, axis=-n), frame=frame, speed=speed, tol=tol, tol_deg=tol_deg,
+                     timeout=20.0, plan=False)  # Cartesian: the held part stays clear of the floor
+
+    def capture_error(self) -> tuple[float, float, float]:
+        """(lateral m, axial m outside the hole, angle rad) of the TRUE holes now."""
+        d = self.robot.data
+        p, a = hole_world(d, self.part, self.true_part_hole)
+        h, n = hole_world(d, self.target, self.true_target_hole)
+        v = p - h
+        axial = -float(v @ n)
+        lateral = norm(v + axial * n)
+        angle = math.acos(max(-1.0, min(1.0, float(-a @ n))))
+        return lateral, axial, angle
+
+    def step(self, t, dt):
+        r = self.robot
+        if self.elapsed(t) > self.timeout:
+            r.set_ring(r.ring_slide(), 0.0)
+            return failed("timeout", f"screwing took longer than {self.timeout:g} s")
+        if self.phase == "approach":
+            self.reach = self.reach or self._align(self.engagement + self.approach, 0.1, 0.003, 2.0)
+            st = self.reach.tick(t)
+            if st.failed:
+                return st
+            if st.done:
+                self.phase, self.reach = "align", None
+            return RUNNING
+        if self.phase == "align":
+            self.reach = self.reach or self._align(self.engagement, 0.02, 0.001, 1.0)
+            st = self.reach.tick(t)
+            if st.failed:
+                return st
+            if not st.done:
+                return RUNNING
+            lateral, axial, angle = self.capture_error()
+            self.result.update(capture_lateral_m=lateral, capture_angle_deg=math.degrees(angle))
+            if lateral > self.capture_m or angle > self.capture or not -0.002 < axial < self.engagement + 0.005:
+                return failed("missed hole", f"the screw is {lateral * 1000:.1f} mm off the hole's axis and "
+                                             f"{math.degrees(angle):.1f} deg askew (capture: {self.capture_m * 1000:g} mm, "
+                                             f"{math.degrees(self.capture):g} deg)")
+            self.phase = "screw"
+            self.theta0, self.s0 = r.ring_angle(), r.ring_slide()
+            ring_x = r.data.xmat[r.ring_body].reshape(3, 3)[:, 0]
+            _, n = hole_world(r.data, self.target, self.target_hole)
+            self.sign = 1.0 if float(ring_x @ n) > 0 else -1.0
+            return RUNNING
+        if self.phase == "screw":
+            turns = self.engagement / self.pitch
+            self.turned = abs(r.ring_angle() - self.theta0) / (2 * math.pi)
+            advance = self.sign * self.pitch * min(self.turned, turns)
+            if self.turned >= turns:
+                r.set_ring(self.s0 + self.sign * self.engagement, 0.0)
+                self.phase, self.t_fix = "settle", t
+                return RUNNING
+            spin = 2 * math.pi * self.rate * min(1.0, 4 * (turns - self.turned) + 0.05)
+            r.set_ring(self.s0 + advance, spin * self.sign)
+            return RUNNING
+        if self.phase == "settle":
+            if t - self.t_fix < 0.2:
+                return RUNNING
+            weld_now(r.model, r.data, self.joint)
+            weld_off(r.data, self.ring)
+            lateral, axial, angle = self.capture_error()
+            self.result.update(final_lateral_m=lateral, final_axial_m=axial, final_angle_deg=math.degrees(angle),
+                               turns=self.turned)
+            return DONE
+        return DONE
