@@ -2,7 +2,8 @@
 
 Runs N noisy assemblies without and with recovery, prints the paper's table
 (Section IX) and writes OUT/trials.json. Exit 0 when the trials ran (whatever
-their outcome), 1 on bad input.
+their outcome), 1 on bad input, 3 when the executor or dispatcher raised in a
+trial (a bug; the trial counts as failed with cause `internal error`).
 """
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import os
 import sys
 from pathlib import Path
 
-EXIT_OK, EXIT_USER = 0, 1
+EXIT_OK, EXIT_USER, EXIT_INTERNAL = 0, 1, 3
 
 
 def register(subparsers) -> None:
@@ -80,6 +81,12 @@ def run(args) -> int:
     tmp = out / ".trials.json.tmp"
     tmp.write_text(json.dumps(data, indent=2) + "\n")
     os.replace(tmp, out / "trials.json")
-    print(render_table(data, executor, args.noise))
+    print(render_table(data, executor, args.noise), flush=True)
     print(f"wrote {out / 'trials.json'}", file=sys.stderr)
+    errors = [(r.seed, run["error"]) for r in results for run in (r.without, r.with_) if run.get("error")]
+    if errors:
+        seed, text = errors[0]
+        print(f"ikeabot: internal error in the {executor} executor in {len(errors)} run(s) (first: seed {seed}: "
+              f"{text}); this is a bug in ikeabot, rerun with IKEABOT_DEBUG=1 for a traceback", file=sys.stderr)
+        return EXIT_INTERNAL
     return EXIT_OK

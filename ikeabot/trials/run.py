@@ -123,14 +123,23 @@ class TrialResult:
 
 
 def one_run(config: TrialConfig, seed: int, recovery: bool) -> dict:
+    """One assembly. An exception inside the executor or dispatcher is a bug, not a trial outcome: it is
+    kept as `error` (the command reports it as an internal error) and the run counts as failed."""
     from ikeabot.dispatch.execute import dispatch
 
     program, team = prepared(config)
     noise = load_noise(config.noise)
-    executor = make_executor(config, program, team, noise, seed)
-    result = dispatch(program, team=team, executor=executor,
-                      max_attempts=config.max_attempts if recovery else 1,
-                      max_replans=config.max_replans if recovery else 0)
+    try:
+        executor = make_executor(config, program, team, noise, seed)
+        result = dispatch(program, team=team, executor=executor,
+                          max_attempts=config.max_attempts if recovery else 1,
+                          max_replans=config.max_replans if recovery else 0)
+    except Exception as exc:  # noqa: BLE001 - reported by the command as an internal error
+        import os
+        if os.environ.get("IKEABOT_DEBUG"):
+            raise
+        return {"success": False, "counts": {k: [0, 0] for k in KINDS}, "causes": ["internal error"],
+                "makespan_s": None, "error": f"{type(exc).__name__}: {exc}"}
     names = {k + 1: s.action for k, s in enumerate(result.steps)}
     events = [dict(e, action_name=names.get(e.get("step"), "")) for e in result.events]
     causes = sorted({e["cause"] for e in events if e["event"] == "failed" and e.get("cause")})
