@@ -3,7 +3,7 @@
 The skills take plain data — robot handles, body ids, weld names, hole frames in a part's own
 frame — and this module supplies it from the kit and the scene:
 
-- grasps: a part is gripped on the middle of its top face as it lies, the tcp's x axis along the
+- grasps: a part is gripped in the middle, just under its top face as it lies, the tcp's x axis along the
   axis of the hole it will be attached by (pointing at that hole's end, so it is presented standing
   on it); the fingers close across its narrower horizontal side, which must fit the gripper's
   largest gap (else the step fails with cause `cannot grasp`);
@@ -25,6 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .skills.status import Skill, Status
+
+PAD_DEPTH = 0.015  # m: how far below a part's top face the middle of the pads closes
 
 
 
@@ -76,7 +78,8 @@ def grasp_spec(ex, inst: str, rng):
     if width > _max_gap() - 0.004:
         return Refusal("cannot grasp", f"{inst} is {width * 1000:.0f} mm across where the fingers close; the "
                                        f"youBot gripper opens {_max_gap() * 1000:.0f} mm")
-    point = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, hi[2]])
+    # the pads (the tcp) 15 mm below the top face: the finger tips (15 mm past the tcp) stay clear of the floor
+    point = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, max(hi[2] - PAD_DEPTH, (lo[2] + hi[2]) / 2)])
     if ex.noise.grasp_offset_m > 0:
         point[:2] += rng.normal(0.0, ex.noise.grasp_offset_m) * horizontal[:2]
     return GraspSpec(tuple(point), tuple(-horizontal))

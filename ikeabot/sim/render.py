@@ -7,7 +7,7 @@
 
 The GL context is made directly (EGL, then OSMesa), so it does not depend on MUJOCO_GL having
 been set before mujoco was imported. Without any GL context the run goes on and `message` says
-that nothing was rendered and why. Frames are encoded with imageio-ffmpeg (H.264).
+that nothing was rendered and why. Frames are encoded with imageio-ffmpeg (H.264), key frames with Pillow.
 """
 from __future__ import annotations
 
@@ -54,6 +54,8 @@ class Renderer:
             return
         self.scene = mujoco.MjvScene(model, maxgeom=4000)
         self.option = mujoco.MjvOption()
+        self.option.geomgroup[:] = 1  # every geom group (robot models may put collision boxes in 3-5)
+        self.option.sitegroup[:] = 0
         self.camera = mujoco.MjvCamera()
         self.camera.type = mujoco.mjtCamera.mjCAMERA_FREE
         self.camera.lookat[:] = [0.0, -0.4, 0.25]
@@ -72,7 +74,7 @@ class Renderer:
     def look_at(self, points: np.ndarray) -> None:
         lo, hi = points.min(axis=0), points.max(axis=0)
         self.camera.lookat[:] = (lo + hi) / 2
-        self.camera.distance = max(2.5, 1.3 * float(np.linalg.norm(hi - lo)))
+        self.camera.distance = max(2.0, 0.85 * float(np.linalg.norm(hi - lo)))
 
     def frame(self, data: mujoco.MjData, text: str = "") -> np.ndarray:
         self.ctx.make_current()
@@ -110,12 +112,14 @@ class Recorder:
             return
         pts = np.vstack([world.data.xpos[1:]])
         self.renderer.look_at(pts[np.all(np.abs(pts) < 10, axis=1)])
-        import imageio.v2 as imageio
+        import imageio_ffmpeg
 
         self.out.mkdir(parents=True, exist_ok=True)
         path = self.out / "run.mp4"
-        self.writer = imageio.get_writer(str(path), fps=self.fps, codec="libx264", quality=7,
-                                         macro_block_size=8, ffmpeg_log_level="error")
+        self.writer = imageio_ffmpeg.write_frames(str(path), (self.renderer.width, self.renderer.height),
+                                                  fps=self.fps, codec="libx264", quality=7, macro_block_size=8,
+                                                  ffmpeg_log_level="error")
+        self.writer.send(None)  # start the encoder
         self.result.video = str(path)
 
     def __call__(self, executor) -> None:
@@ -124,7 +128,7 @@ class Recorder:
         t = executor.now
         if t + 1e-9 >= self._next:
             self._next = t + self.period
-            self.writer.append_data(self.renderer.frame(self.world.data, self._text(executor)))
+            self.writer.send(np.ascontiguousarray(self.renderer.frame(self.world.data, self._text(executor))))
             self.result.frames += 1
 
     def _text(self, executor) -> str:
@@ -134,10 +138,10 @@ class Recorder:
     def key(self, name: str, executor=None) -> None:
         if self.writer is None:
             return
-        import imageio.v2 as imageio
+        from PIL import Image
 
         path = self.out / f"{name}.png"
-        imageio.imwrite(str(path), self.renderer.frame(self.world.data, self._text(executor) if executor else ""))
+        Image.fromarray(self.renderer.frame(self.world.data, self._text(executor) if executor else "")).save(path)
         self.result.keys.append(str(path))
 
     def close(self) -> RenderResult:

@@ -180,9 +180,11 @@ def build_scene(kit: SimKit, robots, noise: Noise = Noise(), seed: int = 0, layo
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0
-    spec.option.enableflags |= mujoco.mjtEnableBit.mjENBL_SLEEP  # parts at rest cost nothing until touched
+    # no island sleeping: a sleeping tool or part does not follow a weld switched on (the tool undock failed)
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 720
+    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
+    spec.visual.headlight.diffuse = [0.55, 0.55, 0.55]
     spec.stat.center = [0.0, -0.5, 0.3]
     spec.stat.extent = 3.0
     world = spec.worldbody
