@@ -31,6 +31,7 @@ class Part:
     mass: float | None = None  # else density 500 kg/m³ (particle board)
     fixed: bool = False  # welded to the world (no free joint)
     euler_deg: tuple[float, float, float] | None = None  # full orientation instead of yaw
+    extra: tuple = ()  # more boxes in the part frame: ((full size), (centre)), e.g. handles
 
 
 @dataclass
@@ -105,6 +106,15 @@ def build(parts=(), robots=(), joints=()) -> Cell:
         g.contype, g.conaffinity = 1, 2 | 4
         g.friction = [0.9, 0.005, 0.0001]
         g.rgba = [0.85, 0.8, 0.7, 1]
+        for k, (size, pos) in enumerate(p.extra):
+            e = b.add_geom()
+            e.name = f"{p.name}_{k + 1}"
+            e.type = mujoco.mjtGeom.mjGEOM_BOX
+            e.size = [v / 2 for v in size]
+            e.pos = list(pos)
+            e.density = 500.0 if p.mass is None else 50.0
+            e.contype, e.conaffinity = 1, 2 | 4
+            e.rgba = [0.7, 0.6, 0.5, 1]
     names = [p.name for p in parts if not p.fixed]
     added = youbot.add_robots(spec, robots, names)
     joint_names = {}
@@ -116,6 +126,7 @@ def build(parts=(), robots=(), joints=()) -> Cell:
         e.name1, e.name2 = a, b
         e.active = False
         e.solref = [0.004, 1]
+        e.solimp = [0.99, 0.999, 0.001, 0.5, 2]
         joint_names[(a, b)] = e.name
     model = spec.compile()
     data = mujoco.MjData(model)

@@ -114,6 +114,17 @@ def _down_rot(x_world) -> np.ndarray:
     return np.column_stack([x, np.cross(z, x), z])
 
 
+def _facing(robot: RobotHandle, point) -> np.ndarray:
+    """tcp orientation with the approach horizontal from the robot's A1 axis toward `point`, tcp x down
+    (the only horizontal approaches a 5-DOF arm has there)."""
+    x, y, yaw = robot.base_pose()
+    a1 = np.array([x + A1_AHEAD * math.cos(yaw), y + A1_AHEAD * math.sin(yaw)])
+    z = np.array([point[0] - a1[0], point[1] - a1[1], 0.0])
+    z /= np.linalg.norm(z)
+    xdown = np.array([0.0, 0.0, -1.0])
+    return np.column_stack([xdown, np.cross(z, xdown), z])
+
+
 def forward_rot(robot: RobotHandle) -> np.ndarray:
     """tcp orientation with the approach straight ahead of the base and the tcp x axis down."""
     yaw = robot.base_pose()[2]
@@ -227,3 +238,48 @@ def tool_undock(robot: RobotHandle) -> Skill:
 
 def tool_dock(robot: RobotHandle) -> Skill:
     return Sequence(toolmod.ToolDock(robot), park(robot))
+
+
+def flip(robots, bodies, grasp_points, welds, direction, segments: int = 1, obstacles=(), rate_deg: float = 6.0,
+         standoff_reach: float = 0.635) -> Skill:
+    """Each robot drives to face its grasp point along `direction` (a horizontal unit vector, where the
+    assembly's top tips to), grasps it with the approach along `direction` (tcp x down), then all turn
+    the assembly together (flip.Flip, `segments` × 90°), let go and back off.
+
+    `bodies`: the assembly's bodies (the first is the frame of `grasp_points`, one per robot);
+    `welds`: each robot's grasp weld name for bodies[0]."""
+    from .flip import Flip
+    from ..robot.handle import eq_id
+    from .grasp import Release
+
+    d = np.array([direction[0], direction[1], 0.0])
+    d /= np.linalg.norm(d)
+    yaw = math.atan2(d[1], d[0])
+    main = bodies[0]
+    others = list(robots)
+
+    def approach(r, k):
+        gp = lambda: _world(r, main, grasp_points[k])  # noqa: E731
+        mates = [o for o in others if o is not r]
+        return Sequence(
+            Deferred(lambda: Navigate(r, (*(gp()[:2] - standoff_reach * d[:2]), yaw), obstacles=obstacles,
+                                      others=mates, ignore=bodies, tol=0.004)),
+            Open(r),
+            Deferred(lambda: Reach(r, Goal(gp() - 0.08 * d, rot=_facing(r, gp())))),
+            Deferred(lambda: Reach(r, Goal(gp(), rot=_facing(r, gp())), speed=0.04, tol=0.002)),
+            GraspSkill(r, main, welds[k]),
+        )
+
+    def release(r, k):
+        return Sequence(Release(r, welds[k]),
+                        Deferred(lambda: Reach(r, Goal(r.tcp_pos() - 0.06 * r.tcp_mat()[:, 2], axis=r.tcp_mat()[:, 2]),
+                                               whole_body=True, speed=0.08, tol=0.01, tol_deg=5.0)),
+                        park(r))
+
+    from .status import Parallel
+    eqs = lambda: [eq_id(robots[0].model, w) for w in welds]  # noqa: E731
+    return Sequence(
+        Parallel(*[approach(r, k) for k, r in enumerate(robots)]),
+        Deferred(lambda: Flip(robots, bodies, d, welds=eqs(), segments=segments, rate_deg=rate_deg)),
+        Parallel(*[release(r, k) for k, r in enumerate(robots)]),
+    )

@@ -28,10 +28,13 @@ class Open(Skill):
         r = self.robot
         cmd = r.gripper_cmd()
         r.set_gripper(min(self.travel, cmd + CLOSE_SPEED / 2 * dt) if cmd < self.travel else self.travel)
-        if abs(r.finger_travel() - self.travel) < 1e-3:
+        if abs(r.finger_travel() - self.travel) < 3e-3:
             return DONE
         if self.elapsed(t) > self.timeout:
-            return failed("blocked", f"{r.names.prefix.rstrip('/')}: the gripper does not open")
+            if r.finger_travel() > 0.5 * self.travel:  # open enough to let go, something leans on a finger
+                return DONE
+            return failed("blocked", f"{r.names.prefix.rstrip('/')}: the gripper does not open "
+                                     f"({r.finger_travel() * 1000:.0f} of {self.travel * 1000:.0f} mm)")
         return RUNNING
 
 

@@ -14,7 +14,8 @@ Following: a carrot on the path gives the preferred velocity (≤ 0.8 m/s·speed
 near the goal); reciprocal avoidance between moving robots picks, among sampled velocities, the
 one closest to the preferred that keeps out of the other robots' reciprocal velocity obstacles
 (a moving robot is assumed to take half of the avoidance, as in RVO, with a bias to pass on the
-right; a robot standing still is a plain velocity obstacle), and that stays on free cells; yaw turns to the goal heading on the way.
+right; a robot standing still is a plain velocity obstacle; one standing beside the goal, as when
+two robots meet to carry something, is kept at the base's width), and that stays on free cells; yaw turns to the goal heading on the way.
 
 Done within `tol` m and 1° of the goal. Failed: 'blocked' (no path, or no progress for
 `stall` s), 'timeout'.
@@ -338,8 +339,12 @@ class Navigate(Skill):
             ahead = p + V * 0.6
             cells = np.clip(np.round((ahead - self.grid.lo) / RES).astype(int), 0, self.grid.n - 1)
             cost = np.where(self.grid.free[cells[:, 0], cells[:, 1]], cost, np.inf)
-        R = 2 * RADIUS + MARGIN
+        R0 = 2 * RADIUS + MARGIN
         for rel, vq in near:
+            # a robot beside my goal (robots meeting side by side to carry something together) is kept
+            # at the base's width, not at the disc's: else the last one could never arrive
+            gap = float(np.linalg.norm(self.goal[:2] - (p + rel)))
+            R = R0 if gap >= R0 else max(youbot.BASE_SIZE[1] + 0.04, gap - 0.02)
             # reciprocal with a moving robot (each takes half), plain VO with one standing still
             U = 2 * V - v_self - vq if np.linalg.norm(vq) > 0.02 else V
             tc = _time_to_collision(rel, U, R)

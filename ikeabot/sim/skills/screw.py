@@ -106,13 +106,13 @@ class Screw(Skill):
             if not st.done:
                 return RUNNING
             lateral, axial, angle = self.capture_error()
-            self.result.update(capture_lateral_m=lateral, capture_angle_deg=math.degrees(angle))
+            self.result.update(capture_lateral_m=lateral, capture_axial_m=axial, capture_angle_deg=math.degrees(angle))
             if lateral > self.capture_m or angle > self.capture or not -0.002 < axial < self.engagement + 0.005:
                 return failed("missed hole", f"the screw is {lateral * 1000:.1f} mm off the hole's axis and "
                                              f"{math.degrees(angle):.1f} deg askew (capture: {self.capture_m * 1000:g} mm, "
                                              f"{math.degrees(self.capture):g} deg)")
             self.phase = "screw"
-            self.theta0, self.s0 = r.ring_angle(), r.ring_slide()
+            self.theta0, self.s0 = r.ring_angle(), float(r.data.ctrl[r.ring_act[0]])  # the setpoint, not the sagged position
             ring_x = r.data.xmat[r.ring_body].reshape(3, 3)[:, 0]
             _, n = hole_world(r.data, self.target, self.target_hole)
             self.sign = 1.0 if float(ring_x @ n) > 0 else -1.0

@@ -1,0 +1,157 @@
+"""Flip (Section VIII): two (or more) robots holding an assembly turn it about a virtual hinge.
+
+    Flip(robots, bodies, direction, segments=1, rate_deg=6.0)
+
+The robots already hold the assembly (their grasp welds are on). The hinge is the assembly's
+bottom edge furthest along `direction` (a horizontal unit vector, where the top tips to): the
+lowest corners of the bodies' geoms (within 5 mm of the lowest) that are extremal along
+`direction`; its axis is up × direction. It is not a joint: the assembly rests there on the floor.
+Each robot's tcp tracks its arc about the hinge: the target is the start pose turned by the robot's
+own angle θᵢ about the hinge axis, which advances at `rate_deg`·kᵢ where kᵢ slows a robot ahead of
+the others and speeds up one behind (their pace is matched); joint velocities come from the
+whole-body Jacobian (base x, y, yaw and the arm, damped least squares, with the velocity of the
+arc as feed-forward). A segment ends when every robot has turned 90°; the hinge then moves to the
+next edge for the next segment.
+
+Failed: 'joint limit' (a joint held at a limit for 0.5 s while the others are not done),
+'singular' (the arm's Jacobian loses rank), 'blocked' (tracking error over 4 cm), 'dropped part'
+(a grasp weld is off), 'timeout'.
+"""
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from ..robot.handle import RobotHandle
+from .reach import DiffIK, Frame, norm, rot_error
+from .status import DONE, RUNNING, Skill, failed
+
+
+def rotation(axis: np.ndarray, angle: float) -> np.ndarray:
+    R = np.zeros(9)
+    q = np.zeros(4)
+    mujoco.mju_axisAngle2Quat(q, np.asarray(axis, float), angle)
+    mujoco.mju_quat2Mat(R, q)
+    return R.reshape(3, 3)
+
+
+def corners(model, data, bodies) -> np.ndarray:
+    pts = []
+    for g in range(model.ngeom):
+        if model.geom_bodyid[g] not in bodies or model.geom_type[g] != mujoco.mjtGeom.mjGEOM_BOX:
+            continue
+        s = model.geom_size[g]
+        R = data.geom_xmat[g].reshape(3, 3)
+        for sx in (-1, 1):
+            for sy in (-1, 1):
+                for sz in (-1, 1):
+                    pts.append(data.geom_xpos[g] + R @ (s * [sx, sy, sz]))
+    return np.asarray(pts)
+
+
+def hinge(model, data, bodies, direction) -> tuple[np.ndarray, np.ndarray]:
+    """(point, axis) of the bottom edge furthest along `direction`."""
+    d = np.array([direction[0], direction[1], 0.0])
+    d /= norm(d)
+    pts = corners(model, data, set(bodies))
+    low = pts[pts[:, 2] < pts[:, 2].min() + 0.005]
+    along = low @ d
+    edge = low[along > along.max() - 0.005]
+    axis = np.cross([0.0, 0.0, 1.0], d)
+    point = edge.mean(axis=0)
+    point[2] = pts[:, 2].min()
+    return point, axis / norm(axis)
+
+
+class Flip(Skill):
+    def __init__(self, robots, bodies, direction, welds=(), segments: int = 1, rate_deg: float = 6.0,
+                 gain: float = 3.0, pace: float = 4.0, timeout: float = 60.0):
+        super().__init__()
+        self.robots: list[RobotHandle] = list(robots)
+        self.bodies = list(bodies)
+        self.direction = np.asarray(direction, float)
+        self.welds = list(welds)  # eq ids of the grasp welds that must stay on
+        self.segments, self.rate = segments, math.radians(rate_deg)
+        self.gain, self.pace, self.timeout = gain, pace, timeout
+        self.segment = 0
+        self.setup = None
+        self.limit_since = [None] * len(self.robots)
+        self.done_angle = math.radians(90.0)
+
+    def _start_segment(self):
+        m, d = self.robots[0].model, self.robots[0].data
+        h, u = hinge(m, d, self.bodies, self.direction)
+        starts = []
+        for r in self.robots:
+            frame = Frame.tcp(r)
+            p, R = frame.pose(d)
+            starts.append((frame, p - h, R))
+        self.setup = (h, u, starts)
+        self.theta = np.zeros(len(self.robots))  # commanded
+        self.iks = [DiffIK(r, whole_body=True, base_weight=1.0) for r in self.robots]
+
+    def progress(self) -> np.ndarray:
+        """Each robot's measured angle about the hinge since the segment began."""
+        h, u, starts = self.setup
+        out = []
+        for r, (frame, r0, _) in zip(self.robots, starts):
+            p, _ = frame.pose(r.data)
+            a, b = r0 - (r0 @ u) * u, (p - h) - ((p - h) @ u) * u
+            out.append(math.atan2(float(np.cross(a, b) @ u), float(a @ b)))
+        return np.asarray(out)
+
+    def step(self, t, dt):
+        if self.elapsed(t) > self.timeout:
+            return self._stop(failed("timeout", f"the flip did not finish in {self.timeout:g} s"))
+        for eq in self.welds:
+            if not self.robots[0].data.eq_active[eq]:
+                return self._stop(failed("dropped part", "a robot let go of the assembly during the flip"))
+        if self.setup is None:
+            self._start_segment()
+        h, u, starts = self.setup
+        meas = self.progress()
+        if meas.min() >= self.done_angle - math.radians(1.0):
+            self.segment += 1
+            if self.segment >= self.segments:
+                return self._stop(DONE)
+            self.setup = None
+            return RUNNING
+        mean = float(meas.mean())
+        for k, (r, (frame, r0, R0)) in enumerate(zip(self.robots, starts)):
+            ahead = meas[k] - mean
+            speed = self.rate * max(0.2, min(1.5, 1.0 - self.pace * ahead))
+            self.theta[k] = min(self.done_angle, self.theta[k] + speed * dt)
+            Rt = rotation(u, self.theta[k])
+            p_des, R_des = h + Rt @ r0, Rt @ R0
+            p, R = frame.pose(r.data)
+            err = p_des - p
+            if norm(err) > 0.04:
+                return self._stop(failed("blocked", f"{r.names.prefix.rstrip('/')}: {norm(err) * 1000:.0f} mm off "
+                                                    f"its arc at {math.degrees(meas[k]):.0f} deg"))
+            v = speed * np.cross(u, p - h) + self.gain * err
+            w = speed * u + self.gain * rot_error(R, R_des)
+            jp, jr = r.jacobian(frame.body, p, base=True)
+            J = np.vstack([jp, jr])
+            ik = self.iks[k]
+            dq = ik.solve(J, np.concatenate([v, w]))
+            s = np.linalg.svd(J[:, 3:], compute_uv=False)
+            if s[-1] < 1e-3:
+                return self._stop(failed("singular", f"{r.names.prefix.rstrip('/')}: the arm is singular at "
+                                                     f"{math.degrees(meas[k]):.0f} deg"))
+            if ik.at_limit():
+                self.limit_since[k] = self.limit_since[k] if self.limit_since[k] is not None else t
+                if t - self.limit_since[k] > 0.5:
+                    names = [r.names.arm_joints[j].removeprefix(r.names.prefix) for j in np.flatnonzero(ik.blocked)]
+                    return self._stop(failed("joint limit", f"{r.names.prefix.rstrip('/')}: {', '.join(names)} at a "
+                                                            f"limit at {math.degrees(meas[k]):.0f} deg"))
+            else:
+                self.limit_since[k] = None
+            ik.apply(dq, dt)
+        return RUNNING
+
+    def _stop(self, status):
+        for r in self.robots:
+            r.stop_base()
+        return status
