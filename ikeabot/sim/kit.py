@@ -312,7 +312,8 @@ def assembly_from_data(data, kit: SimKit, source: str = "assembly.json") -> SimK
                 continue
             inst, hole = v
             if inst not in poses:
-                problems.append(f"{source}: matings[{k}].{end}: unknown part {inst!r}")
+                if inst not in parts:  # a part reported above is not reported again for each mating
+                    problems.append(f"{source}: matings[{k}].{end}: unknown part {inst!r}")
             elif not 0 <= hole < len(kit.part(inst).holes):
                 problems.append(f"{source}: matings[{k}].{end}: part {inst!r} has no hole {hole} "
                                 f"(it has {len(kit.part(inst).holes)})")
