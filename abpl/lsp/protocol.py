@@ -68,11 +68,17 @@ def strict_converter() -> Converter:
 
 
 _SNAKE = re.compile(r"_([a-z0-9])")
+_LAST = re.compile(r"(\.[A-Za-z0-9_]+|\[[^\]]*\])$")
+# What Python says when a generated structure function indexes a value that is not an object:
+# the value at fault is the parent of the field being read.
+_NOT_AN_OBJECT = ("indices must be integers", "is not subscriptable", "is not iterable", "has no attribute 'get'")
 
 
 def _describe(exc: BaseException, _type: Any) -> str:
     if isinstance(exc, KeyError):
         return "missing"
+    if isinstance(exc, TypeError) and any(s in str(exc) for s in _NOT_AN_OBJECT):
+        return "expected an object"
     if isinstance(exc, (TypeError, ValueError)) and str(exc):
         return str(exc)
     return format_exception(exc, _type)
@@ -80,11 +86,15 @@ def _describe(exc: BaseException, _type: Any) -> str:
 
 def describe(exc: BaseException) -> str:
     """What is wrong with a message's fields, with their JSON names (`params.textDocument.uri: …`)."""
-    problems = []
+    problems: list[str] = []
     for line in transform_error(exc, path="$", format_exception=_describe):
         text, _, path = line.rpartition(" @ ")
+        if text == "expected an object":
+            path = _LAST.sub("", path)
         path = _SNAKE.sub(lambda m: m.group(1).upper(), path.removeprefix("$").lstrip("."))
-        problems.append(f"{path}: {text}" if path else text)
+        problem = f"{path}: {text}" if path else text
+        if problem not in problems:
+            problems.append(problem)
     return "; ".join(problems) or str(exc)
 
 

@@ -105,6 +105,9 @@ class AbplServer(LanguageServer):
 
 
 class _Stdout:
+    """The writer pygls sends through. `close` (on `exit`) only flushes: the stream stays open
+    for whatever runs after the server (the process' own exit closes it)."""
+
     def __init__(self, stream: BinaryIO) -> None:
         self.stream = stream
 
@@ -113,7 +116,7 @@ class _Stdout:
         self.stream.flush()
 
     def close(self) -> None:
-        self.stream.close()
+        self.stream.flush()
 
 
 def _handler(method: str, fn):
@@ -215,7 +218,7 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
             ls.warn(str(exc))
             return None
 
-    @feature(lsp.TEXT_DOCUMENT_RENAME, lsp.RenameOptions(prepare_provider=True))
+    @feature(lsp.TEXT_DOCUMENT_RENAME)  # with prepareRename when the client supports it (pygls decides)
     def on_rename(ls: AbplServer, params: lsp.RenameParams):
         doc, at = _at(ls, params)
         if doc is None:

@@ -8,13 +8,17 @@ from __future__ import annotations
 
 import asyncio
 import shutil
-import sys
 from pathlib import Path
 
 import pytest
 import pytest_lsp
 from lsprotocol import types as lsp
+from pygls.protocol import default_converter
 from pytest_lsp import ClientServerConfig, LanguageClient
+from pytest_lsp.client import register_lsp_features
+from pytest_lsp.protocol import LanguageClientProtocol
+
+from clis import ABPLC
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "lack_table"
@@ -115,7 +119,33 @@ class Session:
         return lsp.TextDocumentIdentifier(uri=self.uri(name))
 
 
-@pytest_lsp.fixture(config=ClientServerConfig(server_command=[sys.executable, "-m", "abpl.lsp"]))
+class RawParamsProtocol(LanguageClientProtocol):
+    """pytest-lsp's client protocol, which also sends parameters given as plain JSON (a dict,
+    a list, or None for none) as they are, to test what the server does with parameters of the
+    wrong shape: `client.protocol.send_request_async("textDocument/hover", {"position": ...})`."""
+
+    def _serialize_message(self, data):
+        params = getattr(data, "params", None)
+        if (params is None or isinstance(params, (dict, list))) and hasattr(data, "method"):
+            out = {"jsonrpc": data.jsonrpc, "method": data.method}
+            if params is not None:
+                out["params"] = params
+            if hasattr(data, "id"):
+                out["id"] = data.id
+            return out
+        return super()._serialize_message(data)
+
+
+def make_client() -> LanguageClient:
+    client = LanguageClient(protocol_cls=RawParamsProtocol, converter_factory=default_converter)
+    register_lsp_features(client)
+    return client
+
+
+SERVER = ClientServerConfig(server_command=[*ABPLC, "lsp"], client_factory=make_client)
+
+
+@pytest_lsp.fixture(config=SERVER)
 async def client(lsp_client: LanguageClient, request):
     root = request.getfixturevalue("project")
     await lsp_client.initialize_session(lsp.InitializeParams(

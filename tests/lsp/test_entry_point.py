@@ -1,32 +1,33 @@
-"""`abplc lsp` (the installed entry point) is the same server as `python -m abpl.lsp`."""
+"""`abplc lsp` (the command line's subcommand) is the same server as `python -m abpl.lsp`."""
 
 from __future__ import annotations
 
-import shutil
-import sys
-from pathlib import Path
+import subprocess
 
 import pytest
 import pytest_lsp
 from lsprotocol import types as lsp
 from pytest_lsp import ClientServerConfig, LanguageClient
 
-ABPLC = shutil.which("abplc", path=str(Path(sys.executable).parent)) or "abplc"
-pytestmark = [pytest.mark.asyncio,
-              pytest.mark.skipif(shutil.which(ABPLC) is None, reason="abplc is not installed")]
+from clis import ABPLC, PYTHON, run
 
 
-@pytest_lsp.fixture(config=ClientServerConfig(server_command=[ABPLC, "lsp"]))
+@pytest_lsp.fixture(config=ClientServerConfig(server_command=[*ABPLC, "lsp"]))
 async def abplc(lsp_client: LanguageClient):
-    result = await lsp_client.initialize_session(lsp.InitializeParams(capabilities=lsp.ClientCapabilities()))
+    client = lsp.ClientCapabilities(text_document=lsp.TextDocumentClientCapabilities(
+        rename=lsp.RenameClientCapabilities(prepare_support=True)))
+    result = await lsp_client.initialize_session(lsp.InitializeParams(capabilities=client))
     assert result.server_info.name == "abpl-lsp"
     caps = result.capabilities
     assert caps.text_document_sync.change == lsp.TextDocumentSyncKind.Incremental
+    # prepareRename is announced to a client that supports it (the spec: RenameOptions only then)
     assert caps.rename_provider.prepare_provider and caps.hover_provider and caps.semantic_tokens_provider
+    assert caps.position_encoding == lsp.PositionEncodingKind.Utf16
     yield
     await lsp_client.shutdown_session()
 
 
+@pytest.mark.asyncio
 async def test_abplc_lsp_publishes_diagnostics(abplc, tmp_path):
     uri = (tmp_path / "a.abpl").as_uri()
     waiting = abplc.wait_for_notification(lsp.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
@@ -35,3 +36,17 @@ async def test_abplc_lsp_publishes_diagnostics(abplc, tmp_path):
     params = await waiting
     assert params.uri == uri and params.version == 1
     assert [d.code for d in params.diagnostics] == ["E0202"]
+
+
+def test_bad_options_are_a_usage_error(tmp_path):
+    for args, words in [(["--tcp", "x"], "not a port number"), (["--tcp", "70000"], "between 1 and 65535")]:
+        done = run(ABPLC, "lsp", *args, stdin=subprocess.DEVNULL)
+        assert done.returncode == 2 and words in done.stderr and "Traceback" not in done.stderr
+    done = run(ABPLC, "lsp", "--log-file", tmp_path, stdin=subprocess.DEVNULL)
+    assert done.returncode == 1 and f"cannot write the log file {tmp_path}" in done.stderr and "Traceback" not in done.stderr
+
+
+
+def test_python_m_abpl_lsp_is_the_same_server():
+    done = run((PYTHON, "-m", "abpl.lsp"), "--help")
+    assert done.returncode == 0 and "--tcp PORT" in done.stdout and "--log-file" in done.stdout

@@ -1,0 +1,191 @@
+"""End to end, raw bytes on the server's stdin: every malformed body, header or request is
+answered as JSON-RPC says (or dropped, for a notification), and the server goes on.
+
+Each case sends its input and then a request every live server answers: the messages
+that arrive before that answer are exactly what the input caused (the server handles
+one message after another), so the tests neither sleep nor miss an extra reply.
+"""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from wire import Wire
+
+PARSE_ERROR, INVALID_REQUEST, METHOD_NOT_FOUND, INVALID_PARAMS = -32700, -32600, -32601, -32602
+NOT_INITIALIZED = -32002
+
+
+@pytest.fixture(scope="module")
+def wire(tmp_path_factory):
+    root = tmp_path_factory.mktemp("project")
+    with Wire.start() as w:
+        reply = w.initialize(root)
+        assert reply["result"]["serverInfo"]["name"] == "abpl-lsp"
+        yield w
+        assert "Traceback" not in w.log(), w.log()
+
+
+@pytest.fixture
+def fresh():
+    with Wire.start() as w:
+        yield w
+
+
+def errors_after(wire: Wire, *bodies: bytes) -> list[dict]:
+    for body in bodies:
+        wire.send_body(body)
+    return wire.errors_before(wire.ping())
+
+
+def one_error(wire: Wire, body: bytes) -> dict:
+    (reply,) = errors_after(wire, body)
+    return reply
+
+
+# ----------------------------------------------------------------- bodies
+@pytest.mark.parametrize("body, code, words", [
+    (b"{not json", PARSE_ERROR, "not JSON"),
+    (b"", PARSE_ERROR, "not JSON"),
+    (b'{"jsonrpc": "2.0", "id": 1, "method": "x"', PARSE_ERROR, "not JSON"),
+    (b'\xff\xfe{"jsonrpc": "2.0"}', PARSE_ERROR, "not UTF-8: byte 0xff at offset 0"),
+    (b"[" * 100_000 + b"]" * 100_000, PARSE_ERROR, "nested too deeply"),
+    (b'{"jsonrpc": "2.0", "id": ' + b"9" * 5000 + b', "method": "x"}', PARSE_ERROR, "not JSON"),
+    (b"[]", INVALID_REQUEST, "empty array"),
+    (b"42", INVALID_REQUEST, "not a number"),
+    (b'"hover"', INVALID_REQUEST, "JSON object"),
+    (b"null", INVALID_REQUEST, "JSON object"),
+    (b'{"jsonrpc": "2.0"}', INVALID_REQUEST, "must have a method"),
+    (b'{"jsonrpc": "2.0", "id": {"a": 1}, "method": "textDocument/hover"}', INVALID_REQUEST, "id must be a number or a string"),
+    (b'{"jsonrpc": "2.0", "id": true, "method": "textDocument/hover"}', INVALID_REQUEST, "not a boolean"),
+])
+def test_unreadable_bodies_are_answered_with_id_null(wire, body, code, words):
+    reply = one_error(wire, body)
+    assert reply["id"] is None and reply["error"]["code"] == code
+    assert words in reply["error"]["message"]
+
+
+@pytest.mark.parametrize("message, code, words", [
+    ({"id": 5, "method": "textDocument/hover", "params": {}}, INVALID_REQUEST, '"jsonrpc": "2.0"'),
+    ({"jsonrpc": "1.0", "id": 5, "method": "textDocument/hover"}, INVALID_REQUEST, '"jsonrpc": "2.0"'),
+    ({"jsonrpc": "2.0", "id": 5, "method": 17}, INVALID_REQUEST, "method must be a string"),
+    ({"jsonrpc": "2.0", "id": 5, "method": "textDocument/hover", "params": "x"}, INVALID_PARAMS, "object or an array"),
+    ({"jsonrpc": "2.0", "id": "five", "method": "no/suchMethod", "params": {}}, METHOD_NOT_FOUND, "no/suchMethod"),
+    ({"jsonrpc": "2.0", "id": 5}, INVALID_REQUEST, "must have a method"),
+])
+def test_bad_envelopes_are_answered_with_their_id(wire, message, code, words):
+    reply = one_error(wire, json.dumps(message).encode())
+    assert reply["id"] == message["id"] and reply["error"]["code"] == code
+    assert words in reply["error"]["message"]
+
+
+def test_a_batch_is_answered_request_by_request(wire):
+    batch = [
+        {"jsonrpc": "2.0", "id": 7, "method": "textDocument/hover", "params": {}},
+        {"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {}},  # a notification: no answer
+        {"jsonrpc": "2.0", "id": "eight", "method": "shutdown"},  # refused, not run: the server goes on
+        3,
+    ]
+    replies = errors_after(wire, json.dumps(batch).encode())
+    assert [(r["id"], r["error"]["code"]) for r in replies] == [(7, INVALID_REQUEST), ("eight", INVALID_REQUEST),
+                                                                (None, INVALID_REQUEST)]
+    assert "batches are not supported" in replies[0]["error"]["message"]
+
+
+def test_malformed_notifications_are_dropped_silently(wire):
+    notes = [
+        {"jsonrpc": "2.0", "method": "textDocument/didChange", "params": {"textDocument": {"uri": 3}}},
+        {"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": "x"},
+        {"jsonrpc": "1.0", "method": "textDocument/didOpen"},
+        {"jsonrpc": "2.0", "method": "$/unknownNotification", "params": {}},
+        {"jsonrpc": "2.0", "method": "textDocument/didClose", "params": {"textDocument": {"uri": "file:///never-opened.abpl"}}},
+    ]
+    assert errors_after(wire, *(json.dumps(n).encode() for n in notes)) == []
+
+
+# ---------------------------------------------------------------- framing
+def test_a_header_block_without_content_length(wire):
+    wire.send_raw(b"Content-Type: application/vscode-jsonrpc; charset=utf-8\r\n\r\n")
+    (reply,) = wire.errors_before(wire.ping())
+    assert reply["id"] is None and reply["error"]["code"] == PARSE_ERROR and "Content-Length" in reply["error"]["message"]
+
+
+def test_a_body_without_headers_does_not_take_the_next_message_with_it(wire):
+    wire.send_raw(b'{"jsonrpc": "2.0", "id": 1, "method": "shutdown"}')  # no header: never read as a message
+    assert wire.errors_before(wire.ping()) == []
+
+
+def test_junk_lines_and_lowercase_headers_and_bare_newlines(wire):
+    wire.send_raw(b"hello\r\n\r\n\r\n")
+    body = json.dumps({"jsonrpc": "2.0", "id": 77, "method": "textDocument/hover", "params": {
+        "textDocument": {"uri": "file:///x.abpl"}, "position": {"line": 0, "character": 0}}}).encode()
+    wire.send_raw(b"content-length: %d\n\n" % len(body) + body)
+    (reply,) = wire.until_response(77)
+    assert reply == {"jsonrpc": "2.0", "id": 77, "result": None}
+
+
+def test_an_oversized_length_is_refused_without_reading_it(wire):
+    wire.send_raw(b"Content-Length: 999999999999\r\n\r\n")
+    (reply,) = wire.errors_before(wire.ping())  # the ping after it is still read as a message
+    assert reply["id"] is None and reply["error"]["code"] == INVALID_REQUEST
+    assert "999999999999 bytes is over the limit" in reply["error"]["message"]
+
+
+def test_a_very_long_line_without_an_end_is_skipped(wire):
+    wire.send_raw(b"x" * 3_000_000 + b"\r\n")
+    assert wire.errors_before(wire.ping()) == []
+
+
+def test_input_split_into_single_bytes(wire):
+    body = json.dumps({"jsonrpc": "2.0", "id": 78, "method": "textDocument/hover", "params": {
+        "textDocument": {"uri": "file:///x.abpl"}, "position": {"line": 0, "character": 0}}}).encode()
+    for byte in b"Content-Length: %d\r\n\r\n" % len(body) + body:
+        wire.send_raw(bytes([byte]))
+    assert wire.until_response(78) == [{"jsonrpc": "2.0", "id": 78, "result": None}]
+
+
+# -------------------------------------------------------------- lifecycle
+def test_requests_before_initialize_get_server_not_initialized(fresh, tmp_path):
+    ident = fresh.ping()
+    (reply,) = fresh.until_response(ident)
+    assert reply["error"]["code"] == NOT_INITIALIZED and "before `initialize`" in reply["error"]["message"]
+    # a notification before initialize is dropped: the document is not open afterwards
+    uri = (tmp_path / "a.abpl").as_uri()
+    fresh.notify("textDocument/didOpen", {"textDocument": {"uri": uri, "languageId": "abpl", "version": 1,
+                                                           "text": "type A {}\n"}})
+    fresh.initialize(tmp_path)
+    ident = fresh.request("textDocument/documentSymbol", {"textDocument": {"uri": uri}})
+    assert fresh.until_response(ident)[-1]["result"] == []
+    # a second initialize is refused; the session goes on
+    ident = fresh.request("initialize", {"processId": None, "rootUri": None, "capabilities": {}})
+    (reply,) = fresh.until_response(ident)
+    assert reply["error"]["code"] == INVALID_REQUEST and "only once" in reply["error"]["message"]
+    assert fresh.errors_before(fresh.ping()) == []
+
+
+def test_after_shutdown_requests_are_refused_and_exit_ends_with_0(fresh):
+    fresh.initialize()
+    ident = fresh.request("shutdown")
+    assert fresh.until_response(ident) == [{"jsonrpc": "2.0", "id": ident, "result": None}]
+    ident = fresh.ping()
+    (reply,) = fresh.until_response(ident)
+    assert reply["error"]["code"] == INVALID_REQUEST and "after `shutdown`" in reply["error"]["message"]
+    fresh.notify("exit")
+    assert fresh.wait() == 0
+    assert "Traceback" not in fresh.log()
+
+
+def test_exit_without_shutdown_ends_with_1(fresh):
+    fresh.initialize()
+    fresh.notify("exit")
+    assert fresh.wait() == 1
+
+
+def test_the_end_of_the_input_ends_the_server(fresh):
+    fresh.initialize()
+    fresh.send_raw(b"Content-Length: 100\r\n\r\n{\"jsonrpc\"")  # cut off in the middle of a body
+    fresh.proc.stdin.close()
+    assert fresh.wait() == 0
+    assert "Traceback" not in fresh.log()
