@@ -1,0 +1,83 @@
+"""Simulator benchmark: the whole Lack assembly by two youBots in MuJoCo, headless, no video.
+
+    .venv/bin/python benchmarks/sim.py [--kit lack_table] [--seed 0] [--noise none|paper] [--repeat 1]
+
+Prints (tables for benchmarks/RESULTS.md): simulated seconds per wall second (target >= 20x on
+this 2-core machine), the makespan, each action's simulated duration beside the paper's figures
+(pick up leg 20 s, place 13 s, hand off 6 s, screw 45 s, flip 50 s; attach = place + screw), and
+each part's position / angle error against assembly.json. The kit's blueprint, recipe and
+assembly are the ones in tests/sim/data (from `ikeabot preplan` and `abplc plan`).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--kit", default="lack_table")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--noise", default="none", choices=("none", "paper"))
+    ap.add_argument("--repeat", type=int, default=1)
+    args = ap.parse_args(argv)
+
+    from abpl.driver import compile_paths
+    from ikeabot.sim.execute import Options, simulate
+    from ikeabot.sim.kit import kit_from_spec, load_assembly
+    from ikeabot.sim.noise import Noise
+
+    data = ROOT / "tests" / "sim" / "data" / args.kit
+    program = compile_paths([str(data / "blueprint.abpl"), str(data / "recipe.abpl")]).program
+    kit = load_assembly(data / "assembly.json", kit_from_spec(ROOT / "examples" / args.kit / "parts.yaml"))
+    noise = Noise.paper() if args.noise == "paper" else Noise.none()
+    load0 = os.getloadavg()[0]
+    reports = []
+    for k in range(args.repeat):
+        t = time.perf_counter()
+        r = simulate(program, kit, None, Options(seed=args.seed + k, noise=noise))
+        r.wall_time_s = time.perf_counter() - t
+        reports.append(r)
+    load1 = os.getloadavg()[0]
+    print(f"Simulator, {args.kit}, {len(program.steps)} steps, noise {args.noise}, seed {args.seed}, "
+          f"{args.repeat} run(s); load average {load0:.1f} -> {load1:.1f} on {os.cpu_count()} CPUs")
+    print()
+    print("| run | success | sim time (s) | wall (s) | sim s / wall s | teleports | collisions | cause |")
+    print("|-----|---------|--------------|----------|----------------|-----------|------------|-------|")
+    for k, r in enumerate(reports):
+        cause = (r.causes[0] if r.causes else "")[:70].replace("|", "/")
+        print(f"| {k + 1} | {r.success} | {r.sim_time_s:.1f} | {r.wall_time_s:.1f} | "
+              f"{r.sim_time_s / max(r.wall_time_s, 1e-9):.1f}x | {r.teleports} | {r.collisions} | {cause} |")
+    print()
+    r = reports[0]
+    by_action: dict[str, list[float]] = {}
+    for s in r.steps:
+        if s["ok"] and s["end_s"] is not None:
+            by_action.setdefault(s["action"], []).append(s["end_s"] - s["start_s"])
+    paper = {s["action"]: s["paper_s"] for s in r.steps}
+    print("| action | n | simulated duration (s), mean | min | max | paper (s) |")
+    print("|--------|---|------------------------------|-----|-----|-----------|")
+    for action, d in by_action.items():
+        p = paper.get(action)
+        print(f"| {action} | {len(d)} | {statistics.mean(d):.1f} | {min(d):.1f} | {max(d):.1f} | "
+              f"{'' if p is None else f'{p:g}'} |")
+    print(f"\nmakespan (simulated): {max((s['end_s'] or 0) for s in r.steps):.1f} s"
+          + (f"; the timed dispatcher with the paper's durations: {r.dispatch.get('critical_path_s')}"
+             if r.dispatch else ""))
+    print()
+    print("| part | position error (mm) | angle error (deg) |")
+    print("|------|--------------------|-------------------|")
+    for inst, e in r.parts.items():
+        print(f"| {inst} | {e['pos_error_m'] * 1000:.1f} | {e['angle_error_deg']:.1f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
