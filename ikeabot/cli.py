@@ -29,45 +29,92 @@ class UserError(Exception):
         self.problems = list(problems)
 
 
+POSITIVE_PARAMS = ("time_limit_s", "max_nodes")
+"""Scoring parameters that must be > 0 (the others are >= 0)."""
+BOOL_WORDS = {"1": True, "true": True, "yes": True, "on": True, "0": False, "false": False, "no": False, "off": False}
+
+
 def _parse_overrides(items):
+    import difflib
+    import math
     from .preplan.score import ScoringParams
     fields = {f.name: f for f in dataclasses.fields(ScoringParams)}
     out = {}
+    problems = []
     for item in items or []:
-        name, _, value = item.partition("=")
-        if name not in fields or not _:
-            raise UserError([f"--param {item!r}: expected NAME=VALUE with NAME one of {', '.join(sorted(fields))}"])
+        name, eq, value = item.partition("=")
+        name = name.strip()
+        if not eq:
+            problems.append(f"--param {item!r}: expected NAME=VALUE")
+            continue
+        if name not in fields:
+            close = difflib.get_close_matches(name, sorted(fields), n=1, cutoff=0.6)
+            problems.append(f"--param {item!r}: no scoring parameter {name!r}"
+                            + (f"; did you mean {close[0]!r}?" if close else
+                               f"; expected one of {', '.join(sorted(fields))}"))
+            continue
         typ = type(getattr(ScoringParams(), name))
+        if typ is bool:
+            if value.strip().lower() not in BOOL_WORDS:
+                problems.append(f"--param {item!r}: expected true or false")
+                continue
+            out[name] = BOOL_WORDS[value.strip().lower()]
+            continue
         try:
-            out[name] = (value.lower() in ("1", "true", "yes")) if typ is bool else typ(value)
+            number = typ(value)
         except ValueError:
-            raise UserError([f"--param {item!r}: expected a {typ.__name__} value"]) from None
+            problems.append(f"--param {item!r}: expected {'a whole number' if typ is int else 'a number'}")
+            continue
+        if not math.isfinite(number) or number < 0 or (name in POSITIVE_PARAMS and number == 0):
+            problems.append(f"--param {item!r}: expected a {'positive' if name in POSITIVE_PARAMS else 'non-negative'} "
+                            "finite number")
+            continue
+        out[name] = number
+    if problems:
+        raise UserError(problems)
     return out
+
+
+POST_SEARCH_S = 30.0
+"""Time allowed, beyond the search's own limit (time_limit_s), for everything else a
+preplan run computes (loading meshes, the resting pose, rendering): the whole run is
+stopped with a clear message after time_limit_s + max(POST_SEARCH_S, time_limit_s / 2)."""
 
 
 def cmd_preplan(args) -> int:
     from .preplan.blueprint import generate_blueprint
-    from .preplan.errors import InfeasibleError, SpecError
-    from .preplan.output import write_outputs
+    from .preplan.errors import InfeasibleError
+    from .preplan.output import OutputError, check_output_dir, write_outputs
     from .preplan.score import ScoringParams, params_for
     from .preplan.search import plan_assembly
-    from .preplan.spec import load_kit
     from .preplan.stable import resting_pose
 
+    from abpl.commands.limits import LimitExceeded, enforced
+
     overrides = _parse_overrides(args.param)
+    limit = overrides.get("time_limit_s", ScoringParams().time_limit_s)
     try:
-        kit = load_kit(args.spec)
-    except SpecError as exc:
-        raise UserError(exc.problems) from None
-    params = params_for(kit, ScoringParams(), overrides)
-    progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
-    try:
-        result = plan_assembly(kit, params, progress)
-    except InfeasibleError as exc:
-        raise UserError(exc.problems) from None
-    rest = resting_pose(kit, result.best)
-    text = generate_blueprint(kit, result.best, rest, spec_name=Path(args.spec).name, score=-result.best.cost)
-    data = write_outputs(args.output, kit, result, rest, text, render=not args.no_render)
+        # the spec may set time_limit_s too: the hard limit is set again once it is read
+        with enforced(limit + max(POST_SEARCH_S, limit / 2), None):
+            kit = _load(args.spec)
+            params = params_for(kit, ScoringParams(), overrides)
+        limit = params.time_limit_s
+        with enforced(limit + max(POST_SEARCH_S, limit / 2), None):
+            check_output_dir(Path(args.output), ("blueprint.abpl", "assembly.json")
+                             + (() if args.no_render else ("assembly.png",)))
+            progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
+            try:
+                result = plan_assembly(kit, params, progress)
+            except InfeasibleError as exc:
+                raise UserError(exc.problems) from None
+            rest = resting_pose(kit, result.best)
+            text = generate_blueprint(kit, result.best, rest, spec_name=Path(args.spec).name, score=-result.best.cost)
+            data = write_outputs(args.output, kit, result, rest, text, render=not args.no_render)
+    except LimitExceeded as exc:
+        raise UserError([f"{args.spec}: {exc} (the search's limit time_limit_s is {limit:g} s; the run as a whole "
+                         f"gets {max(POST_SEARCH_S, limit / 2):g} s more); nothing was written"]) from None
+    except OutputError as exc:
+        raise UserError([str(exc) + "; nothing was written"]) from None
     if args.check:
         from .preplan.output import check_blueprint
         errors = check_blueprint(Path(args.output) / "blueprint.abpl")
@@ -86,6 +133,15 @@ def cmd_preplan(args) -> int:
         print(f"preplan: wrote {Path(args.output) / 'blueprint.abpl'}, assembly.json"
               + ("" if args.no_render else ", assembly.png"), file=sys.stderr)
     return EXIT_OK
+
+
+def _load(spec):
+    from .preplan.errors import SpecError
+    from .preplan.spec import load_kit
+    try:
+        return load_kit(spec)
+    except SpecError as exc:
+        raise UserError(exc.problems) from None
 
 
 def cmd_import_ikea_env(args) -> int:

@@ -85,16 +85,88 @@ def box_geometry(dims, origin_corner: bool = True) -> PartGeometry:
     return PartGeometry((Shape("box", dims, make_pose(t=center)),))
 
 
+TEXT_MESH_SUFFIXES = {".obj", ".off", ".gltf"}
+"""Mesh formats that are text throughout (ASCII STL and PLY are checked by their header)."""
+MAX_MESH_BYTES = 512 * 1024 * 1024
+
+
 def load_mesh_file(path: Path, scale=None) -> PartGeometry:
+    """A mesh file (trimesh) as one mesh shape; GeometryError saying what is wrong with the
+    file (missing, a directory, unreadable, corrupt or truncated, no triangles, degenerate)."""
+    path = Path(path)
+    data = _read_file(path)
+    _check_mesh_bytes(path, data)
     try:
         mesh = trimesh.load(str(path), force="mesh")
-    except Exception as exc:  # trimesh raises many kinds
-        raise GeometryError(f"cannot read mesh: {exc}") from None
+    except Exception as exc:  # trimesh raises many kinds, some unrelated to the file (a missing codec)
+        detail = str(exc) if not isinstance(exc, ImportError) else "it could not be decoded"
+        raise GeometryError(f"cannot read the mesh: the file is corrupt or truncated ({detail})") from None
     if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
-        raise GeometryError("the file holds no triangles")
+        raise GeometryError("the file holds no triangles (empty, corrupt or truncated)")
+    if not np.all(np.isfinite(mesh.vertices)):
+        raise GeometryError("the mesh has vertices that are not finite numbers (corrupt file)")
     if scale is not None:
         mesh.apply_scale(scale)
+    check_solid(mesh.bounds)
     return PartGeometry((Shape("mesh", (), np.eye(4), mesh),))
+
+
+def check_solid(bounds) -> None:
+    """GeometryError unless the geometry spans a volume (every extent > 0)."""
+    ext = np.asarray(bounds[1], float) - np.asarray(bounds[0], float)
+    if not np.all(np.isfinite(ext)) or np.any(ext <= 1e-9):
+        raise GeometryError(f"the geometry is flat or degenerate (extents {np.round(ext, 6).tolist()} m); "
+                            "expected a solid")
+
+
+def _read_file(path: Path) -> bytes:
+    if path.is_dir():
+        raise GeometryError("it is a directory, not a file")
+    if not path.exists():
+        raise GeometryError("file not found")
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_MESH_BYTES + 1)
+    except OSError as exc:
+        raise GeometryError(f"cannot read the file: {exc.strerror or exc}") from None
+    if len(data) > MAX_MESH_BYTES:
+        raise GeometryError(f"the file is larger than {MAX_MESH_BYTES // (1024 * 1024)} MiB")
+    return data
+
+
+def _check_mesh_bytes(path: Path, data: bytes) -> None:
+    """What can be told from the bytes alone: a binary STL's length against its triangle
+    count, text formats that are not text."""
+    suffix = path.suffix.lower()
+    if not data:
+        raise GeometryError("the file is empty")
+    if suffix == ".stl":
+        if len(data) >= 84 and not (data[:5].lower() == b"solid" and _is_text(data)):
+            count = int.from_bytes(data[80:84], "little")
+            expected = 84 + 50 * count
+            if len(data) != expected:
+                raise GeometryError(f"corrupt or truncated binary STL: its header announces {count} triangles "
+                                    f"({expected} bytes), the file has {len(data)} bytes")
+        elif not _is_text(data):
+            raise GeometryError("corrupt or truncated STL: neither ASCII text nor a complete binary STL")
+    elif suffix in TEXT_MESH_SUFFIXES and not _is_text(data):
+        raise GeometryError(f"corrupt {suffix[1:].upper()} file: expected text, found binary data")
+    elif suffix == ".ply":
+        end = data.find(b"end_header")
+        if not data.startswith(b"ply") or end == -1:
+            raise GeometryError("corrupt or truncated PLY: no 'ply' ... 'end_header' header")
+        if b"ascii" in data[:end] and not _is_text(data):
+            raise GeometryError("corrupt ASCII PLY: expected text, found binary data")
+
+
+def _is_text(data: bytes) -> bool:
+    if b"\0" in data:
+        return False
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError:
+        return False
+    return True
 
 
 def _floats(text, n, what):
@@ -112,9 +184,10 @@ def load_kinbody_xml(path: Path) -> PartGeometry:
     half extents), cylinder (``<radius>``, ``<height>``, axis y as in
     OpenRAVE) or trimesh/sphere, with ``<translation>`` and
     ``<rotationaxis>`` (x y z degrees)."""
+    data = _read_file(path)
     try:
-        root = ET.parse(path).getroot()
-    except (ET.ParseError, OSError) as exc:
+        root = ET.fromstring(data)
+    except ET.ParseError as exc:
         raise GeometryError(f"not well-formed XML: {exc}") from None
     shapes = []
     geoms = root.iter("Geom")
@@ -156,6 +229,8 @@ def load_kinbody_xml(path: Path) -> PartGeometry:
 
 
 def load_geometry_file(path: Path) -> PartGeometry:
+    if path.is_dir():
+        raise GeometryError("it is a directory, not a file")
     if not path.is_file():
         raise GeometryError("file not found")
     suffix = path.suffix.lower()

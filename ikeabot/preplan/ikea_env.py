@@ -32,6 +32,7 @@ import trimesh
 import yaml
 
 from ..geometry.transforms import quat_wxyz_to_matrix
+from .output import OutputError, write_all
 from .spec import HOLE_MARGIN, HOLE_MARGIN_FRACTION   # sites farther outside their body than a spec allows are left out
 
 SITE_RE = re.compile(r"^(?P<a>[^,]+?)-(?P<b>[^,]+),(?P<angles>[-0-9.,]*?),?conn_site(?P<n>.*)$")
@@ -415,15 +416,22 @@ def convert_model(model_path, out_path) -> ImportedModel:
     model_path, out_path = Path(model_path), Path(out_path)
     mesh_dir_name = out_path.stem + "_meshes"
     imp = import_model(model_path, mesh_dir_name)
-    out_path.parent.mkdir(parents=True, exist_ok=True)
-    for b in imp.bodies.values():
-        for fname, verts, faces in b.mesh_data:
-            f = out_path.parent / fname
-            f.parent.mkdir(parents=True, exist_ok=True)
-            trimesh.Trimesh(verts, faces, process=False).export(f)
     header = (f"# Part specification imported by `ikeabot import-ikea-env` from {model_path.name}.\n"
               f"# Parts in their own body frames; the assembled layout is not used.\n"
               + "".join(f"# instance {i}: body {b}\n" for i, b in imp.instances.items())
               + "".join(f"# note: {n}\n" for n in imp.notes))
-    out_path.write_text(header + yaml.safe_dump(imp.spec, sort_keys=False, default_flow_style=None, width=100))
+    text = header + yaml.safe_dump(imp.spec, sort_keys=False, default_flow_style=None, width=100)
+    # every file in its folder, all or nothing (preplan.output.write_all): the meshes first, the spec last
+    folders: dict[Path, dict] = {}
+    for b in imp.bodies.values():
+        for fname, verts, faces in b.mesh_data:
+            f = out_path.parent / fname
+            folders.setdefault(f.parent, {})[f.name] = (
+                lambda p, v=verts, fc=faces: trimesh.Trimesh(v, fc, process=False).export(p, file_type=Path(fname).suffix[1:]))
+    folders.setdefault(out_path.parent, {})[out_path.name] = lambda p: p.write_text(text, encoding="utf-8")
+    try:
+        for folder, writers in folders.items():
+            write_all(folder, writers)
+    except OutputError as exc:
+        raise IkeaEnvError([f"{out_path}: {exc}"]) from None
     return imp

@@ -2,7 +2,9 @@
 from __future__ import annotations
 
 import json
+import os
 import re
+import tempfile
 from pathlib import Path
 
 from ..geometry.transforms import apply_points
@@ -32,10 +34,20 @@ def dumps(data) -> str:
                   lambda m: "[" + ", ".join(x.strip() for x in m.group(1).split(",")) + "]", text) + "\n"
 
 
+OUTPUT_NAMES = ("blueprint.abpl", "assembly.json", "assembly.png")
+
+
+class OutputError(Exception):
+    """The outputs cannot be written; the message says where and why (nothing was written)."""
+
+
 def write_outputs(out_dir, kit, result, rest, blueprint_text, render=True) -> dict:
+    """Write blueprint.abpl, assembly.json and (with ``render``) assembly.png into
+    ``out_dir`` (created if missing), all or nothing: each is written to a temporary name
+    in ``out_dir`` first, and renamed only once every one has been written.
+    Raises :class:`OutputError` (nothing written, nothing left behind)."""
     from .render import render_assembly
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     asm = result.best
     data = assembly_dict(kit, asm, -asm.cost, result.time_s, {
         "plausible_assemblies": result.plausible,
@@ -44,11 +56,69 @@ def write_outputs(out_dir, kit, result, rest, blueprint_text, render=True) -> di
         "rest_up": [round(float(x), 6) + 0.0 for x in rest.up],
         "reorientation": rest.reorientation,
     })
-    (out_dir / "assembly.json").write_text(dumps(data))
-    (out_dir / "blueprint.abpl").write_text(blueprint_text)
+    writers = {"assembly.json": lambda p: p.write_text(dumps(data), encoding="utf-8"),
+               "blueprint.abpl": lambda p: p.write_text(blueprint_text, encoding="utf-8")}
     if render:
-        render_assembly(kit, asm, out_dir / "assembly.png", rest.transform)
+        writers["assembly.png"] = lambda p: render_assembly(kit, asm, p, rest.transform)
+    write_all(out_dir, writers)
     return data
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def check_output_dir(out_dir: Path, names) -> None:
+    """OutputError if the outputs ``names`` clearly cannot be written into ``out_dir``
+    (checked before the work that produces them; writing may still fail, see write_all)."""
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise OutputError(f"-o {out_dir}: exists and is not a directory")
+    for name in names:
+        if (out_dir / name).is_dir():
+            raise OutputError(f"-o {out_dir}: the output {name} cannot be written: "
+                              f"{out_dir / name} is a directory")
+    existing = out_dir
+    while not existing.exists() and existing.parent != existing:
+        existing = existing.parent
+    if not existing.is_dir():
+        raise OutputError(f"-o {out_dir}: cannot create the directory: {existing} is not a directory")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise OutputError(f"-o {out_dir}: cannot write into {existing}: permission denied")
+
+
+def write_all(out_dir: Path, writers: dict) -> None:
+    """``writers``: output name -> function writing that file at a given path."""
+    check_output_dir(out_dir, writers)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"-o {out_dir}: cannot create the directory: {exc.strerror or exc}") from None
+    temporary: dict[str, Path] = {}
+    try:
+        for name, write in writers.items():
+            try:
+                fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=f"-{name}", dir=out_dir)  # keeps the extension
+            except OSError as exc:
+                raise OutputError(f"-o {out_dir}: cannot write into the directory: {exc.strerror or exc}") from None
+            os.close(fd)
+            temporary[name] = Path(tmp)
+            os.chmod(tmp, 0o666 & ~_umask())  # as open() would create it (mkstemp makes it private)
+            try:
+                write(Path(tmp))
+            except OSError as exc:
+                raise OutputError(f"-o {out_dir}: cannot write {name}: {exc.strerror or exc}") from None
+        for name, tmp in temporary.items():
+            try:
+                os.replace(tmp, out_dir / name)
+            except OSError as exc:
+                raise OutputError(f"-o {out_dir}: cannot write {name}: {exc.strerror or exc}") from None
+    finally:
+        for tmp in temporary.values():
+            if tmp.exists():
+                tmp.unlink()
 
 
 def check_blueprint(path) -> list[str] | None:

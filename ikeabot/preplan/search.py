@@ -415,6 +415,16 @@ class Search:
                             state["all_attached"])
 
 
+def without_holes(kit: Kit) -> list[str]:
+    """Parts with no holes in a kit of several parts: they can never be attached, however
+    the search is relaxed."""
+    if sum(p.count for p in kit.parts) < 2:
+        return []
+    return [f"{kit.path}: part {p.name!r}, field 'holes': no holes: a part is attached through its holes, "
+            "so one without any can never be assembled; expected a list of {diameter, position, direction}"
+            for p in kit.parts if not p.holes]
+
+
 def precheck(kit: Kit, model: KitModel | None = None) -> list[str]:
     """Problems that make every assembly implausible, found without search."""
     model = model or KitModel(kit)
@@ -459,6 +469,9 @@ def plan_assembly(kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=Non
     naming the unfilled holes and the best partial assembly when no
     plausible assembly exists."""
     started = time.perf_counter()
+    holeless = without_holes(kit)
+    if holeless:
+        raise InfeasibleError(holeless)
     s = Search(kit, params, progress)
     problems = precheck(kit, s.model)
     if problems and not params.relax_unfilled_holes:

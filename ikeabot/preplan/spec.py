@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from ..geometry.meshes import (GeometryError, PartGeometry, Shape, box_geometry,
+from ..geometry.meshes import (GeometryError, PartGeometry, Shape, box_geometry, check_solid,
                                load_geometry_file, load_mesh_file)
 from ..geometry.transforms import make_pose, quat_wxyz_to_matrix
 from .errors import SpecError
@@ -127,15 +127,70 @@ def _number(value):
     return x if np.isfinite(x) else None
 
 
-def load_kit(path) -> Kit:
-    path = Path(path)
-    c = _Collector(str(path))
+MAX_SPEC_BYTES = 16 * 1024 * 1024
+"""The largest part specification read (16 MiB; a spec is a few KB of YAML)."""
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.SafeLoader that rejects a key given twice in one mapping (YAML says keys are
+    unique; PyYAML would silently keep the last)."""
+
+
+def _construct_unique_mapping(loader, node, deep=False):
+    seen = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        try:
+            first = seen.get(key)
+        except TypeError:  # an unhashable key: PyYAML reports it below
+            continue
+        if first is not None:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key {key!r} (first given on line {first.line + 1})", key_node.start_mark)
+        seen[key] = key_node.start_mark
+    return yaml.SafeLoader.construct_mapping(loader, node, deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping)
+
+
+def read_spec_text(path: Path) -> str:
+    """The text of a specification: UTF-8 (a byte-order mark is accepted), not binary,
+    at most MAX_SPEC_BYTES; SpecError naming the file, and the line and column of a bad byte."""
+    if path.is_dir():
+        raise SpecError([f"{path}: cannot read the specification: it is a directory, not a YAML file"])
     try:
-        text = path.read_text()
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_SPEC_BYTES + 1)
     except OSError as exc:
         raise SpecError([f"{path}: cannot read the specification: {exc.strerror or exc}"]) from None
+    if len(data) > MAX_SPEC_BYTES:
+        raise SpecError([f"{path}: the specification is larger than {MAX_SPEC_BYTES // (1024 * 1024)} MiB; "
+                         "expected a YAML part specification"])
     try:
-        data = yaml.safe_load(text)
+        text = data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line, col = _line_col(data, exc.start)
+        raise SpecError([f"{path}: line {line}, column {col}: not UTF-8 text (byte 0x{data[exc.start]:02x}); "
+                         "expected a YAML part specification saved as UTF-8"]) from None
+    nul = text.find("\0")
+    if nul != -1:
+        line, col = _line_col(text.encode("utf-8"), len(text[:nul].encode("utf-8")))
+        raise SpecError([f"{path}: line {line}, column {col}: binary data (a NUL byte); "
+                         "expected a YAML part specification"])
+    return text
+
+
+def _line_col(data: bytes, offset: int) -> tuple[int, int]:
+    line_start = data.rfind(b"\n", 0, offset) + 1
+    return data.count(b"\n", 0, offset) + 1, len(data[line_start:offset].decode("utf-8", "replace")) + 1
+
+
+def load_kit(path) -> Kit:
+    path = Path(path)
+    text = read_spec_text(path)
+    try:
+        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 — a SafeLoader
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "YAML"
@@ -261,6 +316,10 @@ def _parse_shapes(c, name, value, base_dir):
         if pos is None or quat is None:
             c.add(where, "expected 'pos' [x, y, z] and 'quat' [w, x, y, z]")
             continue
+        if np.linalg.norm(quat) < 1e-9:
+            c.add(where + ", field 'quat'", f"expected a non-zero quaternion [w, x, y, z], got {s.get('quat')!r}")
+            continue
+        quat = quat / np.linalg.norm(quat)
         T = make_pose(quat_wxyz_to_matrix(quat), pos)
         kind = s.get("type")
         if kind == "box":
@@ -276,8 +335,15 @@ def _parse_shapes(c, name, value, base_dir):
                 continue
             shapes.append(Shape("cylinder", (r, length), T))
         elif kind == "mesh":
+            scale = s.get("scale")
+            if scale is not None and (_number(scale) is None or _number(scale) <= 0):
+                c.add(where + ", field 'scale'", f"expected a positive number, got {scale!r}")
+                continue
+            if not isinstance(s.get("file"), str) or not s.get("file"):
+                c.add(where + ", field 'file'", f"expected the name of a mesh file, got {s.get('file')!r}")
+                continue
             try:
-                g = load_mesh_file(base_dir / str(s.get("file")), s.get("scale"))
+                g = load_mesh_file(base_dir / str(s.get("file")), _number(scale) if scale is not None else None)
             except GeometryError as exc:
                 c.add(where + f", file {s.get('file')!r}", str(exc))
                 continue
@@ -300,12 +366,20 @@ def _parse_part(c, name, count, sec, base_dir, fasteners, hole_diameters):
               + (f", got {', '.join(sources)}" if sources else ""))
     elif sources[0] == "file":
         source = str(sec["file"])
-        try:
-            geometry = load_geometry_file(base_dir / source)
-            if sec.get("scale") is not None and geometry.shapes[0].kind == "mesh":
-                geometry = load_mesh_file(base_dir / source, _number(sec["scale"]))
-        except GeometryError as exc:
-            c.add(f"part {name!r}, field 'file' ({base_dir / source})", str(exc))
+        scale = sec.get("scale")
+        if not isinstance(sec["file"], str) or not source:
+            c.add(f"part {name!r}, field 'file'", f"expected the name of a geometry file, got {sec['file']!r}")
+        elif scale is not None and (_number(scale) is None or _number(scale) <= 0):
+            c.add(f"part {name!r}, field 'scale'", f"expected a positive number, got {scale!r}")
+        else:
+            try:
+                geometry = load_geometry_file(base_dir / source)
+                if scale is not None and geometry.shapes[0].kind == "mesh":
+                    geometry = load_mesh_file(base_dir / source, _number(scale))
+                check_solid(geometry.bounds)
+            except GeometryError as exc:
+                c.add(f"part {name!r}, field 'file' ({base_dir / source})", str(exc))
+                geometry = None
     elif sources[0] == "box":
         dims = _vec(sec["box"])
         if dims is None or np.any(dims <= 0):
@@ -316,11 +390,28 @@ def _parse_part(c, name, count, sec, base_dir, fasteners, hole_diameters):
     else:
         geometry = _parse_shapes(c, name, sec["shapes"], base_dir)
         source = "shapes"
+        if geometry is not None:
+            try:
+                check_solid(geometry.bounds)
+            except GeometryError as exc:
+                c.add(f"part {name!r}, field 'shapes'", str(exc))
+                geometry = None
     center = _vec(sec.get("center"))
     if center is None:
         c.add(f"part {name!r}, field 'center'", f"expected the centre of mass [x, y, z] in part coordinates, "
               f"got {sec.get('center')!r}")
+    elif geometry is not None:
+        outside = _outside_hull(geometry, center)
+        if outside is not None:
+            lo, hi = geometry.bounds
+            c.add(f"part {name!r}, field 'center'",
+                  f"{np.round(center, 4).tolist()} lies {outside:.4f} m outside the part (its geometry spans "
+                  f"{np.round(lo, 4).tolist()} to {np.round(hi, 4).tolist()}); the centre of mass must lie "
+                  "inside the part")
+            center = None
     holes_in = sec.get("holes", [])
+    if holes_in is None:
+        holes_in = []
     if not isinstance(holes_in, list):
         c.add(f"part {name!r}, field 'holes'", "expected a list of holes")
         holes_in = []
@@ -349,6 +440,26 @@ def _parse_part(c, name, count, sec, base_dir, fasteners, hole_diameters):
         c.add(f"part {name!r}, field 'collides'", f"expected true or false, got {collides!r}")
         return None
     return PartType(name, count, geometry, center, tuple(holes), source, collides)
+
+
+CENTER_TOLERANCE = 1e-6
+"""How far (as a fraction of the part's size) a centre of mass may lie outside the part's
+convex hull and still count as inside (rounding in the specification)."""
+
+
+def _outside_hull(geometry: PartGeometry, point: np.ndarray) -> float | None:
+    """How far `point` lies outside the convex hull of the geometry (m), or None if inside."""
+    try:
+        hull = geometry.mesh.convex_hull
+        normals, centers = np.asarray(hull.face_normals), np.asarray(hull.triangles_center)
+    except Exception:  # noqa: BLE001 — qhull on a degenerate mesh: fall back to the bounding box
+        normals = centers = None
+    if normals is None or len(normals) < 4:
+        lo, hi = geometry.bounds
+        distance = float(np.max(np.maximum(lo - point, point - hi)))
+    else:
+        distance = float(np.max(np.einsum("ij,ij->i", point - centers, normals)))
+    return distance if distance > CENTER_TOLERANCE * max(geometry.size_scale, 1e-9) else None
 
 
 def _parse_hole(c, part, i, h, fasteners, hole_diameters, next_index):

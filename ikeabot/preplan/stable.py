@@ -56,6 +56,23 @@ HEIGHT_RESOLUTION = 0.01
 """Centre-of-mass heights closer than this (m) count as equal."""
 
 
+def strictly_inside(hull, point):
+    """`point`, or a point a hair's breadth from it towards the hull's centroid, strictly inside
+    the convex hull (trimesh's stable poses sample the centre of mass until one falls strictly
+    inside, and would never return for one outside or on the surface); None if there is none
+    (a degenerate hull)."""
+    normals, centers = np.asarray(hull.face_normals), np.asarray(hull.triangles_center)
+    if len(normals) < 4:
+        return None
+    centroid = np.asarray(hull.vertices, float).mean(axis=0)
+    point = np.asarray(point, float)
+    for t in (0.0, 1e-9, 1e-6, 1e-3, 1e-1, 0.5, 1.0):
+        q = point + t * (centroid - point)
+        if np.all(np.einsum("ij,ij->i", q - centers, normals) < 0):
+            return q
+    return None
+
+
 def resting_pose(kit, asm) -> Rest:
     """The pose the furniture is used in. Of the stable poses of its convex
     hull (trimesh, with the parts' centres of mass), prefer the one standing
@@ -65,7 +82,11 @@ def resting_pose(kit, asm) -> Rest:
     closest to the base part's start orientation; then the most probable."""
     mesh, com = assembly_mesh_and_com(kit, asm)
     hull = mesh.convex_hull
-    transforms, probs = trimesh.poses.compute_stable_poses(hull, center_mass=com, sigma=0.0, n_samples=1)
+    com_inside = strictly_inside(hull, com)
+    if com_inside is None:
+        transforms, probs = [], []
+    else:
+        transforms, probs = trimesh.poses.compute_stable_poses(hull, center_mass=com_inside, sigma=0.0, n_samples=1)
     parts = []
     for p in asm.placed:
         g = kit.part(p.type).geometry
