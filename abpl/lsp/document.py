@@ -17,6 +17,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from ..diagnostics.span import SourceFile
+from ..syntax.source_text import SourceError
 from ..driver import CompileResult, compile_paths
 from ..semantics.imports import ParseCache, read_disk
 
@@ -66,11 +67,11 @@ def companions(path: str, text: str, read: Callable[[str], str]) -> tuple[str, .
     found = []
     for name in names:
         other = os.path.join(folder, name)
-        if other == path:
+        if other == path or not os.path.isfile(other):  # not a FIFO: reading it would wait forever
             continue
         try:
             body = read(other)
-        except (OSError, UnicodeDecodeError):
+        except (OSError, SourceError):  # unreadable, too large or not UTF-8: not a blueprint to use
             continue
         if _ACTION.search(body) and not _STEP.search(body):
             found.append(other)

@@ -98,7 +98,7 @@ def envelope(value: object) -> Decoded:
         request = has_id
         problem = None
         if has_id and answer is None:
-            problem = f"the id must be a number or a string, not {_json_type(ident)}"
+            problem = f"the id must be an integer or a string, not {_json_type(ident)}"
         elif value.get("jsonrpc") != "2.0":
             problem = 'a message must have "jsonrpc": "2.0"'
         elif not isinstance(value["method"], str):

@@ -13,11 +13,14 @@ that checks, before publishing, that its version is still the latest.
 from __future__ import annotations
 
 import asyncio
+import os
+import stat
 from collections.abc import Awaitable, Callable, Iterable
 from dataclasses import dataclass
 
 
-from ..syntax.parser import ParseResult
+from ..syntax.parser import ParseResult, parse
+from ..syntax.source_text import SourceError, read_source
 from .convert import path_of, text_offset
 from .document import Document, analyse
 
@@ -143,18 +146,24 @@ _SKIP_DIRS = frozenset({".git", ".venv", "venv", "node_modules", "__pycache__", 
 
 
 class FileIndex:
-    """The `.abpl` files under the workspace folders, parsed once per modification (for workspace symbols)."""
+    """The `.abpl` files under the workspace folders, parsed once per modification (for workspace symbols).
 
-    def __init__(self, limit: int = 2000) -> None:
+    The walk is bounded (files found, folders visited): a workspace folder such as `/` or a
+    home directory must not keep the server busy walking the disk."""
+
+    def __init__(self, limit: int = 2000, max_folders: int = 5000) -> None:
         self.limit = limit
+        self.max_folders = max_folders
         self.cache: dict[str, tuple[float, object]] = {}
 
     def files(self, roots: Iterable[str]) -> list[str]:
-        import os
-
         out: list[str] = []
+        visited = 0
         for root in roots:
             for folder, dirs, names in os.walk(root):
+                visited += 1
+                if visited > self.max_folders:
+                    return out
                 dirs[:] = sorted(d for d in dirs if d not in _SKIP_DIRS)
                 for n in sorted(names):
                     if n.endswith(".abpl"):
@@ -164,22 +173,21 @@ class FileIndex:
         return out
 
     def parsed(self, path: str):
-        """(module, source) of a file on disk, or None if it cannot be read."""
-        import os
-
-        from ..syntax.parser import parse
-
+        """(module, source) of a file on disk, or None if it cannot be read (or is not a regular
+        file: opening a FIFO named `x.abpl` would wait for a writer forever)."""
         try:
-            mtime = os.stat(path).st_mtime
+            info = os.stat(path)
         except OSError:
             return None
+        if not stat.S_ISREG(info.st_mode):
+            return None
+        mtime = info.st_mtime
         hit = self.cache.get(path)
         if hit is not None and hit[0] == mtime:
             return hit[1]
         try:
-            with open(path, encoding="utf-8") as handle:
-                result = parse(handle.read(), path)
-        except (OSError, UnicodeDecodeError):
+            result = parse(read_source(path), path)
+        except (OSError, SourceError):
             return None
         value = (result.module, result.source)
         self.cache[path] = (mtime, value)

@@ -58,7 +58,7 @@ def one_error(wire: Wire, body: bytes) -> dict:
     (b'"hover"', INVALID_REQUEST, "JSON object"),
     (b"null", INVALID_REQUEST, "JSON object"),
     (b'{"jsonrpc": "2.0"}', INVALID_REQUEST, "must have a method"),
-    (b'{"jsonrpc": "2.0", "id": {"a": 1}, "method": "textDocument/hover"}', INVALID_REQUEST, "id must be a number or a string"),
+    (b'{"jsonrpc": "2.0", "id": {"a": 1}, "method": "textDocument/hover"}', INVALID_REQUEST, "id must be an integer or a string"),
     (b'{"jsonrpc": "2.0", "id": true, "method": "textDocument/hover"}', INVALID_REQUEST, "not a boolean"),
 ])
 def test_unreadable_bodies_are_answered_with_id_null(wire, body, code, words):
