@@ -282,9 +282,8 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
         doc = ls.docs.snapshot(params.text_document.uri)
         if doc is None:
             return []
-        start = offset(doc.source, params.range.start)
-        end = offset(doc.source, params.range.end)
-        return code_actions.code_actions(doc, start, end)
+        start, end = sorted((offset(doc.source, params.range.start), offset(doc.source, params.range.end)))
+        return code_actions.code_actions(doc, start, end)  # a range given end first is the same range
 
     return server
 

@@ -100,12 +100,13 @@ async def test_positions_outside_the_text_are_clamped(session):
     hover = await session.client.text_document_hover_async(lsp.HoverParams(
         text_document=doc, position=lsp.Position(line=line, character=MAX)))
     assert hover is None and text.endswith(";")
-    # a range given end first, and one past the end of the text
+    # a range given end first, from past the end of the text: the whole text, with the fixes of its one error
+    broken = session.texts[session.uri(name)].replace("robot.arm.holding == None;", "robot.arm.holdin == None;", 1)
+    (diag,) = await session.replace_all(name, broken)
     actions = await session.client.text_document_code_action_async(lsp.CodeActionParams(
         text_document=doc, range=lsp.Range(start=far, end=lsp.Position(line=0, character=0)),
-        context=lsp.CodeActionContext(diagnostics=[])))
-    assert list(actions) == []
-    await alive(session)
+        context=lsp.CodeActionContext(diagnostics=[diag])))
+    assert [a.title for a in actions] == ["Change to `holding`", "Declare `property(Object) holdin = None` in `Robot.arm`"]
 
 
 async def test_edits_outside_the_text_are_clamped(session):

@@ -141,6 +141,20 @@ def test_a_failing_handler_is_an_internal_error_with_its_cause():
     assert "internal error in abplc lsp while handling `textDocument/hover`: KeyError: 'oops'" in caught.value.message
 
 
+def test_errors_outside_requests_go_to_the_clients_log_not_a_pop_up():
+    from pygls.exceptions import FeatureNotificationError, FeatureRequestError
+
+    from abpl.lsp.server import create_server
+
+    server = create_server()
+    logged, shown = [], []
+    server.window_log_message = logged.append
+    server.window_show_message = shown.append
+    server.report_server_error(ValueError("bad"), FeatureNotificationError)
+    server.report_server_error(ValueError("answered already"), FeatureRequestError)  # its request got -32603
+    assert [(m.type, m.message) for m in logged] == [(lsp.MessageType.Error, "abplc lsp: bad")] and shown == []
+
+
 # ------------------------------------------------------ files on the disk
 def test_companions_skip_files_that_are_not_utf8_or_not_regular(tmp_path):
     (tmp_path / "bad.abpl").write_bytes(b"\xff\xfe action")
