@@ -67,6 +67,7 @@ class Crew:
         self.collisions = 0
         self.collision_log: list[str] = []
         self._touching: set = set()
+        self._robot_arr = None
 
     def handle(self, robot: str):
         return self.handles[robot]
@@ -97,17 +98,30 @@ class Crew:
                 h.stop_base()
 
     def count_collisions(self) -> None:
+        """Count contact onsets robot-robot and robot (not its gripper or tool) - part."""
+        import numpy as np
+
         m, d = self.world.model, self.world.data
-        now = set()
-        for c in d.contact[:d.ncon]:
-            b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
-            r1, r2 = self._robot_of_body.get(b1), self._robot_of_body.get(b2)
-            if r1 is not None and r2 is not None and r1 != r2:
-                now.add((min(b1, b2), max(b1, b2)))
-            elif (r1 is None) != (r2 is None):
-                robot_body, other = (b1, b2) if r1 is not None else (b2, b1)
-                if other in self._part_of_body and robot_body not in self._gripper_bodies:
-                    now.add((min(b1, b2), max(b1, b2)))
+        if self._robot_arr is None:
+            self._robot_arr = np.full(m.nbody, -1)
+            names = sorted(set(self._robot_of_body.values()))
+            for b, r in self._robot_of_body.items():
+                self._robot_arr[b] = names.index(r)
+            self._part_arr = np.zeros(m.nbody, bool)
+            self._part_arr[list(self._part_of_body)] = True
+            self._grip_arr = np.zeros(m.nbody, bool)
+            self._grip_arr[list(self._gripper_bodies)] = True
+        if d.ncon == 0:
+            self._touching = set()
+            return
+        b1 = m.geom_bodyid[d.contact.geom1]
+        b2 = m.geom_bodyid[d.contact.geom2]
+        r1, r2 = self._robot_arr[b1], self._robot_arr[b2]
+        robots = (r1 >= 0) & (r2 >= 0) & (r1 != r2)
+        hit1 = (r1 >= 0) & ~self._grip_arr[b1] & self._part_arr[b2]
+        hit2 = (r2 >= 0) & ~self._grip_arr[b2] & self._part_arr[b1]
+        sel = robots | hit1 | hit2
+        now = {(int(min(x, y)), int(max(x, y))) for x, y in zip(b1[sel], b2[sel])} if sel.any() else set()
         for pair in now - self._touching:
             self.collisions += 1
             if len(self.collision_log) < 50:
