@@ -74,34 +74,42 @@ class AbplServer(LanguageServer):
         return self._run(serve(stdin_chunks(stdin or sys.stdin.buffer), self.protocol))
 
     def start_tcp(self, host: str, port: int) -> int:
-        """Serve one client on host:port (for debugging)."""
+        """Serve one client on host:port (for debugging); the exit code as for stdio."""
 
-        async def one_client() -> None:
+        async def one_client() -> int:
             done = asyncio.Event()
+            code = 0
 
             async def connection(reader: asyncio.StreamReader, writer: asyncio.StreamWriter) -> None:
+                nonlocal code
                 self.protocol.set_writer(writer)
                 try:
                     await serve(stream_chunks(reader), self.protocol)
+                except SystemExit as exc:  # `exit`: inside asyncio's connection callback, so caught here
+                    code = _exit_code(exc)
                 finally:
                     done.set()
 
             server = await asyncio.start_server(connection, host, port)
-            log.info("listening on %s:%s", host, port)
+            print(f"abplc lsp: listening on {host}:{port}", file=sys.stderr, flush=True)  # ready for the client
             async with server:
                 await done.wait()
+            return code
 
         return self._run(one_client())
 
     def _run(self, main) -> int:
         try:
-            asyncio.run(main)
+            return asyncio.run(main) or 0
         except SystemExit as exc:  # the `exit` notification
-            return exc.code if isinstance(exc.code, int) else 0
+            return _exit_code(exc)
         except (BrokenPipeError, ConnectionError) as exc:
             log.error("the connection to the client is lost: %s", exc)
             return 1
-        return 0
+
+
+def _exit_code(exc: SystemExit) -> int:
+    return exc.code if isinstance(exc.code, int) else 0
 
 
 class _Stdout:

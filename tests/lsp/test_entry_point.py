@@ -50,3 +50,45 @@ def test_bad_options_are_a_usage_error(tmp_path):
 def test_python_m_abpl_lsp_is_the_same_server():
     done = run((PYTHON, "-m", "abpl.lsp"), "--help")
     assert done.returncode == 0 and "--tcp PORT" in done.stdout and "--log-file" in done.stdout
+
+
+def test_tcp_serves_one_client_then_exits():
+    import json
+    import select
+    import socket
+
+    with socket.socket() as probe:  # a free port
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    server = subprocess.Popen([*ABPLC, "lsp", "--tcp", str(port)], stdin=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        ready, _, _ = select.select([server.stderr], [], [], 60)
+        assert ready and server.stderr.readline().decode().strip() == f"abplc lsp: listening on 127.0.0.1:{port}"
+        with socket.create_connection(("127.0.0.1", port), timeout=60) as conn:
+            stream = conn.makefile("rwb")
+
+            def send(message):
+                body = json.dumps(message).encode()
+                stream.write(b"Content-Length: %d\r\n\r\n" % len(body) + body)
+                stream.flush()
+
+            def receive():
+                length = int(stream.readline().split(b":")[1])
+                while stream.readline().strip():
+                    pass
+                return json.loads(stream.read(length))
+
+            send({"jsonrpc": "2.0", "id": 1, "method": "shutdown"})
+            assert receive()["error"]["code"] == -32002
+            send({"jsonrpc": "2.0", "id": 2, "method": "initialize", "params": {"capabilities": {}}})
+            assert receive()["result"]["serverInfo"]["name"] == "abpl-lsp"
+            send({"jsonrpc": "2.0", "id": 3, "method": "shutdown"})
+            assert receive() == {"jsonrpc": "2.0", "id": 3, "result": None}
+            send({"jsonrpc": "2.0", "method": "exit"})
+            assert server.wait(timeout=60) == 0
+        assert "Traceback" not in server.stderr.read().decode()
+    finally:
+        if server.poll() is None:
+            server.kill()
+        server.wait()
+        server.stderr.close()
