@@ -63,8 +63,16 @@ def complete(program: Program, action: Action, step: Step, state: tuple,
     def ok_at(i: int, current: Binding) -> bool:
         return all(holds(program, c, current, state) for c in ready.get(i, ()))
 
-    if not ok_at(-1, start):
+    if not ok_at(-1, start) or not distinct_ok(action, start):
         return
+    others: dict[Root, list[Root]] = {}  # root → the roots it must differ from
+    for a, b in action.distinct:
+        others.setdefault(a, []).append(b)
+        others.setdefault(b, []).append(a)
+
+    def differs(root: Root, current: Binding) -> bool:
+        obj = current[root]
+        return all(current.get(o) != obj for o in others.get(root, ()))
 
     def extend(i: int, current: Binding) -> Iterator[Binding]:
         if i == len(roots):
@@ -73,7 +81,7 @@ def complete(program: Program, action: Action, step: Step, state: tuple,
             return
         root = roots[i]
         if root in current:
-            if distinct_ok(action, current) and ok_at(i, current):
+            if ok_at(i, current):
                 yield from extend(i + 1, current)
             return
         if root.kind == "param":
@@ -84,7 +92,7 @@ def complete(program: Program, action: Action, step: Step, state: tuple,
             candidates = sorted(candidates, key=lambda o: rank(root, o))
         for obj in candidates:
             current[root] = obj
-            if distinct_ok(action, current) and ok_at(i, current):
+            if differs(root, current) and ok_at(i, current):
                 yield from extend(i + 1, current)
             del current[root]
 

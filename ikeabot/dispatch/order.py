@@ -92,47 +92,74 @@ def robot_variables(program: Program, robots) -> frozenset[int]:
     return frozenset(v.id for v in program.variables if owned(v.object))
 
 
-def _gives(program: Program, step) -> frozenset[int]:
-    """Variables the step may set to something other than None/False (it gives an object)."""
-    from abpl.ir.model import Const
+ANY = "any"  # a value not known before the run (copied from another variable)
 
-    from .bind import root_possibilities, _var
+
+def _values(program: Program, term, poss) -> set:
+    """The values a term may have under the step's possible bindings (ANY when copied from the state)."""
+    from abpl.ir.evaluate import eval_obj
+    from abpl.ir.model import Const, ObjTerm
+
+    if isinstance(term, Const):
+        return {term.value}
+    if not isinstance(term, ObjTerm):
+        return {ANY}
+    root = term.root
+    objs = [None] if root.kind == "world" else sorted(poss.get(root, ()))
+    out = set()
+    for o in objs:
+        v = eval_obj(program, term, {} if o is None else {root: o})
+        out.add(ANY if v is None else v)
+    return out
+
+
+def _var_values(program: Program, step, pairs) -> dict[int, set]:
+    from .bind import _var, root_possibilities
 
     action = program.action(step.action)
     poss = root_possibilities(program, action, step)
-    out = set()
-    for eff in action.post:
-        if isinstance(eff.value, Const) and eff.value.value in (None, False):
-            continue
-        root = eff.target.obj.root
+    out: dict[int, set] = {}
+    for target, value in pairs(action):
+        root = target.obj.root
         objs = [None] if root.kind == "world" else sorted(poss.get(root, ()))
+        vals = _values(program, value, poss) - {None, False}
+        if not vals:
+            continue
         for o in objs:
-            v = _var(program, eff.target, {} if o is None else {root: o})
+            v = _var(program, target, {} if o is None else {root: o})
             if v is not None:
-                out.add(v)
-    return frozenset(out)
+                out.setdefault(v, set()).update(vals)
+    return out
 
 
-def _needs(program: Program, step) -> frozenset[int]:
-    """Variables the step's preconditions compare with something other than None/False (a part it must hold)."""
-    from abpl.ir.model import Const, PropTerm
+def _gives(program: Program, step) -> dict[int, set]:
+    """Variable -> the objects the step may put there (not None/False): what it gives a robot."""
+    return _var_values(program, step, lambda a: [(e.target, e.value) for e in a.post])
 
-    from .bind import root_possibilities, _var
 
-    action = program.action(step.action)
-    poss = root_possibilities(program, action, step)
-    out = set()
-    for cond in action.pre:
-        for term, other in ((cond.left, cond.right), (cond.right, cond.left)):
-            if not isinstance(term, PropTerm) or (isinstance(other, Const) and other.value in (None, False)):
+def _needs(program: Program, step) -> dict[int, set]:
+    """Variable -> the values the step's preconditions want there other than None/False (a part it must hold)."""
+    from abpl.ir.model import PropTerm
+
+    def pairs(action):
+        out = []
+        for cond in action.pre:
+            if cond.op != "==":
                 continue
-            root = term.obj.root
-            objs = [None] if root.kind == "world" else sorted(poss.get(root, ()))
-            for o in objs:
-                v = _var(program, term, {} if o is None else {root: o})
-                if v is not None:
-                    out.add(v)
-    return frozenset(out)
+            for term, other in ((cond.left, cond.right), (cond.right, cond.left)):
+                if isinstance(term, PropTerm):
+                    out.append((term, other))
+        return out
+    return _var_values(program, step, pairs)
+
+
+def _hands_over(gives: dict, needs: dict, shared) -> bool:
+    """The earlier step may put into a shared variable a value the later one needs there."""
+    for v in shared:
+        g, n = gives.get(v), needs.get(v)
+        if g and n and (ANY in g or ANY in n or g & n):
+            return True
+    return False
 
 
 def relax(program: Program, steps, order: nx.DiGraph, robot_vars: frozenset[int]) -> nx.DiGraph:
@@ -148,7 +175,8 @@ def relax(program: Program, steps, order: nx.DiGraph, robot_vars: frozenset[int]
         ri, wi = access[i]
         rj, wj = access[j]
         shared = (wi & rj) | (wj & ri) | (wi & wj)
-        if not shared or (shared - robot_vars) or (wi & rj & robot_vars & gives[i] & needs[j]):
+        direct_unexplained = not shared and order.has_edge(i, j)  # an `after` the data does not explain: kept
+        if direct_unexplained or (shared - robot_vars) or _hands_over(gives[i], needs[j], wi & rj & robot_vars):
             graph.add_edge(i, j, **order.edges[i, j]) if order.has_edge(i, j) else graph.add_edge(i, j, reason="implied")
     reduced = nx.transitive_reduction(graph)
     reduced.add_nodes_from(graph.nodes)

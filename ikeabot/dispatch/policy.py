@@ -34,10 +34,13 @@ def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(
         roots = alloc.robot_roots(action)
         if not roots:
             continue
-        open_step, named = alloc.open_step(step)
-        allowed = {r: set(alloc.candidates(action, r, named.get(r), live)) for r in roots}
-        if any(not allowed[r] for r in roots):
+        _, named = alloc.open_step(step)
+        # robots that may and can take the root now: the search below only tries those
+        free = {r for r in live if r not in taken and r not in ledger.reserved and (team or r not in ledger.busy)}
+        allowed = {r: set(alloc.candidates(action, r, named.get(r), live)) & free for r in roots}
+        if any(not allowed[r] for r in roots) or len(set().union(*allowed.values())) < len(roots):
             continue
+        open_step, _ = alloc.open_step(step, set().union(*allowed.values()))
 
         def accept(b, action=action, team=team) -> bool:
             robots = alloc.robots_of(action, b)
