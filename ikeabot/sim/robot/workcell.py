@@ -50,6 +50,17 @@ class Cell:
     def step(self, dt: float = CONTROL_DT) -> None:
         self.guard.step(max(1, round(dt / self.model.opt.timestep)))
 
+    def fork(self) -> "Cell":
+        """An independent copy of this world as it is now (its own model, since welds edit eq_data),
+        with new handles and a fresh guard: one state, two continuations (tests)."""
+        import copy
+
+        model = copy.deepcopy(self.model)
+        data = mujoco.MjData(model)
+        mujoco.mj_copyData(data, model, self.data)
+        robots = [RobotHandle(model, data, r.names) for r in self.robots]
+        return Cell(model, data, robots, self.holds, PhysicsGuard(model, data), self.joints)
+
     def body(self, name: str) -> int:
         i = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)
         if i < 0:

@@ -10,7 +10,9 @@ heuristic), then the path shortened by line of sight. When the goal itself is cl
 the disc allows (a pick-up pose beside a leg), the final stretch is a straight line from the
 nearest free cell along which the base RECTANGLE at the goal heading stays clear.
 
-Following: a carrot on the path gives the preferred velocity (≤ 0.8 m/s·speed, slowing down
+Following: pure pursuit (a carrot 0.12 m along the path past the robot's projection on its
+segment, so it does not cut corners the planner checked; 0.4 m with another robot within 1.5 m,
+to leave room to swerve) gives the preferred velocity (≤ 0.8 m/s·speed, slowing down
 near the goal); reciprocal avoidance between moving robots picks, among sampled velocities, the
 one closest to the preferred that keeps out of the other robots' reciprocal velocity obstacles
 (a moving robot is assumed to take half of the avoidance, as in RVO, with a bias to pass on the
@@ -304,18 +306,42 @@ class Navigate(Skill):
             r.stop_base()
             return failed("blocked", f"{r.names.prefix.rstrip('/')}: no progress for {self.stall:g} s, "
                                      f"{dist:.2f} m from the goal")
-        while self.k < len(self.path) - 1 and np.linalg.norm(self.path[self.k] - p) < 0.15:
-            self.k += 1
-        target = self.path[self.k]
+        crowded = any(np.linalg.norm(o.base_pose()[:2] - p) < 1.5 for o in self.others)
+        target, remaining = self._carrot(p, 0.4 if crowded else 0.12)  # room to swerve round a robot
         to = target - p
         n = float(np.linalg.norm(to))
-        remaining = n + sum(np.linalg.norm(self.path[i + 1] - self.path[i]) for i in range(self.k, len(self.path) - 1))
         speed = min(self.vmax, math.sqrt(2 * 0.5 * remaining), 2.0 * remaining + 0.01)
         v_pref = to / n * speed if n > 1e-9 else np.zeros(2)
         v = self._avoid(p, v_pref)
         wz = max(-1.0, min(1.0, 2.5 * eyaw))
         r.set_base_velocity(v[0], v[1], wz)
         return RUNNING
+
+    def _carrot(self, p, lookahead: float = 0.12):
+        """Pure pursuit: the point `lookahead` m along the path past p's projection on the current
+        segment (the robot stays on the checked segments), and the path length left."""
+        path = self.path
+        while True:
+            a, b = path[self.k - 1], path[self.k]
+            e = b - a
+            L = float(np.linalg.norm(e))
+            u = 0.0 if L < 1e-9 else float(np.clip((p - a) @ e / (L * L), 0.0, 1.0))
+            if u >= 1.0 - 1e-9 and self.k < len(path) - 1:
+                self.k += 1
+                continue
+            break
+        left = (1.0 - u) * L + sum(float(np.linalg.norm(path[i + 1] - path[i])) for i in range(self.k, len(path) - 1))
+        s, k, point = lookahead, self.k, a + u * e
+        while True:
+            seg = path[k] - point
+            n = float(np.linalg.norm(seg))
+            if n >= s or k == len(path) - 1:
+                point = point + seg * (min(s, n) / n if n > 1e-9 else 0.0)
+                break
+            s -= n
+            point = path[k]
+            k += 1
+        return point, max(left, float(np.linalg.norm(path[-1] - p)) if self.k == len(path) - 1 else left)
 
     def _avoid(self, p, v_pref):
         """Reciprocal velocity obstacles against the other robots that are near (candidates vectorised)."""
@@ -333,7 +359,7 @@ class Navigate(Skill):
         a = heading + _ANGLES[:, None]
         V = (speed * _SCALES[None, :])[..., None] * np.stack([np.cos(a), np.sin(a)], axis=-1)
         V = V.reshape(-1, 2)
-        bias = np.repeat(np.where(_ANGLES > 0, 0.02, 0.0), len(_SCALES))
+        bias = np.repeat(np.where(_ANGLES > 0, 0.05, 0.0), len(_SCALES))
         cost = np.linalg.norm(V - v_pref, axis=1) + bias
         if self.grid is not None and self.grid.is_free(p):
             ahead = p + V * 0.6
