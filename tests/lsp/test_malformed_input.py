@@ -9,6 +9,7 @@ one message after another), so the tests neither sleep nor miss an extra reply.
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -189,3 +190,78 @@ def test_the_end_of_the_input_ends_the_server(fresh):
     fresh.proc.stdin.close()
     assert fresh.wait() == 0
     assert "Traceback" not in fresh.log()
+
+
+# ------------------------------------------------------------ random input
+METHODS = ["textDocument/hover", "textDocument/definition", "textDocument/references", "textDocument/documentHighlight",
+           "textDocument/prepareRename", "textDocument/rename", "textDocument/completion", "textDocument/signatureHelp",
+           "textDocument/documentSymbol", "workspace/symbol", "textDocument/semanticTokens/full",
+           "textDocument/foldingRange", "textDocument/formatting", "textDocument/codeAction"]
+NOTIFICATIONS = ["textDocument/didOpen", "textDocument/didChange", "textDocument/didClose", "workspace/didChangeWatchedFiles"]
+KEYS = ["textDocument", "position", "uri", "line", "character", "range", "start", "end", "context", "newName", "query",
+        "options", "tabSize", "insertSpaces", "text", "version", "languageId", "contentChanges", "diagnostics",
+        "includeDeclaration", "changes", "type"]
+
+
+def random_messages(n: int, uri: str) -> list[dict]:
+    """`n` messages drawn by hypothesis (derandomized): known methods with parameters that are
+    partly right (the open document, numbers around the edges) and partly anything."""
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    leaves = st.one_of(st.none(), st.booleans(), st.sampled_from([0, 1, -1, 2**31 - 1, 2**31, 2**63, 3]),
+                       st.floats(allow_nan=False), st.sampled_from([uri, "", "file:///", "untitled:x", "a.abpl"]),
+                       st.text(max_size=8))
+    values = st.recursive(leaves, lambda inner: st.one_of(st.lists(inner, max_size=3),
+                                                          st.dictionaries(st.sampled_from(KEYS), inner, max_size=4)),
+                          max_leaves=12)
+    position = st.fixed_dictionaries({"line": st.integers(-2, 80), "character": st.integers(-2, 60)})
+    plausible = st.fixed_dictionaries({"textDocument": st.just({"uri": uri}), "position": position},
+                                      optional={"newName": values, "context": values, "range": values, "query": values,
+                                                "options": values})
+    change = st.fixed_dictionaries({"textDocument": st.just({"uri": uri, "version": 7}),
+                                    "contentChanges": st.lists(st.one_of(
+                                        st.fixed_dictionaries({"range": st.fixed_dictionaries({"start": position,
+                                                                                              "end": position}),
+                                                               "text": st.sampled_from(["", "x", "}", "\n", "é"])}),
+                                        values), max_size=2)})
+    message = st.one_of(
+        st.tuples(st.sampled_from(METHODS), st.one_of(plausible, values), st.just(True)),
+        st.tuples(st.just("textDocument/didChange"), st.one_of(change, values), st.just(False)),
+        st.tuples(st.sampled_from(NOTIFICATIONS), values, st.just(False)),
+    )
+    drawn = []
+
+    @settings(max_examples=n, deadline=None, derandomize=True, database=None, suppress_health_check=list(HealthCheck))
+    @given(message)
+    def draw(m):
+        drawn.append(m)
+
+    draw()
+    out = []
+    for i, (method, params, is_request) in enumerate(drawn):
+        m = {"jsonrpc": "2.0", "method": method, "params": params}
+        if is_request:
+            m["id"] = f"r{i}"
+        out.append(m)
+    return out
+
+
+def test_random_requests_are_each_answered_once_and_never_break_the_server(wire, tmp_path_factory):
+    root = tmp_path_factory.mktemp("random")
+    uri = (root / "doc.abpl").as_uri()
+    text = (Path(__file__).resolve().parents[2] / "examples" / "lack_table" / "blueprint.abpl").read_text()
+    wire.notify("textDocument/didOpen", {"textDocument": {"uri": uri, "languageId": "abpl", "version": 1, "text": text}})
+    messages = random_messages(300, uri)
+    for m in messages:
+        if m["method"] in ("textDocument/didClose",):
+            continue  # keep the document open
+        wire.send(m)
+    replies = wire.until_response(wire.ping())
+    answered = [r["id"] for r in replies if "id" in r and "method" not in r][:-1]
+    sent = [m["id"] for m in messages if "id" in m]
+    assert answered == sent, "every request answered once, in order"
+    internal = [r for r in replies if r.get("error", {}).get("code") == -32603]
+    assert not internal, internal[:3]
+    codes = {r.get("error", {}).get("code") for r in replies if "id" in r}
+    assert codes <= {None, -32602}, codes
