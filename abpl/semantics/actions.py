@@ -9,6 +9,7 @@ from ..diagnostics.suggest import did_you_mean
 from ..ir.model import BOOL, OBJECT, Action, Condition, Const, Effect, Goal, ObjTerm, Param, PropTerm
 from ..syntax import ast
 from .index import Decl, IndexBuilder
+from .stdlib_names import unknown_name_help
 from .terms import SchemaScope, describe, term_type
 from .types import ERROR_TYPE, TypeTable
 
@@ -35,7 +36,7 @@ def _params(table: TypeTable, decl, sink: DiagnosticSink, index: IndexBuilder, o
             tname = ERROR_TYPE
         elif tname != OBJECT and (tname not in table.types or table.types[tname].anonymous):
             sink.error(codes.UNKNOWN_TYPE, f"unknown type `{tname}`", p.type.span, "no type of this name",
-                       help=did_you_mean(tname, table.named_types() + [OBJECT]))
+                       help=unknown_name_help("type", tname, table.named_types() + [OBJECT]))
             tname = ERROR_TYPE
         else:
             index.ref(p.type.span, table.decls.get(tname))

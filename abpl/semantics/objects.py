@@ -202,6 +202,17 @@ class _Resolver:
             self.index.ref(seg.name.span, self.member_decl(o.type, name))
             if member is not None:
                 if member.is_group:
+                    if seg.index is None and last and want_property:
+                        # an assignment to the group itself: its members are objects, which are fixed,
+                        # so an index would only lead to E0205; what can be assigned is their properties
+                        props = [p.name for p in self.table.types[self.objs[member.objects[0]].type].properties]
+                        example = (f"`{name}[0].{props[0]} = …;` for one member, or `{props[0]} = …;` in the group's "
+                                   "body for every member") if props else "a property of its members"
+                        self.error(codes.GROUP_NEEDS_INDEX, f"`{name}` is a group of {len(member.objects)} sub-objects, "
+                                   "which cannot be assigned", seg.span, "a group of fixed sub-objects",
+                                   help=f"assign {example}" if props else
+                                   f"sub-objects are fixed; declare a `property(...)` in their type to assign")
+                        return None
                     if seg.index is None:
                         self.error(codes.GROUP_NEEDS_INDEX, f"`{name}` is a group of {len(member.objects)}; say which member",
                                    seg.span, "group used without an index",

@@ -10,6 +10,7 @@ from ..ir.evaluate import eval_obj
 from ..ir.model import Action, ObjectInfo, Param, Program, Root, Step
 from ..syntax import ast
 from .index import Decl, IndexBuilder
+from .stdlib_names import unknown_name_help
 from .terms import SchemaScope
 from .types import TypeTable
 
@@ -97,6 +98,7 @@ def check_steps(program: Program, table: TypeTable, steps: list[tuple[ast.Module
     resolver = _Objects(objects, table, sink, index)
     labels: dict[str, tuple[int, ast.Ident, Decl]] = {}
     out: list[Step] = []
+    hinted_blueprint = False  # the hint to name the blueprint too is given once
     for number, (module, step) in enumerate(steps):
         label = step.label.name if step.label else None
         label_decl = None
@@ -118,8 +120,13 @@ def check_steps(program: Program, table: TypeTable, steps: list[tuple[ast.Module
                            help=did_you_mean(dep.name, earlier) or "label a step with `step NAME: action(…);` and refer to it after that step")
         action = actions.get(step.action.name)
         if action is None:
+            hint = unknown_name_help("action", step.action.name, actions)
+            if hint is None and not actions and not hinted_blueprint:
+                hint = ("this program declares no actions: a recipe is checked together with its blueprint, "
+                        "so name both files, e.g. `abplc check blueprint.abpl recipe.abpl`")
+                hinted_blueprint = True
             sink.error(codes.UNKNOWN_ACTION, f"unknown action `{step.action.name}`", step.action.span, "no action of this name",
-                       help=did_you_mean(step.action.name, actions))
+                       help=hint)
             continue
         index.ref(step.action.span, action_decls.get(action.name))
         if len(step.args) != len(action.params):

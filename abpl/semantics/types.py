@@ -18,6 +18,7 @@ from ..diagnostics.suggest import did_you_mean
 from ..ir.model import BOOL, OBJECT, PropertyInfo, SubObjectInfo, TypeInfo, ValueType
 from ..syntax import ast
 from .index import Decl, IndexBuilder
+from .stdlib_names import unknown_name_help
 
 WORLD_TYPE = "<world>"
 # The type of whatever names an unknown type: it has no members, and every
@@ -166,7 +167,8 @@ def build_types(
         elif base == OBJECT:
             draft.base = None
         elif base not in drafts:
-            sink.error(codes.UNKNOWN_TYPE, f"unknown type `{base}`", decl.base.span, "no type of this name", help=did_you_mean(base, known))
+            sink.error(codes.UNKNOWN_TYPE, f"unknown type `{base}`", decl.base.span, "no type of this name",
+                       help=unknown_name_help("type", base, known))
             draft.base = ERROR_TYPE
         else:
             index.ref(decl.base.span, drafts[base].decl_entry)
@@ -278,7 +280,7 @@ class _MemberBuilder:
             self.index.ref(ident.span, self.drafts[name].decl_entry)
             return name
         self.sink.error(codes.UNKNOWN_TYPE, f"unknown type `{name}`", ident.span, "no type of this name",
-                        help=did_you_mean(name, self.known | ({BOOL} if allow_bool else set())))
+                        help=unknown_name_help("type", name, self.known | ({BOOL} if allow_bool else set())))
         return ERROR_TYPE
 
     def members(self, draft: TypeDraft, body: ast.Block, module: ast.Module) -> None:

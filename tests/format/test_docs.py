@@ -78,3 +78,23 @@ def test_lack_listings_in_the_reference_are_the_examples():
     result = compile_text(with_stdlib, str(ROOT / "examples" / "with_stdlib.abpl"))
     assert result.ok, [d.message for d in result.errors]
     assert format_source(with_stdlib).text == with_stdlib
+
+
+SAMPLE = re.compile(r"```\n(examples/lack_table/blueprint\.abpl:(\d+):\d+: error\[E0103\].*?)```", re.S)
+
+
+@pytest.mark.parametrize("doc", ["README.md", "docs/language.md"])
+def test_the_sample_diagnostic_is_what_the_compiler_prints(doc, tmp_path, monkeypatch):
+    """The README's and the reference's sample: `holding` misspelt on the line they name."""
+    from abpl.diagnostics.render_text import render
+    from abpl.driver import compile_paths
+
+    (sample, line), = SAMPLE.findall((ROOT / doc).read_text(encoding="utf-8"))
+    lines = (ROOT / "examples/lack_table/blueprint.abpl").read_text(encoding="utf-8").split("\n")
+    lines[int(line) - 1] = lines[int(line) - 1].replace("holding", "holdng")
+    (tmp_path / "examples/lack_table").mkdir(parents=True)
+    (tmp_path / "examples/lack_table/blueprint.abpl").write_text("\n".join(lines), encoding="utf-8")
+    monkeypatch.chdir(tmp_path)
+    result = compile_paths(["examples/lack_table/blueprint.abpl"])
+    (d,) = result.diagnostics
+    assert render(d, result.sources) + "\n" == sample
