@@ -29,6 +29,10 @@ def data_uri(path: Path) -> str:
     return f"data:{MIME[path.suffix.lower()]};base64," + base64.b64encode(path.read_bytes()).decode("ascii")
 
 
+def _secs(value) -> str:
+    return "" if value is None else f"{float(value):.1f} s"
+
+
 def _esc(value) -> str:
     return html.escape(str(value))
 
@@ -113,7 +117,7 @@ class Page:
         lead = (f"<p>{len(data.get('steps', []))} steps found by the {_esc(data.get('planner'))} planner in "
                 f"{data.get('time_s', 0):.3f} s. An arrow means the lower step must wait for the upper one; steps "
                 f"side by side may run at the same time.</p>")
-        return _section("Plan (partial order)", f"{lead}<div class='scroll'>{svg}</div><h3>Recipe</h3>"
+        return _section("Plan (partial order)", f"{lead}<div class='scroll tall'>{svg}</div><h3>Recipe</h3>"
                         f"<pre class='code abpl'>{text}</pre>", "plan.json, recipe.abpl", "plan")
 
     def schedule(self) -> str:
@@ -146,11 +150,16 @@ class Page:
             return ""
         data = _json(path) or {}
         parts = []
-        frames = sorted((self.out / "frames").glob("*.png")) if "frames" in " ".join(_files_of(self.rec, "simulate")) else []
-        if frames:
-            figs = "".join(f"<figure><img alt='{_esc(f.stem)}' src='{data_uri(f)}'><figcaption>{_esc(f.stem)}"
-                           f"</figcaption></figure>" for f in frames)
-            parts.append(f"<h3>Key frames</h3><div class='frames'>{figs}</div>")
+        scalars = {k: data[k] for k in ("success", "goal_met", "sim_time_s", "wall_time_s", "teleports",
+                                         "collisions") if k in data}
+        if scalars:
+            parts.append("<div class='figures'>" + "".join(
+                f"<div class='figure'><div class='k'>{_esc(k.replace('_', ' '))}</div><div class='v'>{_esc(v)}</div>"
+                f"</div>" for k, v in scalars.items()) + "</div>")
+        causes = data.get("causes") or []
+        if causes:
+            parts.append(f"<p><div class='error'>{_esc(chr(10).join(causes))}</div></p>")
+        parts.append(self._frames(data))
         video = self.has("simulate", "run.mp4")
         if video is not None:
             parts.append(f"<h3>Video</h3><video controls muted preload='metadata' src='{data_uri(video)}'></video>")
@@ -162,19 +171,31 @@ class Page:
             parts.append(f"<h3>Checks</h3><table><tr><th>check</th><th></th><th>detail</th></tr>{rows}</table>")
         errs = data.get("parts") or {}
         if errs:
-            rows = "".join(f"<tr><td><code>{_esc(k)}</code></td><td class='num'>{1000 * float(v.get('pos_error_m', 0)):.2f} mm"
-                           f"</td><td class='num'>{float(v.get('angle_error_deg', 0)):.3f}°</td></tr>"
-                           for k, v in sorted(errs.items()))
-            parts.append(f"<h3>Pose errors against assembly.json</h3><table><tr><th>part</th><th>position</th>"
-                         f"<th>angle</th></tr>{rows}</table>")
-        scalars = {k: data[k] for k in ("success", "goal_met", "sim_time_s", "wall_time_s", "teleports",
-                                         "collisions", "makespan") if k in data}
-        if scalars:
-            parts.append("<table>" + "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(v)}</td></tr>"
-                                             for k, v in scalars.items()) + "</table>")
-        for p in data.get("problems") or []:
-            parts.append(f"<div class='error'>{_esc(p)}</div>")
+            rows = "".join(f"<tr><td><code>{_esc(k)}</code></td><td class='num'>"
+                           f"{1000 * float(v.get('pos_error_m') or 0):.1f} mm</td><td class='num'>"
+                           f"{float(v.get('angle_error_deg') or 0):.2f}°</td></tr>" for k, v in sorted(errs.items()))
+            parts.append(f"<h3>Pose errors against assembly.json</h3><table class='narrow'><tr><th>part</th>"
+                         f"<th>position</th><th>angle</th></tr>{rows}</table>")
+        steps = data.get("steps") or []
+        if steps:
+            rows = "".join(
+                f"<tr><td class='num'>{_esc(st.get('step'))}</td><td><code>{_esc(st.get('grounded') or st.get('action'))}"
+                f"</code></td><td class='num'>{_secs(st.get('start_s'))}</td><td class='num'>{_secs(st.get('duration_s'))}"
+                f"</td><td class='num'>{_secs(st.get('paper_s'))}</td><td class='{'ok' if st.get('ok') else 'bad'}'>"
+                f"{'ok' if st.get('ok') else _esc(st.get('cause') or 'failed')}</td></tr>" for st in steps)
+            parts.append("<h3>Steps in simulated time</h3><table><tr><th>step</th><th>action</th><th>start</th>"
+                         f"<th>took</th><th>paper</th><th></th></tr>{rows}</table>")
         return _section("Simulation (MuJoCo)", "".join(parts), "sim.json", "simulation")
+
+    def _frames(self, data: dict) -> str:
+        folder = self.out / "frames"
+        if "frames" not in _files_of(self.rec, "simulate") or not folder.is_dir():
+            return "<p class='note'>No key frames: the simulation renders them with <code>--video</code>.</p>"
+        listed = [self.out / k for k in ((data.get("render") or {}).get("key_frames") or [])]
+        frames = [f for f in listed if f.is_file()] or sorted(folder.glob("*.png"))
+        figs = "".join(f"<figure><img alt='{_esc(f.stem)}' src='{data_uri(f)}'><figcaption>{_esc(f.stem)}"
+                       f"</figcaption></figure>" for f in frames)
+        return f"<h3>Key frames</h3><div class='frames'>{figs}</div>"
 
     def timing(self) -> str:
         rows = timings(self.rec)

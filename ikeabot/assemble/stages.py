@@ -314,75 +314,65 @@ def dispatch(inp: Inputs, say: Say) -> StageOutcome:
 
 # ------------------------------------------------------------------ simulate
 def simulate(inp: Inputs, say: Say) -> StageOutcome:
-    from ikeabot.sim.execute import simulate as run_simulation
+    """The simulator's own calls (ikeabot.sim.command): the kit from PARTS.yaml and assembly.json, the team,
+    youBots in MuJoCo driven by the dispatcher, verification from physics; OUT/sim.json, and with a GL
+    context the key frames (frames/*.png) and, with --video, run.mp4 (ikeabot.sim.render)."""
+    from ikeabot.dispatch.command import compile_program as compile_with_team
+    from ikeabot.dispatch.team import Team
+    from ikeabot.sim.execute import Options, simulate as run_simulation
     from ikeabot.sim.kit import KitError, kit_from_spec, load_assembly
+    from ikeabot.sim.mapping import build_mapping
 
     blue, recipe = need(inp, "blueprint.abpl", "simulate"), need(inp, "recipe.abpl", "simulate")
     assembly = need(inp, "assembly.json", "simulate")
-    if inp.team is not None:
-        load_team(inp.team, "simulate")
-    program, _ = compile_program([blue, recipe], "simulate")
+    team = load_team(inp.team, "simulate") if inp.team is not None else None
+    compile_program([blue, recipe], "simulate")
+    program, problems = compile_with_team(str(blue), str(recipe), team)
+    if program is None:
+        raise StageError("simulate", inp.team or recipe, problems)
+    team = team or Team.from_program(program)
     try:
         kit = load_assembly(assembly, kit_from_spec(inp.spec))
     except KitError as exc:
         raise StageError("simulate", assembly, exc.problems) from None
-    say("MuJoCo")
     try:
-        result = run_simulation(program, kit)
+        build_mapping(program, kit)
     except KitError as exc:
         raise StageError("simulate", blue, exc.problems) from None
-    data = result.to_json()
-    data["success"] = bool(result.ok)
-    files, notes = ["sim.json"], []
     with staged_dir(inp.out) as scratch:
         frames = scratch / "frames"
-        say("rendering the final state")
-        rendered = _render_final(result.world, frames / "final.png")
-        if rendered is None:
-            files.append("frames/final.png")
-        else:
-            notes.append(f"rendered no frames: {rendered}")
-        write_text(scratch / "sim.json", json.dumps(data, indent=2, sort_keys=True) + "\n")
-    metrics = {"steps simulated": len(result.steps), "checks passed": sum(c.ok for c in result.checks),
-               "checks": len(result.checks)}
-    mated = next((c for c in result.checks if c.name == "mated poses"), None)
-    if mated is not None:
-        metrics["pose error"] = mated.detail
+        say(f"MuJoCo, {len(team.robots)} youBots" + (", recording" if inp.video else ""))
+        report = run_simulation(program, kit, team, Options(video_dir=str(frames) if inp.video else None))
+        data = report.to_json()
+        files, notes = ["sim.json"], []
+        if (frames / "run.mp4").is_file():
+            (frames / "run.mp4").replace(scratch / "run.mp4")
+            files.append("run.mp4")
+        if frames.is_dir() and any(frames.iterdir()):
+            files.append("frames")
+        render = data.get("render") or {}
+        if inp.video and "run.mp4" not in files:
+            notes.append(f"no video: {render.get('message') or 'the simulator rendered nothing'}")
+        if isinstance(render, dict):  # the files' places in OUT, not in the scratch directory
+            render["video"] = "run.mp4" if "run.mp4" in files else None
+            render["key_frames"] = [f"frames/{Path(k).name}" for k in render.get("key_frames") or []]
+        write_text(scratch / "sim.json", json.dumps(data, indent=2) + "\n")
+    parts = data.get("parts") or {}
+    metrics = {"steps simulated": len(data.get("steps") or []),
+               "steps failed": sum(1 for st in data.get("steps") or [] if not st.get("ok")),
+               "goal met": data.get("goal_met"), "simulated s": data.get("sim_time_s"),
+               "wall s": data.get("wall_time_s"), "teleports": data.get("teleports"),
+               "collisions": data.get("collisions"),
+               "checks passed": sum(1 for c in data.get("checks") or [] if c.get("ok")),
+               "checks": len(data.get("checks") or [])}
+    if parts:
+        worst_m = max(float(v.get("pos_error_m") or 0.0) for v in parts.values())
+        worst_deg = max(float(v.get("angle_error_deg") or 0.0) for v in parts.values())
+        metrics["pose error"] = f"worst {worst_m * 1000:.1f} mm / {worst_deg:.2f}° over {len(parts)} parts"
     failure = None
-    if not result.ok:
-        failed = [f"{c.name}: {c.detail}" for c in result.checks if not c.ok] + list(result.problems)
-        failure = "the furniture is not assembled: " + "; ".join(failed)
+    if not report.success:
+        failure = "the furniture is not assembled:\n" + "\n".join(report.causes or ["the run failed"])
     return StageOutcome(tuple(files), metrics, tuple(notes), failure, str(inp.out / "sim.json") if failure else None)
-
-
-def _render_final(world, path: Path) -> str | None:
-    """A picture of the simulated world at its end (None), or why there is none."""
-    if world is None:
-        return "the simulator returned no world"
-    import mujoco
-    import numpy as np
-    from PIL import Image
-
-    model = world.model
-    model.vis.headlight.ambient[:] = (0.45, 0.45, 0.45)  # the scene may have no lights of its own
-    model.vis.headlight.diffuse[:] = (0.6, 0.6, 0.6)
-    try:
-        renderer = mujoco.Renderer(model, height=480, width=640)
-    except Exception as exc:  # noqa: BLE001 - no GL context is a normal condition here
-        return f"no OpenGL context ({type(exc).__name__}: {exc})"
-    try:
-        cam = mujoco.MjvCamera()
-        centres = np.array([world.pose(name)[:3, 3] for name in world.kit.instances])
-        cam.lookat[:] = centres.mean(axis=0)
-        cam.distance = max(1.5, 3.0 * float(np.ptp(centres, axis=0).max()))
-        cam.azimuth, cam.elevation = 120.0, -20.0
-        renderer.update_scene(world.data, camera=cam)
-        pixels = renderer.render()
-    finally:
-        renderer.close()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(pixels).save(path)
-    return None
 
 
 ADAPTERS: dict[str, Callable[[Inputs, Say], StageOutcome]] = {

@@ -15,6 +15,10 @@ def headline(rec: RunRecord, last: str) -> str:
     return f"stopped after stage {last} (not simulated)"
 
 
+def _n(count, noun: str) -> str:
+    return f"{count} {noun}{'' if count == 1 else 's'}"
+
+
 def key_figures(rec: RunRecord) -> list[tuple[str, str]]:
     """(label, value) of the figures a person asks first, from whichever stages ran."""
     out = []
@@ -29,6 +33,10 @@ def key_figures(rec: RunRecord) -> list[tuple[str, str]]:
         out.append(("plan", f"{v} steps, at most {metric('plan', 'max parallel steps')} in parallel"))
     if (v := metric("dispatch", "makespan s")) is not None:
         out.append(("makespan", f"{v:g} s on {metric('dispatch', 'robots')} robots"))
+    if (v := metric("simulate", "simulated s")) is not None:
+        out.append(("simulation", f"{v:g} s simulated in {metric('simulate', 'wall s'):g} s, "
+                                  f"{_n(metric('simulate', 'steps failed'), 'step')} failed, goal "
+                                  f"{'met' if metric('simulate', 'goal met') else 'not met'}"))
     if (v := metric("simulate", "pose error")) is not None:
         out.append(("pose errors", str(v)))
     if (v := metric("simulate", "checks")) is not None:

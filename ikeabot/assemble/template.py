@@ -52,6 +52,7 @@ img.picture { max-width: 100%; border: 1px solid var(--line); border-radius: 6px
 pre.code { margin: 0; padding: 12px 14px; background: #fafbfd; border: 1px solid var(--line); border-radius: 6px;
            font: 12.5px/1.5 ui-monospace, SFMono-Regular, Menlo, Consolas, monospace; overflow: auto; max-height: 560px; }
 .scroll { overflow: auto; }
+.scroll.tall { max-height: 860px; border: 1px solid var(--line); border-radius: 6px; }
 .tok-keyword { color: #8e3ab5; font-weight: 600; } .tok-type { color: #0f7c8c; } .tok-property { color: #a8570c; }
 .tok-variable { color: #1f5fbf; } .tok-function { color: #b3261e; } .tok-parameter { color: #6b4fbb; font-style: italic; }
 .tok-number { color: #2f7d32; } .tok-string { color: #2f7d32; } .tok-comment { color: #8a8f99; font-style: italic; }
@@ -63,6 +64,7 @@ th, td { text-align: left; padding: 6px 10px; border-bottom: 1px solid var(--lin
 th { color: var(--muted); font-weight: 600; font-size: 12px; text-transform: uppercase; letter-spacing: .04em; }
 td.ok { color: var(--ok); font-weight: 600; } td.bad { color: var(--bad); font-weight: 600; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
+td:first-child { white-space: nowrap; }
 .bar { display: inline-block; height: 10px; background: #4e79a7; border-radius: 3px; vertical-align: middle; }
 code { font: 13px ui-monospace, Menlo, Consolas, monospace; }
 video { max-width: 100%; border-radius: 6px; }
@@ -81,17 +83,29 @@ $body
 </main>
 <script>
 (function () {
-  window.addEventListener("load", function () {
-    var errors = reportErrors;
+  function finish(videos) {
     var images = Array.prototype.slice.call(document.images);
     var broken = images.filter(function (im) { return !im.complete || im.naturalWidth === 0; });
-    var videos = Array.prototype.slice.call(document.querySelectorAll("video"));
-    var badVideos = videos.filter(function (v) { return v.error; });
+    var badVideos = videos.filter(function (v) { return v.error || v.readyState < 1; });
+    var errors = reportErrors;
     document.body.setAttribute("data-images", images.length + " images, " + broken.length + " broken");
+    document.body.setAttribute("data-videos", videos.length + " videos, " + badVideos.length + " broken");
     document.body.setAttribute("data-svgs", String(document.querySelectorAll("svg").length));
     document.body.setAttribute("data-errors", errors.join(" | "));
     document.body.setAttribute("data-report-ok",
       (broken.length === 0 && badVideos.length === 0 && errors.length === 0) ? "yes" : "no");
+  }
+  window.addEventListener("load", function () {
+    var videos = Array.prototype.slice.call(document.querySelectorAll("video"));
+    var waiting = videos.filter(function (v) { return v.readyState < 1 && !v.error; });
+    if (waiting.length === 0) { finish(videos); return; }
+    var left = waiting.length, done = false;
+    function one() { left -= 1; if (left === 0 && !done) { done = true; finish(videos); } }
+    waiting.forEach(function (v) {
+      v.addEventListener("loadedmetadata", one);
+      v.addEventListener("error", one);
+    });
+    setTimeout(function () { if (!done) { done = true; finish(videos); } }, 5000);
   });
 })();
 </script>

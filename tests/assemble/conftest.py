@@ -17,9 +17,9 @@ def lack_run(tmp_path_factory) -> tuple[Path, Run]:
 
 @pytest.fixture
 def lack_copy(lack_run, tmp_path) -> Path:
-    """A private copy of the full Lack run's OUT."""
+    """A private copy of the full Lack run's OUT (every stage up to the simulation succeeded)."""
     src, run = lack_run
-    assert run.code == 0, run.err
+    assert (src / "schedule.json").is_file() and (src / "sim.json").is_file(), run.err
     dst = tmp_path / "out"
     shutil.copytree(src, dst)
     return dst

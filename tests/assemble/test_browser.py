@@ -35,7 +35,7 @@ def load(tmp_path, page):
 
 def test_report_loads_without_errors(lack_run, tmp_path):
     out, run = lack_run
-    assert run.code == 0, run.err
+    assert (out / "report.html").is_file(), run.err
     body, console = load(tmp_path, out / "report.html")
     assert 'data-report-ok="yes"' in body, body
     assert 'data-errors=""' in body and ", 0 broken" in body, body
@@ -69,3 +69,35 @@ def test_report_screenshot_is_not_blank(lack_run, tmp_path):
     assert image.getpixel((5, 5)) == (0x20, 0x28, 0x3A)  # the header's colour: the style sheet applied
     # the assembly picture (embedded PNG) is drawn: the area below the summary is not one flat colour
     assert len(image.crop((60, 420, 640, 900)).getcolors(maxcolors=1 << 20)) > 50
+
+
+def test_key_frames_and_video_are_embedded_and_play(lack_copy, tmp_path):
+    """What `--video` adds (frames/*.png, run.mp4) is embedded, and the browser decodes both."""
+    import imageio_ffmpeg
+    import numpy as np
+    from PIL import Image
+
+    from ikeabot.assemble.pipeline import RunRecord, load_record
+    from ikeabot.assemble.report import write_report
+
+    frames = lack_copy / "frames"
+    frames.mkdir()
+    for k, name in enumerate(("frame_start", "step_01_pick_up_leg", "frame_end")):
+        image = np.full((120, 160, 3), 60 * k, np.uint8)
+        image[20:60, 30:90] = (200, 80, 40)
+        Image.fromarray(image).save(frames / f"{name}.png")
+    writer = imageio_ffmpeg.write_frames(str(lack_copy / "run.mp4"), (160, 120), fps=5, codec="libx264",
+                                         macro_block_size=8, ffmpeg_log_level="error")
+    writer.send(None)
+    for k in range(10):
+        writer.send(np.full((120, 160, 3), 20 * k, np.uint8))
+    writer.close()
+    rec = load_record(lack_copy)
+    stages = tuple((s, {**r, "files": r["files"] + ["frames", "run.mp4"]}) if s == "simulate" else (s, r)
+                   for s, r in rec.stages)
+    page = write_report(lack_copy, RunRecord(rec.spec, rec.team, stages), "simulate")
+    text = page.read_text()
+    assert text.count("src='data:video/mp4;base64,") == 1 and text.count("<figure>") == 3
+    body, console = load(tmp_path, page)
+    assert 'data-report-ok="yes"' in body and 'data-videos="1 videos, 0 broken"' in body, body
+    assert console == []

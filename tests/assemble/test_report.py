@@ -20,7 +20,7 @@ def test_report_is_self_contained(lack_run):
     assert sources and all(s.startswith("data:") for s in sources)
     assert "<link" not in text and "@import" not in text
     assert set(re.findall(r"url\((.)", text)) <= {"#"}  # only references inside the page (SVG markers)
-    assert text.count("<img") >= 3  # the assembly picture, the Gantt chart, at least one frame of the simulation
+    assert text.count("<img") >= 2  # the assembly picture and the Gantt chart
     for section in ("Assembly (preplanner)", "Blueprint", "Plan (partial order)", "Schedule (dispatcher)",
                     "Simulation (MuJoCo)", "Checks", "Time per stage"):
         assert section in text, section

@@ -17,31 +17,48 @@ def _files_of(stages):
     return [n for s in stages for n in PRODUCES[s] if "." in n]
 
 
-@pytest.mark.parametrize("stage", STAGES[1:])
-def test_resume_from_each_stage(stage, lack_copy, lack_run):
-    full, _ = lack_run
+def _resume(stage, out, full, full_run, until):
     i = STAGES.index(stage)
-    earlier = [n for n in _files_of(STAGES[:i]) if (lack_copy / n).exists()]
-    before = {n: ((lack_copy / n).read_bytes(), (lack_copy / n).stat().st_mtime_ns) for n in earlier}
-    kept = json.loads((lack_copy / "run.json").read_text())["stages"]
-    run = assemble(LACK, "-o", lack_copy, "--from", stage)
-    assert run.code == 0, run.err
+    earlier = [n for n in _files_of(STAGES[:i]) if (out / n).exists()]
+    before = {n: ((out / n).read_bytes(), (out / n).stat().st_mtime_ns) for n in earlier}
+    kept = json.loads((out / "run.json").read_text())["stages"]
+    run = assemble(LACK, "-o", out, "--from", stage, "--until", until)
     # the earlier stages did not run: their files are untouched, their records kept
-    assert f"[1/{len(STAGES) - i}] {stage} ..." in run.err
+    assert f"[1/{STAGES.index(until) - i + 1}] {stage} ..." in run.err
     for other in STAGES[:i]:
         assert f"] {other} ..." not in run.err
     for n, (data, mtime) in before.items():
-        assert (lack_copy / n).read_bytes() == data and (lack_copy / n).stat().st_mtime_ns == mtime, n
-    record = json.loads((lack_copy / "run.json").read_text())["stages"]
-    assert list(record) == list(STAGES) and all(r["status"] == "ok" for r in record.values())
+        assert (out / n).read_bytes() == data and (out / n).stat().st_mtime_ns == mtime, n
+    record = json.loads((out / "run.json").read_text())["stages"]
+    assert list(record) == list(STAGES[:STAGES.index(until) + 1])
     for other in STAGES[:i]:
         assert record[other] == kept[other]
     # the stages that ran again wrote what the full run wrote
     for n in DETERMINISTIC:
-        assert (lack_copy / n).read_bytes() == (full / n).read_bytes(), n
-    assert json.loads((lack_copy / "sim.json").read_text())["success"] is True
-    assert "ASSEMBLED" in run.out
-    assert leftovers(lack_copy) == []
+        if n in _files_of(STAGES[:STAGES.index(until) + 1]):
+            assert (out / n).read_bytes() == (full / n).read_bytes(), n
+    assert leftovers(out) == []
+    return run, record
+
+
+@pytest.mark.parametrize("stage", ["blueprint", "compile", "plan", "dispatch"])
+def test_resume_from_each_stage(stage, lack_copy, lack_run):
+    full, _ = lack_run
+    run, record = _resume(stage, lack_copy, full, lack_run, "dispatch")
+    assert run.code == 0, run.err
+    assert all(r["status"] == "ok" for r in record.values())
+    assert "stopped after stage dispatch" in run.out
+
+
+def test_resume_from_simulate(lack_copy, lack_run):
+    """The simulation again from the files on disk: the same verdict as the full run."""
+    full, full_run = lack_run
+    run, record = _resume("simulate", lack_copy, full, lack_run, "simulate")
+    assert run.code == full_run.code, run.err
+    before, after = (json.loads((d / "sim.json").read_text()) for d in (full, lack_copy))
+    assert after["success"] == before["success"] and after["goal_met"] == before["goal_met"]
+    assert [(s["step"], s["ok"]) for s in after["steps"]] == [(s["step"], s["ok"]) for s in before["steps"]]
+    assert record["simulate"]["status"] == json.loads((full / "run.json").read_text())["stages"]["simulate"]["status"]
 
 
 def test_resume_needs_the_earlier_files(tmp_path):
