@@ -34,7 +34,9 @@ def serve(tcp: int | None = None, log_file: str | None = None) -> int:
         print(f"abplc lsp: cannot write the log file {log_file}: {exc.strerror}", file=sys.stderr)
         return 1
     logging.basicConfig(level=logging.INFO if log_file else logging.WARNING, handlers=[handler], force=True)
-    logging.getLogger("pygls").setLevel(logging.WARNING)  # pygls logs every message it sends at INFO
+    # pygls logs every message it sends at INFO, and a warning for each $/cancelRequest of a
+    # request already answered (editors send many): its errors only, unless there is a log file
+    logging.getLogger("pygls").setLevel(logging.WARNING if log_file else logging.ERROR)
     server = create_server()
     return server.start_tcp("127.0.0.1", tcp) if tcp else server.start_io()
 
