@@ -10,7 +10,8 @@
    robots, delivery-robot-seconds / delivery robots) and the sequential sum.
    Also the planner's recipe for Listing 2 with two robots, robots kept and
    dynamic (284 s and 206 s).
-2. Overhead per step: wall time of the in-process dispatcher (timed executor,
+2. Overhead per step: CPU time (time.process_time, robust to the shared
+   machine's load) of the in-process dispatcher (timed executor,
    compile excluded) per executed step; the agreement protocol of distributed
    mode on the in-memory bus with zero delay (every robot's node in one
    process: the CPU cost of claims, confirms, done messages and ledger
@@ -156,9 +157,9 @@ def makespans(tables_list, sizes, out: Path) -> None:
 def overhead(zenoh: bool, out: Path) -> None:
     from ikeabot.dispatch.distributed.memory import run_in_memory
 
-    print("## Dispatch overhead per step (wall ms)")
+    print("## Dispatch overhead per step (CPU ms of this process; Zenoh: wall)")
     print()
-    print("| mode | kit | robots | steps | wall ms / step |")
+    print("| mode | kit | robots | steps | ms / step |")
     print("|---|---|---|---|---|")
     for tables, n in ((1, 2), (3, 8)):
         bp, rp = kit_files(tables, out)
@@ -168,18 +169,18 @@ def overhead(zenoh: bool, out: Path) -> None:
         from ikeabot.dispatch.core import Ledger
         runs, setups = [], []
         for _ in range(5):
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             Ledger.create(program, program.steps, Allocator(program, team=team))
-            setups.append(time.perf_counter() - t0)
-            t0 = time.perf_counter()
+            setups.append(time.process_time() - t0)
+            t0 = time.process_time()
             res = dispatch(program, team=team)
-            runs.append(time.perf_counter() - t0)
+            runs.append(time.process_time() - t0)
         steps = len(res.timeline.executions)
         print(f"| in process | {tables} table(s) | {n} | {steps} | {1000 * (min(runs) - min(setups)) / steps:.2f} "
               f"(+ {1000 * min(setups):.0f} ms once: partial order) |")
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         mem = run_in_memory(program, team, seed=0, max_delay=0.0)
-        wall = time.perf_counter() - t0
+        wall = time.process_time() - t0
         print(f"| distributed, in-memory bus (all {n} nodes in one process) | {tables} table(s) | {n} | "
               f"{len(mem.result.timeline.executions)} | {1000 * wall / len(mem.result.timeline.executions):.2f} "
               f"({mem.messages} messages) |")

@@ -58,6 +58,10 @@ class Allocator:
         self._role = {obj: spec.role for obj, spec in zip(self.robots, self.team.robots)}
         self._spec = {obj: spec for obj, spec in zip(self.robots, self.team.robots)}
         self._roots: dict[str, list[Root]] = {}
+        self._actions = {a.name: a for a in program.actions}
+
+    def action(self, name: str) -> Action | None:
+        return self._actions.get(name)
 
     # robots
     def is_robot(self, obj: int) -> bool:
@@ -134,7 +138,7 @@ class Allocator:
     def open_step(self, step: Step, robots=None) -> tuple[Step, dict[Root, int]]:
         """The step with its robot roots unbound (and their candidates left to `candidates`), and the
         robots the recipe named per root. With keep_robots the step is unchanged."""
-        action = self.program.action(step.action)
+        action = self._actions[step.action]
         roots = set(self.robot_roots(action))
         named = {r: o for r, o in step.binding if r in roots}
         if self.keep_robots or not roots:

@@ -155,7 +155,7 @@ class Ledger:
         if any(self.status[p] != DONE for p in self.order.predecessors(k)):
             return "the step waits for others"
         step = self.steps[k]
-        action = self.program.action(step.action)
+        action = self.alloc.action(step.action)
         binding = dict(claim.binding)
         if set(binding) != set(action.roots()) or not distinct_ok(action, binding):
             return "the binding is incomplete"
@@ -190,7 +190,7 @@ class Ledger:
         if why is not None:
             self.log("rejected", t, step=claim.step, claim=claim.id, robots=claim.robots, cause=why)
             return why
-        action = self.program.action(self.steps[claim.step].action)
+        action = self.alloc.action(self.steps[claim.step].action)
         reads, writes = accesses(self.program, action, dict(claim.binding))
         self.active[claim.id] = Active(claim, reads, writes)
         self.by_step[claim.step] = claim.id
@@ -211,7 +211,7 @@ class Ledger:
         (the claim is released)."""
         self.time = max(self.time, t)
         a = self.active[claim_id]
-        action = self.program.action(self.steps[a.claim.step].action)
+        action = self.alloc.action(self.steps[a.claim.step].action)
         if not all(holds(self.program, c, dict(a.claim.binding), self.state) for c in action.pre):
             self.release(claim_id, t, "its preconditions no longer hold")
             return None
@@ -250,7 +250,7 @@ class Ledger:
             a.start = start
         claim = a.claim
         step = self.steps[claim.step]
-        action = self.program.action(step.action)
+        action = self.alloc.action(step.action)
         binding = dict(claim.binding)
         del self.active[claim_id]
         self.by_step.pop(claim.step, None)

@@ -26,10 +26,10 @@ def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(
     extra: list[tuple[frozenset, frozenset]] = []  # accesses of this round's claims
     out: list[Claim] = []
     eligible = [k for k in ledger.eligible() if k not in skip_steps]
-    eligible.sort(key=lambda k: alloc.priority(program.action(ledger.steps[k].action), k))
+    eligible.sort(key=lambda k: alloc.priority(alloc.action(ledger.steps[k].action), k))
     for k in eligible:
         step = ledger.steps[k]
-        action = program.action(step.action)
+        action = alloc.action(step.action)
         team = alloc.is_team(action)
         roots = alloc.robot_roots(action)
         if not roots:
