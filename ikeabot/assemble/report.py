@@ -29,6 +29,10 @@ def data_uri(path: Path) -> str:
     return f"data:{MIME[path.suffix.lower()]};base64," + base64.b64encode(path.read_bytes()).decode("ascii")
 
 
+def _value(value) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
 def _secs(value) -> str:
     return "" if value is None else f"{float(value):.1f} s"
 
@@ -84,7 +88,7 @@ class Page:
         if png is None:
             return ""
         m = (self.rec.get("preplan") or {}).get("metrics", {})
-        rows = "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(v)}</td></tr>" for k, v in m.items())
+        rows = "".join(f"<tr><th>{_esc(k)}</th><td>{_esc(_value(v))}</td></tr>" for k, v in m.items())
         body = (f"<div class='grid2'><div><img class='picture' alt='the assembled furniture, as the preplanner "
                 f"deduced it' src='{data_uri(png)}'></div><div><p>The geometric preplanner deduced how the parts "
                 f"fit from their shapes and holes alone: green holes are mated, red ones free.</p>"
@@ -98,8 +102,8 @@ class Page:
         from .highlight import highlight_html
 
         m = (self.rec.get("compile") or {}).get("metrics", {})
-        facts = ", ".join(f"{v} {k}" for k, v in m.items())
-        lead = f"<p>The blueprint compiles: {_esc(facts)}.</p>" if facts else ""
+        facts = " · ".join(f"{k} {v}" for k, v in m.items())
+        lead = f"<p>The blueprint compiles ({_esc(facts)}).</p>" if facts else ""
         return _section("Blueprint", f"{lead}<pre class='code abpl'>{highlight_html([path], path)}</pre>",
                         "blueprint.abpl", "blueprint")
 

@@ -34,7 +34,7 @@ def key_figures(rec: RunRecord) -> list[tuple[str, str]]:
     if (v := metric("dispatch", "makespan s")) is not None:
         out.append(("makespan", f"{v:g} s on {metric('dispatch', 'robots')} robots"))
     if (v := metric("simulate", "simulated s")) is not None:
-        out.append(("simulation", f"{v:g} s simulated in {metric('simulate', 'wall s'):g} s, "
+        out.append(("simulation", f"{v:.1f} s simulated in {metric('simulate', 'wall s'):.1f} s wall, "
                                   f"{_n(metric('simulate', 'steps failed'), 'step')} failed, goal "
                                   f"{'met' if metric('simulate', 'goal met') else 'not met'}"))
     if (v := metric("simulate", "pose error")) is not None:
