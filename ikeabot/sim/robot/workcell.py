@@ -18,8 +18,8 @@ import numpy as np
 from . import youbot
 from .handle import PhysicsGuard, RobotHandle
 
-TIMESTEP = 0.002
-CONTROL_DT = 0.02  # skills tick every 10 physics steps (50 Hz)
+TIMESTEP = 0.004  # as the kit scene (ikeabot/sim/scene.py)
+CONTROL_DT = 0.02  # skills tick every 5 physics steps (50 Hz), as the kit scene
 
 
 @dataclass(frozen=True)

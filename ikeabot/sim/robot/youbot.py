@@ -67,6 +67,7 @@ FINGER_TRAVEL = 0.030  # per finger (LUHbots modified gripper; gap up to 0.07 m 
 FINGER_GAP0 = 0.010  # gap with both fingers at 0
 FINGER_FORCE = 10.0  # N (URDF says 1 N; see docs/robots.md)
 PAD_FRICTION = (2.0, 0.02, 0.001)
+PAYLOAD_KG = 0.5  # per robot: the paper rates two youBots together at 1 kg (Section IX)
 BASE_SPEED = 0.8  # m/s (LUHbots)
 BASE_YAW_RATE = 1.6  # rad/s (LUHbots)
 BASE_FORCE = 300.0  # N per planar axis, ours

@@ -98,12 +98,13 @@ def test_tool_undock_and_dock():
 
 def test_two_robot_flip_of_a_light_box():
     W, H, hy = 0.10, 0.24, 0.22
-    handles = (((0.03, 0.03, 0.08), (-W / 2 - 0.015, hy, 0.03)), ((0.03, 0.03, 0.08), (-W / 2 - 0.015, -hy, 0.03)))
+    handles = (((0.05, 0.03, 0.08), (-W / 2 - 0.025, hy, 0.03)), ((0.05, 0.03, 0.08), (-W / 2 - 0.025, -hy, 0.03)))
+    grips = [(-W / 2 - 0.035, hy, 0.03), (-W / 2 - 0.035, -hy, 0.03)]  # the finger tips 2 cm clear of the face
     cell = workcell.build(parts=[P("box", (W, 0.6, H), (0.0, 0.0, H / 2), mass=0.3, extra=handles)],
                           robots=[(-1.2, 0.5, 0.0), (-1.2, -0.5, 0.0)])
     a, b = cell.robots
     box = cell.body("box")
-    fl = actions.flip([a, b], [box], [handles[0][1], handles[1][1]], [cell.holds[0].grip["box"],
+    fl = actions.flip([a, b], [box], grips, [cell.holds[0].grip["box"],
                       cell.holds[1].grip["box"]], (1.0, 0.0))
     (st,) = cell.run([fl], 80.0)
     assert st.done, st
