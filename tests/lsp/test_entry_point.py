@@ -92,3 +92,11 @@ def test_tcp_serves_one_client_then_exits():
             server.kill()
         server.wait()
         server.stderr.close()
+
+
+def test_the_server_does_not_import_the_command_layer():
+    # the language server calls the driver; only `abplc lsp` (the command) imports the server
+    done = run((PYTHON, "-X", "importtime", "-m", "abpl.lsp", "--help"))
+    imported = [line.rsplit("|", 1)[-1].strip() for line in done.stderr.splitlines() if line.startswith("import time:")]
+    assert done.returncode == 0 and "abpl.lsp.main" in imported
+    assert not [m for m in imported if m.startswith(("abpl.commands", "abpl.cli"))]
