@@ -3,11 +3,11 @@
 The skills take plain data — robot handles, body ids, weld names, hole frames in a part's own
 frame — and this module supplies it from the kit and the scene:
 
-- grasps: a part is gripped in the middle, just under its top face as it lies, the tcp's x axis along the
-  axis of the hole it will be attached by (pointing at that hole's end, so it is presented standing
-  on it); the fingers close across its narrower horizontal side, which must fit the gripper's
+- grasps: a part is gripped 30 % of its length from its attachment hole, 20 mm under its top face
+  as it lies, the tcp's x axis along the axis of that hole (pointing at the hole's end, so it is
+  presented standing on it), as in the skills' own tests; the fingers close across its narrower horizontal side, which must fit the gripper's
   largest gap (else the step fails with cause `cannot grasp`);
-- hand-off station: on that hole's axis, three quarters of the part's length from the hole, where
+- hand-off station: on that hole's axis, 30 mm short of the part's free end, where
   the taker's Torq ring (an assembly robot) or gripper takes it;
 - beliefs and truth: the skills aim at the holes of the part files, each target hole seen with the
   trial's localisation error (`Noise.localization_m`) and each grasp off by `Noise.grasp_offset_m`;
@@ -26,7 +26,9 @@ import numpy as np
 
 from .skills.status import Skill, Status
 
-PAD_DEPTH = 0.015  # m: how far below a part's top face the middle of the pads closes
+PAD_DEPTH = 0.02  # m: how far below a part's top face the middle of the pads closes
+GRASP_AT = 0.3  # the grasp's distance from the attachment hole, as a fraction of the part's length
+STATION_FROM_END = 0.03  # m: the hand-off station short of the part's free end
 
 
 
@@ -78,8 +80,14 @@ def grasp_spec(ex, inst: str, rng):
     if width > _max_gap() - 0.004:
         return Refusal("cannot grasp", f"{inst} is {width * 1000:.0f} mm across where the fingers close; the "
                                        f"youBot gripper opens {_max_gap() * 1000:.0f} mm")
-    # the pads (the tcp) 15 mm below the top face: the finger tips (15 mm past the tcp) stay clear of the floor
+    # along the hole's axis, GRASP_AT of the length from the hole (the other end stays free for the
+    # Torq ring); the pads (the tcp) PAD_DEPTH under the top face, the finger tips clear of the floor
     point = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, max(hi[2] - PAD_DEPTH, (lo[2] + hi[2]) / 2)])
+    if hole is not None:
+        hp = np.asarray(hole.position, float)
+        length = float(np.max((c - hp) @ horizontal))
+        along = hp + GRASP_AT * length * horizontal
+        point[:2] = point[:2] + ((along[:2] - point[:2]) @ horizontal[:2]) * horizontal[:2]
     if ex.noise.grasp_offset_m > 0:
         point[:2] += rng.normal(0.0, ex.noise.grasp_offset_m) * horizontal[:2]
     return GraspSpec(tuple(point), tuple(-horizontal))
@@ -92,7 +100,7 @@ def station(ex, inst: str):
     hole = part.holes[_attach_hole(ex, inst)]
     p, a = np.asarray(hole.position, float), np.asarray(hole.direction, float)
     length = float(np.max((part.corners() - p) @ a))
-    return tuple(p + 0.75 * length * a), tuple(a)
+    return tuple(p + max(0.5 * length, length - STATION_FROM_END) * a), tuple(a)
 
 
 def believed_hole(ex, inst: str, k: int, rng, sensed: bool) -> tuple:
