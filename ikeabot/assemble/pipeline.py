@@ -11,6 +11,7 @@ records and files), so nothing stale is reported.
 from __future__ import annotations
 
 import json
+import shutil
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -64,10 +65,8 @@ def _forget(out: Path, previous: RunRecord | None, stages) -> None:
         names = set(PRODUCES[stage]) | set((previous.get(stage) or {}).get("files", ()) if previous else ())
         for name in names:
             path = out / name
-            if path.is_dir() and name == "frames":
-                for f in path.iterdir():
-                    f.unlink()
-                path.rmdir()
+            if path.is_dir():
+                shutil.rmtree(path)
             elif path.is_file():
                 path.unlink()
 
