@@ -44,7 +44,7 @@ class RobotHandle:
         self.base_joints = [_id(model, O.mjOBJ_JOINT, j) for j in names.base_joints]
         self.arm_joints = [_id(model, O.mjOBJ_JOINT, j) for j in names.arm_joints]
         self.base_act = [_id(model, O.mjOBJ_ACTUATOR, a) for a in names.base_actuators]
-        self.arm_act = [_id(model, O.mjOBJ_ACTUATOR, a) for a in names.arm_actuators]
+        self.arm_act = np.array([_id(model, O.mjOBJ_ACTUATOR, a) for a in names.arm_actuators])
         self.grip_act = _id(model, O.mjOBJ_ACTUATOR, names.gripper_actuator)
         self.ring_act = [_id(model, O.mjOBJ_ACTUATOR, a) for a in names.ring_actuators]
         ring_joints = [_id(model, O.mjOBJ_JOINT, j) for j in names.ring_joints]
@@ -105,8 +105,8 @@ class RobotHandle:
         return self.data.ctrl[self.arm_act].copy()
 
     def set_arm(self, q) -> None:
-        for a, v in zip(self.arm_act, q):
-            self._ctrl(a, v)
+        r = self.model.actuator_ctrlrange[self.arm_act]
+        self.data.ctrl[self.arm_act] = np.clip(np.asarray(q, float), r[:, 0], r[:, 1])
 
     def tcp_pos(self) -> np.ndarray:
         return self.data.site_xpos[self.tcp_site].copy()

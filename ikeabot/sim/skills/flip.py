@@ -25,7 +25,7 @@ import mujoco
 import numpy as np
 
 from ..robot.handle import RobotHandle
-from .reach import DiffIK, Frame, norm, rot_error
+from .reach import DiffIK, Frame, cross, norm, rot_error
 from .status import DONE, RUNNING, Skill, failed
 
 
@@ -99,7 +99,7 @@ class Flip(Skill):
         for r, (frame, r0, _) in zip(self.robots, starts):
             p, _ = frame.pose(r.data)
             a, b = r0 - (r0 @ u) * u, (p - h) - ((p - h) @ u) * u
-            out.append(math.atan2(float(np.cross(a, b) @ u), float(a @ b)))
+            out.append(math.atan2(float(cross(a, b) @ u), float(a @ b)))
         return np.asarray(out)
 
     def step(self, t, dt):
@@ -130,14 +130,14 @@ class Flip(Skill):
             if norm(err) > 0.04:
                 return self._stop(failed("blocked", f"{r.names.prefix.rstrip('/')}: {norm(err) * 1000:.0f} mm off "
                                                     f"its arc at {math.degrees(meas[k]):.0f} deg"))
-            v = speed * np.cross(u, p - h) + self.gain * err
+            v = speed * cross(u, p - h) + self.gain * err
             w = speed * u + self.gain * rot_error(R, R_des)
             jp, jr = r.jacobian(frame.body, p, base=True)
             J = np.vstack([jp, jr])
             ik = self.iks[k]
             dq = ik.solve(J, np.concatenate([v, w]))
-            s = np.linalg.svd(J[:, 3:], compute_uv=False)
-            if s[-1] < 1e-3:
+            self.ticks = getattr(self, "ticks", 0) + 1
+            if self.ticks % 5 == 0 and np.linalg.svd(J[:, 3:], compute_uv=False)[-1] < 1e-3:  # every 0.1 s
                 return self._stop(failed("singular", f"{r.names.prefix.rstrip('/')}: the arm is singular at "
                                                      f"{math.degrees(meas[k]):.0f} deg"))
             if ik.at_limit():

@@ -5,8 +5,9 @@
 Planning (once at the start; again, with the robots that stand still as obstacles, when there is
 no progress for half of `stall`): an occupancy grid (`RES` m cells) over the floor, a cell blocked
 when the robot's disc (`RADIUS`, the base's half diagonal) around its centre would touch an
-obstacle's footprint (the convex hull of its geoms' projected boxes); A* on the free cells (networkx, 8-connected, Euclidean
-heuristic), then the path shortened by line of sight. When the goal itself is closer to a part than
+obstacle's footprint (the convex hull of its geoms' projected boxes); a shortest 8-connected
+path on the free cells (Dijkstra on a sparse graph, scipy.sparse.csgraph), then the path
+shortened by line of sight. When the goal itself is closer to a part than
 the disc allows (a pick-up pose beside a leg), the final stretch is a straight line from the
 nearest free cell along which the base RECTANGLE at the goal heading stays clear.
 
@@ -27,7 +28,6 @@ from __future__ import annotations
 import math
 
 import mujoco
-import networkx as nx
 import numpy as np
 
 from ..robot import youbot
@@ -154,22 +154,37 @@ class Grid:
         n = max(2, int(np.linalg.norm(np.asarray(b) - a) / (RES / 2)) + 1)
         return all(self.is_free(a + (np.asarray(b) - a) * s) for s in np.linspace(0, 1, n))
 
-    def astar(self, start, goal):
+    def shortest(self, start, goal):
+        """Cells of a shortest 8-connected path over the free cells (Dijkstra on a sparse grid graph,
+        scipy.sparse.csgraph: built with array operations, so a plan costs milliseconds), or None."""
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import dijkstra
+
+        nx_, ny_ = (int(v) for v in self.n)
         free = self.free
-        G = nx.Graph()
-        idx = np.argwhere(free)
-        cells = set(map(tuple, idx))
-        for (i, j) in cells:
-            for di, dj, w in ((1, 0, 1.0), (0, 1, 1.0), (1, 1, math.sqrt(2)), (1, -1, math.sqrt(2))):
-                if (i + di, j + dj) in cells:
-                    G.add_edge((i, j), (i + di, j + dj), weight=w)
-        if start not in G or goal not in G:
+        ids = np.arange(nx_ * ny_).reshape(nx_, ny_)
+        rows, cols, wts = [], [], []
+        for di, dj, w in ((1, 0, 1.0), (0, 1, 1.0), (1, 1, math.sqrt(2)), (1, -1, math.sqrt(2))):
+            a = free[max(0, -di):nx_ - max(0, di), max(0, -dj):ny_ - max(0, dj)]
+            b = free[max(0, di):nx_ - max(0, -di) or None, max(0, dj):ny_ - max(0, -dj) or None]
+            ia = ids[max(0, -di):nx_ - max(0, di), max(0, -dj):ny_ - max(0, dj)]
+            ib = ids[max(0, di):nx_ - max(0, -di) or None, max(0, dj):ny_ - max(0, -dj) or None]
+            ok = a & b
+            rows.append(ia[ok])
+            cols.append(ib[ok])
+            wts.append(np.full(int(ok.sum()), w))
+        r, c, w = np.concatenate(rows), np.concatenate(cols), np.concatenate(wts)
+        G = coo_matrix((w, (r, c)), shape=(nx_ * ny_, nx_ * ny_)).tocsr()
+        s, g = int(ids[start]), int(ids[goal])
+        if not (free[start] and free[goal]):
             return None
-        try:
-            path = nx.astar_path(G, start, goal, heuristic=lambda a, b: math.dist(a, b), weight="weight")
-        except nx.NetworkXNoPath:
+        dist, pred = dijkstra(G, directed=False, indices=s, return_predecessors=True)
+        if not np.isfinite(dist[g]):
             return None
-        return [self.point(c) for c in path]
+        path = [g]
+        while path[-1] != s:
+            path.append(int(pred[path[-1]]))
+        return [self.point(divmod(k, ny_)) for k in reversed(path)]
 
 
 def plan(grid: Grid, start: np.ndarray, goal: np.ndarray, goal_yaw: float, polys) -> list[np.ndarray] | None:
@@ -199,7 +214,7 @@ def plan(grid: Grid, start: np.ndarray, goal: np.ndarray, goal_yaw: float, polys
         if g is None:
             return None
         pre = grid.point(g)
-    cells = grid.astar(s, g)
+    cells = grid.shortest(s, g)
     if cells is None:
         return None
     pts = [np.asarray(start[:2], float)] + cells[1:]
