@@ -34,19 +34,8 @@ def _subcommand_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"abplc {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     for name in SUBCOMMANDS:
-        module = _command_module(name)
-        if module is not None:
-            module.register(sub)
+        importlib.import_module(f"abpl.commands.{name}").register(sub)
     return p
-
-
-def _command_module(name: str):
-    try:
-        return importlib.import_module(f"abpl.commands.{name}")
-    except ModuleNotFoundError as exc:
-        if exc.name == f"abpl.commands.{name}":
-            return None  # a subcommand not part of this build
-        raise
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -16,6 +16,7 @@ import gc
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from .analysis import analyse
 from .diagnostics.diagnostic import Diagnostic, DiagnosticSink
 from .diagnostics.codes import Severity
 from .diagnostics.span import SourceFile
@@ -96,9 +97,5 @@ def compile_text(text: str, path: str = "<input>", overlay: Mapping[str, str] | 
 
 
 def _analyse(program: Program) -> tuple[Diagnostic, ...]:
-    """Warnings from the analyses of the IR (group symmetry); none if the analysis is unavailable."""
-    try:
-        from .analysis import analyse  # provided by abpl.analysis
-    except ImportError:
-        return ()
+    """Warnings from the analyses of the IR (group symmetry, W0002)."""
     return tuple(analyse(program).diagnostics)

@@ -118,9 +118,7 @@ def cmd_preplan(args) -> int:
     if args.check:
         from .preplan.output import check_blueprint
         errors = check_blueprint(Path(args.output) / "blueprint.abpl")
-        if errors is None:
-            print("preplan: --check: the ABPL compiler (abpl.driver) is not available", file=sys.stderr)
-        elif errors:
+        if errors:
             # a generated blueprint that does not compile is a bug here, not the user's
             raise RuntimeError("the generated blueprint does not compile: " + "; ".join(errors))
         elif not args.quiet:
@@ -189,20 +187,14 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for reg in REGISTRARS:
         reg(sub)
-    for mod in PLUGIN_MODULES:
-        try:
-            m = importlib.import_module(mod)
-        except ImportError:
-            continue
-        if hasattr(m, "register"):
-            m.register(sub)
+    for mod in PLUGIN_MODULES:  # part of the package: one that fails to import is a bug, not skipped
+        importlib.import_module(mod).register(sub)
     return parser
 
 
 def main(argv=None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
     try:
+        args = build_parser().parse_args(argv)  # SystemExit (--help, a bad command line) passes through
         return int(args.func(args) or 0)
     except UserError as exc:
         for line in exc.problems:

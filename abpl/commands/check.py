@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from .common import EXIT_BAD_USAGE, EXIT_OK, EXIT_USER_ERROR, add_format_option, compile_and_report
+from .common import EXIT_OK, EXIT_USER_ERROR, add_format_option, compile_and_report
 
 
 def register(subparsers) -> None:
@@ -36,20 +36,8 @@ def run(args) -> int:
 
 
 def _execute(result, args) -> int:
-    try:
-        from ..planner.validate import validate_steps  # the recipe executor
-    except ModuleNotFoundError as exc:
-        if exc.name not in ("abpl.planner", "abpl.planner.validate"):
-            raise  # a module the executor itself needs is missing: a real internal error
-        print("error: `--execute` needs the recipe executor (abpl.planner.validate), which is not part of this build",
-              file=sys.stderr)
-        print("note: the files were checked without errors; run `abplc check` without `--execute` to check only",
-              file=sys.stderr)
-        return EXIT_BAD_USAGE
-    except ImportError as exc:  # the module exists but has no `validate_steps` (yet)
-        print(f"error: `--execute` is unavailable: the recipe executor cannot be loaded ({exc})", file=sys.stderr)
-        return EXIT_BAD_USAGE
+    from ..planner.validate import validate_steps  # the recipe executor
 
     report = validate_steps(result.program)
-    print(report.render(result.sources) if hasattr(report, "render") else str(report))
-    return EXIT_OK if getattr(report, "ok", False) else EXIT_USER_ERROR
+    print(report.render(result.sources))
+    return EXIT_OK if report.ok else EXIT_USER_ERROR

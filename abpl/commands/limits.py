@@ -39,22 +39,6 @@ class LimitExceeded(BaseException):
     """A --time-limit or --memory-limit was passed; `str()` says which."""
 
 
-def positive_number(what: str):
-    """An argparse `type`: a finite number > 0, with a message naming the option."""
-    import argparse
-
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number of {what}, got {text!r}") from None
-        if not math.isfinite(value) or value <= 0:
-            raise argparse.ArgumentTypeError(f"expected a positive number of {what}, got {text!r}")
-        return value
-
-    return parse
-
-
 def check_limits(args) -> str | None:
     """The problem with `args.time_limit` / `args.memory_limit`, or None if both are fine (or absent)."""
     for option, attr, what in (("--time-limit", "time_limit", "seconds"), ("--memory-limit", "memory_limit", "MB")):

@@ -5,7 +5,6 @@ from __future__ import annotations
 from ..diagnostics import codes
 from ..diagnostics.diagnostic import DiagnosticSink, Label
 from ..diagnostics.span import cover
-from ..diagnostics.suggest import did_you_mean
 from ..ir.model import BOOL, OBJECT, Action, Condition, Const, Effect, Goal, ObjTerm, Param, PropTerm
 from ..syntax import ast
 from .index import Decl, IndexBuilder

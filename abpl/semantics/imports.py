@@ -14,7 +14,7 @@ from importlib import resources
 from pathlib import Path
 
 from ..diagnostics import codes
-from ..diagnostics.diagnostic import Diagnostic, DiagnosticSink, Label
+from ..diagnostics.diagnostic import DiagnosticSink, Label
 from ..diagnostics.span import SourceFile
 from ..diagnostics.suggest import did_you_mean
 from ..syntax import ast

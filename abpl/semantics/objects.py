@@ -16,7 +16,7 @@ from ..diagnostics import codes
 from ..diagnostics.diagnostic import DiagnosticSink, Label
 from ..diagnostics.span import Span, cover
 from ..diagnostics.suggest import did_you_mean
-from ..ir.model import Member, ObjectInfo, StateVar, TypeInfo
+from ..ir.model import Member, ObjectInfo, StateVar
 from ..syntax import ast
 from .index import IndexBuilder
 from .types import ERROR_TYPE, WORLD_TYPE, TypeTable, literal_hint

@@ -5,7 +5,7 @@ from __future__ import annotations
 from ..diagnostics import codes
 from ..diagnostics.diagnostic import DiagnosticSink
 from ..diagnostics.suggest import did_you_mean
-from ..ir.model import Const, ObjTerm, Param, PropTerm, Root, Symbol, ValueType
+from ..ir.model import Const, ObjTerm, Param, PropTerm, Root, Symbol
 from ..syntax import ast
 from .index import Decl, IndexBuilder
 from .types import WORLD_TYPE, TypeTable
@@ -179,6 +179,3 @@ def describe(term) -> str:
     kind, tname = term_type(term)
     return {"bool": "a bool", "none": "`None`", "object": f"an object of type `{tname}`", "ref": f"a reference to `{tname}`"}[kind]
 
-
-def vt_text(vt: ValueType) -> str:
-    return vt.text()

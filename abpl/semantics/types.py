@@ -14,7 +14,6 @@ from dataclasses import dataclass, field
 
 from ..diagnostics import codes
 from ..diagnostics.diagnostic import DiagnosticSink, Label
-from ..diagnostics.suggest import did_you_mean
 from ..ir.model import BOOL, OBJECT, PropertyInfo, SubObjectInfo, TypeInfo, ValueType
 from ..syntax import ast
 from .index import Decl, IndexBuilder

@@ -70,11 +70,6 @@ def format_source(text: str, path: str = "<input>") -> FormatResult:
     return FormatResult(printer.run(), result.diagnostics)
 
 
-def format_module(text: str, module: ast.Module) -> str:
-    """Format an already parsed (error-free) module whose source is `text`."""
-    return _Printer(text, module).run()
-
-
 # ------------------------------------------------------------------ plain text of nodes
 def value_text(v: ast.Value) -> str:
     if isinstance(v, ast.Literal):

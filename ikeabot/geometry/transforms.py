@@ -109,10 +109,5 @@ def quat_wxyz_to_matrix(q) -> np.ndarray:
     return Rotation.from_quat([q[1], q[2], q[3], q[0]]).as_matrix()
 
 
-def rotation_angle(R) -> float:
-    """Angle (radians) of a 3x3 rotation."""
-    return float(np.arccos(np.clip((np.trace(R) - 1.0) / 2.0, -1.0, 1.0)))
-
-
 def wrap_angle(a: float) -> float:
     return float((a + np.pi) % (2 * np.pi) - np.pi)

@@ -121,13 +121,10 @@ def write_all(out_dir: Path, writers: dict) -> None:
                 tmp.unlink()
 
 
-def check_blueprint(path) -> list[str] | None:
-    """Compile a written blueprint with the ABPL compiler's public driver API;
-    the error lines, or None when the compiler is not available."""
-    try:
-        from abpl.driver import Severity, compile_paths
-    except ImportError:
-        return None
+def check_blueprint(path) -> list[str]:
+    """Compile a written blueprint with the ABPL compiler's public driver API; the error lines."""
+    from abpl.driver import Severity, compile_paths
+
     result = compile_paths([str(path)])
     out = []
     for d in result.diagnostics:

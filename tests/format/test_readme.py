@@ -1,8 +1,10 @@
-"""The README's command examples succeed as written (run in a copy of the examples)."""
+"""The README's stage commands succeed as written (run in a copy of the examples).
+
+The commands that read `out/demo/` need `ikeabot assemble` to have run first (minutes,
+with the simulation); they are left to the pipeline's own tests."""
 
 from __future__ import annotations
 
-import re
 import shlex
 import shutil
 from pathlib import Path
@@ -13,16 +15,19 @@ from clis import ABPLC, IKEABOT, run
 
 ROOT = Path(__file__).resolve().parents[2]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
-USING = README[README.index("## Using it"):]
-COMMANDS = [line for line in re.search(r"```\n(.*?)```", USING, re.S).group(1).splitlines() if line.strip()]
+STAGES = README[README.index("Each stage is also a command of its own"):]
+BLOCK = STAGES[STAGES.index("```\n") + 4:STAGES.index("\n```", STAGES.index("```\n") + 4)]
+COMMANDS = [line.strip() for line in BLOCK.replace("\\\n", " ").splitlines() if line.strip()]
 CLIS = {"abplc": ABPLC, "ikeabot": IKEABOT}
+STANDALONE = [c for c in COMMANDS if "out/demo" not in c]
 
 
-def test_the_readme_lists_commands():
-    assert len(COMMANDS) >= 5 and all(shlex.split(c)[0] in CLIS for c in COMMANDS)
+def test_the_readme_lists_the_stage_commands():
+    assert len(STANDALONE) >= 5 and all(shlex.split(c)[0] in CLIS for c in COMMANDS)
+    assert any(" fmt " in c for c in STANDALONE)
 
 
-@pytest.mark.parametrize("command", COMMANDS)
+@pytest.mark.parametrize("command", STANDALONE)
 def test_readme_command_succeeds_as_written(command, tmp_path):
     shutil.copytree(ROOT / "examples", tmp_path / "examples")
     name, *args = shlex.split(command)

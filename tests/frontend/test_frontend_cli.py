@@ -136,11 +136,12 @@ def test_cli_unreadable_file(capsys):
     assert "error[E0603]: cannot read `missing.abpl`" in capsys.readouterr().err
 
 
-def test_cli_execute_without_the_executor(monkeypatch, capsys):
-    monkeypatch.setitem(sys.modules, "abpl.planner.validate", None)  # as if it were not installed
-    assert main(["check", BLUEPRINT, RECIPE, "--execute"]) == 2
+def test_cli_execute_with_a_broken_executor_is_an_internal_error(monkeypatch, capsys):
+    # the executor is part of the package: a failing import is a bug, reported as one (not a usage error)
+    monkeypatch.setitem(sys.modules, "abpl.planner.validate", None)
+    assert main(["check", BLUEPRINT, RECIPE, "--execute"]) == 3
     err = capsys.readouterr().err
-    assert "needs the recipe executor (abpl.planner.validate)" in err and "Traceback" not in err
+    assert "internal compiler error" in err and "Traceback" not in err
 
 
 def test_cli_internal_errors_exit_3(monkeypatch, capsys):
