@@ -41,7 +41,8 @@ LIFT = 0.15  # straight up after the grasp, before the part is turned
 PRESENT = (0.55, 0.16)  # part held up, tcp (ahead of the base centre, height), approach horizontal
 TURN = (0.55, 0.28)  # where the part is turned up before it is lowered to PRESENT
 SCREW_REACH = 0.64  # target hole ahead of the base centre when screwing
-HANDOFF_REACH = 0.65  # part ahead of the taker's base centre
+HANDOFF_REACH = 0.65  # part ahead of the taker's base centre (Torq ring)
+HANDOFF_GRIP_REACH = 0.55  # the same for a taker that grips with its fingers
 PARK = (0.0, 0.0, 0.0, 0.0, 0.0)
 
 
@@ -177,7 +178,8 @@ def hand_off(giver: RobotHandle, taker: RobotHandle, part: int, giver_weld: str,
     def drive():
         p, h = where()
         yaw = (h + 2 * math.pi) % (2 * math.pi) - math.pi  # facing back at the giver
-        return Navigate(taker, (p[0] + HANDOFF_REACH * math.cos(h), p[1] + HANDOFF_REACH * math.sin(h), yaw),
+        reach = HANDOFF_REACH if with_ring else HANDOFF_GRIP_REACH
+        return Navigate(taker, (p[0] + reach * math.cos(h), p[1] + reach * math.sin(h), yaw),
                         obstacles=obstacles, others=[giver], ignore=[part])
 
     steps = [Deferred(drive)]

@@ -22,7 +22,7 @@ from .screw import frame_from_axis
 from .status import DONE, RUNNING, Skill, failed
 
 PRE = 0.14
-BACK = 0.04
+BACK = 0.07  # the finger tips (15 mm past the tcp) clear the far side of a 50 mm part
 
 
 class HandOff(Skill):
@@ -68,12 +68,14 @@ class HandOff(Skill):
                     self.skill = Reach(k, Goal(p, axis=-a), frame=self._ring_frame(), speed=0.04, tol=0.002,
                                        timeout=20.0)
                 else:
-                    side = np.cross(a, [0.0, 0.0, 1.0])
-                    side = side / norm(side) if norm(side) > 1e-6 else np.array([1.0, 0.0, 0.0])
-                    x0, y0, _ = k.base_pose()
-                    to_part = np.array([p[0] - x0, p[1] - y0, 0.0])
-                    approach = side if float(side @ to_part) > 0 else -side
-                    R = np.column_stack([a, np.cross(approach, a), approach])
+                    # approach from the taker's arm toward the part, perpendicular to the part's axis
+                    x0, y0, yaw = k.base_pose()
+                    a1 = np.array([x0 + 0.167 * np.cos(yaw), y0 + 0.167 * np.sin(yaw), p[2]])
+                    to_part = p - a1
+                    approach = to_part - float(to_part @ a) * a
+                    approach /= norm(approach)
+                    x = -a  # tcp x down the part's axis: with the hand level that needs no roll past A5's range
+                    R = np.column_stack([x, np.cross(approach, x), approach])
                     self.skill = Reach(k, Goal(p, rot=R), timeout=20.0)
             st = self.skill.tick(t)
             if st.failed:

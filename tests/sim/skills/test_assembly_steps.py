@@ -113,3 +113,20 @@ def test_two_robot_flip_of_a_light_box():
     assert cell.data.xpos[box][2] == pytest.approx(W / 2, abs=0.005)  # lying on the floor
     assert cell.data.xpos[box][0] > 0.1  # about the far edge (x = +0.05), not the near one
     assert cell.guard.writes == 0
+
+
+def test_hand_off_gripper_to_gripper():
+    cell = leg_and_top()
+    g, k = cell.robots
+    leg, top = cell.body("leg"), cell.body("top")
+    (st,) = cell.run([actions.pick_up(g, leg, LEG_GRASP, cell.holds[0].grip["leg"], [leg, top], [k])], 60.0)
+    assert st.done, st
+    ho = actions.hand_off(g, k, leg, cell.holds[0].grip["leg"], cell.holds[1].grip["leg"], RING_STATION,
+                          obstacles=[leg, top], with_ring=False)
+    (st,) = cell.run([ho], 60.0)
+    assert st.done, st
+    d, m = cell.data, cell.model
+    assert d.eq_active[eq_id(m, cell.holds[1].grip["leg"])] and not d.eq_active[eq_id(m, cell.holds[0].grip["leg"])]
+    assert all(k.finger_contacts(leg)) and tool.docked(k)
+    assert cell.data.xpos[leg][2] > 0.15  # still up, now in the taker's hand
+    assert cell.guard.writes == 0
