@@ -11,8 +11,11 @@ What is emitted:
   ``fasten_<part>_to_<other>`` for further matings between installed parts
   (both need the assembly robot's Torq tool coupled: stdlib ``undock_tool``),
   and a team re-orientation action (``flip_<base>``) when the assembly's
-  stable resting pose differs from how the base part lies at the start (both
-  robots' grippers free: stdlib ``dock_tool`` first);
+  stable resting pose differs from how the base part lies at the start (the
+  robots grip with their grippers: the flip docks their Torq tools, so its
+  effects set ``tool_coupled`` False; a separate ``dock_tool`` step would
+  not stay ordered before it, since the dispatcher relaxes orderings that
+  only sequence robot state);
 - a goal saying that every mating is made (and the furniture stands right).
 """
 from __future__ import annotations
@@ -221,12 +224,12 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
         w("  pre {")
         w("    robot[0].arm.holding == None;")
         w("    robot[1].arm.holding == None;")
-        w("    robot[0].tool_coupled == False;")
-        w("    robot[1].tool_coupled == False;")
         w(f"    {base_var}.{prop} == True;")
         w("  }")
         w("  post {")
         w(f"    {base_var}.{prop} = False;")
+        w("    robot[0].tool_coupled = False;")
+        w("    robot[1].tool_coupled = False;")
         w("  }")
         w("}")
         w("")
@@ -298,7 +301,6 @@ def witness_recipe(kit: Kit, asm, rest: Rest) -> str:
         joined.add(m.b[0])
     if rest.reorientation:
         act = f"flip_{base_type}" if rest.reorientation == "flip" else f"stand_{base_type}_upright"
-        steps.append("step dock_tool(assembly_robot[0]);")
         steps.append(f"step {act}([delivery_robot[0], assembly_robot[0]], {member[asm.placed[0].instance]});")
     return "\n".join(steps) + "\n"
 

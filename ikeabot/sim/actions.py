@@ -161,8 +161,98 @@ def make_action(task, ex) -> Skill:
     return Refusal("no skill", f"the robots have no skill for {task.kind} ({task.text()})")
 
 
+FLIP_REACH = 0.635  # m: a robot's base centre short of its grasp point along the push direction
+FLIP_GRIP_FROM_END = 0.06  # m: where on an upright part the fingers close, short of its free end
+
+
 def _flip(task, ex, A) -> Skill:
-    if not hasattr(A, "flip"):
-        return Refusal("no skill", "the robots have no flip skill yet")
-    return A.flip_task(ex, task) if hasattr(A, "flip_task") else A.flip(
-        [ex.crew.handle(r) for r in task.robots], ex.world.body[task.part])
+    """The team turns the assembly over (Section VIII): each robot docks its Torq tool if it is
+    coupled, drives up to its own upright part of the assembly (a leg of the upside-down table) on
+    the near side, grasps it near the free end, then all turn the assembly together about the far
+    bottom edge (skills.flip.Flip, 2 × 90° for upside down), let go and back off.
+
+    The skills' own `actions.flip` grips every robot on one body; the parts a table is gripped by
+    are several bodies (the legs welded to the top), so the grasps are composed here from the same
+    skills, one per robot on its own part."""
+    from .robot.handle import eq_id
+    from .skills import tool as toolmod
+    from .skills.actions import Deferred, _facing, _world, park
+    from .skills.flip import Flip
+    from .skills.grasp import Grasp, Open, Release
+    from .skills.navigate import Navigate
+    from .skills.reach import Goal, Reach
+    from .skills.status import Parallel, Sequence
+
+    crew, world = ex.crew, ex.world
+    robots = [crew.handle(r) for r in task.robots]
+    cluster = sorted(world.cluster(task.part) - {task.part})
+    bodies = [world.body[task.part]] + [world.body[i] for i in cluster]
+    pts = world.corners([task.part] + cluster)
+    centre = (pts.min(axis=0) + pts.max(axis=0)) / 2
+    team = np.mean([h.base_pose()[:2] for h in robots], axis=0)
+    d = np.array([centre[0] - team[0], centre[1] - team[1], 0.0])
+    if np.linalg.norm(d) < 1e-6:
+        d = np.array([1.0, 0.0, 0.0])
+    d /= np.linalg.norm(d)
+    segments = 2 if task.flip_prop == "upside_down" else 1
+    # the upright parts, nearest the robots first, one per robot (spread across the push direction)
+    upright = []
+    for inst in cluster:
+        T = world.pose(inst)
+        part = ex.kit.part(inst)
+        if not part.holes:
+            continue
+        hole = part.holes[_attach_hole(ex, inst)]
+        a = T[:3, :3] @ np.asarray(hole.direction, float)
+        if a[2] > 0.9:  # pointing up from its hole: a leg of the upside-down table
+            p = np.asarray(hole.position, float)
+            length = float(np.max((part.corners() - p) @ np.asarray(hole.direction, float)))
+            local = p + (length - FLIP_GRIP_FROM_END) * np.asarray(hole.direction, float)
+            w = T[:3, :3] @ local + T[:3, 3]
+            upright.append((float(w[:2] @ d[:2]), inst, local))
+    upright.sort()
+    near = upright[:max(len(robots), 2)]
+    side = np.array([-d[1], d[0], 0.0])
+    near.sort(key=lambda x: float(_world_of(world, x[1], x[2])[:2] @ side[:2]))
+    if len(near) < len(robots):
+        return Refusal("no skill", f"the assembly has {len(near)} upright parts to grip; {len(robots)} robots flip it")
+    # robots matched to grips across the push direction, as they stand
+    order = sorted(range(len(robots)), key=lambda k: float(robots[k].base_pose()[:2] @ side[:2]))
+    grips = [None] * len(robots)
+    for rank, k in enumerate(order):
+        grips[k] = near[rank if len(near) == len(robots) else round(rank * (len(near) - 1) / max(1, len(robots) - 1))]
+    welds = [crew.holds[name].grip[ex.scene.part_body[g[1]]] for name, g in zip(task.robots, grips)]
+
+    def approach(k, r):
+        inst, local = grips[k][1], grips[k][2]
+        body = world.body[inst]
+        gp = lambda: _world(r, body, local)  # noqa: E731
+        mates = [o for o in robots if o is not r]
+        yaw = float(np.arctan2(d[1], d[0]))
+        return Sequence(
+            Deferred(lambda: toolmod.ToolDock(r) if toolmod.coupled(r) else Sequence()),
+            Deferred(lambda: Navigate(r, (*(gp()[:2] - FLIP_REACH * d[:2]), yaw), obstacles=list(world.body.values()),
+                                      others=mates, ignore=bodies, tol=0.004)),
+            Open(r),
+            Deferred(lambda: Reach(r, Goal(gp() - 0.08 * d, rot=_facing(r, gp())))),
+            Deferred(lambda: Reach(r, Goal(gp(), rot=_facing(r, gp())), speed=0.04, tol=0.002)),
+            Grasp(r, body, welds[k]),
+        )
+
+    def release(k, r):
+        return Sequence(Release(r, welds[k]),
+                        Deferred(lambda: Reach(r, Goal(r.tcp_pos() - 0.06 * r.tcp_mat()[:, 2], axis=r.tcp_mat()[:, 2]),
+                                               whole_body=True, speed=0.08, tol=0.01, tol_deg=5.0)),
+                        park(r))
+
+    eqs = lambda: [eq_id(world.model, w) for w in welds]  # noqa: E731
+    return Sequence(
+        Parallel(*[approach(k, r) for k, r in enumerate(robots)]),
+        Deferred(lambda: Flip(robots, bodies, d, welds=eqs(), segments=segments, timeout=60.0 * segments)),
+        Parallel(*[release(k, r) for k, r in enumerate(robots)]),
+    )
+
+
+def _world_of(world, inst, local):
+    T = world.pose(inst)
+    return T[:3, :3] @ np.asarray(local, float) + T[:3, 3]

@@ -63,12 +63,12 @@ def task_of(program: Program, mapping: Mapping, job, state: tuple) -> Task:
             joins.append((mapping.spot_of[v.object], mapping.spot_of[new[v.id]]))
         elif v.type.is_bool and v.prop in mapping.flip_props and v.object in mapping.part_of:
             flips.append((mapping.part_of[v.object], v.prop))
+    if flips:  # (a flip may also dock the team's tools: its action docks what is coupled)
+        part, prop = flips[0]
+        return Task("flip", robots, part, flip_prop=prop)
     if tools:
         robot, on = tools[0]
         return Task("tool_undock" if on else "tool_dock", (robot,))
-    if flips:
-        part, prop = flips[0]
-        return Task("flip", robots, part, flip_prop=prop)
     if gains:
         taker, part = gains[0]
         giver = next((r for r, p in losses if p == part and r != taker), None)

@@ -71,7 +71,7 @@ def test_the_whole_lack_table_is_assembled_by_robots(tmp_path):
     data = json.loads((out / "sim.json").read_text())
     assert code == 0, data["causes"]
     assert data["success"] and data["goal_met"] and data["teleports"] == 0
-    assert len(data["steps"]) == 15 and all(s["ok"] for s in data["steps"])
+    assert len(data["steps"]) == 14 and all(s["ok"] for s in data["steps"])
     assert all(p["pos_error_m"] < 0.01 for p in data["parts"].values())
     # concurrency: the delivery robot fetches the next leg while the assembler screws
     starts = {s["step"]: s for s in data["steps"]}

@@ -31,4 +31,4 @@ def test_lack_recipe_steps_become_robot_tasks():
         if task.kind == "hand_off":
             assert task.robots == ("delivery_robot[0]", "assembly_robot[0]")
         state = apply_effects(program, action, binding, state)
-    assert kinds == ["tool_undock"] + ["pick_up", "hand_off", "attach"] * 4 + ["tool_dock", "flip"]
+    assert kinds == ["tool_undock"] + ["pick_up", "hand_off", "attach"] * 4 + ["flip"]
