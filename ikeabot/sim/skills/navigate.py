@@ -29,6 +29,8 @@ import math
 
 import mujoco
 import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
 
 from ..robot import youbot
 from ..robot.handle import RobotHandle
@@ -151,15 +153,15 @@ class Grid:
         return bool(self.free[self.cell(p)])
 
     def line_free(self, a, b) -> bool:
-        n = max(2, int(np.linalg.norm(np.asarray(b) - a) / (RES / 2)) + 1)
-        return all(self.is_free(a + (np.asarray(b) - a) * s) for s in np.linspace(0, 1, n))
+        a, b = np.asarray(a[:2], float), np.asarray(b[:2], float)
+        n = max(2, int(np.linalg.norm(b - a) / (RES / 2)) + 1)
+        pts = a + np.outer(np.linspace(0, 1, n), b - a)
+        cells = np.clip(np.round((pts - self.lo) / RES).astype(int), 0, self.n - 1)
+        return bool(self.free[cells[:, 0], cells[:, 1]].all())
 
     def shortest(self, start, goal):
         """Cells of a shortest 8-connected path over the free cells (Dijkstra on a sparse grid graph,
         scipy.sparse.csgraph: built with array operations, so a plan costs milliseconds), or None."""
-        from scipy.sparse import coo_matrix
-        from scipy.sparse.csgraph import dijkstra
-
         nx_, ny_ = (int(v) for v in self.n)
         free = self.free
         ids = np.arange(nx_ * ny_).reshape(nx_, ny_)
@@ -238,16 +240,15 @@ def plan(grid: Grid, start: np.ndarray, goal: np.ndarray, goal_yaw: float, polys
 
 
 def _nearest_free(grid: Grid, p, ok, max_dist: float = 1.0):
+    """The free cell nearest to p (within max_dist) for which ok(cell) holds, or None."""
     c0 = np.array(grid.cell(p))
     r = int(max_dist / RES)
-    best = []
-    for di in range(-r, r + 1):
-        for dj in range(-r, r + 1):
-            c = c0 + (di, dj)
-            if (c < 0).any() or (c >= grid.n).any() or not grid.free[tuple(c)]:
-                continue
-            best.append((di * di + dj * dj, tuple(int(v) for v in c)))
-    for _, c in sorted(best):
+    lo, hi = np.maximum(c0 - r, 0), np.minimum(c0 + r + 1, grid.n)
+    window = grid.free[lo[0]:hi[0], lo[1]:hi[1]]
+    cells = np.argwhere(window) + lo
+    order = np.argsort(((cells - c0) ** 2).sum(axis=1), kind="stable")
+    for c in cells[order]:
+        c = (int(c[0]), int(c[1]))
         if ok(c):
             return c
     return None
