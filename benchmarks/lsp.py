@@ -1,14 +1,20 @@
 """Language-server benchmark: latency of diagnostics after a change, of completion and of hover,
 on a generated 2,000-line document, through the real server over stdio.
 
-    .venv/bin/python benchmarks/lsp.py [--lines 2000] [--repeat 20]
+    .venv/bin/python benchmarks/lsp.py [--lines 2000] [--repeat 20] [--server "CMD ARGS"]
 
 Measured from the client's side (time.perf_counter around JSON-RPC over pipes):
 - diagnostics: from sending `didChange` (an edit that changes the diagnostics)
   to receiving `publishDiagnostics` for that version (includes the server's debounce);
 - completion / hover, steady: a request on a version already compiled;
 - completion after edit: typing `.` and asking for completion at once (the server
-  compiles the new version before answering: it never answers from an older one).
+  compiles the new version before answering: it never answers from an older one);
+- request round trip: a hover on a document that is not open (null at once): reading,
+  checking, dispatching and answering one message, without the compiler.
+
+`--server` runs another build of the server (e.g. an older checkout, for an A/B:
+`--server "env --chdir=/tmp/old PYTHONPATH=/tmp/old /tmp/old-venv/bin/python -m abpl.lsp"`;
+`--chdir`: `python -m` looks in the current folder first).
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import os
+import shlex
 import statistics
 import sys
 import tempfile
@@ -67,14 +74,14 @@ def stats(samples: list[float]) -> tuple[float, float, float]:
     return statistics.median(ms), ms[int(0.9 * (len(ms) - 1))], ms[-1]
 
 
-async def run(lines: int, repeat: int) -> list[tuple[str, list[float]]]:
+async def run(lines: int, repeat: int, server: list[str]) -> list[tuple[str, list[float]]]:
     folder = Path(tempfile.mkdtemp(prefix="abpl-lsp-bench-"))
     path = folder / "big.abpl"
     text = generate(lines)
     path.write_text(text)
     uri = path.as_uri()
     client = Client()
-    await client.start_io(sys.executable, "-m", "abpl.lsp")
+    await client.start_io(*server)
     await client.initialize_async(lsp.InitializeParams(capabilities=lsp.ClientCapabilities(), root_uri=folder.as_uri()))
     client.initialized(lsp.InitializedParams())
     client.text_document_did_open(lsp.DidOpenTextDocumentParams(
@@ -123,6 +130,13 @@ async def run(lines: int, repeat: int) -> list[tuple[str, list[float]]]:
         comp_edit.append(time.perf_counter() - t0)
         assert {"arm", "flipped", "hole"} <= {i.label for i in result.items}, result
         await client.wait_published(uri, edit(empty, 4, 6, ""))
+    ghost = lsp.TextDocumentIdentifier(uri=(folder / "not-open.abpl").as_uri())
+    trip = []
+    for i in range(repeat * 10):
+        t0 = time.perf_counter()
+        assert await client.text_document_hover_async(lsp.HoverParams(
+            text_document=ghost, position=lsp.Position(line=0, character=0))) is None
+        trip.append(time.perf_counter() - t0)
     await client.shutdown_async(None)
     client.exit(None)
     await client.stop()
@@ -131,6 +145,7 @@ async def run(lines: int, repeat: int) -> list[tuple[str, list[float]]]:
         ("completion (steady)", comp),
         ("hover (steady)", hov),
         ("completion right after typing `.`", comp_edit),
+        ("request round trip (no compilation)", trip),
     ]
 
 
@@ -138,9 +153,11 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--lines", type=int, default=2000)
     parser.add_argument("--repeat", type=int, default=20)
+    parser.add_argument("--server", default=None, help="the command that starts the server (default: this Python, -m abpl.lsp)")
     args = parser.parse_args()
+    server = shlex.split(args.server) if args.server else [sys.executable, "-m", "abpl.lsp"]
     load_before = os.getloadavg()[0]
-    rows = asyncio.run(run(args.lines, args.repeat))
+    rows = asyncio.run(run(args.lines, args.repeat, server))
     print(f"Language server, {args.lines}-line document, {args.repeat} rounds (ms); "
           f"load average {load_before:.1f} → {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
     print(f"| {'measure':<36} | {'median':>7} | {'p90':>7} | {'max':>7} | samples |")
