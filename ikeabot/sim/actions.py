@@ -162,7 +162,7 @@ def make_action(task, ex) -> Skill:
 
 
 FLIP_REACH = 0.635  # m: a robot's base centre short of its grasp point along the push direction
-FLIP_GRIP_FROM_END = 0.06  # m: where on an upright part the fingers close, short of its free end
+FLIP_GRIP_FROM_END = 0.2  # m: where on an upright part the fingers close, short of its free end
 
 
 def _flip(task, ex, A) -> Skill:

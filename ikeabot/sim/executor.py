@@ -83,7 +83,9 @@ def robot_entries(program: Program, team=None) -> list[tuple[str, tuple | None]]
 
 class PhysicsExecutor:
     def __init__(self, program: Program, kit: SimKit, team=None, noise: Noise = Noise(), seed: int = 0,
-                 layout: Layout = Layout(), limits: Limits = Limits(), make_action=None, on_step=None):
+                 layout: Layout = Layout(), limits: Limits = Limits(), make_action=None, on_step=None,
+                 prepare=None):
+        """`prepare(world)`: set-up before the world is sealed (tests start from a partial assembly)."""
         from .crew import Crew
 
         if make_action is None:
@@ -97,6 +99,8 @@ class PhysicsExecutor:
         self.rng = np.random.default_rng([seed, 1])
         self._make = make_action
         self._on_step = on_step
+        if prepare is not None:
+            prepare(self.world)
         self.world.seal()
         self.running: dict[int, _Running] = {}
         self.stopped: set[str] = set()
