@@ -20,10 +20,11 @@ import re
 
 from ..analysis.goal_binding import ground_binding
 from ..analysis.structure import Structure
-from ..ir.evaluate import apply_effects, eval_obj
-from ..ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
+from ..ir.evaluate import apply_effects, eval_obj, eval_term
+from ..ir.model import Action, Const, ObjTerm, Program, PropTerm, Root, Schema
 from ..planner.task import PlanStep
-from .pddl_model import NONE, NONE_TYPE, AuxVar, Layout, Names, PddlUnsupported, root_var_name, sanitize
+from .pddl_model import (NONE, NONE_TYPE, AuxVar, Layout, Names, PddlUnsupported, alias_pairs, case_key, case_suffix,
+                         case_terms, root_var_name, sanitize, variant_keys)
 
 PROFILES = ("adl", "strips")
 
@@ -32,8 +33,10 @@ class _Builder:
     """Builds the variables, preconditions and effects of one schema."""
 
     def __init__(self, program: Program, names: Names, schema: Schema, profile: str, ne_types: set,
-                 binding: dict | None = None):
+                 binding: dict | None = None, cases: dict | None = None):
         self.p, self.n, self.schema, self.profile = program, names, schema, profile
+        self.cases = cases  # case_key -> bool: the values of the case terms in this variant
+        self.feasible = True  # False: the case values contradict a condition (no such action)
         self.ground = binding is not None  # roots fixed to objects: every object term is a constant
         self.strips = profile == "strips"
         self.ne_types = ne_types
@@ -149,6 +152,11 @@ class _Builder:
         if not isinstance(left, PropTerm) and isinstance(right, PropTerm):
             left, right = right, left
         if isinstance(left, PropTerm) and isinstance(right, PropTerm):
+            if left.type.is_bool and self.cases is not None:  # decided by the variant (case_terms)
+                self.obj(left.obj), self.obj(right.obj)
+                if (self.cases[case_key(left)] == self.cases[case_key(right)]) != eq:
+                    self.feasible = False
+                return
             if left.type.is_bool:
                 if self.strips:
                     raise PddlUnsupported(f"comparing two bool properties (`{cond.left.text} {cond.op} "
@@ -191,9 +199,7 @@ class _Builder:
             return
         a, b = self.vars[ia].name, self.vars[ib].name
         if eq:
-            if self.strips:
-                raise PddlUnsupported("object identity `==` between parameters needs the adl profile")
-            self.pre.append(f"(= {a} {b})")
+            self.pre.append(f"(eq {a} {b})" if self.strips else f"(= {a} {b})")  # strips: a static relation
         else:
             self.pre.append(self.neq(a, b))
 
@@ -206,6 +212,8 @@ class _Builder:
             self.eff_vars.add(self.obj_index(value.obj))
         if target.type.is_bool:
             pred = self.n.pred(target.prop, True)
+            if isinstance(value, PropTerm) and self.cases is not None:  # the variant fixes the copied value
+                value = Const(self.cases[case_key(value)])
             if isinstance(value, Const):
                 if value.value:
                     self.eff.append(f"({pred} {o})")
@@ -240,12 +248,19 @@ class _Builder:
         self.eff.append(f"({pred} {o} {new})")
         self.eff_vars.add(self.obj_index(target.obj))
 
+    def case_literals(self, terms) -> None:
+        """The variant's values of its case terms, as preconditions."""
+        for t in terms:
+            self.pre.append(self.bool_lit(t, self.cases[case_key(t)]))
+
     def _fixed_old(self, target: PropTerm, schema: Schema) -> str | None:
         for c in schema.pre:
             if c.op != "==":
                 continue
             for a, b in ((c.left, c.right), (c.right, c.left)):
                 if a == target and not isinstance(b, PropTerm):
+                    if isinstance(b, ObjTerm):  # the effect names it: a parameter, not existential
+                        self.eff_vars.add(self.obj_index(b))
                     return self.value_text(b)
         return None
 
@@ -271,13 +286,49 @@ def _layout(b: _Builder, existential: bool) -> Layout:
     return Layout(b.vars, header)
 
 
+def build_variants(program: Program, names: Names, schema, profile: str, ne_types: set):
+    """One builder per variant of an action (or of a goal's reach action): (case values,
+    builder, layout) for every combination of the values of its case terms (`case_terms`,
+    one variant without case terms). Every variant has the same layout."""
+    terms = case_terms(schema)
+    pairs = alias_pairs(program, schema)
+    effs = getattr(schema, "post", ())
+    out = []
+    for values in variant_keys(program, schema):
+        cases, same = values[:len(terms)], dict(zip(pairs, values[len(terms):]))
+        b = _Builder(program, names, schema, profile, ne_types, cases=dict(zip(map(case_key, terms), cases)))
+        for c in schema.pre:
+            b.condition(c)
+        dropped = {i for (i, _), s in same.items() if s}  # a later effect on the same object wins
+        for k, e in enumerate(effs):
+            n = len(b.eff)
+            b.effect(e, schema)  # also when dropped: every variant has the same variables
+            if k in dropped:
+                del b.eff[n:]
+        b.case_literals(terms)
+        for (i, j), s in same.items():
+            x, y = b.obj(effs[i].target.obj), b.obj(effs[j].target.obj)
+            ta, tb = b.vars[b.obj_index(effs[i].target.obj)].type, b.vars[b.obj_index(effs[j].target.obj)].type
+            if s:
+                b.pre.append(f"(eq {x} {y})" if b.strips else f"(= {x} {y})")
+            else:
+                b.pre.append(b.neq(x, y, ta, tb))
+        out.append((values, b, _layout(b, profile == "adl" and isinstance(schema, Action))))
+    return out
+
+
 def build_action(program: Program, names: Names, action, profile: str, ne_types: set):
-    b = _Builder(program, names, action, profile, ne_types)
-    for c in action.pre:
-        b.condition(c)
-    for e in action.post:
-        b.effect(e, action)
-    return b, _layout(b, profile == "adl")
+    """The builder and layout of an action's first variant (the layout every variant shares)."""
+    _, b, lay = build_variants(program, names, action, profile, ne_types)[0]
+    return b, lay
+
+
+def variant_of(program: Program, schema, binding: dict, state: tuple) -> tuple[bool, ...]:
+    """The case values of a schema's step in a state: which variant the step is."""
+    effs = getattr(schema, "post", ())
+    return tuple(bool(eval_term(program, t, binding, state)) for t in case_terms(schema)) + tuple(
+        eval_obj(program, effs[i].target.obj, binding) == eval_obj(program, effs[j].target.obj, binding)
+        for i, j in alias_pairs(program, schema))
 
 
 def ground_goal(program: Program, names: Names, goal, profile: str, ne_types: set,
@@ -291,8 +342,8 @@ def ground_goal(program: Program, names: Names, goal, profile: str, ne_types: se
     `reach_GOAL_i`, one per group of conditions sharing such variables, whose
     parameters are only those values: (name, builder, parameter indices, preconditions)."""
     binding = ground_binding(program, goal, structure)
-    if binding is None:
-        return None
+    if binding is None or (profile == "strips" and case_terms(goal)):
+        return None  # (strips: two bools compared need the reach action's variants, see case_terms)
     b = _Builder(program, names, goal, profile, ne_types, binding)
     for c in goal.pre:
         b.condition(c)
@@ -327,6 +378,18 @@ def layouts(program: Program, profile: str) -> dict[str, Layout]:
     return {a.name: build_action(program, names, a, profile, set())[1] for a in program.actions}
 
 
+def _action_text(name: str, params: str, pre: str, eff: str) -> str:
+    return (f"  (:action {name}\n"
+            f"    :parameters ({params})\n"
+            f"    :precondition {pre}\n"
+            f"    :effect {eff})")
+
+
+def reach_name(goal, values: tuple = ()) -> str:
+    """The PDDL action that marks a goal reached (a variant per case values, see case_terms)."""
+    return f"reach_{sanitize(goal.name)}" + (f"_{case_suffix(values)}" if values else "")
+
+
 def _typed(vars_: list[AuxVar], idx: list[int]) -> str:
     return " ".join(f"{vars_[i].name} - {vars_[i].type}" for i in idx)
 
@@ -347,20 +410,7 @@ def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -
     domain_name = sanitize(name or (program.files[0].rsplit("/", 1)[-1].rsplit(".", 1)[0] if program.files else "abpl"))
     ne_types: set = set()
     constants: set[int] = set()
-    action_texts = []
-    for a in program.actions:
-        b, lay = build_action(program, names, a, profile, ne_types)
-        constants |= b.constants
-        hidden = [i for i, v in enumerate(b.vars) if v.kind != "const" and i not in lay.header]
-        pre = _conj(b.pre)
-        if hidden:
-            pre = f"(exists ({_typed(b.vars, hidden)}) {pre})"
-        action_texts.append(
-            f"  (:action {names.action(a.name)}\n"
-            f"    :parameters ({_typed(b.vars, lay.header)})\n"
-            f"    :precondition {pre}\n"
-            f"    :effect {_conj(b.eff)})")
-    goal_parts, goal_preds = [], []
+    goal_parts, reach_texts = [], []
     structure = Structure.of(program)
     for g in program.goals:
         ground = ground_goal(program, names, g, profile, ne_types, structure)
@@ -369,46 +419,56 @@ def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -
             goal_parts.extend(literals)
             for aname, b, idx, pre in aux:
                 pred = f"goal_{aname[len('reach_'):]}"
-                goal_preds.append(f"({pred})")
                 used = {t for text in pre for t in re.findall(r"[^\s()]+", text)}
                 constants |= {o for o in b.constants if names.obj(o) in used}
-                action_texts.append(
-                    f"  (:action {aname}\n"
-                    f"    :parameters ({_typed(b.vars, idx)})\n"
-                    f"    :precondition {_conj(pre)}\n"
-                    f"    :effect (and ({pred})))")
+                reach_texts.append((pred, aname, _typed(b.vars, idx), _conj(pre)))
                 goal_parts.append(f"({pred})")
             continue
-        b = _Builder(program, names, g, profile, ne_types)
-        for c in g.pre:
-            b.condition(c)
-        constants |= b.constants
-        vars_idx = [i for i, v in enumerate(b.vars) if v.kind != "const"]
-        body = _conj(b.pre)
-        if vars_idx:
-            pred = f"goal_{sanitize(g.name)}"
-            goal_preds.append(f"({pred})")
-            action_texts.append(
-                f"  (:action reach_{sanitize(g.name)}\n"
-                f"    :parameters ({_typed(b.vars, vars_idx)})\n"
-                f"    :precondition {body}\n"
-                f"    :effect (and ({pred})))")
-            goal_parts.append(f"({pred})")
-        else:
-            goal_parts.append(body)
+        variants = build_variants(program, names, g, profile, ne_types)
+        _, b, lay = variants[0]
+        if not lay.header and len(variants) == 1:  # ground already: stated in the goal
+            constants |= b.constants
+            goal_parts.append(_conj(b.pre))
+            continue
+        pred = f"goal_{sanitize(g.name)}"
+        for values, b, lay in variants:
+            if b.feasible:
+                constants |= b.constants
+                reach_texts.append((pred, reach_name(g, values), _typed(b.vars, lay.header), _conj(b.pre)))
+        goal_parts.append(f"({pred})")
+    # Reach actions end the plan: once one has run, no action may change the state, so a
+    # goal reached earlier and undone later never counts (the `abpl_acting` phase).
+    phase = bool(reach_texts)
+    action_texts = []
+    for a in program.actions:
+        for values, b, lay in build_variants(program, names, a, profile, ne_types):
+            if not b.feasible:
+                continue
+            constants |= b.constants
+            hidden = [i for i, v in enumerate(b.vars) if v.kind != "const" and i not in lay.header]
+            pre = _conj((["(abpl_acting)"] if phase else []) + b.pre)
+            if hidden:
+                pre = f"(exists ({_typed(b.vars, hidden)}) {pre})"
+            action_texts.append(_action_text(names.action(a.name, values), _typed(b.vars, lay.header), pre,
+                                             _conj(b.eff)))
+    goal_preds = sorted({f"({pred})" for pred, *_ in reach_texts})
+    for pred, aname, params, pre in reach_texts:
+        action_texts.append(_action_text(aname, params, pre, f"(and ({pred}) (not (abpl_acting)))"))
     # predicates
     preds = set()
-    for v in program.variables:
-        if v.type.is_bool:
-            preds.add(f"({names.pred(v.prop, True)} ?o - object)")
+    for pred, is_bool in names.predicates():
+        if is_bool:
+            preds.add(f"({pred} ?o - object)")
             if strips:
-                preds.add(f"(not_{names.pred(v.prop, True)} ?o - object)")
+                preds.add(f"(not_{pred} ?o - object)")
         else:
-            preds.add(f"({names.pred(v.prop, False)} ?o - object ?v - object)")
-    subs, grps = set(), set()
-    for o in program.objects[1:]:
-        for m in o.members:
-            (grps if m.is_group else subs).add(sanitize(m.name))
+            preds.add(f"({pred} ?o - object ?v - object)")
+    subs, grps = set(), set()  # every declared member, also of types without objects
+    for t in program.types:
+        if t.name == program.objects[0].type:
+            continue
+        for m in t.subobjects:
+            (grps if m.size is not None else subs).add(sanitize(m.name))
     preds |= {f"(sub_{s} ?p - object ?c - object)" for s in subs}
     preds |= {f"(top_{sanitize(m.name)} ?m - object)" for m in program.objects[0].members if m.is_group}
     preds |= {f"(grp_{s} ?p - object ?m - object)" for s in grps}
@@ -417,6 +477,11 @@ def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -
     preds |= {p[:-1].strip() + ")" for p in goal_preds}
     if any("abpl_false" in t for t in action_texts + goal_parts):
         preds.add("(abpl_false)")
+    if phase:
+        preds.add("(abpl_acting)")
+    equality = any("(eq " in t for t in action_texts)
+    if equality:
+        preds.add("(eq ?a - object ?b - object)")
     # types
     type_lines = []
     for t in program.types:
@@ -438,7 +503,8 @@ def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -
         f"  (:predicates\n    " + "\n    ".join(sorted(preds)) + ")\n"
         + "\n".join(sorted(action_texts)) + "\n)\n")
     # problem
-    objects = [f"{names.obj(o.id)} - {names.type(o.type)}" for o in program.objects[1:] if o.id not in constants]
+    objects = [f"{names.obj(o.id)} - {names.type(o.type)}" for o in program.objects
+               if o.id not in constants and (o.id != 0 or o.properties)]
     init = []
     for o in program.objects:
         for m in o.members:
@@ -460,6 +526,10 @@ def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -
             init.append(f"({names.pred(v.prop, False)} {names.obj(v.object)} {names.obj(v.initial)})")
     if ne_types:
         init.extend(_ne_facts(program, names, ne_types))
+    if phase:
+        init.append("(abpl_acting)")
+    if equality:
+        init.extend(f"(eq {names.obj(o.id)} {names.obj(o.id)})" for o in program.objects[1:])
     problem = (
         f"(define (problem {domain_name}-problem)\n"
         f"  (:domain {domain_name})\n"
@@ -496,7 +566,8 @@ def write_pddl_plan(program: Program, plan, profile: str = "adl") -> str:
         action = program.action(step.action)
         b = step.as_dict()
         args = lays[action.name].values(program, structure, b, state, names)
-        lines.append(f"({names.action(action.name)}{''.join(' ' + a for a in args)})")
+        lines.append(f"({names.action(action.name, variant_of(program, action, b, state))}"
+                     f"{''.join(' ' + a for a in args)})")
         state = apply_effects(program, action, b, state)
     lines.extend(_goal_steps(program, names, state, profile))
     return "\n".join(lines) + ("\n" if lines else "")
@@ -510,24 +581,23 @@ def _goal_steps(program: Program, names: Names, state: tuple, profile: str) -> l
     binder = Binder(program, structure)
     out = []
     for g in program.goals:
-        if not g.roots():
-            continue
         ground = ground_goal(program, names, g, profile, set(), structure)
         if ground is not None:
             for aname, bb, idx, _ in ground[1]:
                 args = Layout(bb.vars, idx).values(program, structure, {}, state, names)
                 out.append(f"({aname}{''.join(' ' + a for a in args)})")
             continue
+        variants = build_variants(program, names, g, profile, set())
+        lay = variants[0][2]
+        if not lay.header and len(variants) == 1:  # stated in the problem's goal
+            continue
         ca = compile_action(program, g)
         b = next(binder.bindings(ca.cs, StateView(program, state)), None)
         if b is None:
             continue
-        bb = _Builder(program, names, g, profile, set())
-        for c in g.pre:
-            bb.condition(c)
-        lay = Layout(bb.vars, [i for i, v in enumerate(bb.vars) if v.kind != "const"])
-        args = lay.values(program, Structure.of(program), dict(zip(ca.cs.roots, b)), state, names)
-        out.append(f"(reach_{sanitize(g.name)}{''.join(' ' + a for a in args)})")
+        binding = dict(zip(ca.cs.roots, b))
+        args = lay.values(program, structure, binding, state, names)
+        out.append(f"({reach_name(g, variant_of(program, g, binding, state))}{''.join(' ' + a for a in args)})")
     return out
 
 

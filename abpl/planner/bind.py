@@ -133,7 +133,9 @@ def compile_schema(program: Program, schema: Schema) -> CompiledSchema:
         if op != "==":
             continue
         for mine, other in ((left, right), (right, left)):
-            if mine[0] != "c" and mine[1] != WORLD_ROOT:
+            # narrowing reads the other side's value before this root is bound, so that side
+            # must not depend on it (`p.at == p` is checked once p is bound, not narrowed)
+            if mine[0] != "c" and mine[1] != WORLD_ROOT and mine[1] not in _term_roots(other):
                 props[mine[1]].append((ci, mine, other))
     distinct = tuple((index[a], index[b]) for a, b in schema.distinct if a in index and b in index)
     order = tuple((index[a], index[b]) for a, b in order_constraints(schema))

@@ -185,10 +185,10 @@ def first_instance(binder: Binder, ca: CompiledAction, bound: tuple, view) -> tu
             if op == "==":
                 facts = ((var, v),)
             else:
-                u = next((u for u in sorted(view.values(var), key=value_key) if u != v), None)
-                if u is None:
+                us = [u for u in sorted(view.values(var), key=value_key) if u != v]
+                if not us:  # (None is a value: it cannot also mean "no value")
                     return None
-                facts = ((var, u),)
+                facts = ((var, us[0]),)
         for var, val in facts:
             if pre.setdefault(var, val) != val:
                 return None

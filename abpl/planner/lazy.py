@@ -177,10 +177,11 @@ class LazySpace:
     def _goal_facts(self, view) -> list | None:
         facts = []
         for g in self.goals:
-            b = next(self.binder.bindings(g.cs, view), None)
-            if b is None:
-                return None
-            pre = first_instance(self.binder, g, b, view)
+            # the binder's relaxed test of a `!=` between two properties passes when the two
+            # sides may hold different values, even if both are one variable (two symbols
+            # bound to one member); first_instance is exact, so try the next binding
+            pre = next((pre for b in self.binder.bindings(g.cs, view)
+                        if (pre := first_instance(self.binder, g, b, view)) is not None), None)
             if pre is None:
                 return None
             facts.extend(pre)

@@ -25,7 +25,7 @@ import traceback
 from collections import deque
 from dataclasses import dataclass, field
 
-from ..ir.evaluate import apply_effects, bindings, holds
+from ..ir.evaluate import bindings, eval_obj, holds
 from ..ir.model import ObjTerm, Program, PropTerm
 
 NATIVE_OPTIMAL = (("ground", True), ("ground", False), ("lazy", True), ("lazy", False))
@@ -60,40 +60,74 @@ def _is_static(cond) -> bool:
     return not isinstance(cond.left, PropTerm) and not isinstance(cond.right, PropTerm)
 
 
-def reference_operators(program: Program):
-    """Every (action, binding) whose static conditions hold, by naive enumeration."""
+def _slot(program: Program, term, binding):
+    """A term under a binding: ("v", variable) for a property, ("c", value) otherwise."""
+    if isinstance(term, PropTerm):
+        return ("v", program.var_of(eval_obj(program, term.obj, binding), term.prop))
+    if isinstance(term, ObjTerm):
+        return ("c", eval_obj(program, term, binding))
+    return ("c", term.value)
+
+
+def _value(slot, state):
+    return state[slot[1]] if slot[0] == "v" else slot[1]
+
+
+def _instance(program: Program, schema, binding) -> tuple:
+    """(conditions as (op, slot, slot), effects as (variable, slot)) of one binding."""
+    conds = tuple((c.op, _slot(program, c.left, binding), _slot(program, c.right, binding)) for c in schema.pre)
+    effs = tuple((program.var_of(eval_obj(program, e.target.obj, binding), e.target.prop),
+                  _slot(program, e.value, binding)) for e in getattr(schema, "post", ()))
+    return conds, effs
+
+
+def _true(conds, state) -> bool:
+    for op, a, b in conds:
+        if (_value(a, state) == _value(b, state)) != (op == "=="):
+            return False
+    return True
+
+
+def reference_operators(program: Program) -> list[tuple]:
+    """The distinct (conditions, effects) of every binding (ir.evaluate.bindings, the naive cross
+    product) of every action whose static conditions hold (ir.evaluate.holds)."""
     init = program.initial_state()
-    out = []
+    out: dict = {}
     for a in program.actions:
         static = [c for c in a.pre if _is_static(c)]
         for b in bindings(program, a):
             if all(holds(program, c, b, init) for c in static):
-                out.append((a, b))
-    return out
+                out.setdefault(_instance(program, a, b), None)
+    return list(out)
 
 
-def reference_goal_holds(program: Program, goal_bindings, state) -> bool:
-    return all(any(all(holds(program, c, b, state) for c in g.pre) for b in bs) for g, bs in goal_bindings)
+def reference_goal_holds(program: Program, goal_instances, state) -> bool:
+    return all(any(_true(conds, state) for conds in insts) for insts in goal_instances)
 
 
 def reference_search(program: Program, max_states: int = 200_000):
-    """(optimal length or None, complete): breadth-first search on the reference semantics."""
+    """(optimal length or None, complete): breadth-first search on the reference semantics
+    (every binding by naive enumeration; `apply_effects`' rule: effects read the old state)."""
     ops = reference_operators(program)
-    goal_bindings = [(g, list(bindings(program, g))) for g in program.goals]
+    goal_instances = [list(dict.fromkeys(_instance(program, g, b)[0] for b in bindings(program, g)))
+                      for g in program.goals]
     init = program.initial_state()
-    if reference_goal_holds(program, goal_bindings, init):
+    if reference_goal_holds(program, goal_instances, init):
         return 0, True
     dist = {init: 0}
     queue = deque([init])
     while queue:
         s = queue.popleft()
-        for a, b in ops:
-            if all(holds(program, c, b, s) for c in a.pre):
-                t = apply_effects(program, a, b, s)
+        for conds, effs in ops:
+            if _true(conds, s):
+                new = list(s)
+                for var, slot in effs:
+                    new[var] = _value(slot, s)
+                t = tuple(new)
                 if t in dist:
                     continue
                 dist[t] = dist[s] + 1
-                if reference_goal_holds(program, goal_bindings, t):
+                if reference_goal_holds(program, goal_instances, t):
                     return dist[t], True
                 if len(dist) >= max_states:
                     return None, False

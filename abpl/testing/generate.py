@@ -489,9 +489,19 @@ def _schema(rng, m: Model, kind: str, name: str) -> SchemaDecl | None:
             return None
     elif not pre:
         return None
-    if _symbols(pre + post) > 3:
+    if _symbols(pre + post) > 3 or _bindings_estimate(m, params, pre + post) > 400:
         return None
     return SchemaDecl(kind, name, tuple(params), tuple(pre), tuple(post))
+
+
+def _bindings_estimate(m: Model, params: list[ParamDecl], texts: list[str]) -> int:
+    """About how many bindings the naive cross product has (to keep every route quick)."""
+    n = 1
+    for p in params:
+        count = len(m.objects_of(p.type))
+        for k in range(p.size or 1):
+            n *= max(1, count - k)
+    return n * 3 ** _symbols(texts)
 
 
 def _symbols(texts: list[str]) -> int:
