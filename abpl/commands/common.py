@@ -64,6 +64,22 @@ def compile_and_report(args, quiet_json: bool = False) -> tuple[CompileResult, i
     return result, (EXIT_OK if result.ok else EXIT_USER_ERROR)
 
 
+def program_error(code, message: str, result: CompileResult, args, label: str = "", notes=(), help=None,
+                  path: str | None = None) -> int:
+    """Report an error about the program as a whole (no goal, no solution) or about a file that
+    is not ABPL (a plan file): a diagnostic at the start of `path` (default: the first file
+    named), printed like the others (text on stderr or JSON on stdout). Returns EXIT_USER_ERROR."""
+    from ..diagnostics.diagnostic import error
+    from ..diagnostics.span import SourceFile
+    from dataclasses import replace
+
+    where = path or (args.files[0] if getattr(args, "files", None) else "<input>")
+    diagnostic = error(code, message, SourceFile(where, "").span(0, 0), label, notes=tuple(notes), help=help)
+    # no source line is shown: the diagnostic is about the file as a whole
+    report(replace(result, diagnostics=(diagnostic,), sources={}), args)
+    return EXIT_USER_ERROR
+
+
 def dump_json(value) -> str:
     return json.dumps(value, indent=2, sort_keys=True)
 

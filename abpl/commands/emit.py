@@ -35,7 +35,7 @@ def run(args) -> int:
     if args.plan_file:
         from .emit_backends import plan_file
 
-        return plan_file(result.program, args.plan_file, args)
+        return plan_file(result, args.plan_file, args)
     if args.emit is None:
         return EXIT_OK
     if args.emit == "ast":
@@ -44,4 +44,4 @@ def run(args) -> int:
         return write_output(result.program.dumps() + "\n", args.output)
     from .emit_backends import EMITTERS
 
-    return EMITTERS[args.emit](result.program, args)
+    return EMITTERS[args.emit](result, args)

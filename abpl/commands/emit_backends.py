@@ -1,6 +1,6 @@
 """The backends behind `abplc FILE… --emit pddl|recipe` and `abplc FILE… --plan-file P`.
 
-`EMITTERS[name](program, args) -> exit code`. pddl writes domain.pddl and
+`EMITTERS[name](result, args) -> exit code` (result: the CompileResult). pddl writes domain.pddl and
 problem.pddl into the directory args.output (default ./pddl); recipe plans
 with the native planner and writes the recipe to args.output (or stdout).
 `plan_file` reads an external planner's PDDL plan, executes it against the
@@ -12,7 +12,8 @@ from __future__ import annotations
 import os
 import sys
 
-from .common import EXIT_OK, EXIT_USER_ERROR, write_output
+from ..diagnostics import codes
+from .common import EXIT_OK, EXIT_USER_ERROR, program_error, write_output
 
 
 def _err(message: str) -> int:
@@ -20,11 +21,17 @@ def _err(message: str) -> int:
     return EXIT_USER_ERROR
 
 
+def no_goal(result, args, what: str) -> int:
+    return program_error(codes.NO_GOAL, f"the program declares no goal, so there is {what}", result, args,
+                         help="declare one: `goal done(…) { condition; … }`")
 
 
-def emit_pddl_files(program, args) -> int:
+def emit_pddl_files(result, args) -> int:
     from ..backends.pddl import PddlUnsupported, emit_pddl
 
+    program = result.program
+    if not program.goals:
+        return no_goal(result, args, "no PDDL problem to write")
     profile = getattr(args, "pddl_profile", "adl") or "adl"
     try:
         domain, problem = emit_pddl(program, profile)
@@ -42,46 +49,62 @@ def emit_pddl_files(program, args) -> int:
     return EXIT_OK
 
 
-def emit_recipe_file(program, args) -> int:
+def emit_recipe_file(result, args) -> int:
     from ..backends.recipe import emit_recipe
     from ..planner.partial_order import deorder
     from ..planner.planner import plan
     from ..planner.search import SearchConfig
 
+    program = result.program
     if not program.goals:
-        return _err("the program declares no goal, so there is no plan to print as a recipe")
+        return no_goal(result, args, "no plan to print as a recipe")
     cfg = SearchConfig(optimal=bool(getattr(args, "optimal", False)), time_limit=getattr(args, "time_limit", None),
                        memory_limit_mb=getattr(args, "memory_limit", None))
     res = plan(program, cfg)
+    if res.status == "unsolvable":
+        return unsolvable(result, args, res.message, res.unreachable)
     if not res.solved:
         return _err(f"no plan: {res.message}")
     return write_output(emit_recipe(program, res.plan, deorder(program, res.plan)), getattr(args, "output", None))
 
 
-def plan_file(program, path: str, args) -> int:
+def unsolvable(result, args, message: str, unreachable=()) -> int:
+    """E0703: the planner proved that no plan reaches the goal."""
+    return program_error(codes.UNSOLVABLE, f"the task has no solution: {message}", result, args,
+                         help="check that some action can make each goal condition true from the initial state")
+
+
+def plan_file(result, path: str, args) -> int:
     from ..backends.pddl import PlanFileError, read_pddl_plan
     from ..backends.recipe import emit_recipe
     from ..planner.partial_order import deorder
     from ..planner.validate import execute_plan
+    from ..syntax.source_text import SourceError, read_source
+
+    program = result.program
+
+    def bad(message: str) -> int:
+        return program_error(codes.PLAN_FILE_BAD, f"{message}", result, args, path=path)
 
     try:
-        with open(path, encoding="utf-8") as handle:
-            text = handle.read()
+        text = read_source(path)
     except OSError as exc:
-        return _err(f"cannot read the plan file {path}: {exc.strerror}")
+        return bad(f"cannot read the plan file: {exc.strerror or exc}")
+    except SourceError as exc:
+        return bad(f"cannot read the plan file: {exc.reason}")
     profile = getattr(args, "pddl_profile", "adl") or "adl"
     try:
         steps = read_pddl_plan(program, text, profile)
     except PlanFileError as exc:
-        return _err(f"[E0704] {path}: {exc}")
+        return bad(str(exc))
     ex = execute_plan(program, steps)
     if ex.failure is not None:
         f = ex.failure
         false = "; ".join(f.false_conditions) or f.reason
-        return _err(f"[E0704] {path}: step {f.index + 1} `{f.text}` cannot be executed: {false} is false")
+        return bad(f"step {f.index + 1} `{f.text}` cannot be executed: {false} is false")
     if not ex.goals_hold:
-        return _err(f"[E0704] {path}: the plan executes but goal{'s' if len(ex.unmet_goals) > 1 else ''} "
-                    f"{', '.join(ex.unmet_goals)} do{'es' if len(ex.unmet_goals) == 1 else ''} not hold")
+        return bad(f"the plan executes but goal{'s' if len(ex.unmet_goals) > 1 else ''} "
+                   f"{', '.join(ex.unmet_goals)} do{'es' if len(ex.unmet_goals) == 1 else ''} not hold")
     return write_output(emit_recipe(program, steps, deorder(program, steps)), getattr(args, "output", None))
 
 

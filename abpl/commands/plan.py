@@ -15,6 +15,7 @@ from __future__ import annotations
 import sys
 
 from .common import EXIT_USER_ERROR, add_format_option, compile_and_report, dump_json, write_output
+from .emit_backends import no_goal, unsolvable
 
 PLANNERS = ("native", "fd", "pyperplan")
 
@@ -39,13 +40,12 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    result, code = compile_and_report(args)
+    result, code = compile_and_report(args, quiet_json=True)  # one JSON document: the diagnostics, or E0405/E0703 below
     if code != 0:
         return code
     program = result.program
     if not program.goals:
-        print("error: the program declares no goal, so there is nothing to plan for", file=sys.stderr)
-        return EXIT_USER_ERROR
+        return no_goal(result, args, "nothing to plan for")  # E0405
     outcome = plan_with(program, args)
     if isinstance(outcome, str):
         print(f"error: {outcome}", file=sys.stderr)
@@ -53,6 +53,8 @@ def run(args) -> int:
     summary, steps = outcome
     if args.json:
         return write_output(dump_json(summary) + "\n", args.output)
+    if steps is None and summary["status"] == "unsolvable":
+        return unsolvable(result, args, summary["message"], summary.get("unreachable", ()))  # E0703
     if steps is None:
         print(f"error: no plan: {summary['message']}", file=sys.stderr)
         return EXIT_USER_ERROR

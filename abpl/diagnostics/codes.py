@@ -1,8 +1,10 @@
 """The registry of diagnostic codes: one place for every error and warning the compiler reports.
 
 Each code has a short title (used in docs and `abplc explain`) and a severity.
-Checks refer to codes by constant; a test asserts every code is documented and
-used, and none twice.
+Checks refer to codes by constant; tests assert that every code is documented and
+produced by some case (tests/hardening/test_codes.py), and none is registered twice.
+Numbers of removed codes (E0204, E0406, W0001, W0003: reserved, never emitted) are
+not reused.
 """
 
 from __future__ import annotations
@@ -71,7 +73,6 @@ TYPE_CONTAINS_ITSELF = _code("E0113", "type contains itself")
 TYPE_MISMATCH = _code("E0201", "mismatched types")
 MISSING_BOOL_DEFAULT = _code("E0202", "bool property without a default")
 BAD_PROPERTY_TYPE = _code("E0203", "invalid property type")
-NOT_A_PROPERTY = _code("E0204", "not a property")
 ASSIGN_TO_FIXED = _code("E0205", "assignment to a fixed sub-object")
 TRAVERSE_PROPERTY = _code("E0206", "path goes through a property")
 REF_TYPE_MISMATCH = _code("E0207", "object of the wrong type")
@@ -93,7 +94,6 @@ DUPLICATE_BLOCK = _code("E0402", "`pre` or `post` given twice")
 CONFLICTING_INITIAL = _code("E0403", "conflicting initial-state assignments")
 CONTRADICTORY_PRE = _code("E0404", "contradictory preconditions")
 NO_GOAL = _code("E0405", "no goal declared")
-MISPLACED_DECLARATION = _code("E0406", "declaration not allowed here")
 
 # --- E05xx: recipes -----------------------------------------------------------------
 STEP_ARITY = _code("E0501", "wrong number of arguments")
@@ -115,6 +115,4 @@ UNSOLVABLE = _code("E0703", "the task has no solution")
 PLAN_FILE_BAD = _code("E0704", "external plan cannot be read")
 
 # --- W: warnings ----------------------------------------------------------------------
-UNUSED_ACTION = _code("W0001", "action can never be applied", Severity.WARNING)
 SYMMETRY_BROKEN = _code("W0002", "literal index breaks a group's symmetry", Severity.WARNING)
-UNREACHABLE_GOAL = _code("W0003", "goal condition unreachable", Severity.WARNING)
