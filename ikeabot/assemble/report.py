@@ -158,15 +158,23 @@ class Page:
                                          "collisions") if k in data}
         if scalars:
             parts.append("<div class='figures'>" + "".join(
-                f"<div class='figure'><div class='k'>{_esc(k.replace('_', ' '))}</div><div class='v'>{_esc(v)}</div>"
+                f"<div class='figure'><div class='k'>{_esc(k.replace('_', ' '))}</div><div class='v'>{_esc(_value(v))}</div>"
                 f"</div>" for k, v in scalars.items()) + "</div>")
         causes = data.get("causes") or []
         if causes:
             parts.append(f"<p><div class='error'>{_esc(chr(10).join(causes))}</div></p>")
-        parts.append(self._frames(data))
+        frames = self._frame_files(data)
+        if frames:
+            figs = "".join(f"<figure><img alt='{_esc(f.stem)}' src='{data_uri(f)}'><figcaption>{_esc(f.stem)}"
+                           f"</figcaption></figure>" for f in frames)
+            parts.append(f"<h3>Key frames</h3><div class='frames'>{figs}</div>")
+        else:
+            parts.append("<p class='note'>No key frames: the simulation renders them with <code>--video</code>.</p>")
         video = self.has("simulate", "run.mp4")
         if video is not None:
-            parts.append(f"<h3>Video</h3><video controls muted preload='metadata' src='{data_uri(video)}'></video>")
+            poster = f" poster='{data_uri(frames[0])}'" if frames else ""
+            parts.append(f"<h3>Video</h3><video controls muted preload='metadata'{poster} "
+                         f"src='{data_uri(video)}'></video>")
         checks = data.get("checks") or []
         if checks:
             rows = "".join(f"<tr><td>{_esc(c.get('name'))}</td><td class='{'ok' if c.get('ok') else 'bad'}'>"
@@ -191,15 +199,13 @@ class Page:
                          f"<th>took</th><th>paper</th><th></th></tr>{rows}</table>")
         return _section("Simulation (MuJoCo)", "".join(parts), "sim.json", "simulation")
 
-    def _frames(self, data: dict) -> str:
+    def _frame_files(self, data: dict) -> list[Path]:
+        """The key frames, in the order the simulator rendered them."""
         folder = self.out / "frames"
         if "frames" not in _files_of(self.rec, "simulate") or not folder.is_dir():
-            return "<p class='note'>No key frames: the simulation renders them with <code>--video</code>.</p>"
+            return []
         listed = [self.out / k for k in ((data.get("render") or {}).get("key_frames") or [])]
-        frames = [f for f in listed if f.is_file()] or sorted(folder.glob("*.png"))
-        figs = "".join(f"<figure><img alt='{_esc(f.stem)}' src='{data_uri(f)}'><figcaption>{_esc(f.stem)}"
-                       f"</figcaption></figure>" for f in frames)
-        return f"<h3>Key frames</h3><div class='frames'>{figs}</div>"
+        return [f for f in listed if f.is_file()] or sorted(folder.glob("*.png"))
 
     def timing(self) -> str:
         rows = timings(self.rec)
