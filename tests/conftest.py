@@ -1,12 +1,22 @@
-"""Shared test configuration: `pytest --update-goldens` rewrites golden files for review in `git diff`."""
+"""Shared test configuration: `pytest --update-goldens` rewrites golden files for review in `git diff`;
+under CI (environment CI=true, as CI services set it) hypothesis runs derandomised, so a run
+is repeatable; the command lines are run through tests/clis.py (`python -m abpl`, `python -m ikeabot`)."""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 ROOT = Path(__file__).resolve().parents[1]
+
+# Derandomised: the same examples on every run (derived from each test), no example database,
+# no deadline (shared CI machines are slow and uneven).
+settings.register_profile("ci", derandomize=True, database=None, deadline=None, print_blob=True)
+if os.environ.get("CI", "").lower() in ("true", "1", "yes"):
+    settings.load_profile("ci")
 
 
 def pytest_addoption(parser) -> None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 import tomllib
@@ -28,13 +29,28 @@ def test_every_package_is_declared():
     assert not missing, f"add to [tool.setuptools] packages in pyproject.toml: {sorted(missing)}"
 
 
+SOURCES = ("pyproject.toml", "README.md", "abpl", "ikeabot", "grammars", "stdlib")
+"""What the wheel is built from (copied: a build in the checkout would leave build/ and
+*.egg-info there)."""
+
+
 def test_wheel_contains_grammar_and_stdlib(tmp_path):
+    source = tmp_path / "src"
+    source.mkdir()
+    for name in SOURCES:
+        if (ROOT / name).is_dir():
+            shutil.copytree(ROOT / name, source / name, ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+        else:
+            shutil.copy2(ROOT / name, source / name)
+    before = sorted(p.name for p in ROOT.iterdir())
     build = subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(tmp_path), str(ROOT)],
-        capture_output=True, text=True,
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(tmp_path),
+         str(source)],
+        capture_output=True, text=True, cwd=tmp_path,
     )
     if build.returncode != 0:
         pytest.fail(f"wheel build failed:\n{build.stderr[-2000:]}")
+    assert sorted(p.name for p in ROOT.iterdir()) == before  # nothing left in the checkout
     wheel = next(tmp_path.glob("abpl-*.whl"))
     names = set(zipfile.ZipFile(wheel).namelist())
     assert "abpl/grammars/abpl.lark" in names

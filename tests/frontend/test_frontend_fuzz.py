@@ -124,10 +124,10 @@ _REFERENCE = []
 def test_fast_tree_building_matches_lark_on_random_input(text):
     from lark.exceptions import UnexpectedInput
 
-    from .test_frontend_parser import _lark_reference_parser, _parse_with, _tree_dump
+    from .test_frontend_parser import reference_lark_parser, _parse_with, _tree_dump
 
     if not _REFERENCE:
-        _REFERENCE.append(_lark_reference_parser())
+        _REFERENCE.append(reference_lark_parser())
     try:
         expected = _tree_dump(_parse_with(_REFERENCE[0], text))
     except UnexpectedInput:

@@ -11,7 +11,7 @@ from abpl.syntax.lexer import tokenize
 from .helpers import EXAMPLES, PROGRAMS, ROOT
 
 
-def _lark(text):
+def reference_lark_tokens(text):
     return [(t.type, str(t), t.start_pos, t.line, t.column, t.end_line, t.end_column, t.end_pos)
             for t in lalr_parser().lex(text, dont_ignore=True) if t.type != "WS"]
 
@@ -26,7 +26,7 @@ def test_same_tokens_as_lark_on_the_examples():
     for path in [EXAMPLES / "blueprint.abpl", EXAMPLES / "recipe.abpl", ROOT / "stdlib" / "assembly.abpl",
                  *sorted(PROGRAMS.glob("*.abpl"))]:
         text = path.read_text(encoding="utf-8")
-        assert _ours(text) == _lark(text), path
+        assert _ours(text) == reference_lark_tokens(text), path
 
 
 ALPHABET = st.sampled_from(list("ab_Z09 \t\n\r=!;:{}()[].,/*#\"'&|-") + ["type", "True", "None", "pre", "post", "step", "==", "/*", "*/", "//"])
@@ -37,7 +37,7 @@ ALPHABET = st.sampled_from(list("ab_Z09 \t\n\r=!;:{}()[].,/*#\"'&|-") + ["type",
 def test_same_tokens_as_lark_on_random_text(text):
     ours = _ours(text)
     stop = next((t[2] for t in ours if t[0] == "BAD_CHAR" and text.startswith("/*", t[2])), None)
-    theirs = _lark(text)
+    theirs = reference_lark_tokens(text)
     if stop is not None:
         # an unterminated comment: we stop there (the rest is commented out), lark goes on
         assert ours[-1][2] == stop

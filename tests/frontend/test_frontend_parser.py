@@ -162,7 +162,7 @@ def test_ast_to_json_is_plain_data():
 
 
 # ---------------------------------------------------------------- fast tree building
-def _lark_reference_parser():
+def reference_lark_parser():
     import lark
 
     from abpl.syntax.grammar import grammar_text
@@ -199,7 +199,7 @@ def test_fast_callbacks_build_the_same_trees_as_lark():
 
     from .helpers import ERRORS, PROGRAMS, ROOT
 
-    reference = _lark_reference_parser()
+    reference = reference_lark_parser()
     files = [EXAMPLES / "blueprint.abpl", EXAMPLES / "recipe.abpl", ROOT / "stdlib" / "assembly.abpl",
              *PROGRAMS.glob("*.abpl"), *ERRORS.rglob("*.abpl")]
     compared = 0
