@@ -57,9 +57,11 @@ def heading_to(frm, to) -> float:
     return math.atan2(to[1] - frm[1], to[0] - frm[0])
 
 
-def standoff(robot: RobotHandle, point, reach: float, obstacles=(), ignore=(), headings=None, others=()):
+def standoff(robot: RobotHandle, point, reach: float, obstacles=(), ignore=(), headings=None, others=(),
+             heading_ok=None):
     """A base pose (x, y, yaw) with `point` `reach` m straight ahead, clear of the obstacles' footprints
-    and of other robots; the one nearest the robot. None if there is none."""
+    and of other robots (and for which `heading_ok(yaw)` holds); the one nearest the robot. None if
+    there is none."""
     m, d = robot.model, robot.data
     polys = [footprint(m, d, b) for b in obstacles if b not in set(ignore)]
     for o in others:
@@ -69,6 +71,8 @@ def standoff(robot: RobotHandle, point, reach: float, obstacles=(), ignore=(), h
     best = None
     for h in headings if headings is not None else np.radians(np.arange(0, 360, 15)):
         x, y = point[0] - reach * math.cos(h), point[1] - reach * math.sin(h)
+        if heading_ok is not None and not heading_ok(h):
+            continue
         if any(polys_overlap(base_rect(x, y, h, 0.02), p) for p in polys):
             continue
         cost = math.hypot(x - here[0], y - here[1]) + 0.1 * abs((h - here[2] + math.pi) % (2 * math.pi) - math.pi)
@@ -93,9 +97,10 @@ class Deferred(Skill):
         return self.skill.tick(t)
 
 
-def drive_to(robot, point, reach, obstacles, others, ignore=(), headings=None) -> Skill:
+def drive_to(robot, point, reach, obstacles, others, ignore=(), headings=None, heading_ok=None) -> Skill:
     def build():
-        pose = standoff(robot, point() if callable(point) else point, reach, obstacles, ignore, headings, others)
+        pose = standoff(robot, point() if callable(point) else point, reach, obstacles, ignore, headings, others,
+                        heading_ok)
         if pose is None:
             return failed("blocked", f"{robot.names.prefix.rstrip('/')}: no free place for the base within "
                                      f"reach of the part")
@@ -154,8 +159,16 @@ def pick_up(robot: RobotHandle, part: int, grasp: GraspSpec, weld: str, obstacle
         T = body_pose(robot.data, part)
         return _down_rot(T[:3, :3] @ np.asarray(grasp.x_axis, float))
 
+    def roll_ok(h: float) -> bool:
+        """The wrist roll the grasp needs from this heading is within A5's ±167.5° (with a margin): with
+        the hand pointing down and A5 at 0 the tcp's x axis points back along the heading."""
+        x = rot()[:, 0]
+        back = np.array([-math.cos(h), -math.sin(h)])
+        roll = math.atan2(back[0] * x[1] - back[1] * x[0], back @ x[:2])
+        return abs(roll) < youbot.JOINT_RANGE[4][1] - 0.35
+
     return Sequence(
-        drive_to(robot, gp, PICK_REACH, obstacles, others),
+        drive_to(robot, gp, PICK_REACH, obstacles, others, heading_ok=roll_ok),
         Open(robot),
         Deferred(lambda: Reach(robot, Goal(gp() + [0, 0, grasp.approach_height], rot=rot()))),
         Deferred(lambda: Reach(robot, Goal(gp(), rot=rot()), speed=0.04, tol=0.002)),

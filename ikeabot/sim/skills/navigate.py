@@ -377,7 +377,9 @@ class Navigate(Skill):
         V = V.reshape(-1, 2)
         bias = np.repeat(np.where(_ANGLES > 0, 0.05, 0.0), len(_SCALES))
         cost = np.linalg.norm(V - v_pref, axis=1) + bias
-        if self.grid is not None and self.grid.is_free(p):
+        final = self.grid is not None and self.k == len(self.path) - 1 and not self.grid.is_free(self.goal[:2])
+        if self.grid is not None and self.grid.is_free(p) and not final:  # (the last stretch into a
+            # goal beside a part was checked with the base rectangle; the disc grid would forbid it)
             ahead = p + V * 0.6
             cells = np.clip(np.round((ahead - self.grid.lo) / RES).astype(int), 0, self.grid.n - 1)
             cost = np.where(self.grid.free[cells[:, 0], cells[:, 1]], cost, np.inf)

@@ -106,32 +106,35 @@ class DiffIK:
         self.qmax = youbot.JOINT_SPEED * speed_factor
         self.q_cmd = robot.arm_cmd()
         self.blocked = np.zeros(5, bool)
+        nb = 3 if whole_body else 0
+        self._w = np.ones(nb + 5)
+        self._w[:nb] = base_weight
+        self._lo = robot.arm_range[:, 0] + LIMIT_MARGIN
+        self._hi = robot.arm_range[:, 1] - LIMIT_MARGIN
+        self._range = robot.arm_range
+        self._eye = {}
 
     def solve(self, jac: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Joint velocities [base (3 if whole body)] + arm (5) for task velocity v = jac @ dq."""
         nb = 3 if self.whole_body else 0
-        w = np.ones(jac.shape[1])
-        if nb:
-            w[:3] = self.base_weight
+        m = jac.shape[0]
+        eye = self._eye.get(m)
+        if eye is None:
+            eye = self._eye[m] = self.damping ** 2 * np.eye(m)
         q = self.robot.arm_q()
-        lo, hi = self.robot.arm_range[:, 0] + LIMIT_MARGIN, self.robot.arm_range[:, 1] - LIMIT_MARGIN
-        active = np.ones(jac.shape[1], bool)
+        w = self._w.copy()
         self.blocked[:] = False
-        dq = np.zeros(jac.shape[1])
-        for _ in range(3):
-            Jw = jac[:, active] * w[active]
-            A = Jw @ Jw.T + self.damping ** 2 * np.eye(jac.shape[0])
-            dq = np.zeros(jac.shape[1])
-            dq[active] = w[active] * (Jw.T @ np.linalg.solve(A, v))
+        for _ in range(3):  # a joint at a limit that the solution pushes further is taken out
+            Jw = jac * w
+            dq = w * (Jw.T @ np.linalg.solve(Jw @ Jw.T + eye, v))
             arm = dq[nb:]
-            push = ((q <= lo) & (arm < 0)) | ((q >= hi) & (arm > 0))
+            push = ((q <= self._lo) & (arm < 0)) | ((q >= self._hi) & (arm > 0))
             if not push.any():
                 break
             self.blocked |= push
-            active[nb:][push] = False
+            w[nb:][push] = 0.0
         self._last_jac = jac[:, nb:]
-        arm = dq[nb:]
-        top = np.max(np.abs(arm)) if len(arm) else 0.0
+        top = float(np.abs(dq[nb:]).max())
         if top > self.qmax:
             dq *= self.qmax / top
         return dq
@@ -140,9 +143,9 @@ class DiffIK:
         nb = 3 if self.whole_body else 0
         r = self.robot
         q = r.arm_q()
-        self.q_cmd = np.clip(self.q_cmd + dq[nb:] * dt, q - 0.2, q + 0.2)
-        self.q_cmd = np.clip(self.q_cmd, r.arm_range[:, 0], r.arm_range[:, 1])
-        r.set_arm(self.q_cmd)
+        cmd = np.minimum(np.maximum(self.q_cmd + dq[nb:] * dt, q - 0.2), q + 0.2)
+        self.q_cmd = np.minimum(np.maximum(cmd, self._range[:, 0]), self._range[:, 1])
+        r.data.ctrl[r.arm_act] = self.q_cmd  # within the ctrlrange (= the joint range)
         if nb:
             r.set_base_joint_velocity(dq[:3])
 

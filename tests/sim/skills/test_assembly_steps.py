@@ -87,13 +87,14 @@ def test_tool_undock_and_dock():
     (st,) = cell.run([actions.tool_undock(h)], 30.0)
     assert st.done, st
     assert tool.coupled(h) and not tool.docked(h)
-    T = np.linalg.inv(tool.tool_pose(h)) @ np.eye(4)
-    assert np.linalg.norm(tool.tool_pose(h)[:3, 3] - h.tcp_pos()) < 0.003
+    assert np.linalg.norm(tool.tool_pose(h)[:3, 3] - h.tcp_pos()) < 0.003  # on the wrist, where it coupled
+    lifted = tool.tool_pose(h)[2, 3] - tool.dock_pose(h)[2, 3]
+    assert lifted > 0.05  # pulled off the plate
     (st,) = cell.run([actions.tool_dock(h)], 30.0)
     assert st.done, st
     assert tool.docked(h) and not tool.coupled(h)
     assert np.linalg.norm(tool.tool_pose(h)[:3, 3] - tool.dock_pose(h)[:3, 3]) < 0.003
-    assert T is not None and cell.guard.writes == 0
+    assert cell.guard.writes == 0
 
 
 def test_two_robot_flip_of_a_light_box():
