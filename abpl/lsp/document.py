@@ -16,13 +16,28 @@ import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
+from ..diagnostics import codes
 from ..diagnostics.span import SourceFile
-from ..syntax.source_text import SourceError
+from ..syntax.source_text import MAX_SOURCE_BYTES, SourceError
 from ..driver import CompileResult, compile_paths
 from ..semantics.imports import ParseCache, read_disk
 
-_STEP = re.compile(r"^\s*step\b", re.MULTILINE)
-_ACTION = re.compile(r"^\s*action\b", re.MULTILINE)
+
+
+def _starts_a_line(text: str, word: str) -> bool:
+    """Whether some line of `text` starts with the keyword `word` (after blanks).
+
+    `str.find` for the word, then a look at its line: a multi-line regular expression
+    tries every position of the text (≈ 8 ms on a 2,000-line document, on every keystroke)."""
+    at = text.find(word)
+    while at >= 0:
+        end = at + len(word)
+        line = text.rfind("\n", 0, at) + 1
+        if (not text[line:at].strip(" \t\r\f\v")
+                and (end == len(text) or not (text[end].isalnum() or text[end] == "_"))):
+            return True
+        at = text.find(word, end)
+    return False
 
 
 @dataclass(frozen=True)
@@ -50,9 +65,14 @@ class Document:
     def index(self):
         return self.result.index
 
+    @property
+    def too_large(self) -> bool:
+        """Over the size limit: compiled to its one diagnostic (E0604), never read by a feature."""
+        return any(d.code == codes.FILE_TOO_LARGE and d.span.file == self.path for d in self.result.diagnostics)
+
 
 def is_recipe(text: str) -> bool:
-    return bool(_STEP.search(text)) and not _ACTION.search(text)
+    return _starts_a_line(text, "step") and not _starts_a_line(text, "action")
 
 
 def companions(path: str, text: str, read: Callable[[str], str]) -> tuple[str, ...]:
@@ -73,9 +93,18 @@ def companions(path: str, text: str, read: Callable[[str], str]) -> tuple[str, .
             body = read(other)
         except (OSError, SourceError):  # unreadable, too large or not UTF-8: not a blueprint to use
             continue
-        if _ACTION.search(body) and not _STEP.search(body):
+        if _starts_a_line(body, "action") and not _starts_a_line(body, "step"):
             found.append(other)
     return tuple(found)
+
+
+def _within_limit(text: str) -> str:
+    """An open document's text, held to the size limit of files on disk (E0604, not a compilation
+    that would keep the server busy for minutes)."""
+    if len(text) > MAX_SOURCE_BYTES // 4 and len(text.encode("utf-8")) > MAX_SOURCE_BYTES:
+        raise SourceError(f"the document is larger than {MAX_SOURCE_BYTES // (1024 * 1024)} MiB, the largest source "
+                          "file abplc reads", too_large=True)
+    return text
 
 
 def analyse(uri: str, path: str, version: int, text: str, overlay: Mapping[str, str] | None = None,
@@ -86,11 +115,9 @@ def analyse(uri: str, path: str, version: int, text: str, overlay: Mapping[str, 
     files[path] = text
 
     def read(p: str) -> str:
-        if p in files:
-            return files[p]
-        key = os.path.normpath(os.path.abspath(p))
+        key = p if p in files else os.path.normpath(os.path.abspath(p))
         if key in files:
-            return files[key]
+            return _within_limit(files[key])
         return read_disk(p)
 
     with_files = companions(path, text, read)

@@ -142,9 +142,16 @@ def _handler(method: str, fn):
     return handler
 
 
+def _readable(ls: AbplServer, uri: str):
+    """The latest snapshot of an open document for a feature request; None if it is not open, or
+    too large to be read (its only answer is its diagnostic, E0604: features would read it whole)."""
+    doc = ls.docs.snapshot(uri)
+    return doc if doc is not None and not doc.too_large else None
+
+
 def _at(ls: AbplServer, params):
     """(document, offset) of a text-document-position request."""
-    doc = ls.docs.snapshot(params.text_document.uri)
+    doc = _readable(ls, params.text_document.uri)
     if doc is None:
         return None, 0
     return doc, offset(doc.source, params.position)
@@ -231,7 +238,7 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
         doc, at = _at(ls, params)
         if doc is None:
             return None
-        others = [d for d in ls.docs.documents() if d.uri != doc.uri]
+        others = [d for d in ls.docs.documents() if d.uri != doc.uri and not d.too_large]
         try:
             return rename.rename(doc, at, params.new_name, others)
         except rename.RenameError as exc:
@@ -252,13 +259,15 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
 
     @feature(lsp.TEXT_DOCUMENT_DOCUMENT_SYMBOL)
     def on_document_symbols(ls: AbplServer, params: lsp.DocumentSymbolParams):
-        doc = ls.docs.snapshot(params.text_document.uri)
+        doc = _readable(ls, params.text_document.uri)
         return symbols.document_symbols(doc.module, doc.source) if doc else []
 
     @feature(lsp.WORKSPACE_SYMBOL)
     def on_workspace_symbols(ls: AbplServer, params: lsp.WorkspaceSymbolParams):
         files, seen = [], set()
         for doc in ls.docs.documents():
+            if doc.too_large:
+                continue
             files.append((doc.path, doc.module, doc.source))
             seen.add(doc.path)
         for path in ls.disk.files(ls.roots()):
@@ -272,22 +281,22 @@ def create_server(debounce: float = DEBOUNCE_SECONDS) -> AbplServer:
     @feature(lsp.TEXT_DOCUMENT_SEMANTIC_TOKENS_FULL,
              lsp.SemanticTokensLegend(token_types=semantic_tokens.TOKEN_TYPES, token_modifiers=semantic_tokens.TOKEN_MODIFIERS))
     def on_semantic_tokens(ls: AbplServer, params: lsp.SemanticTokensParams):
-        doc = ls.docs.snapshot(params.text_document.uri)
+        doc = _readable(ls, params.text_document.uri)
         return lsp.SemanticTokens(data=semantic_tokens.semantic_tokens(doc) if doc else [])
 
     @feature(lsp.TEXT_DOCUMENT_FOLDING_RANGE)
     def on_folding(ls: AbplServer, params: lsp.FoldingRangeParams):
-        doc = ls.docs.snapshot(params.text_document.uri)
+        doc = _readable(ls, params.text_document.uri)
         return folding.folding_ranges(doc.module) if doc else []
 
     @feature(lsp.TEXT_DOCUMENT_FORMATTING)
     def on_formatting(ls: AbplServer, params: lsp.DocumentFormattingParams):
-        doc = ls.docs.snapshot(params.text_document.uri)
+        doc = _readable(ls, params.text_document.uri)
         return formatting.format_document(doc) if doc else []
 
     @feature(lsp.TEXT_DOCUMENT_CODE_ACTION, lsp.CodeActionOptions(code_action_kinds=[lsp.CodeActionKind.QuickFix]))
     def on_code_action(ls: AbplServer, params: lsp.CodeActionParams):
-        doc = ls.docs.snapshot(params.text_document.uri)
+        doc = _readable(ls, params.text_document.uri)
         if doc is None:
             return []
         start, end = sorted((offset(doc.source, params.range.start), offset(doc.source, params.range.end)))

@@ -265,3 +265,25 @@ def test_random_requests_are_each_answered_once_and_never_break_the_server(wire,
     assert not internal, internal[:3]
     codes = {r.get("error", {}).get("code") for r in replies if "id" in r}
     assert codes <= {None, -32602}, codes
+
+
+def test_a_document_over_the_size_limit_gets_its_diagnostic_and_empty_answers(wire, tmp_path_factory):
+    from abpl.syntax.source_text import MAX_SOURCE_BYTES
+
+    uri = (tmp_path_factory.mktemp("big") / "big.abpl").as_uri()
+    text = ("// " + "x" * 97 + "\n") * (MAX_SOURCE_BYTES // 100 + 1)
+    wire.notify("textDocument/didOpen", {"textDocument": {"uri": uri, "languageId": "abpl", "version": 1, "text": text}})
+    doc = {"textDocument": {"uri": uri}}
+    ident = wire.request("textDocument/formatting", {**doc, "options": {"tabSize": 2, "insertSpaces": True}})
+    replies = wire.until_response(ident)
+    (published,) = [m["params"] for m in replies if m.get("method") == "textDocument/publishDiagnostics"]
+    (diag,) = published["diagnostics"]
+    assert diag["code"] == "E0604" and "larger than 32 MiB" in diag["message"]
+    assert replies[-1]["result"] == []  # never formatted (a parse of the whole text)
+    for method, params, empty in [("textDocument/semanticTokens/full", doc, {"data": []}),
+                                  ("textDocument/hover", {**doc, "position": {"line": 5, "character": 3}}, None),
+                                  ("textDocument/completion", {**doc, "position": {"line": 5, "character": 3}}, []),
+                                  ("textDocument/documentSymbol", doc, [])]:
+        ident = wire.request(method, params)
+        assert wire.until_response(ident)[-1]["result"] == empty, method
+    wire.notify("textDocument/didClose", doc)

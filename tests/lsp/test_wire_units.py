@@ -177,3 +177,14 @@ def test_the_workspace_walk_is_bounded_and_skips_fifos(tmp_path):
         str(tmp_path / f"d{i:02}" / "a.abpl") for i in range(1, 10)]
     assert index.parsed(found[1]) is None  # the FIFO: not opened
     assert index.parsed(found[0]) is not None
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.lists(st.sampled_from(["step", "action", " ", "\n", "\t", "\r", "x", "_", "1", "(", "é", "//"]), max_size=14).map("".join))
+def test_recipe_detection_equals_the_multiline_regex(text):
+    import re
+
+    from abpl.lsp.document import _starts_a_line
+
+    for word in ("step", "action"):
+        assert _starts_a_line(text, word) == bool(re.search(rf"^\s*{word}\b", text, re.MULTILINE))
