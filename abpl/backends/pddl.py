@@ -606,9 +606,14 @@ class PlanFileError(Exception):
 
 
 def read_pddl_plan(program: Program, text: str, profile: str = "adl") -> tuple[PlanStep, ...]:
-    """Map a PDDL plan (FD / pyperplan / VAL format; `;` comments) back to ABPL steps."""
+    """Map a PDDL plan (FD / pyperplan / VAL format; `;` comments) back to ABPL steps.
+
+    The roots lead every action's parameters in both profiles, so a plan of either profile
+    is read (a strips plan, with the extra value arguments such as `abpl_none`, also when
+    `profile` says adl); `profile` decides only which layout is tried first."""
     names = Names(program)
-    lays = layouts(program, profile)
+    other = "strips" if profile == "adl" else "adl"
+    lays, other_lays = layouts(program, profile), layouts(program, other)
     steps = []
     for lineno, raw in enumerate(text.splitlines(), 1):
         line = raw.split(";", 1)[0].strip()
@@ -627,7 +632,11 @@ def read_pddl_plan(program: Program, text: str, profile: str = "adl") -> tuple[P
             raise PlanFileError(f"line {lineno}: unknown action `{words[0]}`")
         lay = lays[aname]
         if len(words) - 1 != len(lay.header):
-            raise PlanFileError(f"line {lineno}: `{words[0]}` takes {len(lay.header)} arguments, found {len(words) - 1}")
+            lay = other_lays[aname]
+            if len(words) - 1 != len(lay.header):
+                counts = sorted({len(lays[aname].header), len(lay.header)})
+                raise PlanFileError(f"line {lineno}: `{words[0]}` takes {' or '.join(map(str, counts))} arguments "
+                                    f"({profile} or {other} profile), found {len(words) - 1}")
         binding = []
         for i, arg in zip(lay.header, words[1:]):
             v = lay.vars[i]

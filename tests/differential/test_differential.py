@@ -91,3 +91,19 @@ def test_checker_reports_and_shrinker_keeps_a_planted_fault(monkeypatch):
     small = shrink(g, lambda p: "native-lazy: unsolvable" in check_program(p, fd=False).kinds())
     assert len(small.text()) <= len(g.text())
     assert "native-lazy: unsolvable" in check_program(_compile(small.text(), "s.abpl"), fd=False).kinds()
+
+
+@pytest.mark.skipif(not HAS_FD, reason="up-fast-downward is not installed")
+@pytest.mark.parametrize("path", CASES, ids=[p.stem for p in CASES])
+def test_plan_command_with_fast_downward_on_regression_case(path, capsys):
+    """`abplc plan --planner fd --optimal` (the command's own route: emit, run, read back,
+    execute) gives the reference's optimal length, or says there is no plan."""
+    import json
+
+    from abpl.cli import main
+
+    optimal, _ = reference_search(compile_paths([str(path)]).program)
+    assert main(["plan", str(path), "--planner", "fd", "--optimal", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["solved"] == (optimal is not None), out
+    assert out["length"] == optimal

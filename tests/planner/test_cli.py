@@ -103,3 +103,21 @@ def test_plan_on_broken_input(tmp_path, capsys):
     bad.write_text("type A { property(bool) x = True }\n")
     assert main(["plan", str(bad)]) == 1
     assert "Traceback" not in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("profile", ["adl", "strips"])
+def test_plan_file_of_either_profile_reads_back(tmp_path, capsys, profile):
+    """Issue #14 class 5: a strips plan carries value arguments (`abpl_none`) that the adl
+    layout has not; --plan-file reads a plan of either profile, whichever is given."""
+    from planner_cases import DATA
+
+    path = str(DATA / "value_arguments.abpl")
+    (tmp_path / "strips.plan").write_text("(finish a a)\n")
+    (tmp_path / "adl.plan").write_text("(finish a)\n")
+    for plan in ("strips.plan", "adl.plan"):
+        assert main([path, "--plan-file", str(tmp_path / plan), "--pddl-profile", profile]) == 0
+        assert "step s1: finish(a);" in capsys.readouterr().out
+    (tmp_path / "bad.plan").write_text("(finish a a a)\n")
+    assert main([path, "--plan-file", str(tmp_path / "bad.plan"), "--pddl-profile", profile]) == 1
+    err = capsys.readouterr().err
+    assert "takes 1 or 2 arguments" in err and "Traceback" not in err

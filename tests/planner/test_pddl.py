@@ -107,7 +107,7 @@ def test_pddl_is_larger_than_abpl(programs):
 
 @pytest.mark.parametrize("bad, message", [
     ("(fly robot_0)", "unknown action"),
-    ("(pick_up_leg robot_0)", "takes 3 arguments"),
+    ("(pick_up_leg robot_0)", "takes 3 (or [0-9]+ )?arguments"),
     ("(pick_up_leg robot_0 chair_7 robot_0_arm)", "unknown object"),
     ("pick_up_leg robot_0", "expected"),
 ])
