@@ -101,6 +101,8 @@ def _raw_tokens(text: str, pos: int = 0, line: int = 1, line_start: int = 0) -> 
     which starts at offset `line_start`)."""
     master, keywords, punctuation = _tables()
     new = Token.__new__
+    if pos == 0 and text.startswith("\ufeff"):
+        pos = 1  # a byte-order mark (in a text given directly, e.g. by an editor) is not a character of the program
     for m in master.finditer(text, pos):
         kind = m.lastgroup
         start, end = m.span()

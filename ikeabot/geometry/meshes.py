@@ -124,6 +124,8 @@ def _read_file(path: Path) -> bytes:
         raise GeometryError("it is a directory, not a file")
     if not path.exists():
         raise GeometryError("file not found")
+    if not path.is_file():
+        raise GeometryError("not a regular file (a device or a pipe)")
     try:
         with open(path, "rb") as handle:
             data = handle.read(MAX_MESH_BYTES + 1)
@@ -231,8 +233,10 @@ def load_kinbody_xml(path: Path) -> PartGeometry:
 def load_geometry_file(path: Path) -> PartGeometry:
     if path.is_dir():
         raise GeometryError("it is a directory, not a file")
-    if not path.is_file():
+    if not path.exists():
         raise GeometryError("file not found")
+    if not path.is_file():
+        raise GeometryError("not a regular file (a device or a pipe)")
     suffix = path.suffix.lower()
     if suffix == ".xml":
         return load_kinbody_xml(path)

@@ -142,3 +142,9 @@ def test_json_output_even_for_an_internal_error(tmp_path, capsys, monkeypatch):
 def test_unterminated_string_says_so(capsys):
     result = compile_text('import "assembly;\ntype A {}\n', "x.abpl")
     assert [d.code.code for d in result.diagnostics if d.code.code.startswith("E00")] == ["E0007"]
+
+
+def test_a_byte_order_mark_in_a_text_given_directly_is_accepted():
+    # the language server passes the editor's text as it is
+    result = compile_text("\ufefftype A {}\nobject a(A) {}\n", "bom.abpl")
+    assert result.ok and not result.diagnostics

@@ -189,7 +189,7 @@ def test_mesh_path_that_is_a_directory(kit_dir, capsys):
 
 def test_unreadable_mesh(kit_dir, capsys):
     # /proc/self/mem reads fail (EIO) even for root, for whom a chmod 000 file is readable
-    target = Path("/proc/self/mem")
+    target = Path("/proc/self/mem")  # a regular file to stat, whose reads fail
     if not target.exists():
         pytest.skip("needs /proc")
     (kit_dir / "leg.stl").symlink_to(target)
@@ -270,3 +270,14 @@ def test_the_whole_run_is_bounded_by_the_time_limit(kit_dir, capsys, monkeypatch
     code, err = preplan(write_spec(kit_dir), "-o", kit_dir / "out", "--param", "time_limit_s=0.5", capsys=capsys)
     assert_user_error(code, err, "time limit", "nothing was written")
     assert not (kit_dir / "out" / "blueprint.abpl").exists()
+
+
+def test_mesh_that_is_a_device(kit_dir, capsys):
+    (kit_dir / "zero.stl").symlink_to("/dev/zero")
+    code, err = preplan(write_spec(kit_dir, leg_file="zero.stl"), "-o", kit_dir / "out", capsys=capsys)
+    assert_user_error(code, err, "part 'leg', field 'file'", "not a regular file")
+
+
+def test_spec_that_is_dev_zero_is_refused_at_its_size_limit(kit_dir, capsys):
+    code, err = preplan("/dev/zero", "-o", kit_dir / "out", capsys=capsys)
+    assert_user_error(code, err, "/dev/zero")
