@@ -77,7 +77,7 @@ class Page:
         body = f"<div class='figures'>{cells}</div>"
         errors = error_lines(self.rec)
         if errors:
-            body += f"<p><div class='error'>{_esc(chr(10).join(errors))}</div></p>"
+            body += f"<div class='error'>{_esc(chr(10).join(errors))}</div>"
         notes = [f"{s}: {n}" for s, r in self.rec.stages for n in r.get("notes", [])]
         if notes:
             body += "".join(f"<p class='note'>⚠ {_esc(n)}</p>" for n in notes)
@@ -162,7 +162,7 @@ class Page:
                 f"</div>" for k, v in scalars.items()) + "</div>")
         causes = data.get("causes") or []
         if causes:
-            parts.append(f"<p><div class='error'>{_esc(chr(10).join(causes))}</div></p>")
+            parts.append(f"<div class='error'>{_esc(chr(10).join(causes))}</div>")
         frames = self._frame_files(data)
         if frames:
             figs = "".join(f"<figure><img alt='{_esc(f.stem)}' src='{data_uri(f)}'><figcaption>{_esc(f.stem)}"

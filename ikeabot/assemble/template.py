@@ -40,7 +40,7 @@ section h2 .file { font: 13px ui-monospace, Menlo, Consolas, monospace; color: v
 .figure { border: 1px solid var(--line); border-radius: 8px; padding: 10px 14px; min-width: 150px; background: #fbfcfe; }
 .figure .k { color: var(--muted); font-size: 12px; text-transform: uppercase; letter-spacing: .04em; }
 .figure .v { font-size: 16px; font-weight: 600; }
-.error { border-left: 4px solid var(--bad); background: #fdf1f0; padding: 10px 14px; border-radius: 4px;
+.error { border-left: 4px solid var(--bad); background: #fdf1f0; padding: 10px 14px; border-radius: 4px; margin: 12px 0;
          font: 13px/1.45 ui-monospace, Menlo, Consolas, monospace; white-space: pre-wrap; }
 .note { color: #7a5b00; font-size: 13px; }
 .grid2 { display: grid; grid-template-columns: minmax(0, 1fr) minmax(0, 1fr); gap: 18px; }
