@@ -71,11 +71,18 @@ def main(argv=None) -> int:
     fd = not args.no_fd
     t0 = time.perf_counter()
     work = [(s, fd) for s in range(a, b)]
-    if args.jobs > 1:
-        with multiprocessing.Pool(args.jobs) as pool:
-            results = list(pool.imap(run_seed, work, chunksize=4))
-    else:
-        results = [run_seed(w) for w in work]
+    results = []
+    pool = multiprocessing.Pool(args.jobs) if args.jobs > 1 else None
+    try:
+        for r in (pool.imap(run_seed, work, chunksize=4) if pool else map(run_seed, work)):
+            results.append(r)
+            if len(results) % 100 == 0:  # progress, for long runs
+                bad = sum(1 for x in results if x.get("disagreements") or "compile_error" in x)
+                print(f"  … {len(results)} programs, {bad} failing, {time.perf_counter() - t0:.0f} s",
+                      file=sys.stderr, flush=True)
+    finally:
+        if pool:
+            pool.close()
     elapsed = time.perf_counter() - t0
     kinds: collections.Counter = collections.Counter()
     coverage: collections.Counter = collections.Counter()

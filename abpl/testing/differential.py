@@ -267,8 +267,10 @@ def uses(program: Program) -> set[str]:
             out.add("inheritance")
         for s in t.subobjects:
             out.add("group" if s.size is not None else "sub-object")
-        if t.anonymous:
+        if t.anonymous and t.name != program.objects[0].type:
             out.add("inline type")
+        if any(isinstance(p.default, str) for p in t.properties):
+            out.add("object default")
     for v in program.variables:
         out.add("bool property" if v.type.is_bool else "reference property")
         if v.initial_span is not None:

@@ -247,7 +247,9 @@ def _attempt(rng: random.Random, seed: int) -> GenProgram | None:
                     props.append(Prop(pn, BOOL, rng.choice((True, False))))
                 else:
                     ref = rng.choice([OBJECT] + [t for lt in level_types for t in lt])
-                    props.append(Prop(pn, ref, None))
+                    # a default object path: `a` is always the first top-level object
+                    default = "a" if ref == OBJECT and rng.random() < 0.15 else None
+                    props.append(Prop(pn, ref, default))
                 kinds_by_name.setdefault(pn, set()).add(props[-1].kind == BOOL)
             subs = []
             if lvl + 1 < n_levels and rng.random() < 0.8:
@@ -270,6 +272,9 @@ def _attempt(rng: random.Random, seed: int) -> GenProgram | None:
         t = rng.choice(level_types[0] if rng.random() < 0.7 else [t for lt in level_types for t in lt])
         size = rng.choice((None, None, 1, 2, 3))
         objects.append(ObjDecl(onames.pop(0), t, size))
+    if objects[0].size is not None:  # `a` is a group: no default may name it
+        types = [replace(t, props=tuple(replace(p, default=None) if p.default == "a" else p for p in t.props))
+                 for t in types]
     g = GenProgram(seed, tuple(types), world_props, tuple(objects), (), (), ())
     m = Model(g)
     if not m.objects or len(m.objects) > 14:

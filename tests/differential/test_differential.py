@@ -52,7 +52,7 @@ def test_generated_programs_compile_cleanly_and_cover_the_language():
                 "initial assignment", "action with parameters", "goal with parameters",
                 "group parameter in action", "group parameter in goal", "symbolic index in action",
                 "symbolic index in goal", "`==`", "`!=`", "None", "top-level object in a schema",
-                "several goals"}
+                "several goals", "object default"}
     assert expected <= seen, expected - seen
 
 
