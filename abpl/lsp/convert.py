@@ -9,6 +9,8 @@ nothing about the protocol).
 
 from __future__ import annotations
 
+import bisect
+import functools
 import os
 import re
 from collections.abc import Mapping
@@ -45,14 +47,24 @@ def uri_of(path: str) -> str:
     return uris.from_fs_path(os.path.abspath(path)) or path
 
 
-def _utf16_len(text: str) -> int:
-    return len(text.encode("utf-16-le")) // 2
+_ASTRAL = re.compile("[\U00010000-\U0010FFFF]")
+
+
+@functools.lru_cache(maxsize=16)
+def _astral_offsets(text: str) -> tuple[int, ...]:
+    """The offsets of the characters outside the BMP (two UTF-16 units each), for one text.
+
+    With them a column converts in O(log n), whatever the length of its line: converting
+    by slicing the line made semantic tokens quadratic on a long line (9 s for 220 KB)."""
+    return () if text.isascii() else tuple(m.start() for m in _ASTRAL.finditer(text))
 
 
 def position(source: SourceFile, offset: int) -> lsp.Position:
     line, col = source.position(offset)
-    prefix = source.line_text(line)[: col - 1]
-    return lsp.Position(line=line - 1, character=_utf16_len(prefix))
+    start = source.line_starts[line - 1]
+    astral = _astral_offsets(source.text)
+    extra = bisect.bisect_left(astral, start + col - 1) - bisect.bisect_left(astral, start) if astral else 0
+    return lsp.Position(line=line - 1, character=col - 1 + extra)
 
 
 def to_range(source: SourceFile, span: Span) -> lsp.Range:
@@ -60,19 +72,26 @@ def to_range(source: SourceFile, span: Span) -> lsp.Range:
 
 
 def offset(source: SourceFile, pos: lsp.Position) -> int:
-    """The character offset of an LSP position (clamped to the line and the text)."""
+    """The character offset of an LSP position (clamped to the line and the text; a column
+    inside a character of two UTF-16 units is after it)."""
     line = pos.line + 1
-    if line > len(source.line_starts):
+    starts = source.line_starts
+    if line > len(starts):
         return len(source.text)
-    text = source.line_text(line)
-    units = 0
-    col = 0
-    for ch in text:
-        if units >= pos.character:
+    at = starts[line - 1]
+    end = starts[line] - 1 if line < len(starts) else len(source.text)
+    units = pos.character
+    astral = _astral_offsets(source.text)
+    i = bisect.bisect_left(astral, at)
+    while i < len(astral) and astral[i] < end:
+        if units <= astral[i] - at:
             break
-        units += 2 if ord(ch) > 0xFFFF else 1
-        col += 1
-    return source.line_starts[line - 1] + col
+        units -= astral[i] - at + 2  # the characters before it, then the pair
+        at = astral[i] + 1
+        if units <= 0:
+            return at
+        i += 1
+    return min(at + units, end)
 
 
 def text_offset(text: str, pos: lsp.Position) -> int:

@@ -229,3 +229,39 @@ def test_rename_and_references_across_an_import(tmp_path):
     assert len(edit.changes[doc.uri]) == 2 and len(edit.changes[parts_uri]) == 1
     assert edit.changes[parts_uri][0].range == lsp.Range(start=lsp.Position(line=2, character=17),
                                                          end=lsp.Position(line=2, character=22))
+
+
+# a column counted by walking its line, as convert did before it used the astral offsets
+def _reference_position(source: SourceFile, off: int) -> lsp.Position:
+    line, col = source.position(off)
+    return lsp.Position(line=line - 1, character=len(source.line_text(line)[: col - 1].encode("utf-16-le")) // 2)
+
+
+def _reference_offset(source: SourceFile, pos: lsp.Position) -> int:
+    line = pos.line + 1
+    if line > len(source.line_starts):
+        return len(source.text)
+    units = col = 0
+    for ch in source.line_text(line):
+        if units >= pos.character:
+            break
+        units += 2 if ord(ch) > 0xFFFF else 1
+        col += 1
+    return source.line_starts[line - 1] + col
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.sampled_from(["a", "\n", "\r\n", "é", "\U0001F600", "\U00010000", " ", "x\U0001F600y"]), max_size=15)
+       .map("".join))
+def test_positions_equal_walking_the_line(text):
+    source = SourceFile("x", text)
+    for off in range(-1, len(text) + 2):
+        assert position(source, off) == _reference_position(source, off)
+    for line in range(text.count("\n") + 3):
+        for ch in range(12):
+            pos = lsp.Position(line=line, character=ch)
+            assert offset(source, pos) == _reference_offset(source, pos)

@@ -276,7 +276,8 @@ def test_a_document_over_the_size_limit_gets_its_diagnostic_and_empty_answers(wi
     doc = {"textDocument": {"uri": uri}}
     ident = wire.request("textDocument/formatting", {**doc, "options": {"tabSize": 2, "insertSpaces": True}})
     replies = wire.until_response(ident)
-    (published,) = [m["params"] for m in replies if m.get("method") == "textDocument/publishDiagnostics"]
+    (published,) = [m["params"] for m in replies
+                    if m.get("method") == "textDocument/publishDiagnostics" and m["params"]["uri"] == uri]
     (diag,) = published["diagnostics"]
     assert diag["code"] == "E0604" and "larger than 32 MiB" in diag["message"]
     assert replies[-1]["result"] == []  # never formatted (a parse of the whole text)
