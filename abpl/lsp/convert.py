@@ -50,7 +50,7 @@ def uri_of(path: str) -> str:
 _ASTRAL = re.compile("[\U00010000-\U0010FFFF]")
 
 
-@functools.lru_cache(maxsize=16)
+@functools.lru_cache(maxsize=8)
 def _astral_offsets(text: str) -> tuple[int, ...]:
     """The offsets of the characters outside the BMP (two UTF-16 units each), for one text.
 
