@@ -161,9 +161,11 @@ def _disjoint_product(choices: list) -> list[tuple[tuple, tuple]] | None:
 
 
 def first_instance(binder: Binder, ca: CompiledAction, bound: tuple, view) -> tuple | None:
-    """The preconditions of the first ground form of a binding, without enumerating the others
-    (a goal with six `!= None` conditions has 8^6 forms over eight possible values)."""
-    pre: dict = {}
+    """The preconditions of the first ground form of a binding (in `instantiate`'s order of
+    choices), without enumerating the others (a goal with six `!= None` conditions has 8^6
+    forms over eight possible values): a depth-first search over each condition's choices
+    that backtracks only where two conditions read one variable and disagree."""
+    choices: list[list[tuple]] = []  # per condition: its alternatives, each a tuple of facts
     for op, left, right, _ in ca.cs.conds:
         lp, rp = left[0] == "p", right[0] == "p"
         if not lp and not rp:
@@ -175,24 +177,43 @@ def first_instance(binder: Binder, ca: CompiledAction, bound: tuple, view) -> tu
                     return None
                 continue
             xs, ys = sorted(view.values(x), key=value_key), sorted(view.values(y), key=value_key)
-            pair = next(((u, w) for u in xs for w in ys if (u == w) == (op == "==")), None)
-            if pair is None:
-                return None
-            facts = ((x, pair[0]), (y, pair[1]))
+            alts = [((x, u), (y, w)) for u in xs for w in ys if (u == w) == (op == "==")]
         else:
             var = binder.var_of(left if lp else right, bound)
             v = binder.values_of(right if lp else left, bound, view)[0]
             if op == "==":
-                facts = ((var, v),)
-            else:
-                us = [u for u in sorted(view.values(var), key=value_key) if u != v]
-                if not us:  # (None is a value: it cannot also mean "no value")
-                    return None
-                facts = ((var, us[0]),)
-        for var, val in facts:
-            if pre.setdefault(var, val) != val:
-                return None
+                alts = [((var, v),)]
+            else:  # (None is a value: it cannot also mean "no value")
+                alts = [((var, u),) for u in sorted(view.values(var), key=value_key) if u != v]
+        if not alts:
+            return None
+        choices.append(alts)
+    pre: dict = {}
+    pos = [0] * len(choices)  # per condition: the alternative tried next
+    added: list[list] = [[] for _ in choices]  # per condition: the variables its choice set
+    k = 0
+    while 0 <= k < len(choices):  # iterative depth-first search (goals may have 1,000s of conditions)
+        for var in added[k]:
+            del pre[var]
+        added[k] = []
+        while pos[k] < len(choices[k]):
+            facts = choices[k][pos[k]]
+            pos[k] += 1
+            if all(pre.get(var, val) == val for var, val in facts):
+                for var, val in facts:
+                    if var not in pre:
+                        pre[var] = val
+                        added[k].append(var)
+                break
+        else:
+            pos[k] = 0
+            k -= 1
+            continue
+        k += 1
+    if k < 0:
+        return None
     return tuple(sorted(pre.items()))
+
 
 
 def _instance_reads(binder: Binder, ca: CompiledAction, bound: tuple) -> tuple[int, ...]:
