@@ -47,6 +47,7 @@ class Crew:
             self.speed[name] = spec.speed if spec is not None else 1.0
             self.roles[name] = spec.role if spec is not None else "assembly"
         self._part_of_body = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b): i for i, b in scene.part_body.items()}
+        self._part_body_id = {i: b for b, i in self._part_of_body.items()}
         self._welds = {}  # weld id -> (robot, instance)
         for name, holds in self.holds.items():
             for table in (holds.grip, holds.ring):
@@ -122,6 +123,10 @@ class Crew:
         hit2 = (r2 >= 0) & ~self._grip_arr[b2] & self._part_arr[b1]
         sel = robots | hit1 | hit2
         now = {(int(min(x, y)), int(max(x, y))) for x, y in zip(b1[sel], b2[sel])} if sel.any() else set()
+        if now:  # a robot touching the part it holds (its own arm against a carried leg) is no collision
+            held = {(r, self._part_body_id[i]) for r, i in self.held_parts().items()}
+            now = {(x, y) for x, y in now if not any(
+                (self._robot_of_body.get(a) == r and b == pb) for r, pb in held for a, b in ((x, y), (y, x)))}
         for pair in now - self._touching:
             self.collisions += 1
             if len(self.collision_log) < 50:

@@ -17,7 +17,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-WIDTH, HEIGHT = 960, 540
+WIDTH, HEIGHT = 960, 544  # multiples of 16 (H.264 macro blocks)
 
 
 @dataclass

@@ -77,3 +77,21 @@ def test_the_whole_lack_table_is_assembled_by_robots(tmp_path):
     starts = {s["step"]: s for s in data["steps"]}
     assert starts[5]["start_s"] < starts[4]["end_s"]
     assert data["sim_time_s"] == pytest.approx(max(s["end_s"] for s in data["steps"]), abs=1.5)
+
+
+def test_robots_pick_up_a_leg_with_zero_teleports():
+    """Two real steps at once in one world: the assembly robot takes its Torq tool while the delivery
+    robot fetches a leg; both succeed, the leg is held (its grasp weld is on), nothing was teleported, and
+    the run fails (the table is not built) with the goal unmet."""
+    program = program_of(DATA / "lack_table" / "blueprint.abpl", text=(DATA / "lack_table" / "blueprint.abpl")
+                         .read_text() + "step undock_tool(assembly_robot[0]);\nstep pick_up_leg(delivery_robot[0], leg[0]);\n")
+    report = simulate(program, kit_of("lack_table"), None, Options())
+    undock, pick = report.steps
+    assert undock["ok"] and pick["ok"], report.causes
+    assert undock["start_s"] == 0.0 and pick["start_s"] == 0.0  # concurrently, from the start
+    assert 5.0 < pick["end_s"] < 60.0
+    assert report.teleports == 0 and report.guard == []
+    assert not report.success and not report.goal_met
+    checks = {c.name: c for c in report.checks}
+    assert "delivery_robot[0] still holds leg_0" in checks["nothing dropped"].detail
+    assert report.parts["leg_0"]["pos_error_m"] > 0.3
