@@ -1,4 +1,4 @@
-"""`ikeabot assemble` end to end with the real stages."""
+"""`ikeabot assemble` end to end with the real stages: the Lack table and a second kit."""
 from __future__ import annotations
 
 import json
@@ -15,39 +15,62 @@ ARTEFACTS = ("assembly.json", "assembly.png", "blueprint.abpl", "domain.pddl", "
              "plan.json", "schedule.json", "sim.json", "run.json", "report.html")
 
 
-def check_assembled(out, run):
-    assert run.code == 0, run.err
+def check_pipeline(out, run):
+    """Every stage ran on the real code, the files agree with each other and the verdict with the exit code."""
     for name in ARTEFACTS:
         assert (out / name).is_file(), name
     record = json.loads((out / "run.json").read_text())
     assert list(record["stages"]) == list(STAGES)
-    assert {s: r["status"] for s, r in record["stages"].items()} == {s: "ok" for s in STAGES}
-    assert json.loads((out / "sim.json").read_text())["success"] is True
+    status = {s: r["status"] for s, r in record["stages"].items()}
+    assert status == {**{s: "ok" for s in STAGES[:-1]}, "simulate": status["simulate"]}, run.err
+    sim = json.loads((out / "sim.json").read_text())
+    assert (run.code == 0) == sim["success"] == (status["simulate"] == "ok"), run.err
+    assert ("ASSEMBLED: the furniture stands" in run.out) == sim["success"]
     assert leftovers(out) == []
     # the summary's figures are the files' figures
     plan = json.loads((out / "plan.json").read_text())
     schedule = json.loads((out / "schedule.json").read_text())
-    assert "ASSEMBLED" in run.out
     assert f"{len(plan['steps'])} steps" in run.out
     assert f"{schedule['makespan_s']:g} s on" in run.out
     assert f"report: {out / 'report.html'}" in run.out
-    # the recipe is a recipe for the blueprint, with the plan's steps
+    # the recipe is a recipe for the blueprint, with the plan's steps, and the dispatcher ran all of them
     from abpl.driver import compile_paths
 
     compiled = compile_paths([str(out / "blueprint.abpl"), str(out / "recipe.abpl")])
     assert compiled.ok and len(compiled.program.steps) == len(plan["steps"])
     assert {s["step"] for s in schedule["steps"]} == set(range(1, len(plan["steps"]) + 1))
-    return record
+    # the simulation ran the dispatched steps in physics
+    assert sim["steps"] and {s["step"] for s in sim["steps"]} <= set(range(1, len(plan["steps"]) + 1))
+    if not sim["success"]:
+        assert sim["causes"] and f"error: stage simulate: {out / 'sim.json'}: the furniture is not assembled" in run.err
+    return record, sim
 
 
 def test_lack_table_end_to_end(lack_run):
     out, run = lack_run
-    record = check_assembled(out, run)
+    record, _ = check_pipeline(out, run)
     assert record["stages"]["preplan"]["metrics"]["parts"] == 5
     # not a terminal: plain progress lines, one start and one end per stage
     for k, stage in enumerate(STAGES, 1):
         assert f"[{k}/6] {stage} ..." in run.err
+    for k, stage in enumerate(STAGES[:-1], 1):
         assert f"[{k}/6] {stage}: ok in " in run.err
+
+
+def test_lack_table_stands_assembled(lack_run):
+    """The issue's bar: the physics simulation assembles the Lack table and it stands (exit 0)."""
+    out, run = lack_run
+    _, sim = check_pipeline(out, run)
+    assert sim["success"] and sim["goal_met"] and sim["teleports"] == 0, "\n".join(sim["causes"])
+    assert run.code == 0 and "[6/6] simulate: ok in " in run.err
+
+
+@pytest.mark.parametrize("kit", ["lack_stool"])
+def test_second_kit_stands_assembled(kit, tmp_path):
+    out = tmp_path / kit
+    run = assemble(ROOT / "examples" / kit / "parts.yaml", "-o", out, "-q")
+    _, sim = check_pipeline(out, run)
+    assert sim["success"] and sim["goal_met"], "\n".join(sim["causes"])
 
 
 def test_until_stops_early_and_says_so(tmp_path):
