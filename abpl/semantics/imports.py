@@ -70,6 +70,8 @@ def load_program(paths: list[str], sink: DiagnosticSink, read: Reader = read_dis
                        help="move what both files need into a third file that both import")
             return
         try:
+            if "\0" in path:
+                raise SourceError("the path contains a NUL character")
             text = read(path)
         except (OSError, UnicodeDecodeError, SourceError) as exc:
             _unreadable(path, via, exc, sink, sources)

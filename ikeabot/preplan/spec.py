@@ -101,18 +101,25 @@ class _Collector:
 
 
 def _suggest(word, options):
-    close = difflib.get_close_matches(str(word), sorted(options), n=1)
+    close = difflib.get_close_matches(str(word), sorted({str(o) for o in options}), n=1)
     return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+MAX_COORDINATE = 1e6
+"""Largest magnitude (m) of any coordinate or vector component: beyond it a value is
+a mistake (and squaring it would overflow)."""
 
 
 def _vec(value, n=3):
     if not isinstance(value, (list, tuple)) or len(value) != n:
         return None
+    if any(isinstance(v, bool) for v in value):
+        return None
     try:
         out = np.array([float(v) for v in value], float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return None
-    if isinstance(value, bool) or not np.all(np.isfinite(out)):
+    if not np.all(np.isfinite(out)) or np.any(np.abs(out) > MAX_COORDINATE):
         return None
     return out
 
@@ -122,9 +129,9 @@ def _number(value):
         return None
     try:
         x = float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         return None
-    return x if np.isfinite(x) else None
+    return x if np.isfinite(x) and abs(x) <= MAX_COORDINATE else None
 
 
 MAX_SPEC_BYTES = 16 * 1024 * 1024

@@ -281,3 +281,18 @@ def test_mesh_that_is_a_device(kit_dir, capsys):
 def test_spec_that_is_dev_zero_is_refused_at_its_size_limit(kit_dir, capsys):
     code, err = preplan("/dev/zero", "-o", kit_dir / "out", capsys=capsys)
     assert_user_error(code, err, "/dev/zero")
+
+
+@pytest.mark.parametrize("direction", ["[1e308, 0, -1]", "[0, 1e+308, -1]", "[true, 0, 0]"])
+def test_a_direction_too_large_to_normalise_is_reported(kit_dir, capsys, direction):
+    text = SPEC.replace("direction: [1, 0, 0]", f"direction: {direction}")
+    code, err = preplan(write_spec(kit_dir, text), "-o", kit_dir / "out", capsys=capsys)
+    assert_user_error(code, err, "part 'leg', hole 0, field 'direction'")
+
+
+def test_a_fastener_named_by_a_number_is_reported(kit_dir, capsys):
+    # names of mixed kinds (7 and 'double_screw') used to crash the did-you-mean search
+    text = SPEC.replace("attach_diameters: {double_screw: 0.006}", "attach_diameters: {double_screw: 0.006, dbl: 0.1}")
+    text = text.replace("attach_parts: {double_screw: 4}", "attach_parts: {double_screw: 4, 7: 1}")
+    code, err = preplan(write_spec(kit_dir, text), "-o", kit_dir / "out", capsys=capsys)
+    assert_user_error(code, err, "attach_diameters.dbl", "not listed in 'attach_parts'")
