@@ -148,3 +148,9 @@ def test_a_byte_order_mark_in_a_text_given_directly_is_accepted():
     # the language server passes the editor's text as it is
     result = compile_text("\ufefftype A {}\nobject a(A) {}\n", "bom.abpl")
     assert result.ok and not result.diagnostics
+
+
+def test_an_import_path_with_a_nul_character(tmp_path):
+    result = compile_text('import "a\x00b.abpl";\n', str(tmp_path / "x.abpl"))
+    assert [d.code.code for d in result.diagnostics] == ["E0601"]
+    assert "NUL" in result.diagnostics[0].message
