@@ -56,9 +56,9 @@ def yaw_matrix(deg: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Layout:
-    gap: float = 0.7  # m between parts lying side by side (a base is 0.36 m wide, a held leg swings)
+    gap: float = 0.45  # m between parts lying side by side (a base is 0.36 m wide)
     front: float = 0.9  # m between the base part and the first row of parts (room for a robot)
-    row_length: float = 4.2  # m of parts in one row before the next row starts
+    row_length: float = 3.6  # m of parts in one row before the next row starts
     row_gap: float = 0.9  # m between rows
     platform: bool = False  # the raised platform of Section IX under the base part
     platform_height: float = 0.10  # m (the paper does not give it)
