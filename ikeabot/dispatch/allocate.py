@@ -9,7 +9,9 @@
 - Robot arguments are interchangeable (dynamic allocation): a robot root may
   be given any robot on the team whose ABPL type fits the parameter and whose
   role is the role of the robot the recipe named (when the team has a robot of
-  that role; else any role), unless `keep_robots` keeps the recipe's robots.
+  that role left; else any role): a delivery robot's pick-up goes to a delivery
+  robot, the hand-off to an assembly robot, so a part ends up where the recipe
+  meant it to be used. `keep_robots` keeps the recipe's robots.
 - Team actions take priority over singleton actions: they are considered
   first, and once a team action's preconditions hold its robots are claimed —
   each finishes its current action and then takes no other work until the
@@ -121,8 +123,9 @@ class Allocator:
     # dynamic allocation
     def candidates(self, action: Action, root: Root, named: int | None, live) -> tuple[int, ...]:
         """The team robots (among `live`) that may be given `root`: the recipe's robot with
-        keep_robots; else every live robot whose type fits the parameter and whose role is the role
-        of the robot the recipe named (any role if the team has no live robot of that role)."""
+        keep_robots; else every live robot whose type fits the parameter (not a delivery robot for a
+        singleton non-delivery action) and whose role is the role of the robot the recipe named
+        (any role if the team has no live robot of that role)."""
         if self.keep_robots and named is not None:
             return (named,) if named in live else ()
         ptype = action.params[root.index].type

@@ -3,8 +3,8 @@
 `propose(ledger)` returns the claims the team should make now, in the order
 they should be applied: eligible steps by priority (team actions first, then
 recipe order); for each, the first completion of its binding (dispatch.bind)
-whose robots may do it — idle robots first, then the robot the recipe named,
-then team order — and that does not conflict with what is claimed or running
+whose robots may do it — robots of the role of the robot the recipe named
+first, idle before busy, then that robot, then team order — and that does not conflict with what is claimed or running
 or with the claims proposed before it in the same round. A team action whose
 preconditions hold claims its robots even when they are still busy (they
 finish first). Every robot process in distributed mode computes the same
@@ -58,7 +58,9 @@ def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(
 
         def rank(root: Root, obj: int):
             if root in allowed:
-                return (obj in ledger.busy, obj != named.get(root), alloc.robots.index(obj) if obj in alloc.robots else obj)
+                want = named.get(root)
+                other_role = want is not None and alloc.role(obj) != alloc.role(want)
+                return (other_role, obj in ledger.busy, obj != want, alloc.robots.index(obj) if obj in alloc.robots else obj)
             return (0, 0, obj)
 
         binding = next(complete(program, action, open_step, ledger.state, accept=accept, rank=rank), None)

@@ -48,6 +48,16 @@ def test_random_delays_four_robots_with_long_delays(seed):
     assert run.result.goal_met
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_lost_messages_are_sent_again(seed):
+    program, _ = compiled(BLUEPRINT, PLAN_RECIPE)
+    run = run_in_memory(program, Team.from_program(program), seed=seed, max_delay=4.0, loss=0.25,
+                        timeout=1e9)  # nobody is declared stopped for silence: only losses here
+    assert run.result.ok, run.result.failure.render()
+    check_agreement(run, program)
+    assert len(run.result.timeline.executions) == len(program.steps)
+
+
 def test_zero_delay_matches_in_process():
     program, _ = compiled(BLUEPRINT, PLAN_RECIPE)
     run = run_in_memory(program, Team.from_program(program), seed=0, max_delay=0.0)

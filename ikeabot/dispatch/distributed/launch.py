@@ -69,6 +69,8 @@ def dispatch_distributed(blueprint, recipe, team_path, program, team, durations,
         problems = []
         for name, (proc, out) in procs.items():
             _, err = proc.communicate(timeout=run_timeout + 180)
+            if os.environ.get("IKEABOT_DEBUG") and err:
+                print(err, file=sys.stderr)
             if os.path.exists(out):
                 logs[name] = json.loads(Path(out).read_text())["delivered"]
             elif name not in kill_at:

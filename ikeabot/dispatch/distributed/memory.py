@@ -4,7 +4,8 @@ Time is simulated: the harness advances every node to the next interesting
 moment (a message arriving, a job ending, a heartbeat), so a run is
 deterministic for a seed, and the bus's delays (uniform in [0, max_delay]
 schedule seconds, drawn per message and per receiver) reorder messages
-freely. `kills` stop a node at a time: it sends nothing more and its
+freely; `loss` drops that fraction of deliveries (the nodes ask for them
+again). `kills` stop a node at a time: it sends nothing more and its
 messages still in flight arrive; the others find it silent after `timeout`.
 """
 from __future__ import annotations
@@ -39,7 +40,7 @@ def replay(program, team, steps, delivered, keep_robots=False, max_attempts=3, m
 
 def run_in_memory(program, team, durations=None, faults=None, seed: int = 0, max_delay: float = 5.0,
                   kills=(), keep_robots: bool = False, max_attempts: int = 3, max_replans: int = 2,
-                  replanner=None, timeout: float | None = None, horizon: float = 1e6) -> MemoryRun:
+                  replanner=None, timeout: float | None = None, horizon: float = 1e6, loss: float = 0.0) -> MemoryRun:
     rng = random.Random(seed)
     steps = tuple(program.steps)
     names = tuple(r.name for r in team.robots)
@@ -53,6 +54,8 @@ def run_in_memory(program, team, durations=None, faults=None, seed: int = 0, max
             for other in names:
                 if other != me:
                     counter[0] += 1
+                    if loss and rng.random() < loss:
+                        continue  # lost on the way
                     heapq.heappush(flight, (now[0] + rng.uniform(0, max_delay), counter[0], other, dict(msg)))
         return send
 

@@ -71,7 +71,14 @@ def main(path: str) -> int:
     clock = lambda: (time.time() - start_at) / scale  # noqa: E731
     kill = cfg.get("kill")
     limit = time.time() + cfg["run_timeout"]
+    debug = bool(os.environ.get("IKEABOT_DEBUG"))
+    next_report = time.time()
     while not node.finished:
+        if debug and time.time() >= next_report:
+            next_report = time.time() + 2.0
+            print(f"{me}: t={clock():.1f} queue={len(node.queue)} outstanding={sorted(node.outstanding)} "
+                  f"jobs={node.my_jobs} running={list(executor._running)} latest={node.latest} "
+                  f"lamport={node.lamport} gone={sorted(node.gone)} inbox={bus.inbox.qsize()}", file=sys.stderr, flush=True)
         now = clock()
         if kill is not None and now >= kill:
             os._exit(0)  # a robot that dies: no goodbye

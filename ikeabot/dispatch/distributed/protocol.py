@@ -12,7 +12,10 @@ robots agree on who does what only through messages:
 - `done` / `failed` — the leader of a job reports its end;
 - `stopped` — a robot that finds a peer gone (its liveliness token vanished or
   it fell silent for longer than `timeout`) reports it;
-- `beat` and `bye` — heartbeats, and a robot leaving at the end.
+- `beat`, `resend` and `bye` — heartbeats (with the sender's next sequence
+  number), a request to send again the messages from a sequence number on (a
+  receiver that sees a gap asks; a lost message is sent again, a duplicate is
+  dropped), and a robot leaving at the end.
 
 Agreement is a total order (Lamport's): every ordered message (claim, done,
 failed, stopped) carries a Lamport timestamp; messages from one sender are put
@@ -63,6 +66,8 @@ class Node:
     delivered: list = field(default_factory=list)  # the ordered messages applied, in order
     proposals: int = 0
     last_beat: float = -1e9
+    sent: list = field(default_factory=list)  # every message I sent, by seq (for resends)
+    asked: dict = field(default_factory=dict)  # sender → when I last asked it to resend
     dirty: bool = True
     finished: bool = False
     _n: int = 0
@@ -79,6 +84,7 @@ class Node:
         self.lamport += 1
         msg = {"kind": kind, "from": self.me, "seq": self.seq, "ts": self.lamport, "t": now, **body}
         self.seq += 1
+        self.sent.append(msg)
         self.send(msg)
         if kind in ORDERED:
             self._enqueue(msg)
@@ -95,9 +101,14 @@ class Node:
         if sender == self.me or sender not in self.expected:
             return
         self.heard[sender] = now
+        if msg["kind"] == "resend" and msg.get("to") == self.me:
+            for old in self.sent[msg["from_seq"]:]:
+                self.send(old)  # out of band: the asker may be missing my messages
         if msg["seq"] < self.expected[sender]:
             return  # a duplicate
         self.held[sender][msg["seq"]] = msg
+        if msg["seq"] > self.expected[sender] or (msg["kind"] == "beat" and msg.get("next", 0) > self.expected[sender] + 1):
+            self._ask(sender, now)
         while self.expected[sender] in self.held[sender]:
             m = self.held[sender].pop(self.expected[sender])
             self.expected[sender] += 1
@@ -112,6 +123,13 @@ class Node:
         if msg["kind"] in ORDERED:
             self._enqueue(msg)
             self.broadcast("confirm", now, of=[msg["from"], msg["seq"]])
+
+    def _ask(self, sender: str, now: float) -> None:
+        """A gap in a sender's messages (one was lost or is late): ask it to send them again, at most
+        once per beat period; duplicates are dropped by sequence number."""
+        if now - self.asked.get(sender, -1e9) >= self.beat_every:
+            self.asked[sender] = now
+            self.broadcast("resend", now, to=sender, from_seq=self.expected[sender])
 
     def peer_lost(self, peer: str, now: float) -> None:
         """The transport says a peer is gone (its liveliness token vanished)."""
@@ -183,7 +201,10 @@ class Node:
         self._sync(now)
         if now - self.last_beat >= self.beat_every:
             self.last_beat = now
-            self.broadcast("beat", now)
+            self.broadcast("beat", now, next=self.seq + 1)
+        for p in self.peers:
+            if p != self.me and p not in self.gone and self.held[p]:
+                self._ask(p, now)
         for p in self.peers:
             if p != self.me and p not in self.gone and now - self.heard[p] > self.timeout:
                 self.peer_lost(p, now)
