@@ -69,8 +69,8 @@ def main(argv=None) -> int:
         print(f"| {action} | {len(d)} | {statistics.mean(d):.1f} | {min(d):.1f} | {max(d):.1f} | "
               f"{'' if p is None else f'{p:g}'} |")
     print(f"\nmakespan (simulated): {max((s['end_s'] or 0) for s in r.steps):.1f} s"
-          + (f"; the timed dispatcher with the paper's durations: {r.dispatch.get('critical_path_s')}"
-             if r.dispatch else ""))
+          + (f"; critical path of these durations: {r.dispatch.get('critical_path_s'):.1f} s"
+             if r.dispatch and r.dispatch.get("critical_path_s") is not None else ""))
     print()
     print("| part | position error (mm) | angle error (deg) |")
     print("|------|--------------------|-------------------|")

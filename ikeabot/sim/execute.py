@@ -53,12 +53,14 @@ class SimReport:
     render: dict | None = None
     seed: int = 0
     noise: dict | None = None
+    collision_log: list = field(default_factory=list)
 
     def to_json(self) -> dict:
         return {"success": self.success, "goal_met": self.goal_met, "parts": self.parts, "steps": self.steps,
                 "sim_time_s": round(self.sim_time_s, 3), "wall_time_s": round(self.wall_time_s, 3),
                 "teleports": self.teleports, "collisions": self.collisions, "causes": self.causes,
                 "checks": [c.to_json() for c in self.checks], "guard_events": self.guard,
+                "collision_events": self.collision_log,
                 "dispatch": self.dispatch, "render": self.render, "seed": self.seed, "noise": self.noise}
 
     def render_text(self) -> str:
@@ -137,7 +139,7 @@ def simulate(program: Program, kit: SimKit, team=None, options: Options = Option
     report = SimReport(success, verdict.goal_met, verdict.parts, steps, sim_end, time.perf_counter() - wall,
                        executor.teleports, executor.crew.collisions, causes, verdict.checks,
                        [e.text() for e in executor.world.guard.events], _dispatch_json(result),
-                       None, options.seed, options.noise.to_json())
+                       None, options.seed, options.noise.to_json(), list(executor.crew.collision_log))
     if recorder is not None:
         report.render = recorder.close().to_json()
     return report
