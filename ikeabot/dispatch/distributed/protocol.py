@@ -40,6 +40,7 @@ from ..executor import Job
 from ..policy import propose
 
 ORDERED = ("claim", "done", "failed", "stopped")
+RESEND_WINDOW = 16  # messages sent again per request (the asker asks again for the rest)
 
 
 @dataclass
@@ -68,6 +69,7 @@ class Node:
     last_beat: float = -1e9
     sent: list = field(default_factory=list)  # every message I sent, by seq (for resends)
     asked: dict = field(default_factory=dict)  # sender → when I last asked it to resend
+    answered: set = field(default_factory=set)  # (sender, seq) of the resend requests I answered
     dirty: bool = True
     finished: bool = False
     _n: int = 0
@@ -101,8 +103,10 @@ class Node:
         if sender == self.me or sender not in self.expected:
             return
         self.heard[sender] = now
-        if msg["kind"] == "resend" and msg.get("to") == self.me:
-            for old in self.sent[msg["from_seq"]:]:
+        if msg["kind"] == "resend" and msg.get("to") == self.me and (sender, msg["seq"]) not in self.answered:
+            self.answered.add((sender, msg["seq"]))
+            start = msg["from_seq"]
+            for old in self.sent[start:start + RESEND_WINDOW]:
                 self.send(old)  # out of band: the asker may be missing my messages
         if msg["seq"] < self.expected[sender]:
             return  # a duplicate
