@@ -190,7 +190,7 @@ class _Builder:
             lv = left.value if isinstance(left, Const) else "obj"
             rv = right.value if isinstance(right, Const) else "obj"
             if (lv == rv) != eq:
-                self.pre.append("(and (abpl_false))" if not self.strips else "(abpl_false)")
+                self.pre.append("(abpl_false)")
             return
         ia, ib = self.obj_index(left), self.obj_index(right)
         if self.vars[ia].kind == "const" and self.vars[ib].kind == "const":  # static: decided here
@@ -214,6 +214,9 @@ class _Builder:
             pred = self.n.pred(target.prop, True)
             if isinstance(value, PropTerm) and self.cases is not None:  # the variant fixes the copied value
                 value = Const(self.cases[case_key(value)])
+            if isinstance(value, Const) and self._fixed_bool(target, schema) == value.value:
+                return  # a no-op: Fast Downward takes deleting an atom whose complement is required
+                # for a conditional effect, which LM-cut rejects (strips, `x.b = False` with `not_b x`)
             if isinstance(value, Const):
                 if value.value:
                     self.eff.append(f"({pred} {o})")
@@ -252,6 +255,16 @@ class _Builder:
         """The variant's values of its case terms, as preconditions."""
         for t in terms:
             self.pre.append(self.bool_lit(t, self.cases[case_key(t)]))
+
+    def _fixed_bool(self, target: PropTerm, schema: Schema) -> bool | None:
+        """The value of a bool target that the preconditions (or the variant) fix, else None."""
+        if self.cases is not None and case_key(target) in self.cases:
+            return self.cases[case_key(target)]
+        for c in schema.pre:
+            for a, b in ((c.left, c.right), (c.right, c.left)):
+                if a == target and isinstance(b, Const):
+                    return bool(b.value) == (c.op == "==")
+        return None
 
     def _fixed_old(self, target: PropTerm, schema: Schema) -> str | None:
         for c in schema.pre:
@@ -428,7 +441,7 @@ def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -
         _, b, lay = variants[0]
         if not lay.header and len(variants) == 1:  # ground already: stated in the goal
             constants |= b.constants
-            goal_parts.append(_conj(b.pre))
+            goal_parts.extend(b.pre)  # (flat: Fast Downward compiles a nested `(and)` into an axiom)
             continue
         pred = f"goal_{sanitize(g.name)}"
         for values, b, lay in variants:
@@ -475,8 +488,12 @@ def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -
     if ne_types:
         preds.add("(ne ?a - object ?b - object)")
     preds |= {p[:-1].strip() + ")" for p in goal_preds}
+    if not goal_parts:  # a goal that always holds: Fast Downward compiles `(and)` into an axiom
+        goal_parts.append("(abpl_true)")
     if any("abpl_false" in t for t in action_texts + goal_parts):
         preds.add("(abpl_false)")
+    if "(abpl_true)" in goal_parts:
+        preds.add("(abpl_true)")
     if phase:
         preds.add("(abpl_acting)")
     equality = any("(eq " in t for t in action_texts)
@@ -528,6 +545,8 @@ def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -
         init.extend(_ne_facts(program, names, ne_types))
     if phase:
         init.append("(abpl_acting)")
+    if "(abpl_true)" in goal_parts:
+        init.append("(abpl_true)")
     if equality:
         init.extend(f"(eq {names.obj(o.id)} {names.obj(o.id)})" for o in program.objects[1:])
     problem = (

@@ -25,7 +25,7 @@ import re
 from dataclasses import dataclass
 
 from ..analysis.structure import Structure
-from ..ir.model import ObjTerm, Program, PropTerm, Root, Schema
+from ..ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
 
 NONE = "abpl_none"
 NONE_TYPE = "abpl_none_t"
@@ -138,14 +138,17 @@ class Names:
 
 
 def case_terms(schema: Schema) -> tuple[PropTerm, ...]:
-    """The bool properties a schema compares with another bool property or copies into one.
+    """The bool properties a schema compares with another bool property or copies into one,
+    and the bool properties it assigns without a precondition fixing their old value.
 
     PDDL has no bool-valued terms, so such a schema becomes one PDDL action per
     combination of their values (its *variants*, named with a suffix of `t`/`f`): each
     variant requires those values as literals, which decides the comparisons (a variant
     they make false is left out) and turns a copy into a constant effect. This keeps
     the encoding free of disjunctions and conditional effects (which Fast Downward's
-    LM-cut rejects) and within STRIPS."""
+    LM-cut rejects) and within STRIPS. An assigned bool's old value is required too: Fast
+    Downward turns deleting an atom that no precondition requires into a conditional effect
+    when its invariant synthesis groups that atom with others into one variable."""
     out: dict = {}
     for c in schema.pre:
         if isinstance(c.left, PropTerm) and isinstance(c.right, PropTerm) and c.left.type.is_bool:
@@ -154,6 +157,11 @@ def case_terms(schema: Schema) -> tuple[PropTerm, ...]:
     for e in getattr(schema, "post", ()):
         if isinstance(e.value, PropTerm) and e.value.type.is_bool:
             out.setdefault(case_key(e.value), e.value)
+    fixed = {case_key(t) for c in schema.pre for t, o in ((c.left, c.right), (c.right, c.left))
+             if isinstance(t, PropTerm) and t.type.is_bool and isinstance(o, Const)}
+    for e in getattr(schema, "post", ()):  # a bool assigned without a known old value
+        if e.target.type.is_bool and case_key(e.target) not in fixed:
+            out.setdefault(case_key(e.target), e.target)
     return tuple(out.values())
 
 
