@@ -30,7 +30,7 @@ __all__ = ["ADAPTERS", "PRODUCES", "STAGES", "Inputs", "StageError", "StageOutco
 # ------------------------------------------------------------------ preplan
 def preplan(inp: Inputs, say: Say) -> StageOutcome:
     from ikeabot.preplan.errors import InfeasibleError
-    from ikeabot.preplan.output import assembly_dict, dumps
+    from ikeabot.preplan.output import assembly_data, dumps
     from ikeabot.preplan.render import render_assembly
     from ikeabot.preplan.score import ScoringParams, params_for
     from ikeabot.preplan.search import plan_assembly
@@ -43,13 +43,7 @@ def preplan(inp: Inputs, say: Say) -> StageOutcome:
         raise StageError("preplan", inp.spec, exc.problems) from None
     asm = result.best
     rest = resting_pose(kit, asm)
-    data = assembly_dict(kit, asm, -asm.cost, result.time_s, {
-        "plausible_assemblies": result.plausible,
-        "search_nodes": result.nodes,
-        "search_complete": result.complete,
-        "rest_up": [round(float(x), 6) + 0.0 for x in rest.up],
-        "reorientation": rest.reorientation,
-    })
+    data = assembly_data(kit, result, rest)
     with staged_file(inp.out / "assembly.png") as tmp:
         render_assembly(kit, asm, tmp, rest.transform)
     write_text(inp.out / "assembly.json", dumps(data))

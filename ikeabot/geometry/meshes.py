@@ -119,13 +119,17 @@ def check_solid(bounds) -> None:
                             "expected a solid")
 
 
-def _read_file(path: Path) -> bytes:
+def _check_regular_file(path: Path) -> None:
     if path.is_dir():
         raise GeometryError("it is a directory, not a file")
     if not path.exists():
         raise GeometryError("file not found")
     if not path.is_file():
         raise GeometryError("not a regular file (a device or a pipe)")
+
+
+def _read_file(path: Path) -> bytes:
+    _check_regular_file(path)
     try:
         with open(path, "rb") as handle:
             data = handle.read(MAX_MESH_BYTES + 1)
@@ -231,12 +235,7 @@ def load_kinbody_xml(path: Path) -> PartGeometry:
 
 
 def load_geometry_file(path: Path) -> PartGeometry:
-    if path.is_dir():
-        raise GeometryError("it is a directory, not a file")
-    if not path.exists():
-        raise GeometryError("file not found")
-    if not path.is_file():
-        raise GeometryError("not a regular file (a device or a pipe)")
+    _check_regular_file(path)
     suffix = path.suffix.lower()
     if suffix == ".xml":
         return load_kinbody_xml(path)

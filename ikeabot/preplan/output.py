@@ -41,6 +41,18 @@ class OutputError(Exception):
     """The outputs cannot be written; the message says where and why (nothing was written)."""
 
 
+def assembly_data(kit, result, rest) -> dict:
+    """The content of assembly.json for a search result and its resting pose."""
+    asm = result.best
+    return assembly_dict(kit, asm, -asm.cost, result.time_s, {
+        "plausible_assemblies": result.plausible,
+        "search_nodes": result.nodes,
+        "search_complete": result.complete,
+        "rest_up": [round(float(x), 6) + 0.0 for x in rest.up],
+        "reorientation": rest.reorientation,
+    })
+
+
 def write_outputs(out_dir, kit, result, rest, blueprint_text, render=True) -> dict:
     """Write blueprint.abpl, assembly.json and (with ``render``) assembly.png into
     ``out_dir`` (created if missing), all or nothing: each is written to a temporary name
@@ -49,13 +61,7 @@ def write_outputs(out_dir, kit, result, rest, blueprint_text, render=True) -> di
     from .render import render_assembly
     out_dir = Path(out_dir)
     asm = result.best
-    data = assembly_dict(kit, asm, -asm.cost, result.time_s, {
-        "plausible_assemblies": result.plausible,
-        "search_nodes": result.nodes,
-        "search_complete": result.complete,
-        "rest_up": [round(float(x), 6) + 0.0 for x in rest.up],
-        "reorientation": rest.reorientation,
-    })
+    data = assembly_data(kit, result, rest)
     writers = {"assembly.json": lambda p: p.write_text(dumps(data), encoding="utf-8"),
                "blueprint.abpl": lambda p: p.write_text(blueprint_text, encoding="utf-8")}
     if render:
