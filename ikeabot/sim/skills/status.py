@@ -6,6 +6,7 @@ is done or failed, later ticks return the same Status and write nothing.
 """
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 CAUSES = ("missed hole", "dropped part", "joint limit", "singular", "unreachable", "blocked", "timeout")
@@ -40,7 +41,7 @@ def failed(cause: str, detail: str = "") -> Status:
     return Status("failed", cause, detail)
 
 
-class Skill:
+class Skill(ABC):
     """Base: latches the first non-running Status; subclasses implement `step(t, dt)`."""
 
     def __init__(self):
@@ -65,8 +66,9 @@ class Skill:
         self._status = self.step(t, dt)
         return self._status
 
-    def step(self, t: float, dt: float) -> Status:  # pragma: no cover - abstract
-        raise NotImplementedError
+    @abstractmethod
+    def step(self, t: float, dt: float) -> Status:
+        """One control tick: read the state, write ctrl, say how the skill stands."""
 
 
 class Sequence(Skill):
