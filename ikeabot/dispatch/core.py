@@ -34,9 +34,10 @@ import networkx as nx
 from abpl.ir.evaluate import apply_effects, distinct_ok, holds
 from abpl.ir.model import Program, Root, Step
 
+from .agents import Agents, agents as find_agents
 from .allocate import Allocator
 from .bind import accesses, grounded_text, root_text, value_text
-from .order import partial_order, relax, robot_variables
+from .order import partial_order, relax, robot_owners
 from .timeline import Execution, Timeline
 
 PENDING, CLAIMED, RUNNING, DONE, DROPPED = "pending", "claimed", "running", "done", "dropped"
@@ -77,6 +78,7 @@ class Ledger:
     alloc: Allocator
     steps: list[Step]
     order: nx.DiGraph
+    agents: Agents = field(default_factory=Agents)
     max_attempts: int = 3
     max_replans: int = 2
     state: tuple = None
@@ -104,9 +106,10 @@ class Ledger:
         for s in steps:
             if program.action(s.action) is None:
                 raise ValueError(f"step {s.index + 1}: unknown action {s.action!r}")
+        ag = Agents() if alloc.keep_robots else find_agents(program, steps, alloc.robot_roots)
         if order is None:
-            order = step_order(program, steps, alloc)
-        ledger = Ledger(program, alloc, steps, order, max_attempts, max_replans,
+            order = step_order(program, steps, alloc, ag)
+        ledger = Ledger(program, alloc, steps, order, ag, max_attempts, max_replans,
                         program.initial_state() if state is None else state, [PENDING] * len(steps))
         return ledger
 
@@ -146,6 +149,25 @@ class Ledger:
     def robot_names(self, claim: Claim) -> tuple[str, ...]:
         return tuple(self.alloc.name(r) for r in claim.robots)
 
+    def agent_robot(self, k: int, root: Root) -> int | None:
+        """The robot that step k's robot argument `root` must be: the one its agent (dispatch.agents)
+        already has — the robot of a member step done, claimed or running — unless that robot stopped
+        (then the preconditions alone decide). None: any robot may be chosen."""
+        g = self.agents.of.get((k, root))
+        if g is None:
+            return None
+        for j, r in self.agents.members[g]:
+            if j == k:
+                continue
+            robot = None
+            if self.status[j] == DONE:
+                robot = self.bindings[j].get(r)
+            elif j in self.by_step:
+                robot = dict(self.active[self.by_step[j]].claim.binding).get(r)
+            if robot is not None:
+                return None if robot in self.stopped else robot
+        return None
+
     # ------------------------------------------------------------ claims
     def check(self, claim: Claim) -> str | None:
         """Why the claim cannot be accepted now (None: it can)."""
@@ -167,6 +189,9 @@ class Ledger:
         for root in roots:
             if binding[root] not in self.alloc.candidates(action, root, recipe.get(root), live):
                 return f"{self.alloc.name(binding[root])} may not be {root_text(action, root)}"
+            must = self.agent_robot(k, root)
+            if must is not None and binding[root] != must:
+                return f"{root_text(action, root)} must be {self.alloc.name(must)}, who did its earlier steps"
         for root, obj in recipe.items():
             if root not in roots and binding.get(root) != obj:
                 return "the binding differs from the recipe"
@@ -320,7 +345,9 @@ class Ledger:
         from dataclasses import replace
         for k, s in enumerate(new_steps):
             shifted.append(replace(s, index=base + k, after=tuple(base + a for a in s.after)))
-        sub = step_order(self.program, shifted, self.alloc)
+        ag = Agents() if self.alloc.keep_robots else find_agents(self.program, shifted, self.alloc.robot_roots)
+        sub = step_order(self.program, shifted, self.alloc, ag)
+        self.agents = self.agents.merged(ag, base)
         self.steps.extend(shifted)
         self.status.extend([PENDING] * len(shifted))
         self.order.add_nodes_from(range(base, base + len(shifted)))
@@ -345,9 +372,12 @@ class Ledger:
         return max(best.values(), default=0.0)
 
 
-def step_order(program: Program, steps, alloc: Allocator) -> nx.DiGraph:
-    """The partial order the ledger uses: the recipe's (dispatch.order), relaxed for dynamic allocation."""
+def step_order(program: Program, steps, alloc: Allocator, agents: Agents | None = None) -> nx.DiGraph:
+    """The partial order the ledger uses: the recipe's (dispatch.order), relaxed for dynamic allocation
+    (keeping the orderings within each agent, dispatch.agents)."""
     order = partial_order(program, steps)
     if alloc.keep_robots:
         return order
-    return relax(program, steps, order, robot_variables(program, alloc.all_robots))
+    if agents is None:
+        agents = find_agents(program, steps, alloc.robot_roots)
+    return relax(program, steps, order, robot_owners(program, alloc.all_robots), agents)

@@ -16,9 +16,12 @@ With dynamic allocation (robots interchangeable) `relax` drops the edges that
 only sequence one robot's work: those whose shared variables all belong to
 robots (an arm that must be free again), unless the earlier step gives a robot
 something the later one needs (a precondition comparing that variable with
-something other than None: a pick-up before the hand-off of that part).
-Which robot does a step is then decided at run time, with its preconditions
-re-checked.
+something other than None: a pick-up before the hand-off of that part), or
+the two steps' robot arguments on that robot are one *agent*
+(dispatch.agents: the same robot will do both, so the order its own state
+implies stays: `undock_tool` before the hand-off to that robot, its
+attachments before its `dock_tool`). Which robot does a step is then decided
+at run time, with its preconditions re-checked.
 """
 from __future__ import annotations
 
@@ -78,18 +81,29 @@ def _planner_order():
     return fn if callable(fn) else getattr(fn, "partial_order", None)
 
 
-def robot_variables(program: Program, robots) -> frozenset[int]:
-    """The state variables of the robots and their sub-objects (an arm's `holding`)."""
+def robot_owners(program: Program, robots) -> dict[int, int]:
+    """State variable -> the robot it belongs to, for the robots' variables and their sub-objects'
+    (an arm's `holding`)."""
     robots = set(robots)
 
-    def owned(obj: int | None) -> bool:
+    def owner(obj: int | None) -> int | None:
         while obj is not None:
             if obj in robots:
-                return True
+                return obj
             obj = program.objects[obj].parent
-        return False
+        return None
 
-    return frozenset(v.id for v in program.variables if owned(v.object))
+    out = {}
+    for v in program.variables:
+        r = owner(v.object)
+        if r is not None:
+            out[v.id] = r
+    return out
+
+
+def robot_variables(program: Program, robots) -> frozenset[int]:
+    """The state variables of the robots and their sub-objects (an arm's `holding`)."""
+    return frozenset(robot_owners(program, robots))
 
 
 ANY = "any"  # a value not known before the run (copied from another variable)
@@ -162,9 +176,23 @@ def _hands_over(gives: dict, needs: dict, shared) -> bool:
     return False
 
 
-def relax(program: Program, steps, order: nx.DiGraph, robot_vars: frozenset[int]) -> nx.DiGraph:
-    """`order` without the edges that only sequence robots (see the module doc), transitively reduced."""
+def _one_agent(steps, i: int, j: int, robots: set, agents) -> bool:
+    """Some robot in `robots` is named by a robot argument of step i and one of step j of one agent."""
+    if agents is None:
+        return False
+    args_i = [(i, r) for r, o in steps[i].binding if o in robots and (i, r) in agents.of]
+    args_j = [(j, r) for r, o in steps[j].binding if o in robots and (j, r) in agents.of]
+    return any(agents.same(a, b) for a in args_i for b in args_j)
+
+
+def relax(program: Program, steps, order: nx.DiGraph, robot_vars, agents=None) -> nx.DiGraph:
+    """`order` without the edges that only sequence robots (see the module doc), transitively reduced.
+
+    `robot_vars`: the robots' state variables, as a set or as robot_owners' map (variable -> robot;
+    needed with `agents`, dispatch.agents.Agents, to keep the orderings within one agent)."""
     steps = list(steps)
+    owners = robot_vars if isinstance(robot_vars, dict) else {}
+    robot_vars = frozenset(robot_vars)
     access = [possible_accesses(program, program.action(s.action), s) for s in steps]
     gives = [_gives(program, s) for s in steps]
     needs = [_needs(program, s) for s in steps]
@@ -176,7 +204,8 @@ def relax(program: Program, steps, order: nx.DiGraph, robot_vars: frozenset[int]
         rj, wj = access[j]
         shared = (wi & rj) | (wj & ri) | (wi & wj)
         direct_unexplained = not shared and order.has_edge(i, j)  # an `after` the data does not explain: kept
-        if direct_unexplained or (shared - robot_vars) or _hands_over(gives[i], needs[j], wi & rj & robot_vars):
+        if direct_unexplained or (shared - robot_vars) or _hands_over(gives[i], needs[j], wi & rj & robot_vars) \
+                or _one_agent(steps, i, j, {owners[v] for v in shared if v in owners}, agents):
             graph.add_edge(i, j, **order.edges[i, j]) if order.has_edge(i, j) else graph.add_edge(i, j, reason="implied")
     reduced = nx.transitive_reduction(graph)
     reduced.add_nodes_from(graph.nodes)

@@ -4,7 +4,8 @@
 they should be applied: eligible steps by priority (team actions first, then
 recipe order); for each, the first completion of its binding (dispatch.bind)
 whose robots may do it — robots of the role of the robot the recipe named
-first, idle before busy, then that robot, then team order — and that does not conflict with what is claimed or running
+first, idle before busy, then that robot, then team order; the robot of its agent if the agent
+already has one (dispatch.agents) — and that does not conflict with what is claimed or running
 or with the claims proposed before it in the same round. A team action whose
 preconditions hold claims its robots even when they are still busy (they
 finish first). Every robot process in distributed mode computes the same
@@ -38,6 +39,10 @@ def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(
         # robots that may and can take the root now: the search below only tries those
         free = {r for r in live if r not in taken and r not in ledger.reserved and (team or r not in ledger.busy)}
         allowed = {r: set(alloc.candidates(action, r, named.get(r), live)) & free for r in roots}
+        for r in roots:  # an argument whose agent already has a robot (dispatch.agents) gets that robot
+            must = ledger.agent_robot(k, r)
+            if must is not None:
+                allowed[r] &= {must}
         if any(not allowed[r] for r in roots) or len(set().union(*allowed.values())) < len(roots):
             continue
         open_step, _ = alloc.open_step(step, set().union(*allowed.values()))
