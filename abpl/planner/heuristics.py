@@ -8,7 +8,7 @@ extracts a relaxed plan from h_add best supporters (FD's `ff`); its helpful
 actions are the relaxed plan's operators applicable in the state (FF's method,
 FD's preferred operators). Every heuristic returns `inf` for dead ends.
 
-`naive_hmax` / `naive_hadd` are the textbook fixpoint definitions beside the
+`reference_hmax` / `reference_hadd` are the textbook fixpoint definitions beside the
 optimised code, and `RelaxedTask.reference_explore` / `reference_hff` the
 plain (cost, fact)-pair Dijkstra the optimised exploration must match
 exactly (same costs, same supporters), for differential tests.
@@ -247,7 +247,7 @@ def reference_hff(task: Task, state: tuple, relaxed: RelaxedTask | None = None) 
     return _relaxed_plan(rt, state, cost, sup)
 
 
-def _naive(task: Task, state: tuple, combine) -> float:
+def _reference(task: Task, state: tuple, combine) -> float:
     cost = {(v, x): 0 for v, x in enumerate(state)}
     changed = True
     while changed:
@@ -266,9 +266,9 @@ def _naive(task: Task, state: tuple, combine) -> float:
     return combine(total)
 
 
-def naive_hmax(task: Task, state: tuple) -> float:
-    return _naive(task, state, lambda xs: max(xs, default=0))
+def reference_hmax(task: Task, state: tuple) -> float:
+    return _reference(task, state, lambda xs: max(xs, default=0))
 
 
-def naive_hadd(task: Task, state: tuple) -> float:
-    return _naive(task, state, lambda xs: sum(xs))
+def reference_hadd(task: Task, state: tuple) -> float:
+    return _reference(task, state, lambda xs: sum(xs))

@@ -28,7 +28,7 @@ from abpl.planner.bind import Binder
 from abpl.planner.ground import (_combine, _disjoint_product, _increasing, _simple_goal_alternatives, compile_action, ground, ground_goals,
                                  instantiate, reference_ground_goals, reference_relaxed_reachable,
                                  relaxed_reachable)
-from abpl.planner.heuristics import HAdd, HFF, HMax, RelaxedTask, naive_hadd, naive_hmax, reference_hff
+from abpl.planner.heuristics import HAdd, HFF, HMax, RelaxedTask, reference_hadd, reference_hmax, reference_hff
 from abpl.planner.planner import plan
 from abpl.planner.search import SearchConfig
 from abpl.planner.space import SuccessorGenerator, naive_successors
@@ -156,8 +156,8 @@ def test_exploration_and_hff_match_the_reference(name):
                 assert rt.explore(state, use_max, stop) == rt.reference_explore(state, use_max, stop)
         assert hff.evaluate(state) == reference_hff(task, state, rt)
         if size < 2000:  # the naive fixpoints are quadratic
-            assert hmax(state) == naive_hmax(task, state)
-            assert hadd(state) == naive_hadd(task, state)
+            assert hmax(state) == reference_hmax(task, state)
+            assert hadd(state) == reference_hadd(task, state)
         assert gen(state) == naive_successors(task, state)
         assert task.is_goal(state) == task.naive_is_goal(state)
 

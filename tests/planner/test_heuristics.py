@@ -7,7 +7,7 @@ import math
 import pytest
 
 from abpl.planner.ground import ground
-from abpl.planner.heuristics import HAdd, HFF, HMax, naive_hadd, naive_hmax
+from abpl.planner.heuristics import HAdd, HFF, HMax, reference_hadd, reference_hmax
 from abpl.planner.lazy import LazySpace
 from abpl.planner.space import SuccessorGenerator
 
@@ -20,8 +20,8 @@ def test_hmax_hadd_match_naive_and_hff_is_between(programs, name):
     task = ground(program, None)
     hmax, hadd, hff = HMax(task), HAdd(task), HFF(task)
     for state in walk_states(program, SuccessorGenerator(task), n=30, seed=1):
-        assert hmax(state) == naive_hmax(task, state)
-        assert hadd(state) == naive_hadd(task, state)
+        assert hmax(state) == reference_hmax(task, state)
+        assert hadd(state) == reference_hadd(task, state)
         if hmax(state) == math.inf:
             assert hff(state) == math.inf
         else:
