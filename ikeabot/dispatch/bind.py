@@ -45,17 +45,26 @@ def param_candidates(program: Program, action: Action, step: Step, root: Root) -
 def complete(program: Program, action: Action, step: Step, state: tuple,
              accept: Callable[[Binding], bool] | None = None,
              rank: Callable[[Root, int], object] | None = None,
-             check_pre: bool = True) -> Iterator[Binding]:
+             check_pre: bool = True, late=()) -> Iterator[Binding]:
     """Complete bindings of the step's roots under which every precondition holds in `state`.
 
     `accept` filters complete bindings (idle robots, no conflicts); `rank`
-    orders the candidates of an open root (lower first)."""
+    orders the candidates of an open root (lower first). Roots in `late` (and
+    the symbols of groups they own) are chosen last: the dispatcher puts the
+    robots there, so that the parts and holes are found once, not once per
+    pair of robots."""
     roots = action.roots()
+    if late:
+        late = set(late)
+        owned = {Root.symbol(s.id) for s in action.symbols if s.owner.root in late}
+        roots = tuple([r for r in roots if r not in late and r not in owned] +
+                      [r for r in roots if r in late] + [r for r in roots if r in owned])
     start: Binding = dict(step.binding)
     # each condition is tested at the first position where all its roots are bound
     ready: dict[int, list[Condition]] = {}
     if check_pre:
-        position = {r: i for i, r in enumerate(roots)}
+        # roots the step binds already count as bound from the start (-1)
+        position = {r: (-1 if r in start else i) for i, r in enumerate(roots)}
         for cond in action.pre:
             needed = [position[r] for r in condition_roots(cond) if r in position]
             ready.setdefault(max(needed, default=-1), []).append(cond)

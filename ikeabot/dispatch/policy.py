@@ -68,7 +68,7 @@ def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(
                 return (other_role, obj in ledger.busy, obj != want, alloc.robots.index(obj) if obj in alloc.robots else obj)
             return (0, 0, obj)
 
-        binding = next(complete(program, action, open_step, ledger.state, accept=accept, rank=rank), None)
+        binding = next(complete(program, action, open_step, ledger.state, accept=accept, rank=rank, late=roots), None)
         if binding is None:
             continue
         robots = alloc.robots_of(action, binding)
