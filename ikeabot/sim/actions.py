@@ -3,10 +3,11 @@
 The skills take plain data — robot handles, body ids, weld names, hole frames in a part's own
 frame — and this module supplies it from the kit and the scene:
 
-- grasps: a part is gripped 30 % of its length from its attachment hole, 20 mm under its top face
-  as it lies, the tcp's x axis along the axis of that hole (pointing at the hole's end, so it is
-  presented standing on it), as in the skills' own tests; the fingers close across its narrower horizontal side, which must fit the gripper's
-  largest gap (else the step fails with cause `cannot grasp`);
+- grasps: chosen from the part's geometry as it lies (ikeabot.sim.grasps): a pair of opposite faces
+  with a horizontal normal that the fingers span, from above — a leg across its narrow side 30 % of
+  its length from its attachment hole, the tcp's x axis along that hole's axis (pointing at the
+  hole's end, so it is presented standing on it), a panel standing on an edge across its thickness;
+  none fits: the step fails with cause `cannot grasp` saying why;
 - hand-off station: on that hole's axis, 30 mm short of the part's free end, where
   the taker's Torq ring (an assembly robot) or gripper takes it;
 - beliefs and truth: the skills aim at the holes of the part files, each target hole seen with the
@@ -15,6 +16,11 @@ frame — and this module supplies it from the kit and the scene:
   hole sites);
 - obstacles: every part body (the skills ignore the one being handled); other robots: every other
   robot of the team, for reciprocal avoidance.
+
+- attach: a part whose place, mated to the target where the target is now, lies in the floor fails
+  at once with cause `blocked` (no robot can put it there);
+- fasten: a screw into a joint between two installed parts (skills.fasten), driven along the
+  joint's axis through the thinner part (`screw_entry`), with the tool taken first if it is docked.
 
 A task the robots have no skill for gives a failing action with cause `no skill` and says which.
 """
@@ -26,7 +32,6 @@ import numpy as np
 
 from .skills.status import Skill, Status
 
-PAD_DEPTH = 0.02  # m: how far below a part's top face the middle of the pads closes
 GRASP_AT = 0.3  # the grasp's distance from the attachment hole, as a fraction of the part's length
 STATION_FROM_END = 0.03  # m: the hand-off station short of the part's free end
 
@@ -46,12 +51,6 @@ class Refusal(Skill):
         return Status("failed", self.cause, self.detail)
 
 
-def _max_gap() -> float:
-    from .robot import youbot
-
-    return youbot.FINGER_GAP0 + 2 * youbot.FINGER_TRAVEL
-
-
 def _attach_hole(ex, inst: str) -> int:
     """The hole of `inst` by which it joins the assembly: the first hole it mates with in the target."""
     kit = ex.kit
@@ -63,34 +62,42 @@ def _attach_hole(ex, inst: str) -> int:
 
 
 def grasp_spec(ex, inst: str, rng):
-    """Where and how the fingers close on `inst`, or a Refusal."""
+    """Where and how the fingers close on `inst` as it lies now (ikeabot.sim.grasps), or a Refusal
+    with cause `cannot grasp` when no pair of its faces fits the gripper."""
+    from .grasps import Gripper, NoGrasp, choose
     from .skills.actions import GraspSpec
 
     part = ex.kit.part(inst)
-    c = part.corners()
-    lo, hi = c.min(axis=0), c.max(axis=0)
     hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
-    axis = np.asarray(hole.direction, float) if hole is not None else np.array([1.0, 0.0, 0.0])
-    horizontal = np.array([axis[0], axis[1], 0.0])
-    if np.linalg.norm(horizontal) < 1e-6:  # the hole points up or down as the part lies: grip along x
-        horizontal = np.array([1.0, 0.0, 0.0])
-    horizontal /= np.linalg.norm(horizontal)
-    across = np.array([-horizontal[1], horizontal[0], 0.0])
-    width = float(np.ptp(c @ across))
-    if width > _max_gap() - 0.004:
-        return Refusal("cannot grasp", f"{inst} is {width * 1000:.0f} mm across where the fingers close; the "
-                                       f"youBot gripper opens {_max_gap() * 1000:.0f} mm")
-    # along the hole's axis, GRASP_AT of the length from the hole (the other end stays free for the
-    # Torq ring); the pads (the tcp) PAD_DEPTH under the top face, the finger tips clear of the floor
-    point = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, max(hi[2] - PAD_DEPTH, (lo[2] + hi[2]) / 2)])
-    if hole is not None:
-        hp = np.asarray(hole.position, float)
-        length = float(np.max((c - hp) @ horizontal))
-        along = hp + GRASP_AT * length * horizontal
-        point[:2] = point[:2] + ((along[:2] - point[:2]) @ horizontal[:2]) * horizontal[:2]
+    floor = _floor_under(ex, inst)
+    g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, floor_z=floor, along_hole=GRASP_AT)
+    if isinstance(g, NoGrasp):
+        return Refusal("cannot grasp", f"{inst}: {g.reason}")
+    point, x = np.array(g.point), np.array(g.x_axis)
     if ex.noise.grasp_offset_m > 0:
-        point[:2] += rng.normal(0.0, ex.noise.grasp_offset_m) * horizontal[:2]
-    return GraspSpec(tuple(point), tuple(-horizontal))
+        point = point + rng.normal(0.0, ex.noise.grasp_offset_m) * -x  # along the part, as it lies
+    return GraspSpec(tuple(point), tuple(x))
+
+
+def _floor_under(ex, inst: str) -> float:
+    """The height of what the part rests on: the platform under the base part, else the floor."""
+    if ex.scene.platform is not None and inst == ex.kit.base:
+        return float(ex.world.model.geom_size[ex.world.model.geom(ex.scene.platform).id][2] * 2)
+    return 0.0
+
+
+def _place_below_floor(ex, part: str, ph: int, target: str, th: int):
+    """A Refusal when the part, mated to the target where the target is now, would be inside the floor
+    (the chair's seat under a back standing on the floor): no robot can put it there."""
+    from .kit import mate_pose
+
+    T = ex.world.pose(target) @ mate_pose(ex.kit.part(target), th, ex.kit.part(part), ph)
+    pts = ex.kit.part(part).corners() @ T[:3, :3].T + T[:3, 3]
+    depth = -float(pts[:, 2].min())
+    if depth > 0.005:
+        return Refusal("blocked", f"{part}'s place on {target} is {depth * 1000:.0f} mm below the floor "
+                                  f"(the assembly would have to be raised or turned over first)")
+    return None
 
 
 def station(ex, inst: str):
@@ -148,10 +155,15 @@ def make_action(task, ex) -> Skill:
         joint = ex.scene.mate_welds.get(frozenset((part, target)))
         if joint is None:
             return Refusal("no skill", f"{part} and {target} do not mate in the target assembly")
+        below = _place_below_floor(ex, part, ph, target, th)
+        if below is not None:
+            return below
         return A.attach(crew.handle(robot), body[part], believed_hole(ex, part, ph, rng, False), body[target],
                         believed_hole(ex, target, th, rng, True), joint,
                         crew.holds[robot].ring[ex.scene.part_body[part]], obstacles, others(robot),
                         true_part_hole=true_hole(ex, part, ph), true_target_hole=true_hole(ex, target, th))
+    if task.kind == "fasten":
+        return _fasten(task, ex, A, obstacles, others)
     if task.kind == "tool_undock":
         return A.tool_undock(crew.handle(task.robots[0]))
     if task.kind == "tool_dock":
@@ -159,6 +171,74 @@ def make_action(task, ex) -> Skill:
     if task.kind == "flip":
         return _flip(task, ex, A)
     return Refusal("no skill", f"the robots have no skill for {task.kind} ({task.text()})")
+
+
+MAX_SCREW_THROUGH = 0.06  # m of a part a screw is driven through to reach a joint (longer: no such screw)
+FASTEN_REACH_LEVEL = 0.5  # m: the entry ahead of the base centre for a level screw (the ring's axis toward the robot)
+FASTEN_REACH_DOWN = 0.64  # m: the same for a screw going down (as for screwing a leg in)
+
+
+def screw_entry(ex, part: str, ph: int, target: str, th: int):
+    """Where a screw joining hole `ph` of `part` and hole `th` of `target` goes in: (instance it goes
+    through first, entry point and direction in that part's frame, mm of it passed through), or a
+    Refusal. The screw runs along the joint's axis through the thinner of the two parts into the
+    other (the joint between a seat and a post: through the seat); both holes from the part files."""
+    options = []
+    for outer, oh, inner, ih in ((part, ph, target, th), (target, th, part, ph)):
+        po = ex.kit.part(outer)
+        hole = po.holes[oh]
+        p, d = np.asarray(hole.position, float), -np.asarray(hole.direction, float)  # d: out of `outer` at the joint
+        # the screw goes the other way, from `outer`'s far side to the joint and on into `inner`
+        through = float(np.max((po.corners() - p) @ -d)) if len(po.corners()) else 0.0
+        through = max(through, 0.0)
+        options.append((through, outer, tuple(p - through * d), tuple(d)))
+    options.sort()
+    through, outer, entry, d = options[0]
+    if through > MAX_SCREW_THROUGH:
+        return Refusal("unreachable", f"a screw joining {part} and {target} there would pass through "
+                                      f"{options[0][0] * 1000:.0f} mm of {options[0][1]} or "
+                                      f"{options[1][0] * 1000:.0f} mm of {options[1][1]}")
+    return outer, entry, d, through
+
+
+def _fasten(task, ex, A, obstacles, others) -> Skill:
+    """A screw driven with the Torq tool into a joint between two installed parts (skills.fasten):
+    drive to face the entry, take the tool if it is docked, align, turn, fix, park."""
+    from .skills import tool as toolmod
+    from .skills.actions import Deferred, _world, drive_to, park
+    from .skills.fasten import Fasten
+    from .skills.status import Sequence
+
+    crew, world, rng = ex.crew, ex.world, ex.rng
+    (robot,) = task.robots
+    (part, ph), (target, th) = task.holes
+    joint = ex.scene.mate_welds.get(frozenset((part, target)))
+    if joint is None:
+        return Refusal("no skill", f"{part} and {target} do not mate in the target assembly")
+    entry = screw_entry(ex, part, ph, target, th)
+    if isinstance(entry, Skill):
+        return entry
+    outer, point, d, _ = entry
+    r = crew.handle(robot)
+    body = world.body
+    seen = believed_hole(ex, target, th, rng, True)[0] - np.asarray(ex.kit.part(target).holes[th].position, float)
+    T_out, T_tgt = world.pose(outer), world.pose(target)
+    local_seen = T_out[:3, :3].T @ (T_tgt[:3, :3] @ seen)  # the localisation error, in the outer part's frame
+    point = tuple(np.asarray(point) + local_seen)
+    spot = lambda: _world(r, body[outer], point)  # noqa: E731
+    d_world = T_out[:3, :3] @ np.asarray(d)
+    level = abs(float(d_world[2])) < 0.5
+    reach = FASTEN_REACH_LEVEL if level else FASTEN_REACH_DOWN
+    headings = [float(np.arctan2(d_world[1], d_world[0]))] if level else None
+    fasten = Fasten(r, (body[outer], point, d), body[part], believed_hole(ex, part, ph, rng, False)[:2], body[target],
+                    believed_hole(ex, target, th, rng, False)[:2], joint, true_part_hole=true_hole(ex, part, ph),
+                    true_target_hole=true_hole(ex, target, th))
+    return Sequence(
+        Deferred(lambda: Sequence() if toolmod.coupled(r) else toolmod.ToolUndock(r)),
+        drive_to(r, spot, reach, obstacles, others(robot), headings=headings),
+        fasten,
+        park(r),
+    )
 
 
 FLIP_REACH = 0.635  # m: a robot's base centre short of its grasp point along the push direction
