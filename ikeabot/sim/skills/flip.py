@@ -67,7 +67,8 @@ def hinge(model, data, bodies, direction) -> tuple[np.ndarray, np.ndarray]:
 
 class Flip(Skill):
     def __init__(self, robots, bodies, direction, welds=(), segments: int = 1, rate_deg: float = 6.0,
-                 gain: float = 3.0, pace: float = 4.0, timeout: float = 60.0):
+                 gain: float = 3.0, pace: float = 4.0, timeout: float = 60.0, stop_deg: float = 90.0,
+                 stance=None):
         super().__init__()
         self.robots: list[RobotHandle] = list(robots)
         self.bodies = list(bodies)
@@ -78,7 +79,8 @@ class Flip(Skill):
         self.segment = 0
         self.setup = None
         self.limit_since = [None] * len(self.robots)
-        self.done_angle = math.radians(90.0)
+        self.done_angle = math.radians(stop_deg)  # a segment's turn (90°; less when a grip cannot follow)
+        self.stance = stance  # reach(height) -> m: the base kept that far behind the tcp (null space)
 
     def _start_segment(self):
         m, d = self.robots[0].model, self.robots[0].data
@@ -91,6 +93,7 @@ class Flip(Skill):
         self.setup = (h, u, starts)
         self.theta = np.zeros(len(self.robots))  # commanded
         self.iks = [DiffIK(r, whole_body=True, base_weight=1.0) for r in self.robots]
+        self.yaw0 = [float(r.base_pose()[2]) for r in self.robots]
 
     def progress(self) -> np.ndarray:
         """Each robot's measured angle about the hinge since the segment began."""
@@ -136,6 +139,8 @@ class Flip(Skill):
             J = np.vstack([jp, jr])
             ik = self.iks[k]
             dq = ik.solve(J, np.concatenate([v, w]))
+            if self.stance is not None:
+                dq = self._keep_stance(k, r, ik, J, dq, p, R)
             self.ticks = getattr(self, "ticks", 0) + 1
             if self.ticks % 5 == 0 and np.linalg.svd(J[:, 3:], compute_uv=False)[-1] < 1e-3:  # every 0.1 s
                 return self._stop(failed("singular", f"{r.names.prefix.rstrip('/')}: the arm is singular at "
@@ -150,6 +155,38 @@ class Flip(Skill):
                 self.limit_since[k] = None
             ik.apply(dq, dt)
         return RUNNING
+
+    def _keep_stance(self, k, r, ik, J, dq, p, R):
+        """Add, in the null space of the arc task, a base motion that keeps the base `stance(height)`
+        behind the tcp along the approach and its heading as at the start: the arm stays in the middle
+        of its range while the arc takes the hand up, down and along."""
+        a = R[:, 2]
+        ah = np.array([a[0], a[1]])
+        if norm(ah) < 0.3:
+            return dq
+        ah /= norm(ah)
+        x, y, yaw = r.base_pose()
+        want = p[:2] - ah * self.stance(float(p[2]))
+        vb = 1.5 * (want - np.array([x, y]))
+        n = norm(vb)
+        if n > 0.1:
+            vb *= 0.1 / n
+        wz = 1.5 * ((self.yaw0[k] - yaw + math.pi) % (2 * math.pi) - math.pi)
+        c, s = math.cos(r.start_yaw), math.sin(r.start_yaw)
+        dq0 = np.zeros(J.shape[1])
+        dq0[:3] = [c * vb[0] + s * vb[1], -s * vb[0] + c * vb[1], wz]
+        wts = np.ones(J.shape[1])
+        wts[:3] = ik.base_weight
+        wts[3:][ik.blocked] = 0.0
+        Jw = J * wts
+        N = np.eye(J.shape[1]) - np.linalg.pinv(Jw, rcond=1e-2) @ Jw
+        N = N * wts[:, None]  # a blocked joint stays out
+        J2 = np.eye(J.shape[1])[:3]  # second task: the base's own velocity (task-priority, after the arc)
+        out = dq + N @ (np.linalg.pinv(J2 @ N, rcond=1e-2) @ (dq0[:3] - J2 @ dq))
+        top = float(np.abs(out[3:]).max())
+        if top > ik.qmax:
+            out *= ik.qmax / top
+        return out
 
     def _stop(self, status):
         for r in self.robots:

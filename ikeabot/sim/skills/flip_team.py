@@ -1,0 +1,218 @@
+"""A team flip with a fresh grasp for every 90° segment (Section VIII).
+
+    team_flip(robots, bodies, weld_of, segments=2, obstacles=(), direction=None) -> Skill
+
+`robots`: RobotHandles (two or more; they share two sides); `bodies`: the assembly's body ids;
+`weld_of(k, body)`: robot k's grasp weld name on `body`; `obstacles`: every part body (the bases
+drive around the assembly, not through it).
+
+First every robot whose Torq tool is coupled docks it. The flip direction (one of the assembly's
+horizontal box axes, either way) and which robot takes which side are chosen when the flip starts,
+for the shortest drives. Then for each segment:
+
+1. the hinge is the assembly's bottom edge furthest along the direction (flip.hinge);
+2. each robot's grip is the best side grip for THIS segment's arc (flip_grips.side_grips): the
+   robots stand across the flip direction, the approach along the hinge axis, so the turn is the
+   wrist's roll, the arc the arm's height and the base driving along;
+3. they drive to their stances, open, come in 8 cm along the approach, close (grasp welds);
+4. flip.Flip turns the assembly about the hinge, each tcp on its arc, paces matched, until the
+   grips' reach (`stop_deg`, ≤ 90°);
+5. they let go and back off along the approach; the assembly settles on the next face by its own
+   weight when the grips stopped short of 90° (a grip on a part that ends lying on the floor must
+   let go before its lower finger meets the floor); the segment fails with 'dropped part' if
+   the assembly did not come to rest turned by about 90°.
+
+So one continuous grasp never has to cover 180° (the second segment would turn a rigid hand to
+point back at its own robot): the re-grasp between segments is the paper's "the position of the
+virtual hinge is then updated to the next corner" with the arm's starting shape chosen anew.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..robot.handle import body_pose, eq_id
+from . import tool as toolmod
+from .flip import Flip, hinge
+from .flip_grips import comfortable_reach, side_grips
+from .grasp import Grasp, Open, Release
+from .navigate import Navigate
+from .reach import Goal, MoveJoints, Reach
+from .status import DONE, RUNNING, Parallel, Sequence, Skill, failed
+
+PRE_GRASP = 0.08  # m: the tcp backed out along the approach before it closes in
+BACK_OFF = 0.25  # m: along the approach after letting go (clear of what lies above the hand before the arm rises)
+PARK = (0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+def _name(r) -> str:
+    return r.names.prefix.rstrip("/")
+
+
+def flip_directions(model, data, bodies) -> list[np.ndarray]:
+    """The horizontal axes of the assembly's largest box geom, both ways (the edges it can tip over)."""
+    best, axes = -1.0, None
+    for g in range(model.ngeom):
+        if int(model.geom_bodyid[g]) in set(bodies) and model.geom_type[g] == 6:  # mjGEOM_BOX
+            vol = float(np.prod(model.geom_size[g]))
+            if vol > best:
+                best, axes = vol, data.geom_xmat[g].reshape(3, 3).copy()
+    out = []
+    for k in range(3):
+        a = axes[:, k] if axes is not None else np.eye(3)[:, k]
+        h = np.array([a[0], a[1], 0.0])
+        if np.linalg.norm(h) > 0.9:
+            h /= np.linalg.norm(h)
+            out += [h, -h]
+    return out or [np.array([1.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0])]
+
+
+class _Plan:
+    """What is decided when the flip starts: the direction and each robot's side."""
+
+    def __init__(self):
+        self.direction = None
+        self.sides = None
+
+
+class Settle(Skill):
+    """Waits until the assembly rests (every body slower than 1 cm/s and 2°/s for 0.3 s); then checks it
+    turned by about `expect_deg` about `axis` since `start_R` (else 'dropped part')."""
+
+    def __init__(self, robots, bodies, axis_fn, start_fn, expect_deg: float = 90.0, timeout: float = 8.0):
+        super().__init__()
+        self.r, self.bodies = robots[0], list(bodies)
+        self.axis_fn, self.start_fn = axis_fn, start_fn
+        self.expect, self.timeout = expect_deg, timeout
+        self.still_since = None
+
+    def step(self, t, dt):
+        d = self.r.data
+        v = max(float(np.linalg.norm(d.cvel[b][3:])) for b in self.bodies)
+        w = max(float(np.linalg.norm(d.cvel[b][:3])) for b in self.bodies)
+        if v < 0.01 and w < math.radians(2.0):
+            self.still_since = t if self.still_since is None else self.still_since
+        else:
+            self.still_since = None
+        if self.still_since is not None and t - self.still_since >= 0.3:
+            turned = self.turned()
+            if abs(turned - self.expect) > 8.0:
+                return failed("dropped part", f"the assembly came to rest turned {turned:.0f} deg, not "
+                                              f"{self.expect:.0f} deg (it fell back or over)")
+            return DONE
+        if self.elapsed(t) > self.timeout:
+            return failed("timeout", f"the assembly did not come to rest in {self.timeout:g} s")
+        return RUNNING
+
+    def turned(self) -> float:
+        R0 = self.start_fn()
+        R = self.r.data.xmat[self.bodies[0]].reshape(3, 3)
+        Q = R @ R0.T
+        return math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(Q) - 1.0) / 2.0))))
+
+
+def team_flip(robots, bodies, weld_of, segments: int = 2, obstacles=(), direction=None, rate_deg: float = 6.0,
+              timeout: float = 60.0) -> Skill:
+    robots, bodies = list(robots), [int(b) for b in bodies]
+    plan = _Plan()
+    if direction is not None:
+        d = np.array([direction[0], direction[1], 0.0])
+        plan.direction = d / np.linalg.norm(d)
+
+    def dock(r):
+        return _Built(lambda: toolmod.ToolDock(r) if toolmod.coupled(r) else Sequence())
+
+    def decide():
+        m, d = robots[0].model, robots[0].data
+        pts = np.array([d.xpos[b] for b in bodies])
+        centre = pts.mean(axis=0)
+        best = None
+        for dirn in ([plan.direction] if plan.direction is not None else flip_directions(m, d, bodies)):
+            s = np.cross([0.0, 0.0, 1.0], dirn)
+            for order in ((1, -1), (-1, 1)):
+                sides = [order[k % 2] for k in range(len(robots))]
+                cost = sum(float(np.linalg.norm(r.base_pose()[:2] - (centre[:2] + side * 0.9 * s[:2])))
+                           for r, side in zip(robots, sides))
+                if best is None or cost < best[0]:
+                    best = (cost, dirn, sides)
+        _, plan.direction, plan.sides = best
+        return Sequence()
+
+    steps = [Parallel(*[dock(r) for r in robots]), _Built(decide)]
+    for k in range(segments):
+        steps.append(_Built(lambda k=k: _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k)))
+    return Sequence(*steps)
+
+
+class _Built(Skill):
+    """A skill built from the state when it starts (or a failed Status the builder returns)."""
+
+    def __init__(self, build):
+        super().__init__()
+        self.build, self.skill = build, None
+
+    def step(self, t, dt):
+        if self.skill is None:
+            self.skill = self.build()
+            if not isinstance(self.skill, Skill):
+                return self.skill
+        return self.skill.tick(t)
+
+
+def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
+    m, d = robots[0].model, robots[0].data
+    # the assembly may have turned a little about the vertical as it came down: the edge it tips over
+    # now is the one nearest the flip's direction
+    direction = max(flip_directions(m, d, bodies), key=lambda v: float(v @ plan.direction))
+    h = hinge(m, d, bodies, direction)
+    grips = side_grips(m, d, bodies, direction, h)
+    chosen = []
+    for r, side in zip(robots, plan.sides):
+        options = [g for g in grips[side] if all(g.body != c.body or np.linalg.norm(
+            np.asarray(g.point) - np.asarray(c.point)) > 0.1 for c in chosen)]
+        if not options:
+            return failed("unreachable", f"{_name(r)}: no part of the assembly to hold on its side for segment "
+                                         f"{k + 1} (nothing {0.064 * 1000:.0f} mm wide along the flip on its outer "
+                                         f"face whose arc the arm can follow)")
+        chosen.append(options[0])
+    stop = min(g.stop_deg for g in chosen)
+    welds = [weld_of(i, g.body) for i, g in enumerate(chosen)]
+    start_R = {}
+
+    def approach(i, r, g):
+        mates = [o for o in robots if o is not r]
+        a = np.asarray(g.approach)
+        point = lambda: body_pose(d, g.body)[:3, :3] @ np.asarray(g.point) + body_pose(d, g.body)[:3, 3]  # noqa: E731
+        return Sequence(
+            Navigate(r, g.stance, obstacles=list(obstacles), others=mates, tol=0.004),
+            Open(r),
+            # planned arm move, then whole body: a base a few mm off the arm plane is corrected by the base
+            _Built(lambda: Reach(r, Goal(point() - PRE_GRASP * a, rot=g.rot()), speed=0.12, tol=0.02, tol_deg=4.0)),
+            _Built(lambda: Reach(r, Goal(point() - PRE_GRASP * a, rot=g.rot()), whole_body=True, speed=0.06,
+                                 tol=0.003)),
+            _Built(lambda: Reach(r, Goal(point(), rot=g.rot()), whole_body=True, speed=0.04, tol=0.002)),
+            Grasp(r, g.body, welds[i]),
+        )
+
+    def release(i, r, g):
+        a = np.asarray(g.approach)
+        return Sequence(
+            Release(r, welds[i]),
+            _Built(lambda: Reach(r, Goal(r.tcp_pos() - BACK_OFF * a, axis=r.tcp_mat()[:, 2]), whole_body=True,
+                                 speed=0.15, tol=0.01, tol_deg=5.0, timeout=6.0)),
+            MoveJoints(r, PARK),
+        )
+
+    def flip():
+        start_R["R"] = d.xmat[bodies[0]].reshape(3, 3).copy()
+        eqs = [eq_id(m, w) for w in welds]
+        return Flip(robots, bodies, direction, welds=eqs, segments=1, rate_deg=rate_deg, timeout=timeout,
+                    stop_deg=stop, stance=comfortable_reach)
+
+    return Sequence(
+        Parallel(*[approach(i, r, g) for i, (r, g) in enumerate(zip(robots, chosen))]),
+        _Built(flip),
+        Parallel(*[release(i, r, g) for i, (r, g) in enumerate(zip(robots, chosen))]),
+        Settle(robots, bodies, lambda: h[1], lambda: start_R["R"]),
+    )
