@@ -62,21 +62,56 @@ def _attach_hole(ex, inst: str) -> int:
 
 
 def grasp_spec(ex, inst: str, rng):
-    """Where and how the fingers close on `inst` as it lies now (ikeabot.sim.grasps), or a Refusal
-    with cause `cannot grasp` when no pair of its faces fits the gripper."""
+    """Where and how the fingers close on `inst` as it lies now (an ikeabot.sim.grasps.Grasp, the
+    trial's grasp offset added along the part), or a Refusal with cause `cannot grasp` when no pair
+    of its faces fits the gripper."""
+    import dataclasses
+
     from .grasps import Gripper, NoGrasp, choose
-    from .skills.actions import GraspSpec
 
     part = ex.kit.part(inst)
     hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
-    floor = _floor_under(ex, inst)
-    g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, floor_z=floor, along_hole=GRASP_AT)
+    g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, floor_z=_floor_under(ex, inst), along_hole=GRASP_AT)
     if isinstance(g, NoGrasp):
         return Refusal("cannot grasp", f"{inst}: {g.reason}")
-    point, x = np.array(g.point), np.array(g.x_axis)
     if ex.noise.grasp_offset_m > 0:
-        point = point + rng.normal(0.0, ex.noise.grasp_offset_m) * -x  # along the part, as it lies
-    return GraspSpec(tuple(point), tuple(x))
+        slip = np.cross(g.approach, g.closing)  # along the part, across the fingers
+        point = np.array(g.point) + rng.normal(0.0, ex.noise.grasp_offset_m) * (-np.array(g.x_axis) if g.kind == "top"
+                                                                                else slip)
+        g = dataclasses.replace(g, point=tuple(point))
+    return g
+
+
+SIDE_REACH = 0.62  # m: an upright edge grasped ahead of the base centre (the hand level; 0.5-0.65 m reach at 0.25 m)
+SIDE_PRE = 0.08  # m: the hand level this far short of the grasp before it closes in
+
+
+def pick_up_side(robot, part: int, grasp, weld: str, obstacles, others):
+    """A tall part (a panel standing on an edge) taken by an upright edge: drive to face the edge along
+    the approach, the hand level (tcp x down) SIDE_PRE short of it, in, grasp, lift straight up."""
+    from .robot.handle import body_pose
+    from .skills.actions import LIFT, Deferred, _facing, _world, drive_to
+    from .skills.grasp import Grasp, Open
+    from .skills.reach import Goal, Reach
+    from .skills.status import Sequence
+
+    gp = lambda: _world(robot, part, grasp.point)  # noqa: E731
+
+    def approach():
+        return body_pose(robot.data, part)[:3, :3] @ np.asarray(grasp.approach, float)
+
+    def heading():
+        a = approach()
+        return float(np.arctan2(a[1], a[0]))
+
+    return Sequence(
+        Deferred(lambda: drive_to(robot, gp, SIDE_REACH, obstacles, others, headings=[heading()])),
+        Open(robot),
+        Deferred(lambda: Reach(robot, Goal(gp() - SIDE_PRE * approach(), rot=_facing(robot, gp())))),
+        Deferred(lambda: Reach(robot, Goal(gp(), rot=_facing(robot, gp())), speed=0.04, tol=0.002)),
+        Grasp(robot, part, weld),
+        Deferred(lambda: Reach(robot, Goal(gp() + [0, 0, LIFT], rot=_facing(robot, gp())), speed=0.08, tol=0.01)),
+    )
 
 
 def _floor_under(ex, inst: str) -> float:
@@ -110,6 +145,23 @@ def station(ex, inst: str):
     return tuple(p + max(0.5 * length, length - STATION_FROM_END) * a), tuple(a)
 
 
+RING_STATION_Z = 0.40  # m: the lowest a hand-off station may be for the taker's Torq ring to come down over it
+
+
+def _raise_station(giver, part: int, station_local) -> Skill:
+    """The giver lifts the part it holds up (hand level as presented) until the hand-off station is
+    RING_STATION_Z high: the ring's axis can be vertical only that high (a short leg, presented like
+    a long one, would have its end too low)."""
+    from .skills.actions import _world
+    from .skills.reach import Goal, Reach
+    from .skills.status import Sequence
+
+    dz = RING_STATION_Z - float(_world(giver, part, station_local)[2])
+    if dz <= 0.005:
+        return Sequence()
+    return Reach(giver, Goal(giver.tcp_pos() + [0.0, 0.0, dz], rot=giver.tcp_mat()), speed=0.08, tol=0.005)
+
+
 def believed_hole(ex, inst: str, k: int, rng, sensed: bool) -> tuple:
     """The hole as the robot believes it (part file; a sensed part with localisation error)."""
     h = ex.kit.part(inst).holes[k]
@@ -126,6 +178,8 @@ def true_hole(ex, inst: str, k: int) -> tuple:
 
 def make_action(task, ex) -> Skill:
     from .skills import actions as A
+    from .skills.actions import Deferred
+    from .skills.status import Sequence
 
     crew, world, rng = ex.crew, ex.world, ex.rng
     body = world.body
@@ -136,19 +190,34 @@ def make_action(task, ex) -> Skill:
 
     if task.kind == "pick_up":
         (robot,) = task.robots
-        spec = grasp_spec(ex, task.part, rng)
-        if isinstance(spec, Skill):
-            return spec
+        g = grasp_spec(ex, task.part, rng)
+        if isinstance(g, Skill):
+            return g
         weld = crew.holds[robot].grip[ex.scene.part_body[task.part]]
-        return A.pick_up(crew.handle(robot), body[task.part], spec, weld, obstacles, others(robot))
+        if g.kind == "side":
+            return pick_up_side(crew.handle(robot), body[task.part], g, weld, obstacles, others(robot))
+        return A.pick_up(crew.handle(robot), body[task.part], A.GraspSpec(g.point, g.x_axis), weld, obstacles,
+                         others(robot))
     if task.kind == "hand_off":
         giver, taker = task.robots
         pb = ex.scene.part_body[task.part]
         ring = crew.role(taker) == "assembly"
         taker_weld = (crew.holds[taker].ring if ring else crew.holds[taker].grip)[pb]
         st, axis = station(ex, task.part)
-        return A.hand_off(crew.handle(giver), crew.handle(taker), body[task.part], crew.holds[giver].grip[pb],
-                          taker_weld, st, axis, obstacles, with_ring=ring)
+        if ring:
+            from .grasps import ring_fits
+            from .robot import youbot
+
+            part = ex.kit.part(task.part)
+            fits, _ = ring_fits(part, part.holes[_attach_hole(ex, task.part)], youbot.RING_RADIUS)
+            if not fits:  # (a panel): the taker takes it in its gripper
+                ring, taker_weld = False, crew.holds[taker].grip[pb]
+        g = crew.handle(giver)
+        handoff = A.hand_off(g, crew.handle(taker), body[task.part], crew.holds[giver].grip[pb], taker_weld, st, axis,
+                             obstacles, with_ring=ring)
+        if not ring:
+            return handoff
+        return Sequence(Deferred(lambda: _raise_station(g, body[task.part], st)), handoff)
     if task.kind == "attach":
         (robot,) = task.robots
         (part, ph), (target, th) = task.holes
@@ -241,98 +310,29 @@ def _fasten(task, ex, A, obstacles, others) -> Skill:
     )
 
 
-FLIP_REACH = 0.635  # m: a robot's base centre short of its grasp point along the push direction
-FLIP_GRIP_FROM_END = 0.2  # m: where on an upright part the fingers close, short of its free end
-
-
 def _flip(task, ex, A) -> Skill:
-    """The team turns the assembly over (Section VIII): each robot docks its Torq tool if it is
-    coupled, drives up to its own upright part of the assembly (a leg of the upside-down table) on
-    the near side, grasps it near the free end, then all turn the assembly together about the far
-    bottom edge (skills.flip.Flip, 2 × 90° for upside down), let go and back off.
+    """The team turns the assembly over (Section VIII) with skills.flip_team: each robot docks its
+    Torq tool if it is coupled; then for every 90° segment (two for `upside_down`, one for
+    `on_its_side`) the robots stand at the two sides of the flip, grip the assembly where that
+    segment's arc stays within their arms' reach (skills.flip_grips), turn it together about the
+    hinge edge (skills.flip.Flip), let go and back off; the hinge moves to the next edge.
 
-    The skills' own `actions.flip` grips every robot on one body; the parts a table is gripped by
-    are several bodies (the legs welded to the top), so the grasps are composed here from the same
-    skills, one per robot on its own part."""
-    from .robot.handle import eq_id
-    from .skills import tool as toolmod
-    from .skills.actions import Deferred, _facing, _world, park
-    from .skills.flip import Flip
-    from .skills.grasp import Grasp, Open, Release
-    from .skills.navigate import Navigate
-    from .skills.reach import Goal, Reach
-    from .skills.status import Parallel, Sequence
+    The assembly is the flipped part with everything welded to it; any part of it can be gripped
+    (each robot has a grasp weld on every part)."""
+    from .skills.flip_team import team_flip
 
     crew, world = ex.crew, ex.world
     robots = [crew.handle(r) for r in task.robots]
+    if len(robots) < 2:
+        return Refusal("no skill", f"a flip needs two robots, {task.text()} has {len(robots)}")
     cluster = sorted(world.cluster(task.part) - {task.part})
-    bodies = [world.body[task.part]] + [world.body[i] for i in cluster]
-    pts = world.corners([task.part] + cluster)
-    centre = (pts.min(axis=0) + pts.max(axis=0)) / 2
-    team = np.mean([h.base_pose()[:2] for h in robots], axis=0)
-    d = np.array([centre[0] - team[0], centre[1] - team[1], 0.0])
-    if np.linalg.norm(d) < 1e-6:
-        d = np.array([1.0, 0.0, 0.0])
-    d /= np.linalg.norm(d)
+    insts = [task.part] + cluster
+    bodies = [world.body[i] for i in insts]
+    inst_of = {world.body[i]: i for i in insts}
+
+    def weld_of(k, body):
+        return crew.holds[task.robots[k]].grip[ex.scene.part_body[inst_of[body]]]
+
     segments = 2 if task.flip_prop == "upside_down" else 1
-    # the upright parts, nearest the robots first, one per robot (spread across the push direction)
-    upright = []
-    for inst in cluster:
-        T = world.pose(inst)
-        part = ex.kit.part(inst)
-        if not part.holes:
-            continue
-        hole = part.holes[_attach_hole(ex, inst)]
-        a = T[:3, :3] @ np.asarray(hole.direction, float)
-        if a[2] > 0.9:  # pointing up from its hole: a leg of the upside-down table
-            p = np.asarray(hole.position, float)
-            length = float(np.max((part.corners() - p) @ np.asarray(hole.direction, float)))
-            local = p + (length - FLIP_GRIP_FROM_END) * np.asarray(hole.direction, float)
-            w = T[:3, :3] @ local + T[:3, 3]
-            upright.append((float(w[:2] @ d[:2]), inst, local))
-    upright.sort()
-    near = upright[:max(len(robots), 2)]
-    side = np.array([-d[1], d[0], 0.0])
-    near.sort(key=lambda x: float(_world_of(world, x[1], x[2])[:2] @ side[:2]))
-    if len(near) < len(robots):
-        return Refusal("no skill", f"the assembly has {len(near)} upright parts to grip; {len(robots)} robots flip it")
-    # robots matched to grips across the push direction, as they stand
-    order = sorted(range(len(robots)), key=lambda k: float(robots[k].base_pose()[:2] @ side[:2]))
-    grips = [None] * len(robots)
-    for rank, k in enumerate(order):
-        grips[k] = near[rank if len(near) == len(robots) else round(rank * (len(near) - 1) / max(1, len(robots) - 1))]
-    welds = [crew.holds[name].grip[ex.scene.part_body[g[1]]] for name, g in zip(task.robots, grips)]
-
-    def approach(k, r):
-        inst, local = grips[k][1], grips[k][2]
-        body = world.body[inst]
-        gp = lambda: _world(r, body, local)  # noqa: E731
-        mates = [o for o in robots if o is not r]
-        yaw = float(np.arctan2(d[1], d[0]))
-        return Sequence(
-            Deferred(lambda: toolmod.ToolDock(r) if toolmod.coupled(r) else Sequence()),
-            Deferred(lambda: Navigate(r, (*(gp()[:2] - FLIP_REACH * d[:2]), yaw), obstacles=list(world.body.values()),
-                                      others=mates, ignore=bodies, tol=0.004)),
-            Open(r),
-            Deferred(lambda: Reach(r, Goal(gp() - 0.08 * d, rot=_facing(r, gp())))),
-            Deferred(lambda: Reach(r, Goal(gp(), rot=_facing(r, gp())), speed=0.04, tol=0.002)),
-            Grasp(r, body, welds[k]),
-        )
-
-    def release(k, r):
-        return Sequence(Release(r, welds[k]),
-                        Deferred(lambda: Reach(r, Goal(r.tcp_pos() - 0.06 * r.tcp_mat()[:, 2], axis=r.tcp_mat()[:, 2]),
-                                               whole_body=True, speed=0.08, tol=0.01, tol_deg=5.0)),
-                        park(r))
-
-    eqs = lambda: [eq_id(world.model, w) for w in welds]  # noqa: E731
-    return Sequence(
-        Parallel(*[approach(k, r) for k, r in enumerate(robots)]),
-        Deferred(lambda: Flip(robots, bodies, d, welds=eqs(), segments=segments, timeout=60.0 * segments)),
-        Parallel(*[release(k, r) for k, r in enumerate(robots)]),
-    )
-
-
-def _world_of(world, inst, local):
-    T = world.pose(inst)
-    return T[:3, :3] @ np.asarray(local, float) + T[:3, 3]
+    return team_flip(robots, bodies, weld_of, segments, obstacles=list(world.body.values()),
+                     timeout=60.0)

@@ -3,15 +3,16 @@
     choose(part, pose, gripper, hole=None, floor_z=0.0) -> Grasp | NoGrasp
     ring_fits(part, hole, radius) -> (bool, clearance_m)
 
-The youBot's hand comes down onto a part from above (with a 5-DOF arm and the part on the floor,
-the approach is vertical), so its fingers close along a horizontal direction: a grasp is a pair
-of opposite faces of the part whose common normal is horizontal as the part lies (within
-`MAX_TILT_DEG`) and whose distance lies within the gripper's range (its smallest gap plus a
-margin up to its largest gap minus one). That covers a leg or a board across its narrow side, a
-round leg across its diameter and a panel standing on an edge across its thickness (an edge
-grasp from above). A panel lying flat has its only face pair that fits (its thickness) facing up
-and down: one finger would have to pass under it, through the floor, so it has no grasp as it
-lies.
+The youBot's hand comes down onto a low part from above (with a 5-DOF arm and the part on the
+floor, the approach is vertical) and level onto a tall one's upright edge (pointing straight down
+the hand reaches only `top_reach_z` high); either way its fingers close along a horizontal
+direction: a grasp is a pair of opposite faces of the part whose common normal is horizontal as
+the part lies (within `MAX_TILT_DEG`) and whose distance lies within the gripper's range (its
+smallest gap plus a margin up to its largest gap minus one). That covers a leg or a board across
+its narrow side, a round leg across its diameter, a dowel across its ends and a panel standing on
+an edge across its thickness (an edge grasp). A panel lying flat has its only face pair that fits
+(its thickness) facing up and down: one finger would have to pass under it, through the floor, so
+it has no grasp as it lies.
 
 Candidate closing directions come from the part's shapes: the axes of its boxes, the radial
 directions of its cylinders, the face normals of its meshes (convex hulls), all in the part frame;
@@ -20,11 +21,13 @@ so). Among the candidates that fit, one perpendicular to the part's attachment h
 (the tcp's x axis then follows that axis, as the hand-off and the screwing need), then the
 narrowest.
 
-Where: across the closing direction, in the middle of the face pair; along the tcp's x axis, at
-`along_hole` of the part's length from its attachment hole when the hole's axis runs along it,
-else over the centre of mass; in height, `pad_depth` under the part's top, no lower than the
-middle of the part, and high enough that the finger tips (`tip_past_tcp` beyond the pads' middle)
-stay `floor_clear` above the floor; the pads must then overlap the part by `min_contact` in height.
+Where, from above: across the closing direction, in the middle of the face pair; along the tcp's
+x axis, at `along_hole` of the part's length from its attachment hole when the hole's axis runs
+along it, else over the centre of mass; in height, `pad_depth` under the part's top, no lower than
+the middle of the part, and high enough that the finger tips (`tip_past_tcp` beyond the pads'
+middle) stay `floor_clear` above the floor; the pads must then overlap the part by `min_contact`
+in height. On an upright edge: `pad_depth` in from the edge farther from the attachment hole, at
+`side_z` above the floor (within the part's height), the tcp's x axis down.
 """
 from __future__ import annotations
 
@@ -46,6 +49,8 @@ class Gripper:
     pad_depth: float = 0.02  # m: the tcp under the part's top face
     floor_clear: float = 0.002  # m: the finger tips above the floor
     min_contact: float = 0.005  # m of pad height on the part
+    top_reach_z: float = 0.30  # m: the highest tcp the hand reaches pointing straight down
+    side_z: float = 0.25  # m: the height of a level grasp on an upright edge
 
     @staticmethod
     def youbot() -> "Gripper":
@@ -57,12 +62,15 @@ class Gripper:
 @dataclass(frozen=True)
 class Grasp:
     """A grasp in the part frame: the tcp at `point`, the fingers closing along `closing`, the tcp's
-    x axis along `x_axis`; `width` is the distance between the two faces."""
+    x axis along `x_axis`, the hand moving in along `approach` (straight down for a grasp from above,
+    level for one on an upright edge); `width` is the distance between the two faces."""
 
     point: tuple[float, float, float]
     closing: tuple[float, float, float]
     x_axis: tuple[float, float, float]
     width: float
+    approach: tuple[float, float, float]
+    kind: str = "top"  # "top": from above; "side": level onto an upright edge
 
 
 @dataclass(frozen=True)
@@ -134,17 +142,19 @@ def choose(part, pose: np.ndarray, gripper: Gripper, hole=None, floor_z: float =
     d = np.asarray(fits[0][2])
     d = d - (d @ up) * up  # its horizontal part (within MAX_TILT_DEG of it)
     d /= np.linalg.norm(d)
-    # the tcp's x axis: horizontal, across the closing direction; along the hole's axis when it can
+    # the tcp's x axis (top grasp): horizontal, across the closing direction; along the hole's axis when it can
     x = np.cross(up, d)
     x /= np.linalg.norm(x)
     if axis is not None:
         ax = axis - (axis @ up) * up
         if np.linalg.norm(ax) > 1e-6 and abs(float(ax @ x)) > 1e-6:
             x = -np.sign(float(ax @ x)) * x  # pointing back at the hole's end
-    # the point: middle of the face pair across, the hole (or the centre of mass) along, pads in height
     s = pts @ d
     across = (s.max() + s.min()) / 2
     t = pts @ x
+    if z0 + top - gripper.pad_depth > gripper.top_reach_z:
+        return _side(part, pts, up, d, x, across, t, top, bottom, z0, width, gripper, hole)
+    # the point: middle of the face pair across, the hole (or the centre of mass) along, pads in height
     centre = np.asarray(part.center, float) if part.center is not None else pts.mean(axis=0)
     along = float(centre @ x)
     if axis is not None and abs(float(axis @ x)) > 0.9:
@@ -160,7 +170,25 @@ def choose(part, pose: np.ndarray, gripper: Gripper, hole=None, floor_z: float =
                        f"floor the pads hold {max(contact, 0.0) * 1000:.0f} mm of it (need "
                        f"{gripper.min_contact * 1000:.0f} mm)")
     point = across * d + along * x + h * up  # (d, x, up) is an orthonormal frame
-    return Grasp(tuple(float(v) for v in point), tuple(float(v) for v in d), tuple(float(v) for v in x), width)
+    return Grasp(tuple(float(v) for v in point), tuple(float(v) for v in d), tuple(float(v) for v in x), width,
+                 tuple(float(v) for v in -up))
+
+
+def _side(part, pts, up, d, x, across, t, top, bottom, z0, width, gripper, hole) -> Grasp:
+    """A part too tall for the hand to come down on (a panel standing on an edge): the hand comes level
+    onto one of its upright edges, along its plane, and closes across it `pad_depth` in from the edge
+    face; the end away from the attachment hole, at `side_z` (within the part's height)."""
+    ends = [(float(t.min()), 1.0), (float(t.max()), -1.0)]  # (the edge face, the approach's sign along x)
+    if hole is not None:
+        hx = float(np.asarray(hole.position, float) @ x)
+        ends.sort(key=lambda e: -abs(e[0] - hx))  # the edge farther from the hole
+    face, sign = ends[0]
+    approach = sign * x  # the hand moves along +approach onto the edge face
+    along = face + sign * gripper.pad_depth
+    h = float(np.clip(gripper.side_z - z0, bottom + 0.03, top - 0.03)) if top - bottom > 0.06 else (top + bottom) / 2
+    point = across * d + along * x + h * up
+    return Grasp(tuple(float(v) for v in point), tuple(float(v) for v in d), tuple(float(v) for v in -up), width,
+                 tuple(float(v) for v in approach), "side")
 
 
 def _why_not(seen, lo_w, hi_w, gripper) -> str:
