@@ -229,9 +229,9 @@ def test_large_lack_states_match_the_reference():
 @pytest.mark.parametrize("name", ["lack5", "blueprint", "gripper3"])
 def test_narrow_labels_force_respacing_with_the_same_results(name, monkeypatch):
     """Cells with almost no room between labels: splits respace the labels (same order)."""
-    from abpl.analysis import symmetry
-    monkeypatch.setattr(symmetry, "_WIDTH", 4)
-    monkeypatch.setattr(symmetry, "_HALF", 2)
+    from abpl.analysis.symmetry import cells
+    monkeypatch.setattr(cells, "WIDTH", 4)
+    monkeypatch.setattr(cells, "HALF", 2)
     program = PROGRAMS.get(name) or PROGRAMS["lack5"]
     canon = Canonicalizer(program, memo_size=0)
     for state in states_of(program, seed=10)[::2]:
