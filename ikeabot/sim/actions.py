@@ -227,6 +227,12 @@ def make_action(task, ex) -> Skill:
         below = _place_below_floor(ex, part, ph, target, th)
         if below is not None:
             return below
+        from .robot.handle import eq_id
+
+        ring_weld = crew.holds[robot].ring[ex.scene.part_body[part]]
+        if not world.data.eq_active[eq_id(world.model, ring_weld)] and crew.held_parts().get(robot) == part:
+            return Refusal("no skill", f"{part} is in {robot}'s gripper, not its Torq ring (the ring does not go over "
+                                       f"it): screwing it in while it is held needs a second robot's tool")
         return A.attach(crew.handle(robot), body[part], believed_hole(ex, part, ph, rng, False), body[target],
                         believed_hole(ex, target, th, rng, True), joint,
                         crew.holds[robot].ring[ex.scene.part_body[part]], obstacles, others(robot),

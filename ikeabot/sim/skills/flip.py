@@ -24,6 +24,7 @@ import math
 import mujoco
 import numpy as np
 
+from ..robot import youbot
 from ..robot.handle import RobotHandle
 from .reach import DiffIK, Frame, cross, norm, rot_error
 from .status import DONE, RUNNING, Skill, failed
@@ -166,7 +167,8 @@ class Flip(Skill):
             return dq
         ah /= norm(ah)
         x, y, yaw = r.base_pose()
-        want = p[:2] - ah * self.stance(float(p[2]))
+        a4 = p - a * youbot.TCP_PAST_A4  # the wrist: as comfortable as with the hand level at its height
+        want = a4[:2] - ah * (self.stance(float(a4[2])) - youbot.TCP_PAST_A4)
         vb = 1.5 * (want - np.array([x, y]))
         n = norm(vb)
         if n > 0.1:

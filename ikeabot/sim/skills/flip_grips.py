@@ -106,26 +106,49 @@ def _extent(R, half, v) -> float:
     return float(np.sum(np.abs(R.T @ v) * half))
 
 
-def _arc(r0, hinge, axis, closing, width, up=np.array([0.0, 0.0, 1.0])):
-    """(stop angle deg, peak height) of a grip at hinge + r0 turned about `axis`."""
+def _hand_points(p, a, c):
+    """Points spanning the hand at tcp `p` (approach a, closing c): finger tips, palm corners, wrist."""
+    x = np.cross(c, a)
+    pts = []
+    for sc in (-1, 1):
+        for sx in (-1, 1):
+            pts.append(p + a * 0.015 + sc * c * 0.049 + sx * x * 0.012)  # finger tips, open
+            pts.append(p - a * 0.031 + sc * c * PALM_HALF[0] + sx * x * PALM_HALF[1])  # palm, front
+            pts.append(p - a * 0.084 + sc * c * 0.03 + sx * x * 0.03)  # wrist (link 5)
+    return np.asarray(pts)
+
+
+def _arc(p0, a0, c0, hinge, axis):
+    """(stop angle deg, peak A4 height) of a grip (tcp p0, approach a0, closing c0) turned about the
+    hinge: tracked while A4 (0.205 m behind the tcp along the approach) stays between H_MIN and
+    H_MAX, the approach no steeper than 50° down or 30° up, and the hand above the floor."""
     peak, stop = -np.inf, 0.0
-    x0 = np.cross(closing, np.cross(axis, closing))  # not used for height: tcp x is ⟂ approach and closing
-    del x0
     for deg in np.arange(0.0, 90.0 + 1e-9, STEP_DEG):
         R = _rotation(axis, math.radians(deg))
-        p = hinge + R @ r0
-        c = R @ closing
-        xz = math.sqrt(max(0.0, 1.0 - c[2] ** 2))  # the tcp x axis's vertical part (approach stays horizontal)
-        low = p[2] - max(PALM_HALF[0], width / 2 + FINGER_OUT + 0.01) * abs(c[2]) - PALM_HALF[1] * xz
-        if p[2] > H_MAX or p[2] < H_MIN or low < FLOOR_CLEAR:
+        p, a, c = hinge + R @ (p0 - hinge), R @ a0, R @ c0
+        a4 = p[2] - youbot.TCP_PAST_A4 * a[2]
+        low = float(_hand_points(p, a, c)[:, 2].min())
+        if a4 > H_MAX or a4 < H_MIN or low < FLOOR_CLEAR or a[2] < -0.77 or a[2] > 0.5:
             break
-        peak, stop = max(peak, p[2]), deg
+        peak, stop = max(peak, a4), deg
     return stop, peak
 
 
-def side_grips(model, data, bodies, direction, hinge) -> dict[int, list[SideGrip]]:
+def side_grips(model, data, bodies, direction, hinge, why=None) -> dict[int, list[SideGrip]]:
     """Candidate side grips on the assembly `bodies` for a segment about `hinge` = (point, axis),
-    the assembly tipping toward `direction`; each side's list best first."""
+    the assembly tipping toward `direction`; each side's list best first. `why` (a dict), if given,
+    counts the rejected candidates by reason, per side.
+
+    A candidate approaches a box geom horizontally through one of its vertical faces (the face
+    normal within 50° of the side direction: a leg turned about its axis by the screwing is gripped
+    square to its faces, the approach yawed), the fingers closing across the box's other horizontal
+    extent (at most the gripper's opening), the tcp DEPTH inside the face."""
+    why = {} if why is None else why
+
+    def reject(side, reason):
+        why.setdefault(side, {}).setdefault(reason, 0)
+        why[side][reason] += 1
+
     bodies = set(int(b) for b in bodies)
     d = np.array([direction[0], direction[1], 0.0])
     d /= np.linalg.norm(d)
@@ -133,53 +156,80 @@ def side_grips(model, data, bodies, direction, hinge) -> dict[int, list[SideGrip
     point, axis = np.asarray(hinge[0], float), np.asarray(hinge[1], float)
     boxes = _boxes(model, data, bodies)
     gap = youbot.FINGER_GAP0 + 2 * youbot.FINGER_TRAVEL
+    from .navigate import base_rect, footprint, polys_overlap
+
+    feet = [fp for fp in (footprint(model, data, b) for b in bodies) if len(fp)]
     out: dict[int, list[SideGrip]] = {1: [], -1: []}
     for side in (1, -1):
         s = side * np.cross(up, d)
-        outer = max(float(c @ s) + _extent(R, h, s) for _, _, c, R, h in boxes)
         for g, b, c, R, h in boxes:
-            wd, ws, wz = (_extent(R, h, v) for v in (d, s, up))
-            A = np.abs(R.T @ np.column_stack([d, s, up]))  # |cos| between the box axes and d, s, up
-            aligned = bool(np.all(A.max(axis=0) > math.cos(math.radians(6.0))))
-            if not aligned or 2 * wd > gap - 0.006 or 2 * ws < 2 * DEPTH - 0.005:
+            k_up = int(np.argmax(np.abs(R[2, :])))
+            if abs(R[2, k_up]) < math.cos(math.radians(6.0)):
+                reject(side, "not upright")  # no vertical faces to approach horizontally
                 continue
-            face = float(c @ s) + ws
-            if face < outer - 0.004:
-                continue  # not on the outside: the palm would meet the rest of the assembly
-            for z in np.arange(c[2] - wz + 0.03, c[2] + wz - 0.03 + 1e-9, 0.02):
-                p = c + (face - DEPTH - float(c @ s)) * s
-                p[2] = z
-                if _blocked(boxes, g, p, d, s, wd):
+            found = False
+            for k in (x for x in range(3) if x != k_up):
+                n = R[:, k] * (1 if float(R[:, k] @ s) >= 0 else -1)  # the face normal toward this side
+                n[2] = 0.0
+                n /= np.linalg.norm(n)
+                if float(n @ s) < math.cos(math.radians(50.0)):
                     continue
-                stop, peak = _arc(p - point, point, axis, d, 2 * wd)
-                if stop < 45.0:
+                m = 3 - k - k_up  # the other horizontal axis: across it the fingers close
+                if 2 * h[m] > gap - 0.006:
+                    reject(side, "too wide")
                     continue
-                Rb = data.xmat[b].reshape(3, 3)
-                local = Rb.T @ (p - data.xpos[b])
-                lever = float(np.linalg.norm(np.cross(p - point, axis)))
-                yaw = math.atan2(-s[1], -s[0])
-                reach = comfortable_reach(p[2])
-                stance = (float(p[0] + reach * s[0]), float(p[1] + reach * s[1]), yaw)
-                # the fingers close along ±d, the sign that has tcp x (= closing × approach) down: A5 near 0
-                closing = d if float(np.cross(d, -s) @ up) < 0 else -d
-                out[side].append(SideGrip(b, tuple(local), tuple(-s), tuple(closing), side, stop, lever, peak,
-                                          stance, 2 * wd))
+                if 2 * h[k] < 2 * DEPTH - 0.005:
+                    reject(side, "too thin")
+                    continue
+                found = True
+                a = -n
+                closing = np.cross(up, a)  # horizontal, ⟂ approach; sign: tcp x = closing × approach down
+                closing /= np.linalg.norm(closing)
+                if float(np.cross(closing, a) @ up) > 0:
+                    closing = -closing
+                wz = h[k_up]
+                for z in np.arange(c[2] - wz + 0.03, c[2] + wz - 0.03 + 1e-9, 0.02):
+                    p = c + (h[k] - DEPTH) * n
+                    p[2] = z
+                    if _blocked(boxes, g, p, a, closing, h[m]):
+                        reject(side, "hand meets the assembly")
+                        continue
+                    if _blocked(boxes, g, p, a, closing, 0.06, back=(0.03, 0.6), tall=0.045):
+                        reject(side, "arm's way blocked")  # another part between the face and the robot
+                        continue
+                    stop, peak = _arc(p, a, closing, point, axis)
+                    if stop < 45.0:
+                        reject(side, "arc out of reach")
+                        continue
+                    Rb = data.xmat[b].reshape(3, 3)
+                    local = Rb.T @ (p - data.xpos[b])
+                    lever = float(np.linalg.norm(np.cross(p - point, axis)))
+                    reach = comfortable_reach(p[2])
+                    stance = (float(p[0] - reach * a[0]), float(p[1] - reach * a[1]), math.atan2(a[1], a[0]))
+                    if any(polys_overlap(base_rect(*stance, 0.03), fp) for fp in feet):
+                        reject(side, "no room for the base")
+                        continue
+                    out[side].append(SideGrip(b, tuple(local), tuple(a), tuple(closing), side, stop, lever, peak,
+                                              stance, 2 * float(h[m])))
+            if not found:
+                reject(side, "no face toward this side")
         out[side].sort(key=lambda gp: (-round(gp.stop_deg / 3.0), -gp.lever_m))
     return out
 
 
-def _blocked(boxes, own, p, d, s, wd) -> bool:
-    """Whether the fingers and palm at tcp `p` (approach -s, closing d) would meet another geom."""
-    up = np.array([0.0, 0.0, 1.0])
-    half_d = wd + FINGER_OUT + 0.004
-    lo = np.array([-half_d, -0.02, -0.018])  # (along d, along s from the tcp, vertical)
-    hi = np.array([half_d, DEPTH + 0.06, 0.018])
-    for g, _, c, R, h in boxes:
+def _blocked(boxes, own, p, a, c, half_c, back=(-0.02, 0.09), tall=0.018) -> bool:
+    """Whether the open fingers and the palm at tcp `p` (approach a, closing c) would meet another geom
+    of the assembly (boxes compared in the hand's frame, as axis-aligned bounds); with `back` and
+    `tall`, the same for a corridor behind the hand (the arm's way in)."""
+    x = np.cross(c, a)
+    F = np.column_stack([c, -a, x])  # (across, back out along the approach, tcp x)
+    lo = np.array([-(half_c + FINGER_OUT + 0.004), back[0], -tall])
+    hi = np.array([half_c + FINGER_OUT + 0.004, back[1], tall])
+    for g, _, ctr, R, h in boxes:
         if g == own:
             continue
-        rel = c - p
-        ctr = np.array([rel @ d, rel @ s, rel @ up])
-        ext = np.array([_extent(R, h, d), _extent(R, h, s), _extent(R, h, up)])
-        if np.all(ctr + ext > lo) and np.all(ctr - ext < hi):
+        rel = F.T @ (ctr - p)
+        ext = np.abs(F.T @ R) @ h
+        if np.all(rel + ext > lo) and np.all(rel - ext < hi):
             return True
     return False

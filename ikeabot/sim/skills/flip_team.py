@@ -166,15 +166,16 @@ def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
     # now is the one nearest the flip's direction
     direction = max(flip_directions(m, d, bodies), key=lambda v: float(v @ plan.direction))
     h = hinge(m, d, bodies, direction)
-    grips = side_grips(m, d, bodies, direction, h)
+    why: dict = {}
+    grips = side_grips(m, d, bodies, direction, h, why)
     chosen = []
     for r, side in zip(robots, plan.sides):
         options = [g for g in grips[side] if all(g.body != c.body or np.linalg.norm(
             np.asarray(g.point) - np.asarray(c.point)) > 0.1 for c in chosen)]
         if not options:
+            counts = ", ".join(f"{n} {reason}" for reason, n in sorted(why.get(side, {}).items()))
             return failed("unreachable", f"{_name(r)}: no part of the assembly to hold on its side for segment "
-                                         f"{k + 1} (nothing {0.064 * 1000:.0f} mm wide along the flip on its outer "
-                                         f"face whose arc the arm can follow)")
+                                         f"{k + 1} (rejected: {counts or 'no box geoms'})")
         chosen.append(options[0])
     stop = min(g.stop_deg for g in chosen)
     welds = [weld_of(i, g.body) for i, g in enumerate(chosen)]

@@ -1,0 +1,110 @@
+"""The real Lack flip (Section VIII) in the kit scene: the upside-down table, its four legs welded
+to the top by the scene's set-up (before the world is sealed), turned onto its legs by the two
+youBots of the blueprint through the dispatcher and the physics executor; verified from physics.
+Plus the grip geometry of the first segment, which needs no physics."""
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from ikeabot.sim.executor import PhysicsExecutor
+from ikeabot.sim.skills.flip import hinge
+from ikeabot.sim.skills.flip_grips import H_MAX, H_MIN, side_grips
+
+from ..helpers import DATA, kit_of, program_of
+
+FLIP = "step flip_table_top([delivery_robot[0], assembly_robot[0]], table_top);\n"
+
+
+def assembled(kit):
+    """prepare(world): every leg at its place in assembly.json relative to the top, welded to it (set-up,
+    before the world is sealed: the writes go through World.write_state and are not teleports)."""
+    def prepare(world):
+        base = kit.base
+        frame = world.scene.start_poses[base] @ np.linalg.inv(kit.poses[base])
+        for inst in kit.instances:
+            if inst == base:
+                continue
+            T = frame @ kit.poses[inst]
+            q = np.zeros(4)
+            mujoco.mju_mat2Quat(q, T[:3, :3].reshape(9))
+            world.write_state(world.scene.part_body[inst], qpos=np.concatenate([T[:3, 3], q]))
+            world.join(inst, base)
+    return prepare
+
+
+def lack_program():
+    path = DATA / "lack_table" / "blueprint.abpl"
+    return program_of(path, text=path.read_text() + FLIP)
+
+
+@pytest.fixture(scope="module")
+def flipped():
+    from ikeabot.dispatch import dispatch
+    from ikeabot.dispatch.team import Team
+    from ikeabot.sim.verify import Tolerances, verify
+
+    kit, program = kit_of("lack_table"), lack_program()
+    team = Team.from_program(program)
+    ex = PhysicsExecutor(program, kit, team, prepare=assembled(kit))
+    assert ex.world.teleports == 0
+    result = dispatch(program, team=team, executor=ex, max_attempts=1, max_replans=0)
+    verdict = verify(program, ex.mapping, kit, ex.world, ex.crew, result.final_state, Tolerances(), settle=ex.settle)
+    return ex, verdict
+
+
+def test_the_upside_down_table_is_flipped_onto_its_legs(flipped):
+    ex, verdict = flipped
+    (record,) = ex.records
+    assert record.ok, (record.cause, record.detail)
+    assert ex.teleports == 0 and not ex.world.guard.events
+    checks = {c.name: c for c in verdict.checks}
+    assert checks["upright"].ok, checks["upright"].detail
+    assert checks["on its feet"].ok, checks["on its feet"].detail
+    assert checks["nothing dropped"].ok and checks["stable"].ok
+    assert verdict.goal_met  # upside_down is False and every leg is still joined, read from physics
+    top = ex.world.corners(["table_top"])  # the top on the legs: 0.40 to 0.45 m up, level
+    assert top[:, 2].min() == pytest.approx(0.40, abs=0.01) and top[:, 2].max() == pytest.approx(0.451, abs=0.01)
+    for k in range(4):  # every leg's free end on the floor
+        leg = ex.world.corners([f"leg_{k}"])
+        assert leg[:, 2].min() == pytest.approx(0.0, abs=0.005)
+    assert 20.0 < record.end_s - record.start_s < 150.0
+
+
+def test_first_segment_grips_the_legs_beside_the_hinge():
+    """Before anything moves: the hinge is the top's far bottom edge; each side's best grip is the leg
+    next to it, high up (the near legs would rise above the arm's reach), tracked past the tipping
+    point (the COM passes over the hinge at about 63 deg) but not to 90 deg (the hand would have to
+    go under the arm's lowest horizontal reach)."""
+    kit, program = kit_of("lack_table"), lack_program()
+    ex = PhysicsExecutor(program, kit, None, prepare=assembled(kit))
+    w = ex.world
+    bodies = [w.body[i] for i in ["table_top"] + [f"leg_{k}" for k in range(4)]]
+    d = np.array([1.0, 0.0, 0.0])
+    point, axis = hinge(w.model, w.data, bodies, d)
+    corners = w.corners(["table_top"])
+    assert point[0] == pytest.approx(corners[:, 0].max(), abs=1e-3) and point[2] == pytest.approx(0.0, abs=1e-3)
+    grips = side_grips(w.model, w.data, bodies, d, (point, axis))
+    inst_of = {b: i for i, b in w.body.items()}
+    for side in (1, -1):
+        best = grips[side][0]
+        leg = w.corners([inst_of[best.body]])
+        assert inst_of[best.body].startswith("leg_")
+        assert leg[:, 0].mean() > 0.2  # the leg next to the hinge, not the one 0.5 m from it
+        assert side * leg[:, 1].mean() > 0  # on the robot's own side
+        assert 65.0 < best.stop_deg < 90.0
+        assert H_MIN <= best.peak_m <= H_MAX
+        assert np.allclose(best.approach, (0.0, -side, 0.0), atol=1e-6)  # along the hinge axis, into the table
+    assert ex.teleports == 0
+
+
+def test_one_robot_cannot_flip():
+    from ikeabot.sim.actions import make_action
+    from ikeabot.sim.tasks import Task
+
+    kit, program = kit_of("lack_table"), lack_program()
+    ex = PhysicsExecutor(program, kit, None, prepare=assembled(kit))
+    action = make_action(Task("flip", ("assembly_robot[0]",), "table_top", flip_prop="upside_down"), ex)
+    st = action.tick(0.0)
+    assert st.failed and st.cause == "no skill" and "two robots" in st.detail
