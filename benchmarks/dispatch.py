@@ -117,15 +117,40 @@ def bound(result, team: Team, table: DurationTable) -> float:
         per_leg = sum(table.duration(a) for a in share[role])
         parts.append(h + math.ceil(legs / robots) * per_leg + min(tail[k] for k in ks))
     parts.append(sum(dur[k] * (2 if steps[k].action in ("flip_table", "hand_off") else 1) for k in dur) / n)
+    parts += staggered(legs, len(flips), roles["delivery"], roles["assembly"], table)
     return max(parts)
+
+
+def staggered(legs: int, tables: int, nd: int, na: int, table: DurationTable) -> list[float]:
+    """Bounds from the assembly robots' staggered starts. A delivery robot's m-th hand-off starts at
+    >= pick + (m - 1) (pick + hand-off), so the i-th assembly robot to get a leg (i = 0, 1, ...) gets it
+    at >= s_i = pick + floor(i / nd) (pick + hand-off). (1) Robot i handling L_i legs ends its last
+    attachment at >= s_i + L_i (hand-off + attachment), and a flip follows the last attachment: the
+    least over L (sum = legs) of max(s_i + L_i (hand-off + attachment)) + flip. (2) Each robot works
+    from s_i: the latest end >= (sum s_i + the role's work) / na, the work counting a flip when there
+    are fewer than 2 delivery robots (else a flip follows)."""
+    if not nd or not na or not legs:
+        return []
+    pick, hand, attach, flip = (table.duration(a) for a in ("pick_up_leg", "hand_off", "attach_leg_to_top",
+                                                             "flip_table"))
+    s = [pick + (i // nd) * (pick + hand) for i in range(na)]
+    count = [0] * na
+    for _ in range(legs):  # greedy: each leg to the robot that would end it first (optimal for a max)
+        i = min(range(na), key=lambda a: s[a] + (count[a] + 1) * (hand + attach))
+        count[i] += 1
+    whole = max(s[i] + count[i] * (hand + attach) for i in range(na) if count[i]) + flip
+    need = max(0, 2 - nd)
+    work = (sum(s) + legs * (hand + attach) + tables * need * flip) / na + (0.0 if need else flip)
+    return [whole, work]
 
 
 def makespans(tables_list, sizes, out: Path) -> None:
     table = DurationTable()
     print("## Makespan against team size (paper's durations; s)")
     print()
-    print("| kit | robots (d+a) | makespan | lower bound | / bound | critical path (run) | sequential sum | utilization |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| kit | robots (d+a) | makespan | lower bound | / bound | paper's priority | critical path (run) | "
+          "sequential sum | utilization |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for tables in tables_list:
         bp, rp = kit_files(tables, out)
         kit = "Lack" if tables == 1 else f"{tables} Lack tables"
@@ -138,12 +163,13 @@ def makespans(tables_list, sizes, out: Path) -> None:
             d = sum(1 for r in team.robots if r.role == "delivery")
             if not res.ok:
                 why = res.failure.first.message.split(":")[0]
-                print(f"| {kit} | {n} ({d}+{n - d}) | infeasible | – | – | – | {seq:g} | {why} |")
+                print(f"| {kit} | {n} ({d}+{n - d}) | infeasible | – | – | – | – | {seq:g} | {why} |")
                 continue
             lb = bound(res, team, table)
             util = sum(res.utilization().values()) / n
+            paper = dispatch(program, team=team, priority="paper")
             print(f"| {kit} | {n} ({d}+{n - d}) | {res.makespan:g} | {lb:g} | {res.makespan / lb:.3f} | "
-                  f"{res.critical_path:g} | {seq:g} | {util:.2f} |")
+                  f"{paper.makespan:g} ({paper.makespan / lb:.3f}) | {res.critical_path:g} | {seq:g} | {util:.2f} |")
     bp = ROOT / "examples" / "lack_table" / "blueprint.abpl"
     rp = ROOT / "tests" / "dispatch" / "data" / "lack_plan_recipe.abpl"
     program, _ = compile_program(str(bp), str(rp))

@@ -30,6 +30,7 @@ from abpl.ir.model import Action, Program, Root, Step
 
 from .team import Team
 
+PRIORITIES = ("critical", "paper")
 DELIVERY_PATTERNS = ("pick_up*", "pickup*", "fetch*", "deliver*", "hand_off*", "handoff*", "carry*")
 
 
@@ -42,10 +43,13 @@ class Roles:
 
 class Allocator:
     def __init__(self, program: Program, roles: Roles = Roles(), team: Team | None = None,
-                 keep_robots: bool = False) -> None:
+                 keep_robots: bool = False, priority: str = "critical") -> None:
+        if priority not in PRIORITIES:
+            raise ValueError(f"priority {priority!r}: expected one of {', '.join(PRIORITIES)}")
         self.program = program
         self.roles = roles
         self.keep_robots = keep_robots
+        self.priority_rule = priority
         has_robot = program.has_type(roles.robot_type)
         self.team = team if team is not None else Team.from_program(program, roles.robot_type, roles.delivery_type)
         self.all_robots = program.objects_of_type(roles.robot_type) if has_robot else ()
@@ -116,9 +120,14 @@ class Allocator:
             return True
         return not any(self.is_delivery_robot(r) for r in robots)
 
-    def priority(self, action: Action, step_position: int) -> tuple:
-        """Team actions first, then the recipe's order."""
-        return (0 if self.is_team(action) else 1, step_position)
+    def priority(self, action: Action, step_position: int, urgency: float = 0.0) -> tuple:
+        """The order in which eligible steps are offered robots (lowest first). `paper`: team actions
+        first, then the recipe's order. `critical`: the steps with the longest path to the end first
+        (`urgency`, seconds), team actions first among equals, then the recipe's order."""
+        team = 0 if self.is_team(action) else 1
+        if self.priority_rule == "paper":
+            return (team, step_position)
+        return (-urgency, team, step_position)
 
     # dynamic allocation
     def candidates(self, action: Action, root: Root, named: int | None, live) -> tuple[int, ...]:

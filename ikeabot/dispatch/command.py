@@ -45,6 +45,9 @@ def add_run_options(p) -> None:
     p.add_argument("--faults", metavar="paper|none", default="none",
                    help="timed executor: fail steps at the paper's rates (seeded by --seed)")
     p.add_argument("--seed", type=int, default=0, help="seed of the fault model")
+    p.add_argument("--priority", choices=("critical", "paper"), default="critical",
+                   help="which eligible step gets robots first: critical (default: the longest remaining path "
+                        "first, team actions first among equals) or paper (team actions always first)")
 
 
 def parse_kills(items) -> list[tuple[str, float]]:
@@ -137,10 +140,12 @@ def run(args) -> int:
             from .distributed.launch import dispatch_distributed
             result = dispatch_distributed(args.blueprint, args.recipe, getattr(args, "team", None), program, team,
                                           durations, kills, faults, args.keep_robots, args.max_attempts,
-                                          args.max_replans, args.time_scale, args.seed)
+                                          args.max_replans, args.time_scale, args.seed,
+                                          priority=getattr(args, "priority", "critical"))
         else:
             result = dispatch(program, durations=durations, team=team, keep_robots=args.keep_robots, kills=kills,
-                              faults=faults, max_attempts=args.max_attempts, max_replans=args.max_replans)
+                              faults=faults, max_attempts=args.max_attempts, max_replans=args.max_replans,
+                              priority=getattr(args, "priority", "critical"))
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_USER

@@ -98,10 +98,15 @@ class Ledger:
     replans: int = 0
     jobs: int = 0
     time: float = 0.0
+    urgency: dict[int, float] = field(default_factory=dict)  # step → longest path from it to the end (s)
+    estimate: object = None  # action name → seconds, for `urgency`
 
     @staticmethod
     def create(program: Program, steps, alloc: Allocator, order: nx.DiGraph | None = None,
-               max_attempts: int = 3, max_replans: int = 2, state: tuple | None = None) -> "Ledger":
+               max_attempts: int = 3, max_replans: int = 2, state: tuple | None = None,
+               estimate=None) -> "Ledger":
+        """`estimate(action name) -> seconds` (default: the paper's durations) ranks the eligible steps
+        by the longest path from them to the end (dispatch.policy)."""
         steps = list(steps)
         for s in steps:
             if program.action(s.action) is None:
@@ -111,6 +116,11 @@ class Ledger:
             order = step_order(program, steps, alloc, ag)
         ledger = Ledger(program, alloc, steps, order, ag, max_attempts, max_replans,
                         program.initial_state() if state is None else state, [PENDING] * len(steps))
+        if estimate is None:
+            from .durations import DurationTable
+            estimate = DurationTable().duration
+        ledger.estimate = estimate
+        ledger.urgency = remaining_paths(order, steps, estimate)
         return ledger
 
     # ------------------------------------------------------------ views
@@ -148,6 +158,19 @@ class Ledger:
 
     def robot_names(self, claim: Claim) -> tuple[str, ...]:
         return tuple(self.alloc.name(r) for r in claim.robots)
+
+    def role_of_arg(self, k: int, root: Root) -> int | None:
+        """The robot whose role step k's robot argument `root` must have: the recipe's robot, except
+        for an argument of a team action that continues no chain (dispatch.agents: a flip's robots
+        only need empty arms), which any robot of a fitting type may be. None: any role."""
+        named = dict(self.steps[k].binding).get(root)
+        if named is None or self.alloc.keep_robots:
+            return named
+        g = self.agents.of.get((k, root))
+        if self.alloc.is_team(self.alloc.action(self.steps[k].action)) and \
+                (g is None or len(self.agents.members[g]) == 1):
+            return None
+        return named
 
     def agent_robot(self, k: int, root: Root) -> int | None:
         """The robot that step k's robot argument `root` must be: the one its agent (dispatch.agents)
@@ -187,7 +210,7 @@ class Ledger:
             return "the robots do not match the binding"
         live = self.live()
         for root in roots:
-            if binding[root] not in self.alloc.candidates(action, root, recipe.get(root), live):
+            if binding[root] not in self.alloc.candidates(action, root, self.role_of_arg(k, root), live):
                 return f"{self.alloc.name(binding[root])} may not be {root_text(action, root)}"
             must = self.agent_robot(k, root)
             if must is not None and binding[root] != must:
@@ -352,6 +375,7 @@ class Ledger:
         self.status.extend([PENDING] * len(shifted))
         self.order.add_nodes_from(range(base, base + len(shifted)))
         self.order.add_edges_from(((base + a, base + b) for a, b in sub.edges), reason="replan")
+        self.urgency.update({base + k: v for k, v in remaining_paths(sub, shifted, self.estimate).items()})
         self.replans += 1
         self.exhausted.clear()
         self.off_path = False
@@ -370,6 +394,14 @@ class Ledger:
         for k in nx.topological_sort(g):
             best[k] = took[k] + max((best[p] for p in g.predecessors(k)), default=0.0)
         return max(best.values(), default=0.0)
+
+
+def remaining_paths(order: nx.DiGraph, steps, estimate) -> dict[int, float]:
+    """Step → the longest chain of estimated durations from it (itself included) to the end of the order."""
+    out: dict[int, float] = {}
+    for k in reversed(list(nx.topological_sort(order))):
+        out[k] = estimate(steps[k].action) + max((out[q] for q in order.successors(k)), default=0.0)
+    return out
 
 
 def step_order(program: Program, steps, alloc: Allocator, agents: Agents | None = None) -> nx.DiGraph:

@@ -122,17 +122,20 @@ def make_job(ledger: Ledger, claim, job_id: int) -> Job:
 def dispatch(program: Program, steps=None, durations: DurationTable | None = None,
              roles: Roles | None = None, order: nx.DiGraph | None = None, *, team: Team | None = None,
              executor=None, keep_robots: bool = False, kills=(), faults=None, max_attempts: int = 3,
-             max_replans: int = 2, replanner=None) -> DispatchResult:
+             max_replans: int = 2, replanner=None, priority: str = "critical") -> DispatchResult:
     """Run `steps` (the program's recipe by default, or a plan as Steps) on the team and return the timeline.
 
     `executor`: anything with the dispatch.executor contract (default: the timed executor with
     `durations`, the team's speeds and overrides, and the fault model `faults`). `kills`: (robot name,
-    seconds) pairs. `replanner(program, state) -> dispatch.replan.Replan` (default: the native planner)."""
+    seconds) pairs. `replanner(program, state) -> dispatch.replan.Replan` (default: the native planner).
+    `priority`: `critical` (the longest remaining path first, team actions first among equals) or
+    `paper` (team actions first, then recipe order; dispatch.allocate)."""
     steps = tuple(program.steps if steps is None else steps)
     if steps and not isinstance(steps[0], Step):
         steps = steps_from_plan(program, steps)
-    alloc = Allocator(program, roles or Roles(), team, keep_robots)
-    ledger = Ledger.create(program, steps, alloc, order, max_attempts, max_replans)
+    alloc = Allocator(program, roles or Roles(), team, keep_robots, priority)
+    ledger = Ledger.create(program, steps, alloc, order, max_attempts, max_replans,
+                           estimate=estimates(durations, alloc.team).duration)
     if executor is None:
         from .timed import TimedExecutor
         executor = TimedExecutor.for_team(program, alloc.team, durations, faults)
@@ -147,6 +150,12 @@ def dispatch(program: Program, steps=None, durations: DurationTable | None = Non
     stops.sort()
     run_loop(ledger, executor, stops, replanner)
     return result_of(ledger)
+
+
+def estimates(durations: DurationTable | None, team: Team | None) -> DurationTable:
+    """The durations the dispatcher ranks steps by: the table with the team file's overrides first."""
+    table = durations or DurationTable()
+    return table.with_overrides(team.durations) if team is not None else table
 
 
 def run_loop(ledger: Ledger, executor, stops: list, replanner) -> None:

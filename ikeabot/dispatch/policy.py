@@ -27,7 +27,7 @@ def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(
     extra: list[tuple[frozenset, frozenset]] = []  # accesses of this round's claims
     out: list[Claim] = []
     eligible = [k for k in ledger.eligible() if k not in skip_steps]
-    eligible.sort(key=lambda k: alloc.priority(alloc.action(ledger.steps[k].action), k))
+    eligible.sort(key=lambda k: alloc.priority(alloc.action(ledger.steps[k].action), k, ledger.urgency.get(k, 0.0)))
     for k in eligible:
         step = ledger.steps[k]
         action = alloc.action(step.action)
@@ -38,7 +38,7 @@ def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(
         _, named = alloc.open_step(step)
         # robots that may and can take the root now: the search below only tries those
         free = {r for r in live if r not in taken and r not in ledger.reserved and (team or r not in ledger.busy)}
-        allowed = {r: set(alloc.candidates(action, r, named.get(r), live)) & free for r in roots}
+        allowed = {r: set(alloc.candidates(action, r, ledger.role_of_arg(k, r), live)) & free for r in roots}
         for r in roots:  # an argument whose agent already has a robot (dispatch.agents) gets that robot
             must = ledger.agent_robot(k, r)
             if must is not None:
@@ -65,7 +65,7 @@ def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(
             if root in allowed:
                 want = named.get(root)
                 other_role = want is not None and alloc.role(obj) != alloc.role(want)
-                return (other_role, obj in ledger.busy, obj != want, alloc.robots.index(obj) if obj in alloc.robots else obj)
+                return (obj in ledger.busy, other_role, obj != want, alloc.robots.index(obj) if obj in alloc.robots else obj)
             return (0, 0, obj)
 
         binding = next(complete(program, action, open_step, ledger.state, accept=accept, rank=rank, late=roots), None)

@@ -184,13 +184,18 @@ step f: flip_table(robot, leg, table_top) after a3;
     result = compile_text(src, path=str(BLUEPRINT))
     assert result.ok, [d.message for d in result.errors]
     table = DurationTable().with_overrides([("inspect", 100.0)])
-    res = dispatch(result.program, durations=table, keep_robots=True)
+    res = dispatch(result.program, durations=table, keep_robots=True, priority="paper")
     assert res.ok, res.failure.render()
     by_step = {e.step: e for e in res.timeline.executions}
     assert by_step[7].end == 312.0  # the last attachment: the flip's preconditions hold from here
     assert by_step[8].end == 354.0  # robot[1] is busy until then
     assert by_step[10].start == 354.0
     assert by_step[9].start >= by_step[10].end
+    # by the longest remaining path (the default), j (100 s) goes before the flip (50 s): the flip waits
+    res = dispatch(result.program, durations=table, keep_robots=True)
+    assert res.ok, res.failure.render()
+    by_step = {e.step: e for e in res.timeline.executions}
+    assert by_step[9].start == 312.0 and by_step[10].start == by_step[9].end == 412.0
 
 
 def test_explicit_after_is_the_order():

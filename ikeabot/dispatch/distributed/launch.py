@@ -37,7 +37,7 @@ def free_ports(n: int) -> list[int]:
 
 def dispatch_distributed(blueprint, recipe, team_path, program, team, durations, kills, faults, keep_robots,
                          max_attempts, max_replans, time_scale, seed=0, timeout_s: float = 2.0,
-                         beat_s: float = 0.2, run_timeout: float = 300.0):
+                         beat_s: float = 0.2, run_timeout: float = 300.0, priority: str = "critical"):
     names = [r.name for r in team.robots]
     kill_at = {}
     for name, t in kills:
@@ -54,7 +54,7 @@ def dispatch_distributed(blueprint, recipe, team_path, program, team, durations,
                    "durations": {"rules": [list(r) for r in durations.rules], "default": durations.default},
                    "faults": None if faults is None else dataclasses.asdict(faults),
                    "keep_robots": keep_robots, "max_attempts": max_attempts, "max_replans": max_replans,
-                   "kill": kill_at.get(name), "timeout_s": timeout_s, "beat_s": beat_s,
+                   "kill": kill_at.get(name), "timeout_s": timeout_s, "beat_s": beat_s, "priority": priority,
                    "join_timeout": 120.0, "run_timeout": run_timeout,
                    "out": str(Path(tmp) / f"{len(procs)}.json")}
             if faults is not None:

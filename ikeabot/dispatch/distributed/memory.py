@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 from ..allocate import Allocator, Roles
 from ..core import Ledger
-from ..execute import result_of
+from ..execute import estimates, result_of
 from ..timed import TimedExecutor
 from .protocol import Node, apply_message
 
@@ -40,7 +40,8 @@ def replay(program, team, steps, delivered, keep_robots=False, max_attempts=3, m
 
 def run_in_memory(program, team, durations=None, faults=None, seed: int = 0, max_delay: float = 5.0,
                   kills=(), keep_robots: bool = False, max_attempts: int = 3, max_replans: int = 2,
-                  replanner=None, timeout: float | None = None, horizon: float = 1e6, loss: float = 0.0) -> MemoryRun:
+                  replanner=None, timeout: float | None = None, horizon: float = 1e6, loss: float = 0.0,
+                  priority: str = "critical") -> MemoryRun:
     rng = random.Random(seed)
     steps = tuple(program.steps)
     names = tuple(r.name for r in team.robots)
@@ -61,8 +62,9 @@ def run_in_memory(program, team, durations=None, faults=None, seed: int = 0, max
 
     now = [0.0]
     for name in names:
-        alloc = Allocator(program, Roles(), team, keep_robots)
-        ledger = Ledger.create(program, steps, alloc, None, max_attempts, max_replans)
+        alloc = Allocator(program, Roles(), team, keep_robots, priority)
+        ledger = Ledger.create(program, steps, alloc, None, max_attempts, max_replans,
+                               estimate=estimates(durations, team).duration)
         executor = TimedExecutor.for_team(program, team, durations, faults)
         nodes[name] = Node(name, names, ledger, executor, sender(name), replanner, timeout=timeout,
                            beat_every=max(1.0, max_delay))

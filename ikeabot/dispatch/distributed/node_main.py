@@ -63,8 +63,10 @@ def main(path: str) -> int:
             print(f"{me}: not every robot joined within {cfg['join_timeout']} s", file=sys.stderr)
             bus.close()
             return 3
-    alloc = Allocator(program, Roles(), team, cfg["keep_robots"])
-    ledger = Ledger.create(program, program.steps, alloc, None, cfg["max_attempts"], cfg["max_replans"])
+    from ..execute import estimates
+    alloc = Allocator(program, Roles(), team, cfg["keep_robots"], cfg.get("priority", "critical"))
+    ledger = Ledger.create(program, program.steps, alloc, None, cfg["max_attempts"], cfg["max_replans"],
+                           estimate=estimates(durations, team).duration)
     executor = TimedExecutor.for_team(program, team, durations, faults)
     node = Node(me, names, ledger, executor, bus.send, replan, timeout=cfg["timeout_s"] / scale,
                 beat_every=cfg["beat_s"] / scale)

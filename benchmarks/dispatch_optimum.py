@@ -1,0 +1,231 @@
+"""The exact optimal makespan of the dispatcher benchmark's kits (benchmarks/dispatch.py), by branch and bound.
+
+    .venv/bin/python benchmarks/dispatch_optimum.py [--tables 1,2] [--sizes 2-8] [--limit 60]
+
+The kit: every leg is picked up by a delivery robot (20 s), handed off by that robot to an
+assembly robot (6 s, both robots), and attached by the robot that took it (58 s); every table is
+flipped by any two robots with empty arms (50 s) once its four legs are attached. A robot holds
+one leg at a time (a delivery robot from its pick-up to its hand-off, an assembly robot from the
+hand-off to the attachment). These are the rules the dispatcher's ledger enforces on the generated
+recipes (roles of the recipe's robots, agents, preconditions); durations are the paper's.
+
+Method. Any schedule, its tasks sorted by start time, is reproduced no later by placing the tasks
+in that order, each at the earliest time its inputs are done and its robots have ended their
+previous task (each robot's sequence is kept, so its holding constraints are). So the optimum is
+the minimum over task orders and robot choices of that placement: a depth-first search with
+symmetry breaking (the legs of a table are picked up in index order; robots of one role in the
+same state are interchangeable), a memo of states already reached no later, and the bound below;
+it stops at `--limit` seconds and then reports the best found and the smallest bound still open.
+
+Bound on any completion of a partial schedule: the latest end so far; each unfinished leg's chain
+(its remaining pick-up, hand-off, attachment, then its table's flip) from when its robots can first
+be free; each role's remaining work spread over its robots from their free times (the delivery
+robots' last task is a hand-off, followed by an attachment and a flip, unless the delivery robots
+must take part in the flips; the assembly robots' last attachment is followed by a flip), a flip
+counted on a role when the other role has fewer than 2 robots.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from dataclasses import dataclass
+
+PICK, HAND, ATTACH, FLIP = 20.0, 6.0, 58.0, 50.0
+
+
+@dataclass(frozen=True)
+class Kit:
+    tables: int
+    delivery: int
+    assembly: int
+
+    @property
+    def legs(self) -> int:
+        return 4 * self.tables
+
+
+def optimum(kit: Kit, limit_s: float = 60.0, incumbent: float | None = None):
+    """(best makespan found, proven lower bound, complete: the search finished, the best schedule as
+    (start, task, robots, leg or table) in placement order)."""
+    nd, na, legs = kit.delivery, kit.assembly, kit.legs
+    if nd < 1 or na < 1:
+        return None, None, True, []
+    # state: robots' free time and held leg; per leg: stage (0 new, 1 picked, 2 handed, 3 attached),
+    # holder, end of its last task; per table: flipped
+    best = [float("inf") if incumbent is None else incumbent + 1e-9]
+    deadline = time.monotonic() + limit_s
+    memo: dict = {}
+    out_of_time = [False]
+    path: list = []
+    schedule: list = []
+
+    def lower(dfree, dhold, afree, ahold, stage, end, flipped, mk) -> float:
+        lb = mk
+        dmin = min(dfree)
+        rem_d = 0.0
+        rem_a = 0.0
+        table_ready = [0.0] * kit.tables
+        any_hand = False
+        for i in range(legs):
+            s = stage[i]
+            if s == 0:
+                t = dmin + PICK + HAND + ATTACH
+                rem_d += PICK + HAND
+                rem_a += HAND + ATTACH
+                any_hand = True
+            elif s == 1:
+                holder = next(r for r in range(nd) if dhold[r] == i)
+                t = max(dfree[holder], min(afree)) + HAND + ATTACH
+                rem_d += HAND
+                rem_a += HAND + ATTACH
+                any_hand = True
+            elif s == 2:
+                holder = next(r for r in range(na) if ahold[r] == i)
+                t = afree[holder] + ATTACH
+                rem_a += ATTACH
+            else:
+                t = end[i]
+            table_ready[i // 4] = max(table_ready[i // 4], t)
+        for t in range(kit.tables):
+            if not flipped[t]:
+                lb = max(lb, table_ready[t] + FLIP)
+                rem_a += FLIP * max(0, 2 - nd)  # a flip needs 2 robots: this many assembly robots at least
+                rem_d += FLIP * max(0, 2 - na)
+        if rem_d:
+            lb = max(lb, (sum(dfree) + rem_d) / nd + (ATTACH + FLIP if any_hand and na >= 2 else 0.0))
+        if rem_a:
+            lb = max(lb, (sum(afree) + rem_a) / na + (FLIP if nd >= 2 else 0.0))
+        return lb
+
+    def search(dfree, dhold, afree, ahold, stage, end, flipped, mk) -> None:
+        if out_of_time[0]:
+            return
+        if time.monotonic() > deadline:
+            out_of_time[0] = True
+            return
+        lb = lower(dfree, dhold, afree, ahold, stage, end, flipped, mk)
+        if lb >= best[0] - 1e-9:
+            return
+        if all(flipped):
+            best[0] = mk
+            schedule[:] = list(path)
+            return
+        key = (tuple(sorted(zip(dfree, [-1 if h is None else h for h in dhold]))),
+               tuple(sorted(zip(afree, [-1 if h is None else h for h in ahold]))), stage, end, flipped)
+        seen = memo.get(key)
+        if seen is not None and seen <= mk:
+            return
+        memo[key] = mk
+        moves = []
+        # attachments
+        for a in range(na):
+            i = ahold[a]
+            if i is not None:
+                moves.append((afree[a], "attach", a, i))
+        # hand-offs
+        for d in range(nd):
+            i = dhold[d]
+            if i is None:
+                continue
+            seen_a = set()
+            for a in range(na):
+                if ahold[a] is None and afree[a] not in seen_a:
+                    seen_a.add(afree[a])
+                    moves.append((max(dfree[d], afree[a]), "hand", (d, a), i))
+        # pick-ups: the next leg of each table, by a free delivery robot (one per free time)
+        seen_d = set()
+        for d in range(nd):
+            if dhold[d] is None and dfree[d] not in seen_d:
+                seen_d.add(dfree[d])
+                for t in range(kit.tables):
+                    nxt = next((i for i in range(4 * t, 4 * t + 4) if stage[i] == 0), None)
+                    if nxt is not None:
+                        moves.append((dfree[d], "pick", d, nxt))
+        # flips: any two robots with empty arms
+        free = [("d", r, dfree[r]) for r in range(nd) if dhold[r] is None] + \
+               [("a", r, afree[r]) for r in range(na) if ahold[r] is None]
+        for t in range(kit.tables):
+            if flipped[t] or any(stage[i] != 3 for i in range(4 * t, 4 * t + 4)):
+                continue
+            ready = max(end[i] for i in range(4 * t, 4 * t + 4))
+            pairs = set()
+            for x in range(len(free)):
+                for y in range(x + 1, len(free)):
+                    kx = (free[x][0], free[x][2])
+                    ky = (free[y][0], free[y][2])
+                    sig = tuple(sorted((kx, ky)))
+                    if sig in pairs:
+                        continue
+                    pairs.add(sig)
+                    moves.append((max(ready, free[x][2], free[y][2]), "flip", (free[x], free[y]), t))
+        moves.sort(key=lambda m: m[0])
+        for start, kind, who, i in moves:
+            path.append((start, kind, who, i))
+            if kind == "attach":
+                a = who
+                af = list(afree); ah = list(ahold); st = list(stage); en = list(end)
+                af[a] = start + ATTACH; ah[a] = None; st[i] = 3; en[i] = start + ATTACH
+                search(dfree, dhold, tuple(af), tuple(ah), tuple(st), tuple(en), flipped, max(mk, af[a]))
+            elif kind == "hand":
+                d, a = who
+                e = start + HAND
+                df = list(dfree); dh = list(dhold); af = list(afree); ah = list(ahold); st = list(stage)
+                en = list(end)
+                df[d] = e; dh[d] = None; af[a] = e; ah[a] = i; st[i] = 2; en[i] = e
+                search(tuple(df), tuple(dh), tuple(af), tuple(ah), tuple(st), tuple(en), flipped, max(mk, e))
+            elif kind == "pick":
+                d = who
+                e = start + PICK
+                df = list(dfree); dh = list(dhold); st = list(stage); en = list(end)
+                df[d] = e; dh[d] = i; st[i] = 1; en[i] = e
+                search(tuple(df), tuple(dh), afree, ahold, tuple(st), tuple(en), flipped, max(mk, e))
+            else:
+                e = start + FLIP
+                df = list(dfree); af = list(afree); fl = list(flipped)
+                for role, r, _ in who:
+                    (df if role == "d" else af)[r] = e
+                fl[i] = True
+                search(tuple(df), dhold, tuple(af), ahold, stage, end, tuple(fl), max(mk, e))
+            path.pop()
+
+    start = ((0.0,) * nd, (None,) * nd, (0.0,) * na, (None,) * na, (0,) * legs, (0.0,) * legs,
+             (False,) * kit.tables, 0.0)
+    root_lb = lower(*start)
+    search(*start)
+    found = None if best[0] == float("inf") or not schedule else best[0]
+    if out_of_time[0]:
+        return found, root_lb, False, schedule
+    return found, found, True, schedule
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--tables", default="1,2")
+    ap.add_argument("--sizes", default="2-8")
+    ap.add_argument("--limit", type=float, default=60.0, help="seconds of search per case")
+    ap.add_argument("--show", action="store_true", help="print the best schedule found")
+    args = ap.parse_args()
+    a, b = (int(x) for x in args.sizes.split("-"))
+    print("| kit | robots (d+a) | optimum | search |")
+    print("|---|---|---|---|")
+    for tables in (int(x) for x in args.tables.split(",")):
+        for n in range(a, b + 1):
+            kit = Kit(tables, n // 2, n - n // 2)
+            t0 = time.perf_counter()
+            best, lb, complete, schedule = optimum(kit, args.limit)
+            took = time.perf_counter() - t0
+            name = "Lack" if tables == 1 else f"{tables} Lack tables"
+            if complete:
+                print(f"| {name} | {n} ({kit.delivery}+{kit.assembly}) | {best:g} | exact, {took:.1f} s |")
+            else:
+                print(f"| {name} | {n} ({kit.delivery}+{kit.assembly}) | ≤ {best:g}, ≥ {lb:g} | stopped at {took:.0f} s |")
+            if args.show:
+                for start, kind, who, i in sorted(schedule, key=lambda m: m[0]):
+                    print(f"    {start:6.0f} {kind:6} {who} {i}")
+            sys.stdout.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
