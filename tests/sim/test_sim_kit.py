@@ -128,3 +128,35 @@ def test_listing2_blueprint_maps_to_the_lack_kit():
     m = build_mapping(program, kit_of("lack_table"))
     assert program.objects[m.object_of["leg_2"]].path == "leg[2]"
     assert program.objects[m.spot_at[("table_top", 3)]].path == "table_top.hole[3]"
+
+
+# how each kit's parts can be gripped as they lie at the start (ikeabot.sim.grasps): "top" from above,
+# "side" level onto an upright edge, None: no face pair fits (the panels lying flat)
+GRASPS = {
+    "lack_table": {"leg": "top"},
+    "lack_stool": {"seat": None, "leg": "top", "post": "top"},
+    "chair": {"seat": None, "leg": "top"},
+    "bookshelf": {"side": "side", "shelf": None, "dowel": "top"},
+    "bench": {"trestle": "side", "stretcher": "top"},
+}
+
+
+@pytest.mark.parametrize("name", KITS)
+def test_every_kit_part_has_a_grasp_or_says_why_not(name):
+    from ikeabot.sim.grasps import Gripper, NoGrasp, choose
+    from ikeabot.sim.scene import Layout, start_layout
+
+    kit = kit_of(name)
+    poses = start_layout(kit, Layout(), -1)
+    found = {}
+    for inst, t in kit.order:
+        if inst == kit.base or t in found:
+            continue
+        part = kit.part(inst)
+        g = choose(part, poses[inst], Gripper.youbot(), part.holes[0] if part.holes else None)
+        found[t] = None if isinstance(g, NoGrasp) else g.kind
+        if isinstance(g, NoGrasp):
+            assert "through the floor" in g.reason, g.reason
+        else:
+            assert 0.014 <= g.width <= 0.066
+    assert found == GRASPS[name]

@@ -1,0 +1,180 @@
+"""What the other example kits need physically: grasps chosen from a part's geometry (an edge grasp
+of a standing panel), the fasten skill (a screw into a joint between two installed parts), and the
+honest refusals (a part too heavy, a panel lying flat, a place in the floor)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ikeabot.sim import grasps
+from ikeabot.sim.actions import pick_up_side, screw_entry
+from ikeabot.sim.execute import Options, simulate
+from ikeabot.sim.kit import Geom, SimPartType
+from ikeabot.sim.robot import workcell
+from ikeabot.sim.robot.handle import body_pose, eq_id, weld_now
+from ikeabot.sim.scene import Layout, start_layout
+from ikeabot.sim.skills import tool
+from ikeabot.sim.skills.actions import park
+from ikeabot.sim.skills.fasten import Fasten
+from ikeabot.sim.skills.status import Sequence
+
+from ..helpers import DATA, kit_of, program_of
+from .scenes import P, relative
+
+PANEL = (0.018, 0.30, 0.40)  # an 18 mm board standing on its 300 mm edge, thickness along x
+
+
+def _box_type(name, size, mass) -> SimPartType:
+    return SimPartType(name, (Geom("box", tuple(size)),), (), mass)
+
+
+def _lying(kit, inst):
+    return start_layout(kit, Layout(), -1)[inst]
+
+
+def test_grasps_follow_the_geometry():
+    """The Lack leg as before (across its 50 mm, 30 % from its hole, tcp x at the hole's end); a round
+    leg across its diameter; a panel lying flat has none, and says why."""
+    g = grasps.Gripper.youbot()
+    kit = kit_of("lack_table")
+    leg = kit.part("leg_0")
+    grasp = grasps.choose(leg, _lying(kit, "leg_0"), g, leg.holes[0])
+    assert grasp.kind == "top" and grasp.width == pytest.approx(0.05)
+    assert np.allclose(grasp.point, (0.12, 0.025, 0.03)) and np.allclose(grasp.x_axis, (-1, 0, 0))
+    chair = kit_of("chair")
+    round_leg = grasps.choose(chair.part("leg_0"), _lying(chair, "leg_0"), g, chair.part("leg_0").holes[0])
+    assert round_leg.kind == "top" and 0.035 < round_leg.width < 0.041
+    flat = grasps.choose(chair.part("seat"), _lying(chair, "seat"), g, chair.part("seat").holes[0])
+    assert isinstance(flat, grasps.NoGrasp)
+    assert "450 mm" in flat.reason and "30 mm" in flat.reason and "through the floor" in flat.reason
+    standing = grasps.choose(_box_type("panel", PANEL, 0.2), _at((0, 0, 0.2)), g)
+    assert standing.kind == "side" and standing.width == pytest.approx(0.018)
+    assert abs(standing.closing[0]) == pytest.approx(1.0)  # across its thickness
+
+
+def _at(pos, yaw_deg=0.0):
+    T = np.eye(4)
+    a = np.radians(yaw_deg)
+    T[:2, :2] = [[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]]
+    T[:3, 3] = pos
+    return T
+
+
+def test_edge_grasp_lifts_a_standing_panel_with_zero_teleports():
+    cell = workcell.build(parts=[P("panel", PANEL, (0.9, 0.4, PANEL[2] / 2), mass=0.2)], robots=[(0.0, 0.0, 0.0)])
+    r = cell.robots[0]
+    panel = cell.body("panel")
+    grasp = grasps.choose(_box_type("panel", PANEL, 0.2), body_pose(cell.data, panel), grasps.Gripper.youbot())
+    assert grasp.kind == "side"
+    weld = cell.holds[0].grip["panel"]
+    (st,) = cell.run([pick_up_side(r, panel, grasp, weld, [panel], [])], 60.0)
+    assert st.done, st
+    assert cell.data.eq_active[eq_id(cell.model, weld)] and all(r.finger_contacts(panel))
+    T = body_pose(cell.data, panel)
+    assert T[2, 3] - PANEL[2] / 2 > 0.1  # off the floor
+    assert T[2, 2] > 0.99  # still upright in the hand
+    assert cell.guard.writes == 0
+
+
+@pytest.fixture(scope="module")
+def screw_cell():
+    """A fixed upright board, a block standing against it held by a stand it is welded to (installed),
+    and a youBot that has taken its Torq tool: the block is fastened to the board through its 60 mm."""
+    x = 0.55
+    cell = workcell.build(parts=[P("board", (0.02, 0.3, 0.4), (x + 0.05, 0.0, 0.2), fixed=True),
+                                 P("stand", (0.06, 0.1, 0.15), (x + 0.01, 0.0, 0.075), fixed=True),
+                                 P("block", (0.06, 0.1, 0.1), (x + 0.01, 0.0, 0.2))],
+                          robots=[(0.0, 0.0, 0.0)], joints=[("block", "board"), ("block", "stand")])
+    weld_now(cell.model, cell.data, eq_id(cell.model, cell.joints[("block", "stand")]))
+    r = cell.robots[0]
+    (st,) = cell.run([Sequence(tool.ToolUndock(r), park(r))], 30.0)
+    assert st.done, st
+    return cell
+
+
+BLOCK_HOLE = ((0.03, 0.0, 0.0), (-1.0, 0.0, 0.0))  # on the face against the board, into the block
+BOARD_HOLE = ((-0.01, 0.0, 0.0), (1.0, 0.0, 0.0))  # on the board's face toward the robot
+ENTRY = ((-0.03, 0.0, 0.0), (1.0, 0.0, 0.0))  # the block's outer face, the screw going away from the robot
+
+
+def _fasten(cell, **kw):
+    block, board = cell.body("block"), cell.body("board")
+    return Fasten(cell.robots[0], (block, *ENTRY), block, BLOCK_HOLE, board, BOARD_HOLE,
+                  cell.joints[("block", "board")], **kw)
+
+
+def test_fasten_joins_two_installed_parts(screw_cell):
+    cell = screw_cell.fork()
+    before = relative(cell, "board", "block")
+    f = _fasten(cell)
+    (st,) = cell.run([f], 60.0)
+    assert st.done, st
+    assert cell.data.eq_active[eq_id(cell.model, cell.joints[("block", "board")])]
+    assert f.result["turns"] == pytest.approx(12.0, abs=0.05)  # 12 mm at 1 mm per turn
+    assert f.result["tool_lateral_m"] < 0.002
+    after = relative(cell, "board", "block")
+    assert np.linalg.norm(after[:3, 3] - before[:3, 3]) < 1e-3  # welded where the parts were
+    assert cell.guard.writes == 0
+
+
+def test_fasten_misses_when_the_holes_disagree(screw_cell):
+    cell = screw_cell.fork()
+    true_block_hole = ((0.03, 0.008, 0.0), (-1.0, 0.0, 0.0))  # 8 mm off where the robot believes it is
+    (st,) = cell.run([_fasten(cell, true_part_hole=true_block_hole)], 60.0)
+    assert st.failed and st.cause == "missed hole", st
+    assert "8.0 mm" in st.detail
+    assert not cell.data.eq_active[eq_id(cell.model, cell.joints[("block", "board")])]
+    assert cell.guard.writes == 0
+
+
+def _run_steps(kit: str, steps: str):
+    bp = DATA / kit / "blueprint.abpl"
+    return simulate(program_of(bp, text=bp.read_text() + steps), kit_of(kit), None, Options())
+
+
+def test_a_part_too_heavy_for_the_team_fails_with_too_heavy():
+    report = _run_steps("lack_stool", "step pick_up_seat(delivery_robot[0], seat);\n")
+    (step,) = report.steps
+    assert not step["ok"] and step["cause"] == "too heavy"
+    assert "seat weighs 1.09 kg; delivery_robot[0] can carry 0.50 kg" in step["detail"]
+    assert not report.success and report.teleports == 0
+
+
+def test_a_panel_lying_flat_cannot_be_grasped():
+    report = _run_steps("chair", "step pick_up_seat(delivery_robot[0], seat);\n")
+    (step,) = report.steps
+    assert not step["ok"] and step["cause"] == "cannot grasp"
+    assert "through the floor" in step["detail"]
+
+
+def test_the_screw_goes_through_the_thinner_part():
+    """The stool's seat bolted to a post: through the 50 mm seat, not the 200 mm post."""
+    from types import SimpleNamespace
+
+    kit = kit_of("lack_stool")
+    ex = SimpleNamespace(kit=kit)
+    (seat, sh), (post, ph) = ("seat", 1), ("post_1", 1)
+    outer, entry, d, through = screw_entry(ex, post, ph, seat, sh)
+    assert outer == "seat" and through == pytest.approx(0.05)
+    hole = kit.part("seat").holes[sh]
+    assert np.allclose(d, -np.asarray(hole.direction))  # toward the joint, out of the seat's mating face
+    assert np.allclose(np.asarray(entry) + through * np.asarray(d), hole.position)
+
+
+def _executor(kit: str):
+    from ikeabot.sim.executor import PhysicsExecutor
+
+    return PhysicsExecutor(program_of(DATA / kit / "blueprint.abpl"), kit_of(kit))
+
+
+def test_a_fasten_step_is_the_fasten_skill_and_a_place_in_the_floor_is_refused():
+    from ikeabot.sim.actions import Refusal, make_action
+    from ikeabot.sim.tasks import Task
+
+    ex = _executor("lack_stool")
+    action = make_action(Task("fasten", ("assembly_robot[0]",), "seat", "post_1", (("seat", 1), ("post_1", 1))), ex)
+    assert any(isinstance(p, Fasten) for p in action.parts)
+    ex = _executor("chair")  # the back stands on the floor; the seat's place is under it
+    refused = make_action(Task("attach", ("assembly_robot[0]",), "seat", "back", (("seat", 4), ("back", 0))), ex)
+    assert isinstance(refused, Refusal) and refused.cause == "blocked"
+    assert "30 mm below the floor" in refused.detail
