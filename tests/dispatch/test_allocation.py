@@ -4,6 +4,7 @@ from __future__ import annotations
 from abpl.driver import compile_text
 from ikeabot.dispatch import dispatch
 from ikeabot.dispatch.allocate import Allocator
+from ikeabot.dispatch.command import compile_program
 from ikeabot.dispatch.core import Claim, Ledger
 from ikeabot.dispatch.policy import propose
 
@@ -107,3 +108,24 @@ step inspect(leg[0]);
     assert res.failure.first.reason == "no-robot"
     assert "no robot parameter" in res.failure.first.message
     assert not res.timeline.executions
+
+
+def test_longest_remaining_path_first_keeps_flips_off_the_delivery_chain(tmp_path):
+    from .helpers import kit, team_of
+    bp, rp = kit(3, tmp_path)
+    team = team_of(2, 2)
+    program, problems = compile_program(str(bp), str(rp), team)
+    assert program is not None, problems
+    critical = dispatch(program, team=team)
+    paper = dispatch(program, team=team, priority="paper")
+    assert critical.ok and paper.ok and critical.goal_met
+    check_run(critical)
+    # 454 s is optimal (benchmarks/dispatch_optimum.py; equal to the staggered lower bound there);
+    # with team actions always first a flip takes robots from the chain of hand-offs
+    assert critical.makespan == 454.0
+    assert paper.makespan > critical.makespan
+    # the first tables are flipped by the two delivery robots while the assembly robots attach the last legs
+    flips = sorted((e for e in critical.timeline.executions if e.action == "flip_table"), key=lambda e: e.start)
+    assert set(flips[0].robots) == {"deliverer", "deliverer_2"}
+    last_attach = max(e.end for e in critical.timeline.executions if e.action == "attach_leg_to_top")
+    assert flips[0].start < last_attach
