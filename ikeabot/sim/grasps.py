@@ -200,9 +200,9 @@ def _why_not(seen, lo_w, hi_w, gripper) -> str:
                      f"{gripper.max_gap * 1000:.0f} mm)")
     elif level:
         small = [w for w in level if w < lo_w]
-        parts.append(f"its horizontal sides are {small[-1] * 1000:.0f} mm across or more than "
-                     f"{gripper.max_gap * 1000:.0f} mm (the gripper closes to {gripper.min_gap * 1000:.0f} mm and "
-                     f"opens {gripper.max_gap * 1000:.0f} mm)" if small else "no horizontal side fits the gripper")
+        parts.append(f"its horizontal sides are {small[-1] * 1000:.0f} mm across (the gripper closes to "
+                     f"{gripper.min_gap * 1000:.0f} mm) or wider than the gripper opens ({gripper.max_gap * 1000:.0f} mm)"
+                     if small else "no horizontal side fits the gripper")
     if flat:
         parts.append(f"the faces {flat[0] * 1000:.0f} mm apart that the fingers could span face up and down: one "
                      f"finger would have to pass under the part, through the floor")
