@@ -68,7 +68,7 @@ class Crew:
         self.collisions = 0
         self.collision_log: list[str] = []
         self._touching: set = set()
-        self._robot_arr = None
+        self._counts = None  # (ngeom x ngeom) which contacts are collisions, built on first use
 
     def handle(self, robot: str):
         return self.handles[robot]
@@ -99,30 +99,26 @@ class Crew:
                 h.stop_base()
 
     def count_collisions(self) -> None:
-        """Count contact onsets robot-robot and robot (not its gripper or tool) - part."""
+        """Count contact onsets robot-robot and robot (not its gripper or tool) - part.
+
+        Which geom pairs count is decided once (`_counts`, ngeom x ngeom), so a control step with no
+        such contact costs one table look-up over the contacts."""
         import numpy as np
 
         m, d = self.world.model, self.world.data
-        if self._robot_arr is None:
-            self._robot_arr = np.full(m.nbody, -1)
-            names = sorted(set(self._robot_of_body.values()))
-            for b, r in self._robot_of_body.items():
-                self._robot_arr[b] = names.index(r)
-            self._part_arr = np.zeros(m.nbody, bool)
-            self._part_arr[list(self._part_of_body)] = True
-            self._grip_arr = np.zeros(m.nbody, bool)
-            self._grip_arr[list(self._gripper_bodies)] = True
+        if self._counts is None:
+            self._counts = self._pair_table(m)
         if d.ncon == 0:
             self._touching = set()
             return
-        b1 = m.geom_bodyid[d.contact.geom1]
-        b2 = m.geom_bodyid[d.contact.geom2]
-        r1, r2 = self._robot_arr[b1], self._robot_arr[b2]
-        robots = (r1 >= 0) & (r2 >= 0) & (r1 != r2)
-        hit1 = (r1 >= 0) & ~self._grip_arr[b1] & self._part_arr[b2]
-        hit2 = (r2 >= 0) & ~self._grip_arr[b2] & self._part_arr[b1]
-        sel = robots | hit1 | hit2
-        now = {(int(min(x, y)), int(max(x, y))) for x, y in zip(b1[sel], b2[sel])} if sel.any() else set()
+        g = d.contact.geom
+        sel = self._counts[g[:, 0], g[:, 1]]
+        if not sel.any():
+            self._touching = set()
+            return
+        b1 = m.geom_bodyid[g[sel, 0]]
+        b2 = m.geom_bodyid[g[sel, 1]]
+        now = {(int(min(x, y)), int(max(x, y))) for x, y in zip(b1, b2)}
         if now:  # a robot touching the part it holds (its own arm against a carried leg) is no collision
             held = {(r, self._part_body_id[i]) for r, i in self.held_parts().items()}
             now = {(x, y) for x, y in now if not any(
@@ -135,3 +131,23 @@ class Crew:
                 a, b = (mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_BODY, x) for x in pair)
                 self.collision_log.append(f"t={d.time:.2f} s: {a} touches {b}")
         self._touching = now
+
+    def _pair_table(self, m):
+        """(ngeom x ngeom) bool: a contact between these geoms is a collision (two robots, or a robot's
+        base or arm link and a part)."""
+        import numpy as np
+
+        names = sorted(set(self._robot_of_body.values()))
+        robot = np.full(m.nbody, -1)
+        for b, r in self._robot_of_body.items():
+            robot[b] = names.index(r)
+        part = np.zeros(m.nbody, bool)
+        part[list(self._part_of_body)] = True
+        grip = np.zeros(m.nbody, bool)
+        grip[list(self._gripper_bodies)] = True
+        body = np.asarray(m.geom_bodyid)
+        r1, r2 = robot[body][:, None], robot[body][None, :]
+        robots = (r1 >= 0) & (r2 >= 0) & (r1 != r2)
+        hit1 = (r1 >= 0) & ~grip[body][:, None] & part[body][None, :]
+        hit2 = (r2 >= 0) & ~grip[body][None, :] & part[body][:, None]
+        return robots | hit1 | hit2

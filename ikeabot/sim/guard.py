@@ -37,6 +37,12 @@ class Event:
 
 @dataclass
 class Guard:
+    """Both checks cost a few array operations per physics call (the simulator calls them 50 times a
+    simulated second): the state is compared bytewise with the bytes the last call left (stricter
+    than `==`: a NaN left by physics is no write, a -0.0 written over 0.0 is one), and the jump check
+    first bounds every body's move by its largest coordinate change (|d| <= sqrt(3) max|d_i|) and
+    computes distances only when that bound exceeds the limit."""
+
     model: mujoco.MjModel
     data: mujoco.MjData
     sealed: bool = False
@@ -44,11 +50,11 @@ class Guard:
     unaccounted: int = 0
     jumps: int = 0
     events: list[Event] = field(default_factory=list)
-    _qpos: np.ndarray | None = None
-    _qvel: np.ndarray | None = None
-    _mpos: np.ndarray | None = None
-    _mquat: np.ndarray | None = None
+    _qpos: bytes = b""
+    _qvel: bytes = b""
+    _mocap: bytes = b""
     _xpos: np.ndarray | None = None
+    _diff: np.ndarray | None = None
     _t: float = 0.0
 
     MAX_EVENTS = 50
@@ -74,31 +80,35 @@ class Guard:
         if not self.sealed:
             return
         d = self.data
+        qpos, qvel, mocap = d.qpos.tobytes(), d.qvel.tobytes(), self._mocap_bytes()
+        if qpos == self._qpos and qvel == self._qvel and mocap == self._mocap:
+            return
         changed = []
-        if not np.array_equal(d.qpos, self._qpos):
-            changed += self._joints(np.nonzero(d.qpos != self._qpos)[0], self.model.jnt_qposadr, "qpos")
-        if not np.array_equal(d.qvel, self._qvel):
-            changed += self._joints(np.nonzero(d.qvel != self._qvel)[0], self.model.jnt_dofadr, "qvel")
-        if not (np.array_equal(d.mocap_pos, self._mpos) and np.array_equal(d.mocap_quat, self._mquat)):
+        if qpos != self._qpos:
+            changed += self._joints(_changed(qpos, self._qpos), self.model.jnt_qposadr, "qpos")
+        if qvel != self._qvel:
+            changed += self._joints(_changed(qvel, self._qvel), self.model.jnt_dofadr, "qvel")
+        if mocap != self._mocap:
             changed.append("mocap")
-        if changed:
-            self.unaccounted += 1
-            self._log("unaccounted", "state written outside World.write_state: " + ", ".join(sorted(set(changed))))
-            self._snapshot()
+        self.unaccounted += 1
+        self._log("unaccounted", "state written outside World.write_state: " + ", ".join(sorted(set(changed))))
+        self._snapshot()
 
     def after_step(self) -> None:
         if not self.sealed:
             return
         d = self.data
         dt = d.time - self._t
-        moved = np.linalg.norm(d.xpos - self._xpos, axis=1)
         limit = MAX_SPEED * max(dt, 0.0) + TOLERANCE
-        bad = np.nonzero(moved > limit)[0]
-        if bad.size:
-            self.jumps += 1
-            b = int(bad[np.argmax(moved[bad])])
-            name = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, b) or f"body {b}"
-            self._log("jump", f"{name} moved {moved[b]:.3f} m in {dt:.3f} s (limit {limit:.3f} m)")
+        diff = np.subtract(d.xpos, self._xpos, out=self._diff)
+        if np.abs(diff, out=diff).max() * _SQRT3 > limit:  # some body may have moved too far: measure
+            moved = np.linalg.norm(d.xpos - self._xpos, axis=1)
+            bad = np.nonzero(moved > limit)[0]
+            if bad.size:
+                self.jumps += 1
+                b = int(bad[np.argmax(moved[bad])])
+                name = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, b) or f"body {b}"
+                self._log("jump", f"{name} moved {moved[b]:.3f} m in {dt:.3f} s (limit {limit:.3f} m)")
         self._snapshot()
 
     def _joints(self, idx, adr, what) -> list[str]:
@@ -108,13 +118,29 @@ class Guard:
             out.append(f"{what} of {mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_JOINT, j) or j}")
         return out
 
+    def _mocap_bytes(self) -> bytes:
+        d = self.data
+        return d.mocap_pos.tobytes() + d.mocap_quat.tobytes() if self.model.nmocap else b""
+
     def _snapshot(self) -> None:
         d = self.data
-        self._qpos, self._qvel = d.qpos.copy(), d.qvel.copy()
-        self._mpos, self._mquat = d.mocap_pos.copy(), d.mocap_quat.copy()
-        self._xpos = d.xpos.copy()
+        self._qpos, self._qvel, self._mocap = d.qpos.tobytes(), d.qvel.tobytes(), self._mocap_bytes()
+        if self._xpos is None:
+            self._xpos, self._diff = d.xpos.copy(), np.empty_like(d.xpos)
+        else:
+            np.copyto(self._xpos, d.xpos)
         self._t = d.time
 
     def _log(self, kind: str, what: str) -> None:
         if len(self.events) < self.MAX_EVENTS:
             self.events.append(Event(float(self.data.time), kind, what))
+
+
+_SQRT3 = float(np.sqrt(3.0)) * (1 + 1e-12)  # (rounded up: the bound must not undercut the distance)
+
+
+def _changed(now: bytes, before: bytes) -> np.ndarray:
+    """Indices of the float64 entries that differ bytewise."""
+    a = np.frombuffer(now, np.uint64)
+    b = np.frombuffer(before, np.uint64)
+    return np.nonzero(a != b)[0]

@@ -180,7 +180,11 @@ def build_scene(kit: SimKit, robots, noise: Noise = Noise(), seed: int = 0, layo
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0
-    # no island sleeping: a sleeping tool or part does not follow a weld switched on (the tool undock failed)
+    # island sleeping: a part at rest (velocities under opt.sleep_tolerance for 10 steps) leaves the
+    # pipeline, with its floor contacts, until a contact with an awake body, an active weld to one
+    # or a write wakes it (MuJoCo: computation/index.rst, Sleeping). Robots and their Torq tools have
+    # actuators and never sleep; the welds the skills switch on wake what they join (tests/sim).
+    spec.option.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 720
     spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
