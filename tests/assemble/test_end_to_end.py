@@ -66,7 +66,10 @@ def test_lack_table_stands_assembled(lack_run):
     assert run.code == 0 and "[6/6] simulate: ok in " in run.err
 
 
-@pytest.mark.xfail(reason="issue #9 open: the physics simulation does not assemble this kit yet (Lack: the flip stops on a joint limit; stool: the seat is too heavy for a youBot); docs/sim.md, Limits", strict=False)
+@pytest.mark.xfail(reason="issue #9: physics cannot assemble the stool with youBots (docs/sim.md, Every kit): its first "
+                          "leg, 0.2 m long, held in the Torq ring puts the ring 0.22 m up, where the ring's axis cannot "
+                          "be vertical (step 5 fails `joint limit`); its seat (1.09 kg) is too heavy for a youBot "
+                          "(0.5 kg) and its posts' places are under the shelf lying on the floor", strict=False)
 @pytest.mark.parametrize("kit", ["lack_stool"])
 def test_second_kit_stands_assembled(kit, tmp_path):
     out = tmp_path / kit
