@@ -140,10 +140,13 @@ class Grid:
             d = np.minimum(d, poly_distance(p, pts))
         self.clear = d.reshape(self.n)  # distance to the nearest obstacle
         self.free = self.clear > radius
+        self._lo = (float(self.lo[0]), float(self.lo[1]))  # plain floats for the per-tick look-ups
+        self._n = (int(self.n[0]), int(self.n[1]))
+        self._top = self.n - 1
 
     def cell(self, p) -> tuple[int, int]:
-        i = min(max(int(round((p[0] - self.lo[0]) / RES)), 0), int(self.n[0]) - 1)
-        j = min(max(int(round((p[1] - self.lo[1]) / RES)), 0), int(self.n[1]) - 1)
+        i = min(max(int(round((float(p[0]) - self._lo[0]) / RES)), 0), self._n[0] - 1)
+        j = min(max(int(round((float(p[1]) - self._lo[1]) / RES)), 0), self._n[1] - 1)
         return i, j
 
     def point(self, c) -> np.ndarray:
@@ -267,6 +270,7 @@ class Navigate(Skill):
         self.tol, self.tol_yaw = tol, math.radians(tol_deg)
         self.timeout, self.stall = timeout, stall
         self.ignore = set(ignore)
+        self._goal = (float(self.goal[0]), float(self.goal[1]))
         self.path = None
         self.k = 1
         self.best = (math.inf, 0.0)
@@ -302,7 +306,8 @@ class Navigate(Skill):
                                          f"({self.goal[0]:.2f}, {self.goal[1]:.2f})")
         x, y, yaw = r.base_pose()
         p = np.array([x, y])
-        dist = float(np.linalg.norm(self.goal[:2] - p))
+        gx, gy = self._goal
+        dist = math.sqrt((gx - x) ** 2 + (gy - y) ** 2)
         eyaw = wrap(self.goal[2] - yaw)
         if dist < self.best[0] - 0.02:
             self.best = (dist, t)
@@ -322,13 +327,14 @@ class Navigate(Skill):
             r.stop_base()
             return failed("blocked", f"{r.names.prefix.rstrip('/')}: no progress for {self.stall:g} s, "
                                      f"{dist:.2f} m from the goal")
-        crowded = any(np.linalg.norm(o.base_pose()[:2] - p) < 1.5 for o in self.others)
+        others = [o.base_pose() for o in self.others]
+        crowded = any(math.sqrt((q[0] - x) ** 2 + (q[1] - y) ** 2) < 1.5 for q in others)
         target, remaining = self._carrot(p, 0.4 if crowded else 0.12)  # room to swerve round a robot
         to = target - p
-        n = float(np.linalg.norm(to))
+        n = math.sqrt(float(to[0]) ** 2 + float(to[1]) ** 2)
         speed = min(self.vmax, math.sqrt(2 * 0.5 * remaining), 2.0 * remaining + 0.01)
         v_pref = to / n * speed if n > 1e-9 else np.zeros(2)
-        v = self._avoid(p, v_pref)
+        v = self._avoid(p, v_pref, others)
         wz = max(-1.0, min(1.0, 2.5 * eyaw))
         r.set_base_velocity(v[0], v[1], wz)
         return RUNNING
@@ -337,68 +343,90 @@ class Navigate(Skill):
         """Pure pursuit: the point `lookahead` m along the path past p's projection on the current
         segment (the robot stays on the checked segments), and the path length left."""
         path = self.path
+        if getattr(self, "_lengths_of", None) is not path:  # per plan: segment lengths, suffix sums
+            self._lengths_of = path
+            self._seg = [float(np.linalg.norm(path[i + 1] - path[i])) for i in range(len(path) - 1)]
+            self._after = [sum(self._seg[i:]) for i in range(len(self._seg) + 1)]
+        px, py = float(p[0]), float(p[1])
         while True:
             a, b = path[self.k - 1], path[self.k]
-            e = b - a
-            L = float(np.linalg.norm(e))
-            u = 0.0 if L < 1e-9 else float(np.clip((p - a) @ e / (L * L), 0.0, 1.0))
+            ax, ay = float(a[0]), float(a[1])
+            ex, ey = float(b[0]) - ax, float(b[1]) - ay
+            L = math.sqrt(ex * ex + ey * ey)
+            u = 0.0 if L < 1e-9 else min(1.0, max(0.0, ((px - ax) * ex + (py - ay) * ey) / (L * L)))
             if u >= 1.0 - 1e-9 and self.k < len(path) - 1:
                 self.k += 1
                 continue
             break
-        left = (1.0 - u) * L + sum(float(np.linalg.norm(path[i + 1] - path[i])) for i in range(self.k, len(path) - 1))
-        s, k, point = lookahead, self.k, a + u * e
+        left = (1.0 - u) * L + self._after[self.k]
+        s, k = lookahead, self.k
+        cx, cy = ax + u * ex, ay + u * ey
         while True:
-            seg = path[k] - point
-            n = float(np.linalg.norm(seg))
+            sx, sy = float(path[k][0]) - cx, float(path[k][1]) - cy
+            n = math.sqrt(sx * sx + sy * sy)
             if n >= s or k == len(path) - 1:
-                point = point + seg * (min(s, n) / n if n > 1e-9 else 0.0)
+                f = min(s, n) / n if n > 1e-9 else 0.0
+                cx, cy = cx + sx * f, cy + sy * f
                 break
             s -= n
-            point = path[k]
+            cx, cy = float(path[k][0]), float(path[k][1])
             k += 1
-        return point, max(left, float(np.linalg.norm(path[-1] - p)) if self.k == len(path) - 1 else left)
+        end = path[-1]
+        return np.array([cx, cy]), (max(left, math.sqrt((float(end[0]) - px) ** 2 + (float(end[1]) - py) ** 2))
+                                    if self.k == len(path) - 1 else left)
 
-    def _avoid(self, p, v_pref):
-        """Reciprocal velocity obstacles against the other robots that are near (candidates vectorised)."""
+    def _avoid(self, p, v_pref, others=None):
+        """Reciprocal velocity obstacles against the other robots that are near (candidates vectorised).
+        `others`: the other robots' base poses, when the caller has them already."""
+        px, py = float(p[0]), float(p[1])
         near = []
-        v_self = self.robot.base_velocity()[:2]
-        for o in self.others:
-            q = o.base_pose()[:2]
-            if np.linalg.norm(q - p) < 2.0:
-                near.append((q - p, o.base_velocity()[:2]))
+        for k, o in enumerate(self.others):
+            q = others[k] if others is not None else o.base_pose()
+            rx, ry = float(q[0]) - px, float(q[1]) - py
+            if math.sqrt(rx * rx + ry * ry) < 2.0:
+                near.append((rx, ry, o.base_velocity()[:2]))
         if not near:
             return v_pref
-        n = float(np.linalg.norm(v_pref))
+        v_self = self.robot.base_velocity()[:2]
+        vx, vy = float(v_pref[0]), float(v_pref[1])
+        n = math.sqrt(vx * vx + vy * vy)
         speed = max(n, 0.05)
-        heading = math.atan2(v_pref[1], v_pref[0]) if n > 1e-9 else 0.0
-        a = heading + _ANGLES[:, None]
-        V = (speed * _SCALES[None, :])[..., None] * np.stack([np.cos(a), np.sin(a)], axis=-1)
-        V = V.reshape(-1, 2)
-        bias = np.repeat(np.where(_ANGLES > 0, 0.05, 0.0), len(_SCALES))
-        cost = np.linalg.norm(V - v_pref, axis=1) + bias
-        final = self.grid is not None and self.k == len(self.path) - 1 and not self.grid.is_free(self.goal[:2])
-        if self.grid is not None and self.grid.is_free(p) and not final:  # (the last stretch into a
+        heading = math.atan2(vy, vx) if n > 1e-9 else 0.0
+        a = heading + _ANGLES
+        sp = speed * _SCALES
+        Vx = np.multiply.outer(np.cos(a), sp).ravel()  # the candidates, angle-major as _BIAS
+        Vy = np.multiply.outer(np.sin(a), sp).ravel()
+        dx, dy = Vx - vx, Vy - vy
+        cost = np.sqrt(dx * dx + dy * dy) + _BIAS
+        grid = self.grid
+        final = grid is not None and self.k == len(self.path) - 1 and not grid.is_free(self.goal[:2])
+        if grid is not None and grid.is_free(p) and not final:  # (the last stretch into a
             # goal beside a part was checked with the base rectangle; the disc grid would forbid it)
-            ahead = p + V * 0.6
-            cells = np.clip(np.round((ahead - self.grid.lo) / RES).astype(int), 0, self.grid.n - 1)
-            cost = np.where(self.grid.free[cells[:, 0], cells[:, 1]], cost, np.inf)
+            ci = np.minimum(np.maximum(np.rint((px + Vx * 0.6 - grid._lo[0]) / RES).astype(int), 0), grid._top[0])
+            cj = np.minimum(np.maximum(np.rint((py + Vy * 0.6 - grid._lo[1]) / RES).astype(int), 0), grid._top[1])
+            cost[~grid.free[ci, cj]] = np.inf
         R0 = 2 * RADIUS + MARGIN
-        for rel, vq in near:
+        gx, gy = self._goal
+        for rx, ry, vq in near:
             # a robot beside my goal (robots meeting side by side to carry something together) is kept
             # at the base's width, not at the disc's: else the last one could never arrive
-            gap = float(np.linalg.norm(self.goal[:2] - (p + rel)))
+            gap = math.sqrt((gx - (px + rx)) ** 2 + (gy - (py + ry)) ** 2)
             R = R0 if gap >= R0 else max(youbot.BASE_SIZE[1] + 0.04, gap - 0.02)
             # reciprocal with a moving robot (each takes half), plain VO with one standing still
-            U = 2 * V - v_self - vq if np.linalg.norm(vq) > 0.02 else V
-            tc = _time_to_collision(rel, U, R)
-            cost = cost + np.where(tc > 0, 2.0 / np.maximum(tc, 1e-9), 1e3)
+            qx, qy = float(vq[0]), float(vq[1])
+            if math.sqrt(qx * qx + qy * qy) > 0.02:
+                Ux, Uy = 2 * Vx - float(v_self[0]) - qx, 2 * Vy - float(v_self[1]) - qy
+            else:
+                Ux, Uy = Vx, Vy
+            tc = _time_to_collision_xy(rx, ry, Ux, Uy, R)
+            cost += np.where(tc > 0, 2.0 / np.maximum(tc, 1e-9), 1e3)
         k = int(np.argmin(cost))
-        return V[k] if np.isfinite(cost[k]) else np.zeros(2)
+        return np.array([Vx[k], Vy[k]]) if np.isfinite(cost[k]) else np.zeros(2)
 
 
 _ANGLES = np.radians([0, -20, 20, -45, 45, -70, 70, -100, 100, 180])
 _SCALES = np.array([1.0, 0.6, 0.3])
+_BIAS = np.repeat(np.where(_ANGLES > 0, 0.05, 0.0), len(_SCALES))  # pass on the right
 
 
 def _time_to_collision(rel: np.ndarray, U: np.ndarray, R: float) -> np.ndarray:
@@ -413,4 +441,17 @@ def _time_to_collision(rel: np.ndarray, U: np.ndarray, R: float) -> np.ndarray:
     ok = (a > 1e-12) & (b > 0) & (disc > 0)
     with np.errstate(invalid="ignore", divide="ignore"):
         t = (b - np.sqrt(np.where(ok, disc, 0.0))) / np.where(ok, a, 1.0)
+    return np.where(ok, t, np.inf)
+
+
+def _time_to_collision_xy(rx: float, ry: float, Ux: np.ndarray, Uy: np.ndarray, R: float) -> np.ndarray:
+    """`_time_to_collision` with the velocities as two coordinate arrays (the per-tick form)."""
+    c = rx * rx + ry * ry - R * R
+    b = Ux * rx + Uy * ry
+    if c <= 0:
+        return np.where(b < 0, np.inf, 0.0)
+    a = Ux * Ux + Uy * Uy
+    disc = b * b - a * c
+    ok = (a > 1e-12) & (b > 0) & (disc > 0)
+    t = (b - np.sqrt(np.where(ok, disc, 0.0))) / np.where(ok, a, 1.0)
     return np.where(ok, t, np.inf)
