@@ -18,6 +18,8 @@ before the next one, compares.
 """
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -63,6 +65,12 @@ class RobotHandle:
         self.start_yaw = np.radians(names.start[2])
         self._jacp = np.zeros((3, model.nv))
         self._jacr = np.zeros((3, model.nv))
+        # per-tick reads and writes without look-ups: the start heading's cos/sin, the ctrl ranges
+        self._cs = (float(np.cos(self.start_yaw)), float(np.sin(self.start_yaw)))
+        self._range = {int(a): (float(lo), float(hi)) for a, (lo, hi) in
+                       ((a, model.actuator_ctrlrange[a]) for a in [*self.base_act, self.grip_act, *self.ring_act])}
+        d0 = self.base_dofs[0]
+        self._base_dof_slice = slice(d0, d0 + 3) if self.base_dofs == [d0, d0 + 1, d0 + 2] else self.base_dofs
 
     def scratch(self) -> mujoco.MjData:
         """A private MjData for planning (never stepped, never the simulation's state)."""
@@ -74,17 +82,17 @@ class RobotHandle:
     def base_pose(self) -> np.ndarray:
         """(x, y, yaw) of the base centre in the world."""
         p = self.data.xpos[self.base_body]
-        R = self.data.xmat[self.base_body].reshape(3, 3)
-        return np.array([p[0], p[1], np.arctan2(R[1, 0], R[0, 0])])
+        R = self.data.xmat[self.base_body]  # row-major 3×3: R[1, 0] is entry 3
+        return np.array([p[0], p[1], math.atan2(R[3], R[0])])
 
     def base_velocity(self) -> np.ndarray:
         """(vx, vy, wz) in the world frame."""
-        qv = self.data.qvel[self.base_dofs]
-        c, s = np.cos(self.start_yaw), np.sin(self.start_yaw)
+        qv = self.data.qvel[self._base_dof_slice]
+        c, s = self._cs
         return np.array([c * qv[0] - s * qv[1], s * qv[0] + c * qv[1], qv[2]])
 
     def set_base_velocity(self, vx: float, vy: float, wz: float) -> None:
-        c, s = np.cos(self.start_yaw), np.sin(self.start_yaw)
+        c, s = self._cs
         self._ctrl(self.base_act[0], c * vx + s * vy)
         self._ctrl(self.base_act[1], -s * vx + c * vy)
         self._ctrl(self.base_act[2], wz)
@@ -173,7 +181,7 @@ class RobotHandle:
         self._ctrl(self.ring_act[1], spin_rate)
 
     def _ctrl(self, act: int, value: float) -> None:
-        lo, hi = self.model.actuator_ctrlrange[act]
+        lo, hi = self._range[act]
         self.data.ctrl[act] = min(max(float(value), lo), hi)
 
 
