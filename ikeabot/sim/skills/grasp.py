@@ -28,8 +28,8 @@ class Open(Skill):
         r = self.robot
         cmd = r.gripper_cmd()
         r.set_gripper(min(self.travel, cmd + CLOSE_SPEED / 2 * dt) if cmd < self.travel else self.travel)
-        if abs(r.finger_travel() - self.travel) < 3e-3:
-            return DONE
+        if abs(r.finger_travel() - self.travel) < 3e-3 and r.gripper_cmd() >= self.travel - 1e-9:
+            return DONE  # (the command too: a part pushing a finger open does not leave the servo closing)
         if self.elapsed(t) > self.timeout:
             if r.finger_travel() > 0.5 * self.travel:  # open enough to let go, something leans on a finger
                 return DONE
