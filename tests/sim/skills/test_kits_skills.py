@@ -178,3 +178,54 @@ def test_a_fasten_step_is_the_fasten_skill_and_a_place_in_the_floor_is_refused()
     refused = make_action(Task("attach", ("assembly_robot[0]",), "seat", "back", (("seat", 4), ("back", 0))), ex)
     assert isinstance(refused, Refusal) and refused.cause == "blocked"
     assert "30 mm below the floor" in refused.detail
+
+
+def _bench_standing(kit):
+    """prepare(world): the bench as it stands at the end (the top 0.45 m up on its trestles), the trestles
+    joined to the top and the stretcher to trestle_0 only (set-up before sealing: no teleports)."""
+    import mujoco
+
+    def prepare(world):
+        frame = world.scene.start_poses[kit.base] @ np.linalg.inv(kit.poses[kit.base])
+        frame[2, 3] += 0.451
+        for inst in kit.instances:
+            T = frame @ kit.poses[inst]
+            q = np.zeros(4)
+            mujoco.mju_mat2Quat(q, T[:3, :3].reshape(9))
+            world.write_state(world.scene.part_body[inst], qpos=np.concatenate([T[:3, 3], q]))
+        for a, b in (("trestle_0", "top"), ("trestle_1", "top"), ("stretcher", "trestle_0")):
+            world.join(a, b)
+    return prepare
+
+
+def test_fasten_in_the_bench_aligns_and_captures_by_the_true_holes():
+    """The bench's last step in its own scene, through the executor's action: the assembly robot takes
+    its tool, drives to face trestle_1's outer face, aligns the ring on the stretcher joint's axis (the
+    screw through the 40 mm trestle); whether the screw is captured is decided by where the two holes
+    really are: the stretcher, held by its one joint at trestle_0, sags at this end."""
+    from ikeabot.sim.actions import make_action
+    from ikeabot.sim.executor import PhysicsExecutor
+    from ikeabot.sim.tasks import Task
+
+    kit = kit_of("bench")
+    ex = PhysicsExecutor(program_of(DATA / "bench" / "blueprint.abpl"), kit, prepare=_bench_standing(kit))
+    ((t, th), (s, sh)), = [m for m in kit.matings if {m[0][0], m[1][0]} == {"stretcher", "trestle_1"}]
+    if t == "stretcher":
+        (t, th), (s, sh) = (s, sh), (t, th)
+    robot = "assembly_robot[0]"
+    action = make_action(Task("fasten", (robot,), "stretcher", "trestle_1", (("stretcher", sh), ("trestle_1", th))), ex)
+    (fasten,) = [p for p in action.parts if isinstance(p, Fasten)]
+    st = action.tick(ex.now)
+    while st.running and ex.now < 120.0:
+        ex.crew.hold_idle({robot})
+        ex.world.step()
+        st = action.tick(ex.now)
+    err = fasten.result
+    assert err["tool_lateral_m"] < 0.001 and err["tool_angle_deg"] < 1.0, (st, err)  # the ring on the joint's axis
+    captured = err["hole_lateral_m"] <= 0.004 and err["hole_angle_deg"] <= 4.0
+    if captured:
+        assert st.done and ex.world.weld_active("stretcher", "trestle_1"), st
+    else:
+        assert st.failed and st.cause == "missed hole" and "two holes" in st.detail, st
+        assert not ex.world.weld_active("stretcher", "trestle_1")
+    assert ex.world.teleports == 0
