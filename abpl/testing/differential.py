@@ -208,7 +208,7 @@ def check_native(report: Report, program: Program, time_limit: float) -> tuple |
 
 
 def check_pddl(report: Report, program: Program, native_plan, timeout: float, fd: bool = True) -> None:
-    from ..backends.pddl import PddlUnsupported, emit_pddl, read_pddl_plan, write_pddl_plan
+    from ..backends.pddl import PddlUnsupported, emit_pddl, equivalent_plans, read_pddl_plan, write_pddl_plan
     from ..planner.external import run_fast_downward
 
     for profile in PROFILES:
@@ -225,7 +225,7 @@ def check_pddl(report: Report, program: Program, native_plan, timeout: float, fd
             try:
                 text = write_pddl_plan(program, native_plan, profile)
                 back = read_pddl_plan(program, text, profile)
-                if back != tuple(native_plan):
+                if not equivalent_plans(program, back, tuple(native_plan)):  # same steps up to unused roots
                     report.disagreements.append(Disagreement(f"{route} plan round trip: differs", text))
             except Exception as exc:
                 _crash(report, route + " plan round trip", exc)

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import pytest
 
-from abpl.backends.pddl import PlanFileError, emit_pddl, read_pddl_plan, write_pddl_plan
+from abpl.backends.pddl import PlanFileError, emit_pddl, equivalent_plans, read_pddl_plan, write_pddl_plan
+from abpl.ir.model import Root
 from abpl.planner.external import run_fast_downward, run_pyperplan
 from abpl.planner.planner import plan
 from abpl.planner.search import SearchConfig
@@ -40,7 +41,9 @@ def test_native_plans_validate_against_emitted_pddl(programs, name, profile, tmp
         domain, problem = emit_pddl(program, profile)
         text = write_pddl_plan(program, result.plan, profile)
         assert up_validate(domain, problem, text, tmp_path) == "VALID"
-        assert read_pddl_plan(program, text, profile) == result.plan
+        back = read_pddl_plan(program, text, profile)
+        assert equivalent_plans(program, back, result.plan)
+        assert execute_plan(program, back).ok
 
 
 def test_corrupted_plan_is_invalid(programs, tmp_path):
@@ -107,8 +110,10 @@ def test_pddl_is_larger_than_abpl(programs):
 
 @pytest.mark.parametrize("bad, message", [
     ("(fly robot_0)", "unknown action"),
-    ("(pick_up_leg robot_0)", "takes 3 (or [0-9]+ )?arguments"),
-    ("(pick_up_leg robot_0 chair_7 robot_0_arm)", "unknown object"),
+    ("(pick_up_leg robot_0)", "takes 2 or 3 arguments"),
+    ("(pick_up_leg chair_7 robot_0_arm)", "unknown object"),
+    ("(pick_up_leg leg_0 robot_0)", "`robot_0` is not the `arm` of an object"),
+    ("(pick_up_leg leg_0 robot_0_arm)\n(flip_table)", "line 2: .* does not apply"),
     ("pick_up_leg robot_0", "expected"),
 ])
 def test_malformed_plans_are_rejected(programs, bad, message):
@@ -118,6 +123,8 @@ def test_malformed_plans_are_rejected(programs, bad, message):
 
 def test_plan_file_formats(programs):
     program = programs["lack"]
-    text = "; a comment\n0.000: (pick_up_leg robot_0 leg_0 robot_0_arm) [1]\n(PICK_UP_LEG robot_1 leg_1 robot_1_arm)\n"
-    steps = read_pddl_plan(program, text)
+    text = "; a comment\n0.000: (pick_up_leg leg_0 robot_0_arm) [1]\n(PICK_UP_LEG leg_1 robot_1_arm leg_1_hole)\n"
+    steps = read_pddl_plan(program, text)  # the second step in the strips profile's layout
     assert [s.action for s in steps] == ["pick_up_leg", "pick_up_leg"]
+    robots = [dict(s.binding)[Root.param(0)] for s in steps]  # the robot, recovered from its arm
+    assert [program.objects[r].path for r in robots] == ["robot[0]", "robot[1]"]

@@ -11,7 +11,7 @@ import re
 import pytest
 
 from abpl.analysis.goal_binding import forced_binding, ground_binding, is_exact
-from abpl.backends.pddl import emit_pddl, read_pddl_plan, write_pddl_plan
+from abpl.backends.pddl import emit_pddl, equivalent_plans, read_pddl_plan, write_pddl_plan
 from abpl.driver import compile_text
 from abpl.ir.evaluate import holds
 from abpl.planner.external import fast_downward_script, run_fast_downward
@@ -157,7 +157,7 @@ def test_native_plans_validate_against_emitted_pddl(name, profile, tmp_path):
         assert result.solved
         text = write_pddl_plan(program, result.plan, profile)
         assert up_validate(domain, problem, text, tmp_path) == "VALID"
-        assert read_pddl_plan(program, text, profile) == result.plan
+        assert equivalent_plans(program, read_pddl_plan(program, text, profile), result.plan)
         if result.plan:  # without its last step the plan leaves the goal unmet
             lines = text.splitlines()
             last = max(i for i, line in enumerate(lines) if not line.startswith("(reach_"))
@@ -193,4 +193,4 @@ def test_ground_goal_comparing_properties_reads_values_in_one_action(profile, tm
     text = write_pddl_plan(program, result.plan, profile)
     assert [line.split()[0] for line in text.splitlines()[-2:]] == ["(reach_g_0", "(reach_g_1"]
     assert up_validate(domain, problem, text, tmp_path) == "VALID"
-    assert read_pddl_plan(program, text, profile) == result.plan
+    assert equivalent_plans(program, read_pddl_plan(program, text, profile), result.plan)

@@ -10,12 +10,15 @@
   needs inequality.
 - One predicate per property: `(p o)` for bool (strips also keeps `(not_p o)`),
   `(p o v)` for references, `v` an object or `abpl_none`.
-- Action parameters: the ABPL roots (parameters, group-parameter elements,
+- Action variables: the ABPL roots (parameters, group-parameter elements,
   symbols) first, then auxiliary variables: sub-objects walked from a root, and
   values (the old value of an assigned reference, a copied value, a value
   compared between two properties). An assignment whose old value a
   precondition fixes needs no auxiliary variable; otherwise one parameter for
-  the old value replaces one conditional effect per constant.
+  the old value replaces one conditional effect per constant. The parameter
+  analyses (compile.py) leave some roots out (unused ones), make some constants
+  (a parameter whose type has one object, symbols fixed to members of a known
+  owner) and let a sub-object stand for its parent (`?leg_hole` for `leg`).
 """
 
 from __future__ import annotations
@@ -24,8 +27,8 @@ import itertools
 import re
 from dataclasses import dataclass
 
-from ..analysis.structure import Structure
-from ..ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
+from ...analysis.structure import Structure
+from ...ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
 
 NONE = "abpl_none"
 NONE_TYPE = "abpl_none_t"
@@ -46,7 +49,9 @@ def sanitize(text: str) -> str:
 @dataclass(frozen=True)
 class AuxVar:
     name: str  # "?leg_hole"
-    kind: str  # "root" | "sub" | "val" | "const" (a top-level object named from the world: parent = its id)
+    # "root" | "subroot" (stands for `root.member`, which determines the root) | "sub" | "val" |
+    # "const" (an object known when the domain is written: parent = its id; root set when it binds one)
+    kind: str
     root: Root | None = None
     parent: int | None = None  # index into the layout of the object variable
     member: str | None = None
@@ -54,12 +59,12 @@ class AuxVar:
     type: str = "object"
 
 
-@dataclass
+@dataclass(frozen=True)
 class Layout:
     """The PDDL variables of one schema, in order; `header` are those in `:parameters`."""
 
-    vars: list[AuxVar]
-    header: list[int]
+    vars: tuple[AuxVar, ...]
+    header: tuple[int, ...]
 
     def values(self, program: Program, structure: Structure, binding: dict, state: tuple,
                names: "Names") -> list[str]:
@@ -68,6 +73,8 @@ class Layout:
         for v in self.vars:
             if v.kind == "root":
                 objs.append(binding[v.root])
+            elif v.kind == "subroot":
+                objs.append(structure.fixed[binding[v.root]][v.member])
             elif v.kind == "const":
                 objs.append(v.parent)
             elif v.kind == "sub":

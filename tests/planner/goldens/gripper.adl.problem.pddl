@@ -3,7 +3,6 @@
   (:objects
     room_a - room
     room_b - room
-    robby - carrier
     robby_gripper_0 - gripper
     robby_gripper_1 - gripper
     ball_0 - ball

@@ -1,11 +1,6 @@
 (define (problem blueprint-problem)
   (:domain blueprint)
   (:objects
-    table_top - tabletop
-    table_top_hole_0 - attachmentspot
-    table_top_hole_1 - attachmentspot
-    table_top_hole_2 - attachmentspot
-    table_top_hole_3 - attachmentspot
     leg_0 - leg
     leg_0_hole - attachmentspot
     leg_1 - leg
@@ -35,6 +30,12 @@
     (sub_hole leg_3 leg_3_hole)
     (sub_arm robot_0 robot_0_arm)
     (sub_arm robot_1 robot_1_arm)
+    (subof_arm_robot robot_0_arm)
+    (subof_arm_robot robot_1_arm)
+    (subof_hole_leg leg_0_hole)
+    (subof_hole_leg leg_1_hole)
+    (subof_hole_leg leg_2_hole)
+    (subof_hole_leg leg_3_hole)
     (upside_down table_top)
     (attached_to table_top_hole_0 abpl_none)
     (attached_to table_top_hole_1 abpl_none)

@@ -1,0 +1,345 @@
+"""Building the PDDL variables, preconditions and effects of one ABPL schema (as syntax.py data).
+
+A `SchemaBuilder` walks a schema's conditions and effects and produces formulas over
+its variables (`AuxVar`s, see naming.py). The parameter analyses (facts.py) decide
+which roots get a variable: unused roots get none, a parameter whose type has one
+object and a fixed symbol of a known owner are constants, a fixed symbol of a bound
+owner is the member at its position (`nth_GROUP_K owner member`), and a root used
+only through one sub-object is bound through that sub-object (`subof_M_TYPE`).
+"""
+
+from __future__ import annotations
+
+from ...ir.evaluate import eval_obj
+from ...ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
+from .facts import SchemaFacts, schema_facts
+from .naming import AuxVar, Names, PddlUnsupported, case_key, root_var_name, sanitize
+from .syntax import Atom, Equal, Not, Or, When, conj
+
+FALSE = Atom("abpl_false")
+
+
+def nth_pred(group: str, k: int) -> str:
+    return f"nth_{sanitize(group)}_{k}"
+
+
+def subof_pred(member: str, type_name: str) -> str:
+    return f"subof_{sanitize(member)}_{type_name}"
+
+
+class SchemaBuilder:
+    """Builds the variables, preconditions and effects of one schema (one variant)."""
+
+    def __init__(self, program: Program, names: Names, schema: Schema, profile: str, statics: "Statics",
+                 binding: dict | None = None, cases: dict | None = None, facts: SchemaFacts | None = None):
+        self.p, self.n, self.schema, self.profile = program, names, schema, profile
+        self.cases = cases  # case_key -> bool: the values of the case terms in this variant
+        self.feasible = True  # False: the case values contradict a condition (no such action)
+        self.ground = binding is not None  # roots fixed to objects: every object term is a constant
+        self.strips = profile == "strips"
+        self.statics = statics
+        self.vars: list[AuxVar] = []
+        self.memo: dict = {}
+        self.pre: list = []
+        self.eff: list = []
+        self.eff_vars: set[int] = set()
+        self.constants: set[int] = set()
+        self.abpl_type: dict[int, str] = {}
+        if binding is not None:
+            for r in schema.roots():
+                self.memo[(r, ())] = self._const(binding[r], r)
+            self.facts = None
+            return  # symbol membership and distinctness hold by construction
+        self.facts = facts = facts or schema_facts(program, schema)
+        if not facts.satisfiable:
+            self.feasible = False
+        consts, fixed, replaced = dict(facts.const_params), facts.fixed_map(), dict(facts.replaced)
+        partial: dict = dict(consts)
+        for r in schema.roots():
+            if r in facts.unused:
+                continue
+            if r in consts:
+                self.memo[(r, ())] = self._const(consts[r], r)
+                continue
+            if r in replaced:
+                continue  # bound through its sub-object (obj_index creates the variable)
+            if r in fixed:
+                fam, k = fixed[r]
+                if fam.owner.root.kind == "world" or fam.owner.root in partial:
+                    owner = eval_obj(program, fam.owner, partial)
+                    oid = program.objects[owner].member(fam.group).objects[k]
+                    partial[r] = oid
+                    self.memo[(r, ())] = self._const(oid, r)
+                    continue
+            t = schema.symbols[r.index].type if r.kind == "symbol" else schema.params[r.index].type
+            self.memo[(r, ())] = len(self.vars)
+            self.abpl_type[len(self.vars)] = t
+            self.vars.append(AuxVar(root_var_name(schema, r), "root", root=r, type=names.type(t)))
+        for r in schema.roots():  # symbols: membership in their owner's group
+            if r.kind != "symbol" or (r, ()) not in self.memo or self.vars[self.memo[(r, ())]].kind == "const":
+                continue
+            s = schema.symbols[r.index]
+            var = self.vars[self.memo[(r, ())]].name
+            if r in fixed:
+                self.pre.append(Atom(nth_pred(s.group, fixed[r][1]), (self.obj(s.owner), var)))
+                self.statics.nth.add((s.group, fixed[r][1]))
+            elif s.owner.root.kind == "world" and not s.owner.path:
+                self.pre.append(Atom(f"top_{sanitize(s.group)}", (var,)))
+            else:
+                self.pre.append(Atom(f"grp_{sanitize(s.group)}", (self.obj(s.owner), var)))
+        for a, b in schema.distinct:
+            if frozenset((a, b)) in facts.dropped_distinct:
+                continue
+            ia, ib = self._root_or_sub(a), self._root_or_sub(b)
+            self.pre.append(self.neq(self.vars[ia].name, self.vars[ib].name, self.vars[ia].type, self.vars[ib].type))
+
+    def _root_or_sub(self, r: Root) -> int:
+        """The variable of a root, or of the sub-object it is bound through (injective: parents differ
+        exactly when their sub-objects do)."""
+        replaced = dict(self.facts.replaced)
+        if r in replaced:
+            return self.obj_index(ObjTerm(r, (replaced[r],), "", ""))
+        return self.memo[(r, ())]
+
+    def _const(self, oid: int, root: Root | None = None) -> int:
+        key = ("const", oid, root)
+        if key not in self.memo:
+            self.memo[key] = len(self.vars)
+            self.abpl_type[len(self.vars)] = self.p.objects[oid].type
+            self.vars.append(AuxVar(self.n.obj(oid), "const", root=root, parent=oid))
+            self.constants.add(oid)
+        return self.memo[key]
+
+    def neq(self, a: str, b: str, ta: str = "object", tb: str = "object"):
+        if self.strips:
+            self.statics.ne_types.add((ta, tb))
+            return Atom("ne", (a, b))
+        return Not(Equal(a, b))
+
+    def eq(self, a: str, b: str):
+        if self.strips:
+            self.statics.eq = True
+            return Atom("eq", (a, b))
+        return Equal(a, b)
+
+    # -- object terms
+    def obj_index(self, term: ObjTerm) -> int:
+        if term.root.kind == "world":
+            return self._const(eval_obj(self.p, term, {}))
+        key = (term.root, term.path)
+        if key in self.memo:
+            return self.memo[key]
+        if not term.path:
+            raise KeyError(f"no variable for root {term.root}")  # an unused root is never mentioned
+        if len(term.path) == 1 and self.facts is not None and term.root in dict(self.facts.replaced):
+            return self._subroot(term)
+        parent = self.obj_index(ObjTerm(term.root, term.path[:-1], "", ""))
+        if self.vars[parent].kind == "const":  # a fixed sub-object of a known object
+            idx = self._const(self.p.objects[self.vars[parent].parent].member(term.path[-1]).objects[0])
+            self.memo[key] = idx
+            return idx
+        name = f"{self.vars[parent].name}_{sanitize(term.path[-1])}"
+        ptype = self.abpl_type.get(parent)
+        sub = self.p.type(ptype).subobject(term.path[-1]) if ptype and self.p.has_type(ptype) else None
+        if sub is not None:
+            self.abpl_type[len(self.vars)] = sub.type
+        self.vars.append(AuxVar(name, "sub", parent=parent, member=term.path[-1],
+                                type=self.n.type(sub.type) if sub is not None else "object"))
+        idx = len(self.vars) - 1
+        self.memo[key] = idx
+        self.pre.append(Atom(f"sub_{sanitize(term.path[-1])}", (self.vars[parent].name, name)))
+        return idx
+
+    def _subroot(self, term: ObjTerm) -> int:
+        r, m = term.root, term.path[0]
+        t = self.schema.params[r.index].type
+        sub = self.p.type(t).subobject(m)
+        name = f"{root_var_name(self.schema, r)}_{sanitize(m)}"
+        idx = len(self.vars)
+        self.vars.append(AuxVar(name, "subroot", root=r, member=m, type=self.n.type(sub.type)))
+        self.abpl_type[idx] = sub.type
+        self.memo[(r, term.path)] = idx
+        pred = subof_pred(m, self.n.type(t))
+        self.statics.subof[pred] = (m, t)
+        self.pre.append(Atom(pred, (name,)))
+        return idx
+
+    def obj(self, term: ObjTerm) -> str:
+        return self.vars[self.obj_index(term)].name
+
+    def value_index(self, prop: PropTerm) -> int:
+        """A variable standing for the current value of a reference property."""
+        key = ("val", prop.obj.root, prop.obj.path, prop.prop)
+        if key not in self.memo:
+            parent = self.obj_index(prop.obj)
+            name = f"?{self.vars[parent].name.lstrip('?')}_{sanitize(prop.prop)}"  # a constant's name has no `?`
+            self.vars.append(AuxVar(name, "val", parent=parent, prop=prop.prop))
+            self.memo[key] = len(self.vars) - 1
+            self.pre.append(Atom(self.n.pred(prop.prop, False), (self.vars[parent].name, name)))
+        return self.memo[key]
+
+    def value_var(self, prop: PropTerm) -> str:
+        return self.vars[self.value_index(prop)].name
+
+    # -- conditions
+    def bool_lit(self, prop: PropTerm, positive: bool):
+        pred = self.n.pred(prop.prop, True)
+        o = self.obj(prop.obj)
+        if positive:
+            return Atom(pred, (o,))
+        return Atom(f"not_{pred}", (o,)) if self.strips else Not(Atom(pred, (o,)))
+
+    def value_text(self, term) -> str:
+        from .naming import NONE
+        if isinstance(term, Const):
+            return NONE
+        return self.obj(term)
+
+    def condition(self, cond) -> None:
+        left, right, eq = cond.left, cond.right, cond.op == "=="
+        if not isinstance(left, PropTerm) and isinstance(right, PropTerm):
+            left, right = right, left
+        if isinstance(left, PropTerm) and isinstance(right, PropTerm):
+            if left.type.is_bool and self.cases is not None:  # decided by the variant (case_terms)
+                self.obj(left.obj), self.obj(right.obj)
+                if (self.cases[case_key(left)] == self.cases[case_key(right)]) != eq:
+                    self.feasible = False
+                return
+            if left.type.is_bool:
+                if self.strips:
+                    raise PddlUnsupported(f"comparing two bool properties (`{cond.left.text} {cond.op} "
+                                          f"{cond.right.text}`) needs the adl profile")
+                a, b = self.bool_lit(left, True), self.bool_lit(right, True)
+                na, nb = Not(a), Not(b)
+                self.pre.append(Or((conj([a, b]), conj([na, nb]))) if eq else Or((conj([a, nb]), conj([na, b]))))
+                return
+            va = self.value_var(left)
+            if eq:
+                self.pre.append(Atom(self.n.pred(right.prop, False), (self.obj(right.obj), va)))
+            else:
+                self.pre.append(self.neq(va, self.value_var(right)))
+            return
+        if isinstance(left, PropTerm):
+            if left.type.is_bool:
+                self.pre.append(self.bool_lit(left, bool(right.value) == eq))
+                return
+            pred, o, v = self.n.pred(left.prop, False), self.obj(left.obj), self.value_text(right)
+            if eq:
+                self.pre.append(Atom(pred, (o, v)))
+            elif self.strips or self.ground:
+                # ground goals too: Fast Downward multiplies a negated multi-valued fact out
+                # into the disjunction of its other values, one factor per goal condition
+                self.pre.append(self.neq(self.value_var(left), v))
+            else:
+                self.pre.append(Not(Atom(pred, (o, v))))
+            return
+        # static: objects and constants
+        if isinstance(left, Const) or isinstance(right, Const):
+            lv = left.value if isinstance(left, Const) else "obj"
+            rv = right.value if isinstance(right, Const) else "obj"
+            if (lv == rv) != eq:
+                self.pre.append(FALSE)
+            return
+        ia, ib = self.obj_index(left), self.obj_index(right)
+        if self.vars[ia].kind == "const" and self.vars[ib].kind == "const":  # static: decided here
+            if (self.vars[ia].parent == self.vars[ib].parent) != eq:
+                self.pre.append(FALSE)
+            return
+        a, b = self.vars[ia].name, self.vars[ib].name
+        self.pre.append(self.eq(a, b) if eq else self.neq(a, b))
+
+    # -- effects
+    def effect(self, eff, schema: Schema) -> None:
+        target, value = eff.target, eff.value
+        o = self.obj(target.obj)
+        self.eff_vars.add(self.obj_index(target.obj))
+        if isinstance(value, PropTerm):
+            self.eff_vars.add(self.obj_index(value.obj))
+        if target.type.is_bool:
+            pred = self.n.pred(target.prop, True)
+            if isinstance(value, PropTerm) and self.cases is not None:  # the variant fixes the copied value
+                value = Const(self.cases[case_key(value)])
+            if isinstance(value, Const) and self._fixed_bool(target, schema) == value.value:
+                return  # a no-op: Fast Downward takes deleting an atom whose complement is required
+                # for a conditional effect, which LM-cut rejects (strips, `x.b = False` with `not_b x`)
+            if isinstance(value, Const):
+                if value.value:
+                    self.eff.append(Atom(pred, (o,)))
+                    if self.strips:
+                        self.eff.append(Not(Atom(f"not_{pred}", (o,))))
+                else:
+                    self.eff.append(Not(Atom(pred, (o,))))
+                    if self.strips:
+                        self.eff.append(Atom(f"not_{pred}", (o,)))
+                return
+            if self.strips:
+                raise PddlUnsupported(f"copying a bool (`{target.text} = {value.text}`) needs the adl profile")
+            src = self.bool_lit(value, True)
+            self.eff.append(When(src, Atom(pred, (o,))))
+            self.eff.append(When(Not(src), Not(Atom(pred, (o,)))))
+            return
+        pred = self.n.pred(target.prop, False)
+        if isinstance(value, PropTerm):
+            new = self.value_var(value)
+            self.eff_vars.add(self.value_index(value))
+        else:
+            new = self.value_text(value)
+            if isinstance(value, ObjTerm):
+                self.eff_vars.add(self.obj_index(value))
+        old = self._fixed_old(target, schema)
+        if old is None:
+            old = self.value_var(target)
+            self.eff_vars.add(self.value_index(target))
+        if old == new:
+            return
+        self.eff.append(Not(Atom(pred, (o, old))))
+        self.eff.append(Atom(pred, (o, new)))
+
+    def case_literals(self, terms) -> None:
+        """The variant's values of its case terms, as preconditions."""
+        for t in terms:
+            self.pre.append(self.bool_lit(t, self.cases[case_key(t)]))
+
+    def _fixed_bool(self, target: PropTerm, schema: Schema) -> bool | None:
+        """The value of a bool target that the preconditions (or the variant) fix, else None."""
+        if self.cases is not None and case_key(target) in self.cases:
+            return self.cases[case_key(target)]
+        for c in schema.pre:
+            for a, b in ((c.left, c.right), (c.right, c.left)):
+                if a == target and isinstance(b, Const):
+                    return bool(b.value) == (c.op == "==")
+        return None
+
+    def _fixed_old(self, target: PropTerm, schema: Schema) -> str | None:
+        for c in schema.pre:
+            if c.op != "==":
+                continue
+            for a, b in ((c.left, c.right), (c.right, c.left)):
+                if a == target and not isinstance(b, PropTerm):
+                    if isinstance(b, ObjTerm):  # the effect names it: a parameter, not existential
+                        self.eff_vars.add(self.obj_index(b))
+                    return self.value_text(b)
+        return None
+
+    def effect_vars(self) -> set[int]:
+        """Variables an effect mentions, and the ones they hang from."""
+        out: set[int] = set()
+        stack = list(self.eff_vars)
+        while stack:
+            i = stack.pop()
+            if i in out:
+                continue
+            out.add(i)
+            if self.vars[i].parent is not None and self.vars[i].kind in ("sub", "val"):
+                stack.append(self.vars[i].parent)
+        return out
+
+
+class Statics:
+    """The static relations the builders asked for, filled in while the domain is built."""
+
+    def __init__(self):
+        self.ne_types: set = set()  # (type, type): strips `ne` facts between their objects
+        self.eq = False  # strips `eq` facts
+        self.nth: set = set()  # (group, k): `nth_GROUP_K owner member`
+        self.subof: dict = {}  # predicate -> (member, ABPL type): `subof_M_T x` for x = o.M, o of type T

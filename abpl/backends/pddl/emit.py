@@ -1,0 +1,316 @@
+"""The PDDL domain and problem of a program, built as data (syntax.py) and printed (printer.py).
+
+Profiles:
+- "adl": negative preconditions, equality, existential quantification (variables that no
+  effect needs, roots included: they need no action parameter, and a plan read back
+  completes them), conditional effects only for copied bools.
+- "strips": what pyperplan accepts: typed STRIPS. Negation becomes a complement predicate
+  `not_p`, inequality a static `ne` relation, equality a static `eq` relation.
+Goals (both profiles): a goal with parameters whose binding is forced and exact
+(analysis/goal_binding.py) is stated ground in `(:goal …)` (see `ground_goal`); any
+other becomes an action `reach_GOAL` adding `(goal_GOAL)`, which keeps the goal free of
+axioms, so optimal planners such as LM-cut accept it; `read_pddl_plan` drops these steps.
+Output is deterministic: sorted declarations, objects in program order.
+"""
+
+from __future__ import annotations
+
+from ...analysis.goal_binding import ground_binding
+from ...analysis.structure import Structure
+from ...ir.evaluate import eval_obj, eval_term
+from ...ir.model import Action, Program
+from .builder import FALSE, SchemaBuilder, Statics, nth_pred
+from .facts import schema_facts
+from .naming import NONE, NONE_TYPE, Layout, Names, alias_pairs, case_key, case_suffix, case_terms, sanitize, variant_keys
+from .printer import print_domain, print_problem
+from .syntax import (ActionDef, And, Atom, Domain, Exists, Not, Or, Predicate, Problem, TypedVar, atoms, conj,
+                     constants, variables)
+
+PROFILES = ("adl", "strips")
+ACTING = Atom("abpl_acting")
+TRUE = Atom("abpl_true")
+
+
+def build_variants(program: Program, names: Names, schema, profile: str, statics: Statics):
+    """One builder per variant of an action (or of a goal's reach action): (case values,
+    builder, layout) for every combination of the values of its case terms (`case_terms`,
+    one variant without case terms). Every variant has the same layout."""
+    terms = case_terms(schema)
+    pairs = alias_pairs(program, schema)
+    effs = getattr(schema, "post", ())
+    facts = schema_facts(program, schema)
+    out = []
+    for values in variant_keys(program, schema):
+        cases, same = values[:len(terms)], dict(zip(pairs, values[len(terms):]))
+        b = SchemaBuilder(program, names, schema, profile, statics, cases=dict(zip(map(case_key, terms), cases)),
+                          facts=facts)
+        for c in schema.pre:
+            b.condition(c)
+        dropped = {i for (i, _), s in same.items() if s}  # a later effect on the same object wins
+        for k, e in enumerate(effs):
+            n = len(b.eff)
+            b.effect(e, schema)  # also when dropped: every variant has the same variables
+            if k in dropped:
+                del b.eff[n:]
+        b.case_literals(terms)
+        for (i, j), s in same.items():
+            ia, ib = b.obj_index(effs[i].target.obj), b.obj_index(effs[j].target.obj)
+            x, y = b.vars[ia].name, b.vars[ib].name
+            b.pre.append(b.eq(x, y) if s else b.neq(x, y, b.vars[ia].type, b.vars[ib].type))
+        out.append((values, b, _layout(b, profile == "adl" and isinstance(schema, Action))))
+    return out
+
+
+def _layout(b: SchemaBuilder, existential: bool) -> Layout:
+    header = [i for i, v in enumerate(b.vars) if v.kind != "const"]
+    if existential:
+        keep = b.effect_vars()
+        header = [i for i in header if i in keep]
+    return Layout(tuple(b.vars), tuple(header))
+
+
+def layouts(program: Program, profile: str) -> dict[str, Layout]:
+    names = Names(program)
+    return {a.name: build_variants(program, names, a, profile, Statics())[0][2] for a in program.actions}
+
+
+def variant_of(program: Program, schema, binding: dict, state: tuple) -> tuple[bool, ...]:
+    """The case values of a schema's step in a state: which variant the step is."""
+    effs = getattr(schema, "post", ())
+    return tuple(bool(eval_term(program, t, binding, state)) for t in case_terms(schema)) + tuple(
+        eval_obj(program, effs[i].target.obj, binding) == eval_obj(program, effs[j].target.obj, binding)
+        for i, j in alias_pairs(program, schema))
+
+
+def reach_name(goal, values: tuple = ()) -> str:
+    """The PDDL action that marks a goal reached (a variant per case values, see case_terms)."""
+    return f"reach_{sanitize(goal.name)}" + (f"_{case_suffix(values)}" if values else "")
+
+
+def ground_goal(program: Program, names: Names, goal, profile: str, statics: Statics,
+                structure: Structure | None = None):
+    """A goal whose binding is forced and exact (analysis/goal_binding.py), stated ground:
+    (literals for the problem's goal, auxiliary actions), or None when it keeps `reach_GOAL`.
+
+    The literals are the goal's preconditions with every root a constant. A condition
+    that still needs a variable (the value read by a reference `!=` constant, or by a
+    comparison of two properties) or that is not a literal (`or`) goes to a small action
+    `reach_GOAL_i`, one per group of conditions sharing such variables, whose
+    parameters are only those values: (name, builder, parameter indices, preconditions)."""
+    binding = ground_binding(program, goal, structure)
+    if binding is None or (profile == "strips" and case_terms(goal)):
+        return None  # (strips: two bools compared need the reach action's variants, see case_terms)
+    b = SchemaBuilder(program, names, goal, profile, statics, binding)
+    for c in goal.pre:
+        b.condition(c)
+    literals, rest = [], []
+    for f in dict.fromkeys(b.pre):
+        (rest if variables(f) or isinstance(f, (Or, And)) else literals).append(f)
+    var_index = {v.name: i for i, v in enumerate(b.vars) if v.kind == "val"}
+    parent: dict = {}  # union-find over conditions and the variables they mention
+
+    def find(x):
+        while parent.setdefault(x, x) != x:
+            x = parent[x]
+        return x
+    for k, f in enumerate(rest):
+        for v in variables(f):
+            parent[find(v)] = find(("pre", k))
+    groups: dict = {}
+    for k, f in enumerate(rest):
+        groups.setdefault(find(("pre", k)), []).append(f)
+    aux = []
+    for i, pre in enumerate(groups.values()):
+        idx = tuple(sorted({var_index[v] for f in pre for v in variables(f)}))
+        aux.append((f"reach_{sanitize(goal.name)}_{i}", b, idx, pre))
+    return literals, aux
+
+
+def _typed(vars_, idx) -> tuple[TypedVar, ...]:
+    return tuple(TypedVar(vars_[i].name, vars_[i].type) for i in idx)
+
+
+def emit_model(program: Program, profile: str = "adl", name: str | None = None) -> tuple[Domain, Problem]:
+    """The PDDL domain and problem of a program as data (raises PddlUnsupported if the profile cannot express it)."""
+    if profile not in PROFILES:
+        raise ValueError(f"unknown PDDL profile {profile!r} (expected one of {', '.join(PROFILES)})")
+    names = Names(program)
+    strips = profile == "strips"
+    domain_name = sanitize(name or (program.files[0].rsplit("/", 1)[-1].rsplit(".", 1)[0] if program.files else "abpl"))
+    statics = Statics()
+    used_consts: set[int] = set()
+    goal_parts: list = []
+    reach: list = []  # (goal predicate, action name, parameters, precondition)
+    structure = Structure.of(program)
+    for g in program.goals:
+        ground = ground_goal(program, names, g, profile, statics, structure)
+        if ground is not None:
+            literals, aux = ground
+            goal_parts.extend(literals)
+            for aname, b, idx, pre in aux:
+                pred = Atom(f"goal_{aname[len('reach_'):]}")
+                used = {t for f in pre for t in constants(f)}
+                used_consts |= {o for o in b.constants if names.obj(o) in used}
+                reach.append((pred, aname, _typed(b.vars, idx), conj(pre)))
+                goal_parts.append(pred)
+            continue
+        variants = build_variants(program, names, g, profile, statics)
+        _, b, lay = variants[0]
+        if not lay.header and len(variants) == 1 and b.feasible:  # ground already: stated in the goal
+            used_consts |= b.constants
+            goal_parts.extend(b.pre)  # (flat: Fast Downward compiles a nested `(and)` into an axiom)
+            continue
+        pred = Atom(f"goal_{sanitize(g.name)}")
+        for values, b, lay in variants:
+            if b.feasible:
+                used_consts |= b.constants
+                reach.append((pred, reach_name(g, values), _typed(b.vars, lay.header), conj(b.pre)))
+        goal_parts.append(pred)
+    # Reach actions end the plan: once one has run, no action may change the state, so a
+    # goal reached earlier and undone later never counts (the `abpl_acting` phase).
+    phase = bool(reach)
+    actions = []
+    for a in program.actions:
+        for values, b, lay in build_variants(program, names, a, profile, statics):
+            if not b.feasible:
+                continue
+            used_consts |= b.constants
+            hidden = [i for i, v in enumerate(b.vars) if v.kind != "const" and i not in lay.header]
+            pre = conj(([ACTING] if phase else []) + b.pre)
+            if hidden:
+                pre = Exists(_typed(b.vars, hidden), pre)
+            actions.append(ActionDef(names.action(a.name, values), _typed(b.vars, lay.header), pre, conj(b.eff)))
+    for pred, aname, params, pre in reach:
+        actions.append(ActionDef(aname, params, pre, conj([pred, Not(ACTING)])))
+    if not goal_parts:  # a goal that always holds: Fast Downward compiles `(and)` into an axiom
+        goal_parts.append(TRUE)
+    goal = conj(goal_parts)
+    domain = Domain(domain_name, _types(program, names), _constants(program, names, used_consts),
+                    _predicates(program, names, statics, actions, goal, phase, strips), tuple(actions))
+    objects = tuple(TypedVar(names.obj(o.id), names.type(o.type)) for o in program.objects
+                    if o.id not in used_consts and (o.id != 0 or o.properties))
+    init = _init(program, names, statics, strips, phase, goal)
+    return domain, Problem(f"{domain_name}-problem", domain_name, objects, init, goal)
+
+
+def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -> tuple[str, str]:
+    """The PDDL domain and problem texts of a program (raises PddlUnsupported if the profile cannot express it)."""
+    domain, problem = emit_model(program, profile, name)
+    return print_domain(domain, problem), print_problem(problem)
+
+
+def _types(program: Program, names: Names) -> tuple[tuple[str, str], ...]:
+    out = []
+    for t in program.types:
+        if t.name == "Object" or t.name.startswith("<"):
+            continue
+        out.append((names.type(t.name), names.type(t.base) if t.base else "object"))
+    out.append((NONE_TYPE, "object"))
+    return tuple(dict.fromkeys(x for x in out if x[0] != "object"))
+
+
+def _constants(program: Program, names: Names, used: set[int]) -> tuple[TypedVar, ...]:
+    return (TypedVar(NONE, NONE_TYPE),) + tuple(TypedVar(names.obj(o), names.type(program.objects[o].type))
+                                                for o in sorted(used))
+
+
+def _pred(name: str, *params: str) -> Predicate:
+    return Predicate(name, tuple(TypedVar(p, "object") for p in params))
+
+
+def _predicates(program: Program, names: Names, statics: Statics, actions, goal, phase: bool,
+                strips: bool) -> tuple[Predicate, ...]:
+    preds: dict[str, Predicate] = {}
+
+    def add(p: Predicate) -> None:
+        preds.setdefault(p.name, p)
+    for pred, is_bool in names.predicates():
+        if is_bool:
+            add(_pred(pred, "?o"))
+            if strips:
+                add(_pred(f"not_{pred}", "?o"))
+        else:
+            add(_pred(pred, "?o", "?v"))
+    for t in program.types:  # every declared member, also of types without objects
+        if t.name == program.objects[0].type:
+            continue
+        for m in t.subobjects:
+            if m.size is None:
+                add(_pred(f"sub_{sanitize(m.name)}", "?p", "?c"))
+            else:
+                add(_pred(f"grp_{sanitize(m.name)}", "?p", "?m"))
+    for m in program.objects[0].members:
+        if m.is_group:
+            add(_pred(f"top_{sanitize(m.name)}", "?m"))
+    for group, k in statics.nth:
+        add(_pred(nth_pred(group, k), "?p", "?m"))
+    for pred in statics.subof:
+        add(_pred(pred, "?c"))
+    if statics.ne_types:
+        add(_pred("ne", "?a", "?b"))
+    if statics.eq:
+        add(_pred("eq", "?a", "?b"))
+    used = {a for act in actions for f in (act.pre, act.eff) for a in atoms(f)} | set(atoms(goal))
+    for a in used:  # the goal_ markers and the phase and truth constants, where used
+        if a.pred.startswith("goal_") or a.pred in ("abpl_false", "abpl_true", "abpl_acting"):
+            add(Predicate(a.pred, ()))
+    return tuple(preds.values())
+
+
+def _init(program: Program, names: Names, statics: Statics, strips: bool, phase: bool, goal) -> tuple[Atom, ...]:
+    init: list[Atom] = []
+    for o in program.objects:
+        for m in o.members:
+            if o.id == 0:
+                if m.is_group:
+                    init.extend(Atom(f"top_{sanitize(m.name)}", (names.obj(c),)) for c in m.objects)
+                continue
+            pred = ("grp_" if m.is_group else "sub_") + sanitize(m.name)
+            init.extend(Atom(pred, (names.obj(o.id), names.obj(c))) for c in m.objects)
+    for group, k in sorted(statics.nth):
+        for o in program.objects[1:]:
+            m = o.member(group)
+            if m is not None and m.is_group and k < len(m.objects):
+                init.append(Atom(nth_pred(group, k), (names.obj(o.id), names.obj(m.objects[k]))))
+    for pred, (member, type_name) in sorted(statics.subof.items()):
+        for oid in program.objects_of_type(type_name):
+            sub = program.objects[oid].member(member)
+            if sub is not None and not sub.is_group:
+                init.append(Atom(pred, (names.obj(sub.objects[0]),)))
+    for v in program.variables:
+        if v.type.is_bool:
+            pred = names.pred(v.prop, True)
+            if v.initial:
+                init.append(Atom(pred, (names.obj(v.object),)))
+            elif strips:
+                init.append(Atom(f"not_{pred}", (names.obj(v.object),)))
+        else:
+            init.append(Atom(names.pred(v.prop, False), (names.obj(v.object), names.obj(v.initial))))
+    if statics.ne_types:
+        init.extend(_ne_facts(program, names, statics.ne_types))
+    if phase:
+        init.append(ACTING)
+    if TRUE in atoms(goal):
+        init.append(TRUE)
+    if statics.eq:
+        init.extend(Atom("eq", (names.obj(o.id), names.obj(o.id))) for o in program.objects[1:])
+    return tuple(init)
+
+
+def _ne_facts(program: Program, names: Names, ne_types: set) -> list[Atom]:
+    def members(t: str) -> list:
+        if t == "object":
+            return [None] + [o.id for o in program.objects[1:]]
+        return [o.id for o in program.objects[1:] if names.type(o.type) == t or
+                any(names.type(a) == t for a in program.type(o.type).ancestors)]
+    pairs = set()
+    for ta, tb in sorted(ne_types):
+        for a in members(ta):
+            for b in members(tb):
+                if a != b:
+                    pairs.add((names.obj(a), names.obj(b)))
+    return [Atom("ne", p) for p in sorted(pairs)]
+
+
+__all__ = ["PROFILES", "FALSE", "emit_model", "emit_pddl", "build_variants", "ground_goal", "layouts", "reach_name",
+           "variant_of"]

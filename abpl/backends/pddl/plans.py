@@ -1,0 +1,173 @@
+"""PDDL plans in and out: native plans written as PDDL, external plans read back as ABPL steps.
+
+Writing: a step's binding is first renamed into the fixed form of its action (symbols of a
+fixed family on their canonical members, analysis/forced_symbols.canonical_binding; the
+same ground action), then each parameter is evaluated (layout, naming.Layout.values).
+
+Reading: the arguments give the roots in the action's parameters, a sub-object standing
+for its root gives that root (its parent), constants give theirs; the roots the PDDL
+action leaves out (unused ones, adl's existential ones) are completed, in the state the
+plan has reached, with the first binding that satisfies the action's preconditions. No
+such completion means the step does not apply there: the plan is reported as not fitting.
+"""
+
+from __future__ import annotations
+
+import re
+
+from ...analysis.forced_symbols import canonical_binding
+from ...analysis.structure import Structure
+from ...ir.evaluate import apply_effects
+from ...ir.model import Program, Root
+from ...planner.task import PlanStep
+from .builder import Statics
+from .emit import build_variants, ground_goal, layouts, reach_name, variant_of
+from .facts import schema_facts
+from .naming import Layout, Names
+
+
+class PlanFileError(Exception):
+    """An external plan that does not fit the program."""
+
+
+def _canonical(program: Program, schema, binding: dict) -> dict:
+    return canonical_binding(program, schema_facts(program, schema).families, binding)
+
+
+def write_pddl_plan(program: Program, plan, profile: str = "adl") -> str:
+    """A native plan as a PDDL plan (one `(action args)` per line), for external validators."""
+    names = Names(program)
+    structure = Structure.of(program)
+    lays = layouts(program, profile)
+    state = program.initial_state()
+    lines = []
+    for step in plan:
+        action = program.action(step.action)
+        b = _canonical(program, action, step.as_dict())
+        args = lays[action.name].values(program, structure, b, state, names)
+        lines.append(f"({names.action(action.name, variant_of(program, action, b, state))}"
+                     f"{''.join(' ' + a for a in args)})")
+        state = apply_effects(program, action, b, state)
+    lines.extend(_goal_steps(program, names, state, profile))
+    return "\n".join(lines) + ("\n" if lines else "")
+
+
+def _goal_steps(program: Program, names: Names, state: tuple, profile: str) -> list[str]:
+    from ...planner.bind import Binder, StateView
+    from ...planner.ground import compile_action
+
+    structure = Structure.of(program)
+    binder = Binder(program, structure)
+    out = []
+    for g in program.goals:
+        ground = ground_goal(program, names, g, profile, Statics(), structure)
+        if ground is not None:
+            for aname, bb, idx, _ in ground[1]:
+                args = Layout(tuple(bb.vars), idx).values(program, structure, {}, state, names)
+                out.append(f"({aname}{''.join(' ' + a for a in args)})")
+            continue
+        variants = build_variants(program, names, g, profile, Statics())
+        lay = variants[0][2]
+        if not lay.header and len(variants) == 1:  # stated in the problem's goal
+            continue
+        ca = compile_action(program, g)
+        b = next(binder.bindings(ca.cs, StateView(program, state)), None)
+        if b is None:
+            continue
+        binding = _canonical(program, g, dict(zip(ca.cs.roots, b)))
+        args = lay.values(program, structure, binding, state, names)
+        out.append(f"({reach_name(g, variant_of(program, g, binding, state))}{''.join(' ' + a for a in args)})")
+    return out
+
+
+def _partial(program: Program, structure: Structure, lay: Layout, words: list[str], names: Names,
+             lineno: int) -> dict[Root, int]:
+    partial: dict[Root, int] = {}
+    for v in lay.vars:
+        if v.kind == "const" and v.root is not None:
+            partial[v.root] = v.parent
+    for i, arg in zip(lay.header, words):
+        v = lay.vars[i]
+        if v.kind not in ("root", "subroot"):
+            continue
+        oid = names.by_name.get(arg)
+        if oid is None:
+            raise PlanFileError(f"line {lineno}: unknown object `{arg}`")
+        if v.kind == "subroot":
+            slot = structure.slot[oid]
+            if slot is None or slot[1] != v.member or slot[2]:
+                raise PlanFileError(f"line {lineno}: `{arg}` is not the `{v.member}` of an object")
+            oid = slot[0]
+        partial[v.root] = oid
+    return partial
+
+
+def read_pddl_plan(program: Program, text: str, profile: str = "adl") -> tuple[PlanStep, ...]:
+    """Map a PDDL plan (FD / pyperplan / VAL format; `;` comments) back to ABPL steps.
+
+    The plan is read in either profile's layout (the one whose parameter count fits,
+    `profile`'s first), and the roots it leaves out are completed in the state reached."""
+    from ...planner.bind import Binder, Query, StateView
+    from ...planner.ground import compile_action
+
+    names = Names(program)
+    structure = Structure.of(program)
+    binder = Binder(program, structure)
+    other = "strips" if profile == "adl" else "adl"
+    lays, other_lays = layouts(program, profile), layouts(program, other)
+    state = program.initial_state()
+    steps = []
+    for lineno, raw in enumerate(text.splitlines(), 1):
+        line = raw.split(";", 1)[0].strip()
+        if not line:
+            continue
+        m = re.fullmatch(r"(?:\d+(?:\.\d+)?\s*:\s*)?\(\s*([^()]*?)\s*\)(?:\s*\[[^\]]*\])?", line)
+        if not m:
+            raise PlanFileError(f"line {lineno}: expected `(action arg …)`, found `{raw.strip()}`")
+        words = m.group(1).lower().split()
+        if not words:
+            raise PlanFileError(f"line {lineno}: empty step")
+        if words[0].startswith("reach_") and words[0] not in names.action_by_name:
+            continue
+        aname = names.action_by_name.get(words[0])
+        if aname is None:
+            raise PlanFileError(f"line {lineno}: unknown action `{words[0]}`")
+        lay = lays[aname]
+        if len(words) - 1 != len(lay.header):
+            lay = other_lays[aname]
+            if len(words) - 1 != len(lay.header):
+                counts = sorted({len(lays[aname].header), len(lay.header)})
+                raise PlanFileError(f"line {lineno}: `{words[0]}` takes {' or '.join(map(str, counts))} arguments "
+                                    f"({profile} or {other} profile), found {len(words) - 1}")
+        for arg in words[1:]:
+            if arg not in names.by_name and arg != "abpl_none":
+                raise PlanFileError(f"line {lineno}: unknown object `{arg}`")
+        partial = _partial(program, structure, lay, words[1:], names, lineno)
+        action = program.action(aname)
+        roots = action.roots()
+        if set(partial) != set(roots):
+            ca = compile_action(program, action)
+            found = next(binder.bindings(ca.cs, StateView(program, state), Query.extending(partial)), None)
+            if found is None:
+                raise PlanFileError(f"line {lineno}: `{raw.strip()}` does not apply in the state the plan reaches "
+                                    f"(no binding of `{aname}` with these arguments satisfies its preconditions)")
+            partial = dict(zip(ca.cs.roots, found))
+        step = PlanStep(aname, tuple((r, partial[r]) for r in roots))
+        steps.append(step)
+        state = apply_effects(program, action, partial, state)
+    return tuple(steps)
+
+
+def equivalent_plans(program: Program, a, b) -> bool:
+    """Whether two plans are the same steps up to the roots a step's effects do not depend on:
+    the same actions, visiting the same states (a plan read back completes the roots its PDDL
+    action leaves out, and may choose other objects for them than the plan written)."""
+    if len(a) != len(b) or any(x.action != y.action for x, y in zip(a, b)):
+        return False
+    sa = sb = program.initial_state()
+    for x, y in zip(a, b):
+        action = program.action(x.action)
+        sa, sb = apply_effects(program, action, x.as_dict(), sa), apply_effects(program, action, y.as_dict(), sb)
+        if sa != sb:
+            return False
+    return True

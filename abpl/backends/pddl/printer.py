@@ -1,0 +1,70 @@
+"""Printing the PDDL model (syntax.py) as text: deterministic, declarations sorted.
+
+Types, predicates and actions are sorted by name; constants and objects keep the order
+the backend gives (program order); a formula prints as built. The requirements line is
+derived from the model (`syntax.requirements`).
+"""
+
+from __future__ import annotations
+
+from .syntax import (ActionDef, And, Atom, Domain, Equal, Exists, Formula, Not, Or, Predicate, Problem, TypedVar,
+                     When, requirements)
+
+
+def formula(f: Formula) -> str:
+    if isinstance(f, Atom):
+        return "(" + " ".join((f.pred,) + f.args) + ")"
+    if isinstance(f, Not):
+        return f"(not {formula(f.arg)})"
+    if isinstance(f, Equal):
+        return f"(= {f.a} {f.b})"
+    if isinstance(f, And):
+        return "(and" + "".join(" " + formula(x) for x in f.items) + ")"
+    if isinstance(f, Or):
+        return "(or" + "".join(" " + formula(x) for x in f.items) + ")"
+    if isinstance(f, Exists):
+        return f"(exists ({typed(f.vars)}) {formula(f.body)})"
+    if isinstance(f, When):
+        return f"(when {formula(f.cond)} {formula(f.effect)})"
+    raise TypeError(f"not a PDDL formula: {f!r}")
+
+
+def typed(vs: tuple[TypedVar, ...]) -> str:
+    return " ".join(f"{v.name} - {v.type}" for v in vs)
+
+
+def _predicate(p: Predicate) -> str:
+    return "(" + " ".join([p.name] + [f"{v.name} - {v.type}" for v in p.params]) + ")"
+
+
+def _action(a: ActionDef) -> str:
+    return (f"  (:action {a.name}\n"
+            f"    :parameters ({typed(a.params)})\n"
+            f"    :precondition {formula(a.pre)}\n"
+            f"    :effect {formula(a.eff)})")
+
+
+def _block(head: str, lines: list[str]) -> str:
+    return f"  ({head}\n    " + "\n    ".join(lines) + ")\n"
+
+
+def print_domain(d: Domain, problem: Problem | None = None) -> str:
+    """The domain's text; `problem` adds what its goal requires to `:requirements`."""
+    out = [f"(define (domain {d.name})\n", f"  (:requirements {' '.join(requirements(d, problem))})\n"]
+    out.append(_block(":types", sorted(f"{t} - {base}" for t, base in d.types)))
+    if d.constants:
+        out.append(_block(":constants", [f"{c.name} - {c.type}" for c in d.constants]))
+    out.append(_block(":predicates", sorted(_predicate(p) for p in d.predicates)))
+    out.append("".join(_action(a) + "\n" for a in sorted(d.actions, key=lambda a: a.name)))
+    out.append(")\n")
+    return "".join(out)
+
+
+def print_problem(p: Problem) -> str:
+    out = [f"(define (problem {p.name})\n", f"  (:domain {p.domain})\n"]
+    if p.objects:
+        out.append(_block(":objects", [f"{o.name} - {o.type}" for o in p.objects]))
+    out.append(_block(":init", [formula(a) for a in p.init]))
+    goal = p.goal if isinstance(p.goal, And) else And((p.goal,))
+    out.append(f"  (:goal {formula(goal)})\n)\n")
+    return "".join(out)
