@@ -71,7 +71,7 @@ def grasp_spec(ex, inst: str, rng):
 
     part = ex.kit.part(inst)
     hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
-    g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, floor_z=_floor_under(ex, inst), along_hole=GRASP_AT)
+    g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, along_hole=GRASP_AT)  # on the floor
     if isinstance(g, NoGrasp):
         return Refusal("cannot grasp", f"{inst}: {g.reason}")
     if ex.noise.grasp_offset_m > 0:
@@ -112,13 +112,6 @@ def pick_up_side(robot, part: int, grasp, weld: str, obstacles, others):
         Grasp(robot, part, weld),
         Deferred(lambda: Reach(robot, Goal(gp() + [0, 0, LIFT], rot=_facing(robot, gp())), speed=0.08, tol=0.01)),
     )
-
-
-def _floor_under(ex, inst: str) -> float:
-    """The height of what the part rests on: the platform under the base part, else the floor."""
-    if ex.scene.platform is not None and inst == ex.kit.base:
-        return float(ex.world.model.geom_size[ex.world.model.geom(ex.scene.platform).id][2] * 2)
-    return 0.0
 
 
 def _place_below_floor(ex, part: str, ph: int, target: str, th: int):
@@ -238,7 +231,7 @@ def make_action(task, ex) -> Skill:
                         crew.holds[robot].ring[ex.scene.part_body[part]], obstacles, others(robot),
                         true_part_hole=true_hole(ex, part, ph), true_target_hole=true_hole(ex, target, th))
     if task.kind == "fasten":
-        return _fasten(task, ex, A, obstacles, others)
+        return _fasten(task, ex, obstacles, others)
     if task.kind == "tool_undock":
         return A.tool_undock(crew.handle(task.robots[0]))
     if task.kind == "tool_dock":
@@ -276,7 +269,7 @@ def screw_entry(ex, part: str, ph: int, target: str, th: int):
     return outer, entry, d, through
 
 
-def _fasten(task, ex, A, obstacles, others) -> Skill:
+def _fasten(task, ex, obstacles, others) -> Skill:
     """A screw driven with the Torq tool into a joint between two installed parts (skills.fasten):
     drive to face the entry, take the tool if it is docked, align, turn, fix, park."""
     from .skills import tool as toolmod
