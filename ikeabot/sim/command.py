@@ -1,9 +1,10 @@
 """`ikeabot simulate BLUEPRINT RECIPE --assembly assembly.json --spec parts.yaml [--team TEAM.yaml]
--o OUT [--video] [--seed S] [--noise paper|none|FILE] [--json]`.
+-o OUT [--video] [--no-frames] [--seed S] [--noise paper|none|FILE] [--json]`.
 
 Builds the MuJoCo scene of the kit with one youBot per team entry, lets the dispatcher run the
-recipe on the physics executor, verifies the result from physics and writes OUT/sim.json (and
-with --video OUT/run.mp4 and key-frame PNGs). Exit codes: 0 assembled and verified; 1 a problem
+recipe on the physics executor, verifies the result from physics and writes OUT/sim.json and the
+key frames OUT/frames/*.png (start, each step's end, end; rendered headless, small and fast; none
+without a GL context, which the run reports), and with --video OUT/run.mp4. Exit codes: 0 assembled and verified; 1 a problem
 with the input (compile errors, a bad assembly.json, spec or team file, a kit lacking a part of
 the blueprint) or a run that failed (a step failed, the goal is not met in the physical state, a
 check failed), with the cause on stderr; 3 an internal error (ikeabot.cli reports it).
@@ -30,8 +31,10 @@ def register(subparsers) -> None:
     p.add_argument("--assembly", required=True, help="assembly.json from `ikeabot preplan` (target poses and matings)")
     p.add_argument("--spec", required=True, help="the part specification (Listing 1 YAML): shapes, holes, masses")
     p.add_argument("--team", metavar="TEAM.yaml", help="team file (default: the blueprint's robots)")
-    p.add_argument("-o", "--output", required=True, metavar="OUT", help="output directory for sim.json (and video)")
-    p.add_argument("--video", action="store_true", help="write OUT/run.mp4 and key-frame PNGs (headless)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT",
+                   help="output directory for sim.json, the key frames (OUT/frames/*.png) and the video")
+    p.add_argument("--video", action="store_true", help="also write OUT/run.mp4 (headless; slow in software GL)")
+    p.add_argument("--no-frames", action="store_true", help="render no key frames")
     p.add_argument("--seed", type=int, default=0, help="seed of the trial's noise (default 0)")
     p.add_argument("--noise", default="none", metavar="paper|none|FILE",
                    help="where reality differs from the model: none (default), paper, or a YAML/JSON file of "
@@ -97,6 +100,7 @@ def run(args) -> int:
     except OSError as exc:
         return fail([f"{out}: cannot create the output directory ({exc.strerror or exc})"])
     options = Options(seed=args.seed, noise=noise, layout=Layout(platform=args.platform), recover=args.recover,
+                      frames_dir=None if args.no_frames else str(out / "frames"),
                       video_dir=str(out) if args.video else None)
     report = simulate(program, kit, team, options)
     data = report.to_json()

@@ -1,6 +1,6 @@
 """One simulated assembly: the dispatcher drives the physics executor, then physics is verified.
 
-    report = simulate(program, kit, team, Options(seed=3, noise=Noise.paper(), video_dir=out))
+    report = simulate(program, kit, team, Options(seed=3, noise=Noise.paper(), frames_dir=out))
     report.success, report.to_json()      # the content of OUT/sim.json
 
 The dispatcher (ikeabot.dispatch.dispatch) allocates the steps and drives a
@@ -33,7 +33,8 @@ class Options:
     limits: Limits = Limits()
     tolerances: Tolerances = Tolerances()
     recover: bool = False  # let the dispatcher retry failed steps and re-plan
-    video_dir: str | None = None  # write run.mp4 and key frames here
+    frames_dir: str | None = None  # key-frame PNGs here (start, each step's end, end; small and fast)
+    video_dir: str | None = None  # run.mp4 here (slow: seconds a frame in software GL)
 
 
 @dataclass
@@ -79,7 +80,7 @@ class SimReport:
                      f"({self.sim_time_s / max(self.wall_time_s, 1e-9):.1f}x), teleports {self.teleports}, "
                      f"collisions {self.collisions}")
         if self.render:
-            lines.append(f"video: {self.render['message']}")
+            lines.append(f"pictures: {self.render['message']}")
         lines.append("simulation: " + ("assembled" if self.success else "FAILED: " + "; ".join(self.causes)))
         return "\n".join(lines)
 
@@ -100,16 +101,17 @@ def simulate(program: Program, kit: SimKit, team=None, options: Options = Option
     wall = time.perf_counter()
     team = team if team is not None else Team.from_program(program)
     recorder = None
-    if options.video_dir is not None:
+    if options.frames_dir is not None or options.video_dir is not None:
         from .render import Recorder
 
-        recorder = Recorder(options.video_dir)
+        recorder = Recorder(options.frames_dir, options.video_dir)
     executor = PhysicsExecutor(program, kit, team, options.noise, options.seed, options.layout, options.limits,
-                               on_step=recorder)
+                               on_step=recorder if options.video_dir is not None else None)
     if recorder is not None:
-        recorder.attach(executor.world)
-        recorder.key("frame_start", executor)
-        executor.on_end = lambda rec, ex=executor: recorder.key(f"step_{rec.step + 1:02d}_{rec.action}", ex)
+        recorder.attach(executor.world, kit.base)
+        recorder.key("frame_start", executor, f"t = {executor.now:.1f} s   start")
+        executor.on_end = lambda rec: recorder.key(f"step_{rec.step + 1:02d}_{rec.action}", executor,
+                                                   _key_caption(rec))
     attempts = 3 if options.recover else 1
     result = dispatch(program, team=team, executor=executor, max_attempts=attempts,
                       max_replans=2 if options.recover else 0)
@@ -117,7 +119,8 @@ def simulate(program: Program, kit: SimKit, team=None, options: Options = Option
     verdict: Verdict = verify(program, executor.mapping, kit, executor.world, executor.crew, result.final_state,
                               options.tolerances, settle=executor.settle)
     if recorder is not None:
-        recorder.key("frame_end", executor)
+        recorder.key("frame_end", executor, f"t = {executor.now:.1f} s   end: "
+                                            + ("goal met" if verdict.goal_met else "goal NOT met"))
     steps = []
     for r in executor.records:
         j = r.to_json()
@@ -143,6 +146,12 @@ def simulate(program: Program, kit: SimKit, team=None, options: Options = Option
     if recorder is not None:
         report.render = recorder.close().to_json()
     return report
+
+
+def _key_caption(record) -> str:
+    """A step's key frame: when it ended, which step, how it went."""
+    how = "ok" if record.ok else f"FAILED: {record.cause}"
+    return f"t = {record.end_s:.1f} s   step {record.step + 1} {record.action} {how}"
 
 
 def _dispatch_json(result) -> dict:
