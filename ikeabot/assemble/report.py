@@ -169,7 +169,8 @@ class Page:
                            f"</figcaption></figure>" for f in frames)
             parts.append(f"<h3>Key frames</h3><div class='frames'>{figs}</div>")
         else:
-            parts.append("<p class='note'>No key frames: the simulation renders them with <code>--video</code>.</p>")
+            why = (data.get("render") or {}).get("message") or "the simulation rendered none"
+            parts.append(f"<p class='note'>No key frames: {_esc(why)}.</p>")
         video = self.has("simulate", "run.mp4")
         if video is not None:
             poster = f" poster='{data_uri(frames[0])}'" if frames else ""

@@ -5,7 +5,7 @@
     compile    blueprint.abpl                      -> domain.pddl, problem.pddl
     plan       blueprint.abpl                      -> recipe.abpl, plan.json
     dispatch   blueprint.abpl, recipe.abpl [, TEAM]-> schedule.json, schedule.png
-    simulate   the above, PARTS.yaml [, TEAM]      -> sim.json (--video: frames/*.png, run.mp4)
+    simulate   the above, PARTS.yaml [, TEAM]      -> sim.json, frames/*.png (--video: run.mp4)
 
 Every stage reads its inputs from files (the user's, or those earlier stages
 wrote into OUT), so a run that starts at any stage (`--from`) is the same
@@ -165,7 +165,7 @@ def dispatch(inp: Inputs, say: Say) -> StageOutcome:
 def simulate(inp: Inputs, say: Say) -> StageOutcome:
     """The simulator's own calls (ikeabot.sim.command): the kit from PARTS.yaml and assembly.json, the team,
     youBots in MuJoCo driven by the dispatcher, verification from physics; OUT/sim.json, and with a GL
-    context the key frames (frames/*.png) and, with --video, run.mp4 (ikeabot.sim.render)."""
+    context the key frames (frames/*.png, always) and, with --video, run.mp4 (ikeabot.sim.render)."""
     from ikeabot.dispatch.command import compile_program as compile_with_team
     from ikeabot.dispatch.team import Team
     from ikeabot.sim.execute import Options, simulate as run_simulation
@@ -191,7 +191,8 @@ def simulate(inp: Inputs, say: Say) -> StageOutcome:
     with staged_dir(inp.out) as scratch:
         frames = scratch / "frames"
         say(f"MuJoCo, {len(team.robots)} youBots" + (", recording" if inp.video else ""))
-        report = run_simulation(program, kit, team, Options(video_dir=str(frames) if inp.video else None))
+        report = run_simulation(program, kit, team, Options(frames_dir=str(frames),
+                                                            video_dir=str(frames) if inp.video else None))
         data = report.to_json()
         files, notes = ["sim.json"], []
         if (frames / "run.mp4").is_file():

@@ -80,9 +80,17 @@ def test_key_frames_and_video_are_embedded_and_play(lack_copy, tmp_path):
     from ikeabot.assemble.pipeline import RunRecord, load_record
     from ikeabot.assemble.report import write_report
 
+    import json
+    import shutil
+
     frames = lack_copy / "frames"
-    frames.mkdir()
-    for k, name in enumerate(("frame_start", "step_01_pick_up_leg", "frame_end")):
+    shutil.rmtree(frames, ignore_errors=True)  # the run's own key frames (every run renders them) make way
+    frames.mkdir()                              # for three known ones, listed in sim.json as the simulator lists its own
+    names = ("frame_start", "step_01_pick_up_leg", "frame_end")
+    sim = json.loads((lack_copy / "sim.json").read_text())
+    sim["render"] = {**(sim.get("render") or {}), "key_frames": [f"frames/{n}.png" for n in names]}
+    (lack_copy / "sim.json").write_text(json.dumps(sim))
+    for k, name in enumerate(names):
         image = np.full((120, 160, 3), 60 * k, np.uint8)
         image[20:60, 30:90] = (200, 80, 40)
         Image.fromarray(image).save(frames / f"{name}.png")
@@ -93,7 +101,8 @@ def test_key_frames_and_video_are_embedded_and_play(lack_copy, tmp_path):
         writer.send(np.full((120, 160, 3), 20 * k, np.uint8))
     writer.close()
     rec = load_record(lack_copy)
-    stages = tuple((s, {**r, "files": r["files"] + ["frames", "run.mp4"]}) if s == "simulate" else (s, r)
+    stages = tuple((s, {**r, "files": [f for f in r["files"] if f != "frames"] + ["frames", "run.mp4"]})
+                   if s == "simulate" else (s, r)
                    for s, r in rec.stages)
     page = write_report(lack_copy, RunRecord(rec.spec, rec.team, stages), "simulate")
     text = page.read_text()
@@ -101,3 +110,20 @@ def test_key_frames_and_video_are_embedded_and_play(lack_copy, tmp_path):
     body, console = load(tmp_path, page)
     assert 'data-report-ok="yes"' in body and 'data-videos="1 videos, 0 broken"' in body, body
     assert console == []
+
+
+def test_the_default_run_shows_its_key_frames(lack_run):
+    """Without --video the simulation still renders key frames (issue #11), and the report embeds them."""
+    import json
+
+    out, _ = lack_run
+    text = (out / "report.html").read_text()
+    render = json.loads((out / "sim.json").read_text())["render"]
+    assert not (out / "run.mp4").exists() and "<video" not in text
+    if "no GL context" in render["message"]:
+        assert "No key frames: rendered nothing: no GL context" in text
+        return
+    keys = render["key_frames"]
+    assert keys[0] == "frames/frame_start.png" and keys[-1] == "frames/frame_end.png" and len(keys) >= 3
+    assert all((out / k).is_file() for k in keys)
+    assert text.count("<figure><img alt=") == len(keys) and "No key frames" not in text
