@@ -13,7 +13,7 @@ from __future__ import annotations
 from ...ir.evaluate import eval_obj
 from ...ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
 from .facts import SchemaFacts, schema_facts
-from .naming import AuxVar, Names, PddlUnsupported, case_key, root_var_name, sanitize
+from .naming import NONE, AuxVar, Names, PddlUnsupported, case_key, root_var_name, sanitize
 from .syntax import Atom, Equal, Not, Or, When, conj
 
 FALSE = Atom("abpl_false")
@@ -190,7 +190,6 @@ class SchemaBuilder:
         return Atom(f"not_{pred}", (o,)) if self.strips else Not(Atom(pred, (o,)))
 
     def value_text(self, term) -> str:
-        from .naming import NONE
         if isinstance(term, Const):
             return NONE
         return self.obj(term)

@@ -16,7 +16,7 @@
   compared between two properties). An assignment whose old value a
   precondition fixes needs no auxiliary variable; otherwise one parameter for
   the old value replaces one conditional effect per constant. The parameter
-  analyses (compile.py) leave some roots out (unused ones), make some constants
+  analyses (facts.py) leave some roots out (unused ones), make some constants
   (a parameter whose type has one object, symbols fixed to members of a known
   owner) and let a sub-object stand for its parent (`?leg_hole` for `leg`).
 """
