@@ -42,7 +42,9 @@ from .reach import Goal, MoveJoints, Reach
 from .status import DONE, RUNNING, Parallel, Sequence, Skill, failed
 
 PRE_GRASP = 0.08  # m: the tcp backed out along the approach before it closes in
-BACK_OFF = 0.25  # m: along the approach after letting go (clear of what lies above the hand before the arm rises)
+BACK_OFF = 0.40  # m: along the approach after letting go (clear of what lies above the hand before the arm rises)
+UNLOAD = 0.012  # m: the hand lowered after letting go of an assembly that rests on its lower finger
+FINGERS_OUT = 0.07  # m: the fingers (46 mm past the palm, 15 mm past the tcp) off the part
 PARK = (0.0, 0.0, 0.0, 0.0, 0.0)
 
 
@@ -197,11 +199,28 @@ def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
         )
 
     def release(i, r, g):
-        a = np.asarray(g.approach)
+        def out_of_jaws():  # first straight out along the approach as it is now (it turned with the assembly)
+            a = r.tcp_mat()[:, 2]
+            return Reach(r, Goal(r.tcp_pos() - FINGERS_OUT * a, axis=a), whole_body=True, speed=0.08, tol=0.01,
+                         tol_deg=8.0, timeout=6.0)
+
+        def back_off():  # then level, clear of whatever lies above the hand, before the arm rises
+            a = r.tcp_mat()[:, 2]
+            h = np.array([a[0], a[1], 0.0]) / max(1e-9, float(np.hypot(a[0], a[1])))
+            return Reach(r, Goal(r.tcp_pos() - (BACK_OFF - FINGERS_OUT) * h, axis=a), whole_body=True, speed=0.15,
+                         tol=0.02, tol_deg=8.0, timeout=8.0)
+
+        def unload():  # the assembly set down on its own feet: the lower finger out from under it
+            return Reach(r, Goal(r.tcp_pos() - [0.0, 0.0, UNLOAD], axis=r.tcp_mat()[:, 2]), whole_body=True,
+                         speed=0.02, tol=0.004, tol_deg=8.0, timeout=4.0)
+
+        steps = [Release(r, welds[i])]
+        if stop >= 89.5 and abs(float(r.tcp_mat()[2, 1])) > 0.7:  # fingers one above the other: it rests on one
+            steps.append(_Built(unload))
         return Sequence(
-            Release(r, welds[i]),
-            _Built(lambda: Reach(r, Goal(r.tcp_pos() - BACK_OFF * a, axis=r.tcp_mat()[:, 2]), whole_body=True,
-                                 speed=0.15, tol=0.01, tol_deg=5.0, timeout=6.0)),
+            *steps,
+            _Built(out_of_jaws),
+            _Built(back_off),
             MoveJoints(r, PARK),
         )
 
@@ -214,6 +233,6 @@ def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
     return Sequence(
         Parallel(*[approach(i, r, g) for i, (r, g) in enumerate(zip(robots, chosen))]),
         _Built(flip),
-        Parallel(*[release(i, r, g) for i, (r, g) in enumerate(zip(robots, chosen))]),
+        Parallel(*[_Built(lambda i=i, r=r, g=g: release(i, r, g)) for i, (r, g) in enumerate(zip(robots, chosen))]),
         Settle(robots, bodies, lambda: h[1], lambda: start_R["R"]),
     )
