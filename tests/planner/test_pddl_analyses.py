@@ -71,7 +71,9 @@ object r(R) {}
 object b(B) {}
 action lift(r(R) [2], b(B)) { pre { b.on == False; } post { b.on = True; } }
 """
-    program = compile_text(text, "t.abpl").program
+    result = compile_text(text, "t.abpl")  # the front end reports it too (an error), the IR is still built
+    assert any("needs 2 distinct objects" in d.message for d in result.errors)
+    program = result.program
     un = unused_roots(program.action("lift"))
     assert un.roots == {P(0, 0), P(0, 1)} and not un.satisfiable(program)
 

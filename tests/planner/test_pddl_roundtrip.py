@@ -35,3 +35,42 @@ def test_native_plans_round_trip_through_pddl(seed):
         assert execute_plan(program, back).ok
         for step in back:
             assert {r for r, _ in step.binding} == set(program.action(step.action).roots())
+
+
+# Programs that exercise one compilation each, checked on every route by the differential
+# checker (reference BFS, native, Fast Downward seq-opt-lmcut on both profiles when installed).
+CASES = {
+    # one root bound through its sub-object, its distinct partner used bare: the
+    # difference is tested on both roots' sub-objects
+    "replaced_and_bare": """type Spot { property(Object) at = None; }
+type Leg { object hole(Spot) {} property(bool) used = False; }
+group leg(Leg) [2] {}
+action pair(l(Leg) [2]) { pre { l[0].hole.at == None; l[1].used == False; } post { l[1].used = True; } }
+goal g(l(Leg) [2]) { l[0].used == True; l[1].used == True; }
+""",
+    # a fixed symbol family whose owner is a parameter (two boards): nth_hole_K relations
+    "fixed_family_two_owners": """type Spot { property(Object) at = None; }
+type Pin { object end(Spot) {} }
+type Board { group hole(Spot) [2] {} property(bool) done = False; }
+group board(Board) [2] {}
+group pin(Pin) [4] {}
+action put(p(Pin), b(Board)) { pre { b.hole[0].at == None; } post { b.hole[0].at = p.end; p.end.at = b.hole[0]; } }
+action finish(p(Pin) [2], b(Board)) {
+  pre { p[0].end.at == b.hole[1]; p[1].end.at == b.hole[0]; b.done == False; }
+  post { b.done = True; }
+}
+goal g(b(Board) [2]) { b[0].done == True; b[1].done == True; }
+""",
+}
+
+
+def test_compilation_cases_agree_on_every_route():
+    from abpl.planner.external import fast_downward_script
+    from abpl.testing.differential import check_program
+
+    for name, text in CASES.items():
+        result = compile_text(text, f"{name}.abpl")
+        assert result.ok, (name, [d.message for d in result.errors])
+        report = check_program(result.program, fd=fast_downward_script() is not None)
+        assert report.ok and not report.unsupported and not report.timeouts, (
+            name, [f"{d.kind}: {d.detail}" for d in report.disagreements])

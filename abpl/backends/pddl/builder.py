@@ -90,16 +90,17 @@ class SchemaBuilder:
         for a, b in schema.distinct:
             if frozenset((a, b)) in facts.dropped_distinct:
                 continue
-            ia, ib = self._root_or_sub(a), self._root_or_sub(b)
+            ia, ib = self._distinct_vars(a, b, replaced)
             self.pre.append(self.neq(self.vars[ia].name, self.vars[ib].name, self.vars[ia].type, self.vars[ib].type))
 
-    def _root_or_sub(self, r: Root) -> int:
-        """The variable of a root, or of the sub-object it is bound through (injective: parents differ
-        exactly when their sub-objects do)."""
-        replaced = dict(self.facts.replaced)
-        if r in replaced:
-            return self.obj_index(ObjTerm(r, (replaced[r],), "", ""))
-        return self.memo[(r, ())]
+    def _distinct_vars(self, a: Root, b: Root, replaced: dict) -> tuple[int, int]:
+        """The variables whose difference says a != b: the roots themselves, or, when one is bound
+        through its sub-object `m`, both roots' `m` (one sub-object per parent, so the parents
+        differ exactly when their sub-objects do)."""
+        m = replaced.get(a) or replaced.get(b)
+        if m is None:
+            return self.memo[(a, ())], self.memo[(b, ())]
+        return self.obj_index(ObjTerm(a, (m,), "", "")), self.obj_index(ObjTerm(b, (m,), "", ""))
 
     def _const(self, oid: int, root: Root | None = None) -> int:
         key = ("const", oid, root)
