@@ -1,0 +1,173 @@
+"""PDDL benchmark (issue #12): external planners on the PDDL that `abplc --emit pddl` writes.
+
+    .venv/bin/python benchmarks/pddl.py [--ks 1,2,4,8,16,32,64] [--timeout 120] [--expert-timeout 300]
+                                        [--memory-mb 3000] [--pyperplan-timeout 120] [--ns 4,16,64]
+                                        [--domains lack,gripper,shelf]
+
+- Lack: Fast Downward `lama-first` on our emitted PDDL (adl profile) beside the same
+  planner on the expert encoding (benchmarks/expert/lack_domain.pddl) and on an
+  expert-style encoding of exactly the blueprint's semantics (lack_exact_domain.pddl: two
+  robots may pick up one leg, as in the blueprint), at every k; the ratios are ours over
+  their whole-process times (target: within 1.5x of the expert at every k). Our runs and
+  the exact encoding's stop after their first timeout (a larger k only takes longer);
+  the expert's always run, with --expert-timeout.
+- pyperplan (gbf, h_FF) on the strips profile of one Lack table (target: < 5 s).
+- gripper and shelf: Fast Downward `lama-first` on our adl PDDL, pyperplan on strips.
+Every plan of ours is read back (`read_pddl_plan`) and executed against the program.
+Never run by the tests; the output goes to benchmarks/RESULTS.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from expert.lack import exact_domain, exact_problem, expert_domain, expert_problem  # noqa: E402
+from planner import gripper_text, lack_text, shelf_text  # noqa: E402
+
+from abpl.backends.pddl import emit_pddl, read_pddl_plan  # noqa: E402
+from abpl.driver import compile_text  # noqa: E402
+from abpl.planner.external import run_fast_downward, run_pyperplan  # noqa: E402
+from abpl.planner.validate import execute_plan  # noqa: E402
+
+
+def _program(text: str, name: str):
+    result = compile_text(text, name)
+    if not result.ok:
+        raise SystemExit(f"internal error: benchmark program {name} does not compile")
+    return result.program
+
+
+def _ours(program, profile: str, run) -> dict:
+    domain, problem = emit_pddl(program, profile)
+    res = run(domain, problem)
+    row = {"status": res.status, "time": res.time_s, "length": None, "valid": None, "message": res.message,
+           "size_kb": (len(domain) + len(problem)) / 1024}
+    if res.status == "solved":
+        steps = read_pddl_plan(program, res.plan_text, profile)
+        row["length"], row["valid"] = len(steps), execute_plan(program, steps).ok
+    return row
+
+
+def _cell(row: dict) -> str:
+    if row is None:
+        return "—"
+    if row["status"] == "solved":
+        return f"{row['time']:.2f} s"
+    if row["status"] == "timeout":
+        return f"> {row['time']:.0f} s"
+    return row["status"]
+
+
+def _plan_len(res) -> int | None:
+    return sum(1 for line in (res.plan_text or "").splitlines() if line.startswith("(")) or None
+
+
+def _ratio(a: dict | None, b) -> str:
+    if a is None or b.status != "solved":
+        return "—"
+    if a["status"] == "solved":
+        return f"{a['time'] / b.time_s:.2f}×"
+    if a["status"] == "timeout":
+        return f"> {a['time'] / b.time_s:.0f}×"
+    return "—"
+
+
+def lack_rows(ks, timeout: float, expert_timeout: float, memory_mb: int) -> None:
+    print("## Lack: Fast Downward lama-first, emitted PDDL (adl) vs the expert encodings\n")
+    print("| k | ours | ours plan | ours valid | exact expert | expert | expert plan | ours/expert | "
+          "ours/exact expert | target ≤ 1.5× of expert |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    stopped = stopped_exact = False
+    for k in ks:
+        program = _program(lack_text(k), f"lack{k}.abpl")
+        fd = lambda d, p: run_fast_downward(d, p, "lama-first", timeout, memory_mb)  # noqa: E731
+        ours = None if stopped else _ours(program, "adl", fd)
+        stopped = stopped or ours["status"] != "solved"
+        exact = None
+        if not stopped_exact:
+            e = fd(exact_domain(), exact_problem(k))
+            exact = {"status": e.status, "time": e.time_s}
+            stopped_exact = e.status != "solved"
+        ex = run_fast_downward(expert_domain(), expert_problem(k), "lama-first", expert_timeout, memory_mb)
+        r = _ratio(ours, ex)
+        met = "yes" if r.endswith("×") and not r.startswith(">") and float(r[:-1]) <= 1.5 else "no"
+        exact_ratio = "—"
+        if ours is not None and exact is not None and ours["status"] == exact["status"] == "solved":
+            exact_ratio = f"{ours['time'] / exact['time']:.2f}×"
+        not_run = "not run (timed out at a smaller k)"
+        print(f"| {k} | {_cell(ours) if ours else not_run} | {(ours or {}).get('length') or '—'} | "
+              f"{ours['valid'] if ours and ours['valid'] is not None else '—'} | "
+              f"{_cell(exact) if exact else not_run} | {_cell({'status': ex.status, 'time': ex.time_s})} | "
+              f"{_plan_len(ex) or '—'} | {r} | {exact_ratio} | {met} |", flush=True)
+    print()
+
+
+def pyperplan_rows(timeout: float, domains) -> None:
+    print("## pyperplan (gbf, h_FF) on the strips profile\n")
+    print("| task | time | plan | valid | PDDL size |")
+    print("|---|---|---|---|---|")
+    tasks = [("lack k=1 (target < 5 s)", lack_text(1))]
+    if "gripper" in domains:
+        tasks.append(("gripper 8 balls", gripper_text(4)))
+    if "shelf" in domains:
+        tasks.append(("shelf 4 holes", shelf_text(2)))
+    for name, text in tasks:
+        program = _program(text, "task.abpl")
+        row = _ours(program, "strips", lambda d, p: run_pyperplan(d, p, timeout=timeout))
+        print(f"| {name} | {_cell(row)} | {row['length'] or '—'} | {row['valid'] if row['valid'] is not None else '—'} | "
+              f"{row['size_kb']:.1f} KB |", flush=True)
+    print()
+
+
+def other_rows(domains, ns, timeout: float, memory_mb: int) -> None:
+    makers = {"gripper": (gripper_text, "balls", 2), "shelf": (shelf_text, "holes", 2)}
+    for dom in domains:
+        if dom not in makers:
+            continue
+        make, unit, per = makers[dom]
+        print(f"## {dom}: Fast Downward lama-first on the emitted PDDL (adl)\n")
+        print(f"| {unit} | time | plan | valid |")
+        print("|---|---|---|---|")
+        for n in ns:
+            program = _program(make(n), f"{dom}{n}.abpl")
+            row = _ours(program, "adl", lambda d, p: run_fast_downward(d, p, "lama-first", timeout, memory_mb))
+            print(f"| {per * n} | {_cell(row)} | {row['length'] or '—'} | "
+                  f"{row['valid'] if row['valid'] is not None else '—'} |", flush=True)
+        print()
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--ks", default="1,2,4,8,16,32,64")
+    ap.add_argument("--ns", default="4,16,64", help="gripper/shelf sizes (balls and holes are twice these)")
+    ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("--expert-timeout", type=float, default=300.0)
+    ap.add_argument("--memory-mb", type=int, default=3000)
+    ap.add_argument("--pyperplan-timeout", type=float, default=120.0)
+    ap.add_argument("--domains", default="lack,gripper,shelf")
+    args = ap.parse_args()
+    try:
+        ks = [int(x) for x in args.ks.split(",")]
+        ns = [int(x) for x in args.ns.split(",")]
+    except ValueError:
+        print("error: --ks and --ns take comma-separated integers", file=sys.stderr)
+        return 1
+    if any(k < 1 for k in ks + ns):
+        print("error: sizes must be at least 1", file=sys.stderr)
+        return 1
+    domains = args.domains.split(",")
+    if "lack" in domains:
+        lack_rows(ks, args.timeout, args.expert_timeout, args.memory_mb)
+    pyperplan_rows(args.pyperplan_timeout, domains)
+    other_rows(domains, ns, args.timeout, args.memory_mb)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
