@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/planner.py [--ks 1,2,4,8,16,32,64] [--timeout 60] [--domains lack,gripper,shelf]
                                            [--fd-timeout 120] [--fd-memory-mb 4000] [--fd-always 8,64]
-                                           [--no-external]
+                                           [--no-external] [--optimal-ks lack:1,2,3,4,8;gripper:1,2,4]
 
 Per row: native time (compile + plan, in process), plan length, expansions,
 peak memory of a fresh process running the native planner, Fast Downward
@@ -12,7 +12,13 @@ Fast Downward is skipped on a domain after its first timeout, except at the
 k listed in --fd-always (the targets' comparison points), where it always
 runs; a timeout is a lower bound on its time, so the speed-up column
 (Fast Downward's whole-process time over the native whole process) is then
-a lower bound too. Never run by the tests.
+a lower bound too. "greedy length" is the first plan, before the anytime
+phase and action elimination (SearchConfig(improve=0, eliminate=False));
+"growth" is the in-process time over the previous row's (per doubling of k
+when the ks double). With --optimal-ks a second table compares `--optimal`
+(native A*, LM-cut on the ground space, h_max layers on the lazy one) with
+Fast Downward seq-opt-lmcut on the emitted PDDL, both given --timeout.
+Never run by the tests.
 """
 
 from __future__ import annotations
@@ -192,17 +198,48 @@ print(json.dumps({"status": res.status, "valid": ok, "length": len(res.plan) if 
 """
 
 
-def native_in_process(text: str, path: str, timeout: float) -> dict:
+def native_in_process(text: str, path: str, timeout: float, optimal: bool = False, improve: bool = True) -> dict:
     from abpl.driver import compile_text
     from abpl.planner.planner import plan
     from abpl.planner.search import SearchConfig
 
     t0 = time.perf_counter()
     result = compile_text(text, path)
-    res = plan(result.program, SearchConfig(time_limit=timeout))
+    cfg = SearchConfig(time_limit=timeout, optimal=optimal)
+    if not improve:
+        cfg = SearchConfig(time_limit=timeout, improve=0, eliminate=False)
+    res = plan(result.program, cfg)
     return {"time_s": time.perf_counter() - t0, "status": res.status,
             "length": len(res.plan) if res.plan else None, "expanded": res.expanded, "mode": res.mode,
             "program": result.program}
+
+
+def optimal_table(spec: str, timeout: float, memory_mb: int, external: bool) -> None:
+    """native --optimal against Fast Downward seq-opt-lmcut, per domain and k."""
+    from abpl.backends.pddl import emit_pddl
+    from abpl.planner.external import run_fast_downward
+
+    print("\n| domain | k | native --optimal s | length | expanded | mode | FD seq-opt-lmcut s | FD length |")
+    print("|---|---|---|---|---|---|---|---|")
+    for part in spec.split(";"):
+        domain, ks = part.split(":")
+        for k in [int(x) for x in ks.split(",")]:
+            text = DOMAINS[domain](k)
+            native = native_in_process(text, f"{domain}{k}.abpl", timeout, optimal=True)
+            program = native.pop("program")
+            fd_cell, fd_len = "–", "–"
+            if external:
+                dom, prob = emit_pddl(program, "adl")
+                fd = run_fast_downward(dom, prob, "seq-opt-lmcut", timeout=timeout, memory_mb=memory_mb)
+                fd_cell = fmt_time(fd)
+                if fd.status == "solved":
+                    fd_len = str(len([ln for ln in fd.plan_text.splitlines()
+                                      if ln.startswith("(") and not ln.startswith("(reach_")]))
+            status = "" if native["status"] == "solved" else f" ({native['status']})"
+            print(f"| {domain} | {k} | {native['time_s']:.2f}{status} | {native['length']} | {native['expanded']} "
+                  f"| {native['mode']} | {fd_cell} | {fd_len} |", flush=True)
+            if native["status"] != "solved":
+                break
 
 
 def native_process(path: str, timeout: float) -> dict:
@@ -268,6 +305,8 @@ def main() -> int:
     ap.add_argument("--fd-memory-mb", type=int, default=4000, help="Fast Downward's overall memory limit")
     ap.add_argument("--fd-always", default="8,64", help="k at which Fast Downward runs even after a timeout")
     ap.add_argument("--pyperplan-max", type=int, default=2, help="largest k given to pyperplan")
+    ap.add_argument("--optimal-ks", default="", help="e.g. 'lack:1,2,3,4,8;gripper:1,2,4': the optimal table")
+    ap.add_argument("--fd-max", type=int, default=1024, help="largest k given to Fast Downward lama-first")
     args = ap.parse_args()
     from abpl.backends.pddl import emit_pddl, read_pddl_plan
     from abpl.planner.external import run_fast_downward, run_pyperplan
@@ -279,12 +318,14 @@ def main() -> int:
           f"over 20 runs\n")
     fd_timeout = args.fd_timeout or args.timeout
     fd_always = {int(x) for x in args.fd_always.split(",") if x}
-    print("| domain | k | native in-process s | length | expanded | mode | native process s | peak MB "
-          "| FD lama-first s | FD length | FD / native | pyperplan s | ABPL bytes | PDDL bytes | ABPL/PDDL |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| domain | k | native in-process s | growth | length | greedy length | greedy s | expanded | mode "
+          "| native process s | peak MB | FD lama-first s | FD length | FD / native | pyperplan s | ABPL bytes "
+          "| PDDL bytes | ABPL/PDDL |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     fd_dead = {}
     for domain in args.domains.split(","):
         native_dead = False
+        previous = None
         for k in [int(x) for x in args.ks.split(",")]:
             if native_dead:
                 break
@@ -292,13 +333,15 @@ def main() -> int:
             with tempfile.TemporaryDirectory() as tmp:
                 path = os.path.join(tmp, f"{domain}{k}.abpl")
                 Path(path).write_text(text)
+                greedy = native_in_process(text, path, args.timeout, improve=False)
+                greedy.pop("program")
                 native = native_in_process(text, path, args.timeout)
                 proc = native_process(path, args.timeout) if native["status"] == "solved" else {}
                 program = native.pop("program")
                 dom, prob = emit_pddl(program, "adl")
                 fd = pp = None
                 fd_len = "–"
-                if not args.no_external and (not fd_dead.get(domain) or k in fd_always):
+                if not args.no_external and k <= args.fd_max and (not fd_dead.get(domain) or k in fd_always):
                     fd = run_fast_downward(dom, prob, "lama-first", timeout=fd_timeout, memory_mb=args.fd_memory_mb)
                     if fd.status == "solved":
                         steps = read_pddl_plan(program, fd.plan_text)
@@ -316,10 +359,15 @@ def main() -> int:
                     elif fd.status == "timeout":
                         ratio = f">{fd.time_s / proc['wall_s']:.0f}×"
                 native_dead = native["status"] != "solved"
-                print(f"| {domain} | {k} | {native['time_s']:.3f}{'' if native['status'] == 'solved' else ' (' + native['status'] + ')'} | {native['length']} | {native['expanded']} "
+                growth = f"{native['time_s'] / previous:.1f}×" if previous else "–"
+                previous = native["time_s"]
+                print(f"| {domain} | {k} | {native['time_s']:.3f}{'' if native['status'] == 'solved' else ' (' + native['status'] + ')'} "
+                      f"| {growth} | {native['length']} | {greedy['length']} | {greedy['time_s']:.3f} | {native['expanded']} "
                       f"| {native['mode']} | {proc.get('wall_s', 0):.2f} | {proc.get('peak_mb', 0):.0f} "
                       f"| {fmt_time(fd) if fd or args.no_external else 'skipped (timed out at smaller k)'} | {fd_len} | {ratio} "
                       f"| {fmt_time(pp)} | {len(text)} | {size_pddl} | {len(text) / size_pddl:.2f} |", flush=True)
+    if args.optimal_ks:
+        optimal_table(args.optimal_ks, args.timeout, args.fd_memory_mb, not args.no_external)
     return 0
 
 

@@ -7,8 +7,11 @@ from dataclasses import replace
 from ..analysis.structure import Structure
 from ..analysis.symmetry import Canonicalizer
 from ..ir.model import Program
+from .anytime import AnytimeConfig, improve
 from .ground import GroundingTooLarge, ground
 from .lazy import LazySpace
+from .optimal_space import OptimalGroundSpace
+from .postprocess import eliminate
 from .quotient import QuotientSpace
 from .search import SearchConfig, SearchResult, search
 from .space import GroundSpace
@@ -23,7 +26,12 @@ def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators:
     where the goals allow it; it is fast but not complete, so if its open list
     runs empty the complete search decides: over the grounded task when that has
     at most `max_operators` operators, else lazily from the lifted actions, both
-    on canonical states. --optimal (A*) always runs the complete search."""
+    on canonical states. --optimal (A*) always runs the complete search.
+    A satisficing plan is then improved (anytime.py: A* restarts below its length,
+    within `config.improve` times the first search's expansions and, on the
+    quotient, `config.improve_work` times its relaxed explorations), and a plan of the complete search is
+    post-processed (postprocess.py: greedy action elimination); neither ever makes
+    it longer."""
     structure = Structure.of(program)
     canon = Canonicalizer(program, structure) if config.symmetry else None
     if canon is not None and not config.optimal and mode in ("auto", "quotient"):
@@ -31,22 +39,41 @@ def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators:
         if quotient is not None:
             result = search(quotient, None, config)
             if result.status != "unsolvable":
-                return result
+                return _improved(quotient, result, config, quotient.explorations)
             if config.time_limit is not None:
                 config = replace(config, time_limit=max(0.0, config.time_limit - result.time_s))
     space = None
     if mode in ("auto", "ground"):
         try:
             task = ground(program, max_operators if mode == "auto" else None, structure, symmetric=config.symmetry)
-            space = GroundSpace(task, optimal=config.optimal)
+            space = OptimalGroundSpace(task) if config.optimal else GroundSpace(task)
         except GroundingTooLarge:
             space = None
     if space is None:
         space = LazySpace(program, structure, optimal=config.optimal, canonicalizer=canon)
     result = search(space, canon, config)
+    if result.solved and not config.optimal:
+        result = _improved(space, result, config)
+        if config.eliminate:
+            result = replace(result, plan=eliminate(program, result.plan, structure))
     if result.status == "unsolvable":
         missing = unreachable_goal_conditions(program, structure)
         if missing:
             result = replace(result, unreachable=missing,
                              message=result.message + "; unreachable: " + "; ".join(missing))
     return result
+
+
+def _improved(space, result: SearchResult, config: SearchConfig, explorations: int | None = None) -> SearchResult:
+    """The anytime phase on a solved satisficing result, within its budgets."""
+    if not result.solved or config.improve <= 0:
+        return result
+    limit = config.improve_time * result.time_s if config.improve_time > 0 else None
+    if config.time_limit is not None:
+        left = max(0.0, config.time_limit - result.time_s)
+        limit = left if limit is None else min(limit, left)
+    work = None
+    if explorations is not None and config.improve_work > 0:
+        work = max(1, int(config.improve_work * explorations))
+    return improve(space, result, AnytimeConfig(budget=int(config.improve * result.expanded), work_budget=work,
+                                                time_limit=limit))

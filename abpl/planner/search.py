@@ -39,6 +39,13 @@ class SearchConfig:
     memory_limit_mb: float | None = None
     symmetry: bool = True
     deferred: bool = True  # satisficing: evaluate h when a state is expanded, not generated (FD's lazy search)
+    # satisficing: the anytime phase after the first plan (anytime.py), with budgets of `improve`
+    # times the first search's expansions (0: no phase) and `improve_work` times its relaxed
+    # explorations (quotient search; deterministic, unlike `improve_time`, a factor of its time; 0: none)
+    improve: float = 2.0
+    improve_work: float = 1.0
+    improve_time: float = 0.0
+    eliminate: bool = True  # satisficing: greedy action elimination on the plan (postprocess.py)
 
 
 @dataclass(frozen=True)
