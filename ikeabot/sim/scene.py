@@ -30,8 +30,8 @@ from .noise import Noise
 TIMESTEP = 0.004  # s, physics step
 CONTROL_STEPS = 5  # physics steps per control step (controllers run at 50 Hz)
 FRICTION = (0.9, 0.02, 0.0005)
-WELD_SOLREF = (0.01, 1.0)
-WELD_SOLIMP = (0.95, 0.99, 0.001, 0.5, 2.0)
+WELD_SOLREF = (2 * TIMESTEP, 1.0)  # as stiff as MuJoCo keeps stable (a joint at (0.01, 1) sagged > 4 mm under the standing table)
+WELD_SOLIMP = (0.99, 0.999, 0.001, 0.5, 2.0)
 FLOOR_CONTYPE, FLOOR_CONAFFINITY = 2, 1  # collision bits (ikeabot.sim.robot.youbot: robots 4 / 7)
 PART_CONTYPE, PART_CONAFFINITY = 1, 2 | 4  # parts touch the floor and the robots, not each other (welds join them)
 PART_RGBA = ((0.85, 0.78, 0.62, 1), (0.55, 0.42, 0.30, 1), (0.70, 0.70, 0.72, 1), (0.45, 0.55, 0.40, 1),
