@@ -46,8 +46,9 @@ def flipped():
     from ikeabot.sim.verify import Tolerances, verify
 
     kit, program = kit_of("lack_table"), lack_program()
+    # the robots wait beside the table (the scene's default starts), the dispatcher allocates by the blueprint
+    ex = PhysicsExecutor(program, kit, None, prepare=assembled(kit))
     team = Team.from_program(program)
-    ex = PhysicsExecutor(program, kit, team, prepare=assembled(kit))
     assert ex.world.teleports == 0
     result = dispatch(program, team=team, executor=ex, max_attempts=1, max_replans=0)
     verdict = verify(program, ex.mapping, kit, ex.world, ex.crew, result.final_state, Tolerances(), settle=ex.settle)
