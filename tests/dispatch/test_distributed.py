@@ -118,3 +118,35 @@ def test_zenoh_process_killed(tmp_path, capsys):
     data = json.loads((tmp_path / "schedule.json").read_text())
     assert any(e["event"] == "robot_stopped" and e["robots"] == ["assembler_2"] for e in data["events"])
     assert sorted(s["step"] for s in data["steps"]) == list(range(1, 14))
+
+
+@pytest.mark.parametrize("seed", range(2))
+def test_a_slow_robot_is_waited_for_not_declared_stopped(seed):
+    # assembler_2 is silent for 120 s of schedule time (it reads and sends nothing) from t = 30 s;
+    # only a dead process is declared stopped, so the team waits and every step runs once
+    program, team = compiled(TEAM_BLUEPRINT, HOLES_RECIPE, TEAM4)
+    run = run_in_memory(program, team, seed=seed, max_delay=3.0, stalls=[("assembler_2", 30.0, 120.0)])
+    assert run.result.ok, run.result.failure.render()
+    check_agreement(run, program)
+    assert not any(e["event"] == "robot_stopped" for e in run.result.events)
+    assert len(run.result.timeline.executions) == len(program.steps)
+    # with a silence timeout (the old rule) the same robot would have been declared stopped
+    old = run_in_memory(program, team, seed=seed, max_delay=3.0, stalls=[("assembler_2", 30.0, 120.0)],
+                        timeout=22.0)
+    assert any(e["event"] == "robot_stopped" and e["robots"] == ["assembler_2"] for e in old.result.events)
+
+
+def test_zenoh_slow_process_is_not_declared_stopped(tmp_path):
+    # a robot process that stops answering for 3 s of wall time (more than the 2 s after which a silent
+    # peer was declared stopped before) while its Zenoh session stays up: the run waits for it
+    from ikeabot.dispatch.distributed.launch import dispatch_distributed
+    from ikeabot.dispatch.durations import DurationTable
+
+    program, _ = compiled(BLUEPRINT, PLAN_RECIPE)
+    team = Team.from_program(program)
+    res = dispatch_distributed(BLUEPRINT, PLAN_RECIPE, None, program, team, DurationTable(), [], None, False, 3, 2,
+                               0.01, stalls=[("robot[1]", 30.0, 3.0)])
+    assert res.ok, res.failure.render()
+    assert not any(e["event"] == "robot_stopped" for e in res.events)
+    assert sorted(e.step for e in res.timeline.executions) == list(range(len(program.steps)))
+    assert res.makespan >= 206.0 + 250.0  # 3 s of wall time at 0.01 s per schedule second, at least most of it

@@ -36,14 +36,23 @@ def free_ports(n: int) -> list[int]:
 
 
 def dispatch_distributed(blueprint, recipe, team_path, program, team, durations, kills, faults, keep_robots,
-                         max_attempts, max_replans, time_scale, seed=0, timeout_s: float = 2.0,
-                         beat_s: float = 0.2, run_timeout: float = 300.0, priority: str = "critical"):
+                         max_attempts, max_replans, time_scale, seed=0, timeout_s: float | None = None,
+                         beat_s: float = 0.2, run_timeout: float = 300.0, priority: str = "critical", stalls=()):
+    """Run one process per robot; the agreed result. `timeout_s`: wall seconds of silence after which a
+    peer is declared stopped (None, the default: only when its process is gone, by its Zenoh liveliness
+    token). `stalls`: (robot, schedule seconds, wall seconds) — that robot's process stops answering for
+    that long (a slow robot, for tests)."""
     names = [r.name for r in team.robots]
     kill_at = {}
     for name, t in kills:
         if name not in names:
             raise ValueError(f"--kill {name}@{t:g}: {name!r} is not a robot on the team")
         kill_at[name] = t
+    stall_at = {}
+    for name, t, wall in stalls:
+        if name not in names:
+            raise ValueError(f"stall {name}: not a robot on the team")
+        stall_at[name] = [float(t), float(wall)]
     ports = dict(zip(names, free_ports(len(names))))
     run = uuid.uuid4().hex[:12]
     with tempfile.TemporaryDirectory(prefix="ikeabot-dist-") as tmp:
@@ -55,6 +64,7 @@ def dispatch_distributed(blueprint, recipe, team_path, program, team, durations,
                    "faults": None if faults is None else dataclasses.asdict(faults),
                    "keep_robots": keep_robots, "max_attempts": max_attempts, "max_replans": max_replans,
                    "kill": kill_at.get(name), "timeout_s": timeout_s, "beat_s": beat_s, "priority": priority,
+                   "stall": stall_at.get(name),
                    "join_timeout": 120.0, "run_timeout": run_timeout,
                    "out": str(Path(tmp) / f"{len(procs)}.json")}
             if faults is not None:

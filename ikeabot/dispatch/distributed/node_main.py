@@ -68,10 +68,12 @@ def main(path: str) -> int:
     ledger = Ledger.create(program, program.steps, alloc, None, cfg["max_attempts"], cfg["max_replans"],
                            estimate=estimates(durations, team).duration)
     executor = TimedExecutor.for_team(program, team, durations, faults)
-    node = Node(me, names, ledger, executor, bus.send, replan, timeout=cfg["timeout_s"] / scale,
-                beat_every=cfg["beat_s"] / scale)
+    silence = cfg.get("timeout_s")
+    node = Node(me, names, ledger, executor, bus.send, replan,
+                timeout=None if silence is None else silence / scale, beat_every=cfg["beat_s"] / scale)
     clock = lambda: (time.time() - start_at) / scale  # noqa: E731
     kill = cfg.get("kill")
+    stall = cfg.get("stall")  # [schedule seconds, wall seconds]: the process stops answering for a while
     limit = time.time() + cfg["run_timeout"]
     debug = bool(os.environ.get("IKEABOT_DEBUG"))
     next_report = time.time()
@@ -84,6 +86,9 @@ def main(path: str) -> int:
         now = clock()
         if kill is not None and now >= kill:
             os._exit(0)  # a robot that dies: no goodbye
+        if stall is not None and now >= stall[0]:
+            time.sleep(stall[1])  # a slow robot: alive (its Zenoh session still answers) but silent
+            stall = None
         try:
             kind, item = bus.inbox.get(timeout=0.002)
             while True:

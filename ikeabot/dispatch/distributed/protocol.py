@@ -10,8 +10,11 @@ robots agree on who does what only through messages:
 - `confirm` — every robot acknowledges every claim, done, failed and stopped
   message it receives;
 - `done` / `failed` — the leader of a job reports its end;
-- `stopped` — a robot that finds a peer gone (its liveliness token vanished or
-  it fell silent for longer than `timeout`) reports it;
+- `stopped` — a robot that finds a peer gone reports it: the transport says its
+  process is gone (Zenoh: its liveliness token vanished, which happens when the
+  process dies or is killed and its links close); a peer that is only slow
+  (silent for a while: busy, swapped out, paused) is waited for, never declared
+  stopped, unless `timeout` (schedule seconds of silence) is set;
 - `beat`, `resend` and `bye` — heartbeats (with the sender's next sequence
   number), a request to send again the messages from a sequence number on (a
   receiver that sees a gap asks; a lost message is sent again, a duplicate is
@@ -51,7 +54,7 @@ class Node:
     executor: object  # dispatch.executor contract, in schedule time
     send: object  # send(message: dict) to every other node
     replanner: object = None
-    timeout: float = 50.0  # schedule seconds of silence before a peer is declared stopped
+    timeout: float | None = None  # schedule seconds of silence before a peer is declared stopped (None: never)
     beat_every: float = 5.0
     lamport: int = 0
     seq: int = 0
@@ -209,9 +212,10 @@ class Node:
         for p in self.peers:
             if p != self.me and p not in self.gone and self.held[p]:
                 self._ask(p, now)
-        for p in self.peers:
-            if p != self.me and p not in self.gone and now - self.heard[p] > self.timeout:
-                self.peer_lost(p, now)
+        if self.timeout is not None:
+            for p in self.peers:
+                if p != self.me and p not in self.gone and now - self.heard[p] > self.timeout:
+                    self.peer_lost(p, now)
         while self._deliverable():
             _, _, _, msg = heapq.heappop(self.queue)
             self._apply(msg, now)
