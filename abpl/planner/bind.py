@@ -1,155 +1,56 @@
 """Binding a schema's roots against a view of facts, driven by its preconditions.
 
-A *view* says which values each state variable may have: exactly one in a
-concrete state (`StateView`), a set in relaxed reachability (`RelaxedView`).
-Instead of enumerating the cross product of the roots (ir.evaluate.bindings),
-the search picks at each step the unbound root with the fewest candidates; a
-precondition `leg[2].hole.attached_to == table_top.hole[1]` whose right side is
-already bound narrows leg[2] to the objects whose `hole.attached_to` holds that
-value (a reverse index of the view), so joins cost what the facts allow.
+A *view* says which values each state variable may have (views.py). Instead of
+enumerating the cross product of the roots (ir.evaluate.bindings), the search
+picks at each step the unbound root with the fewest candidates; a precondition
+`leg[2].hole.attached_to == table_top.hole[1]` whose right side is already bound
+narrows leg[2] to the objects whose `hole.attached_to` holds that value (a
+reverse index of the view), so joins cost what the facts allow.
 
 Schema symmetry: elements of a group parameter (and symbols of one group)
 that the schema treats alike give the same ground action in every order; the
 search can keep one order only (`order` constraints, see analysis/schema_symmetry.py).
+What is enumerated is a `Query` (default: every binding, in one order).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 
 from ..analysis.structure import Structure
-from ..ir.model import Const, ObjTerm, Program, PropTerm, Root, Schema
-from ..analysis.schema_symmetry import order_constraints
-
-WORLD_ROOT = -1
-
-
-class StateView:
-    """A concrete state: one value per variable, with a lazily built reverse index."""
-
-    __slots__ = ("state", "_program", "_rev", "up_cache", "allowed", "allowed_cache")
-
-    def __init__(self, program: Program, state: tuple, allowed=None):
-        self.state = state
-        self._program = program
-        self._rev = None
-        self.up_cache: dict = {}
-        self.allowed = allowed  # when a set: roots bind only these objects (see quotient.py)
-        self.allowed_cache: dict = {}
-
-    def values(self, var: int):
-        return (self.state[var],)
-
-    def holders(self, prop: str, value) -> Iterable[int]:
-        if self._rev is None:
-            rev: dict = {}
-            state, allowed = self.state, self.allowed
-            for v in self._program.variables:
-                if allowed is None or v.object in allowed:  # a restricted view binds only its objects
-                    rev.setdefault((v.prop, state[v.id]), []).append(v.object)
-            self._rev = rev
-        return self._rev.get((prop, value), ())
-
-
-class RelaxedView:
-    """Relaxed reachability: every variable may hold any value reached so far."""
-
-    allowed = None  # roots bind any object (see quotient.py for a restricted view)
-
-    def __init__(self, program: Program, state: tuple):
-        self._program = program
-        self.sets: list[set] = [{v} for v in state]
-        self.rev: dict = {}
-        self.up_cache: dict = {}  # (prop, value, path) -> (size of the holder set, owners); sets only grow
-        for v in program.variables:
-            self.rev.setdefault((v.prop, state[v.id]), set()).add(v.object)
-
-    def values(self, var: int):
-        return self.sets[var]
-
-    def holders(self, prop: str, value) -> Iterable[int]:
-        return self.rev.get((prop, value), ())
-
-    def add(self, var: int, value) -> bool:
-        s = self.sets[var]
-        if value in s:
-            return False
-        s.add(value)
-        v = self._program.variables[var]
-        self.rev.setdefault((v.prop, value), set()).add(v.object)
-        return True
-
-
-# compiled terms: ("c", value) | ("o", root, path) | ("p", root, path, prop)
-def _compile_term(term, index: dict[Root, int]):
-    if isinstance(term, Const):
-        return ("c", term.value)
-    if isinstance(term, ObjTerm):
-        r = WORLD_ROOT if term.root.kind == "world" else index[term.root]
-        return ("o", r, term.path)
-    r = WORLD_ROOT if term.obj.root.kind == "world" else index[term.obj.root]
-    return ("p", r, term.obj.path, term.prop)
-
-
-def _term_roots(t) -> frozenset:
-    if t[0] == "c" or t[1] == WORLD_ROOT:
-        return frozenset()
-    return frozenset((t[1],))
+from ..ir.model import Program, Root
+from .compiled import (WORLD_ROOT, CompiledSchema, Condition, ObjectAt, PropertyOf, Term, Value,  # noqa: F401
+                       compile_schema)
+from .views import RelaxedView, StateView  # noqa: F401  (re-exported: the binder's views)
 
 
 @dataclass(frozen=True)
-class CompiledSchema:
-    schema: Schema
-    roots: tuple[Root, ...]
-    index: dict
-    conds: tuple  # (op, left, right, roots frozenset)
-    base: tuple  # per root: tuple of candidate objects (params), or None (symbols)
-    sym_owner: tuple  # per root: (owner term, group, type) for symbols, else None
-    distinct: tuple  # (i, j)
-    order: tuple  # (i, j): binding[i] < binding[j] (schema symmetry)
-    props: tuple  # per root: ((cond, term of this root, other term), …) for '==' narrowing
-    families: tuple  # tuples of root indices that must all be distinct (a group parameter, a symbol group)
+class Query:
+    """Which bindings `Binder.bindings` enumerates.
+
+    `partial`: roots bound beforehand (the bindings extending it); `every_order`: all
+    orders of the roots that schema symmetry makes interchangeable (default: one order;
+    a non-empty `partial` always gives every order). `defer_free`: bind the roots that no
+    condition mentions (and that own no symbol) after the others — the same bindings, in
+    another order, with less backtracking. With `first` (root indices), those roots are
+    bound first; once they all are, `prune(bound)` may reject the partial binding, and
+    only one completion of it is yielded (the relaxed heuristics need one achiever per
+    new effect, not all)."""
+
+    partial: Mapping[Root, int] | None = None
+    every_order: bool = False
+    first: frozenset[int] | None = None
+    prune: Callable[[list], bool] | None = None
+    defer_free: bool = False
+
+    @staticmethod
+    def extending(partial: Mapping[Root, int]) -> "Query":
+        """Every binding that extends `partial`, in every order."""
+        return Query(partial=partial, every_order=True)
 
 
-def compile_schema(program: Program, schema: Schema) -> CompiledSchema:
-    roots = schema.roots()
-    index = {r: i for i, r in enumerate(roots)}
-    conds = []
-    for c in schema.pre:
-        left, right = _compile_term(c.left, index), _compile_term(c.right, index)
-        conds.append((c.op, left, right, _term_roots(left) | _term_roots(right)))
-    base, sym_owner = [], []
-    for r in roots:
-        if r.kind == "param":
-            base.append(program.objects_of_type(schema.params[r.index].type))
-            sym_owner.append(None)
-        else:
-            s = schema.symbols[r.index]
-            base.append(None)
-            sym_owner.append((_compile_term(s.owner, index), s.group, s.type))
-    props = [[] for _ in roots]
-    for ci, (op, left, right, _) in enumerate(conds):
-        if op != "==":
-            continue
-        for mine, other in ((left, right), (right, left)):
-            # narrowing reads the other side's value before this root is bound, so that side
-            # must not depend on it (`p.at == p` is checked once p is bound, not narrowed)
-            if mine[0] != "c" and mine[1] != WORLD_ROOT and mine[1] not in _term_roots(other):
-                props[mine[1]].append((ci, mine, other))
-    distinct = tuple((index[a], index[b]) for a, b in schema.distinct if a in index and b in index)
-    order = tuple((index[a], index[b]) for a, b in order_constraints(schema))
-    fam: dict = {}
-    for i, r in enumerate(roots):
-        if r.kind == "param" and r.element is not None:
-            fam.setdefault(("p", r.index), []).append(i)
-        elif r.kind == "symbol":
-            fam.setdefault(("s", repr(sym_owner[i])), []).append(i)
-    dset = set(distinct) | {(b, a) for a, b in distinct}
-    families = tuple(tuple(f) for f in fam.values()
-                     if len(f) > 1 and all((a, b) in dset for a in f for b in f if a != b))
-    return CompiledSchema(schema, roots, index, tuple(conds), tuple(base), tuple(sym_owner), distinct,
-                          order, tuple(tuple(p) for p in props), families)
+EVERY = Query()
 
 
 def _setup(cs: CompiledSchema, ordered: bool) -> tuple:
@@ -161,7 +62,7 @@ def _setup(cs: CompiledSchema, ordered: bool) -> tuple:
         return hit
     n = len(cs.roots)
     order = cs.order if ordered else ()
-    by_root_conds = [[c for c in cs.conds if i in c[3]] for i in range(n)]
+    by_root_conds = [[c for c in cs.conds if i in c.roots] for i in range(n)]
     by_root_distinct = [[(a, b) for a, b in cs.distinct if i in (a, b)] for i in range(n)]
     by_root_order = [[(a, b) for a, b in order if i in (a, b)] for i in range(n)]
     # the order constraints are transitive: a root is above every root below it in a chain
@@ -178,7 +79,7 @@ def _setup(cs: CompiledSchema, ordered: bool) -> tuple:
                 changed = True
     order_closure = [[(a, i) for a in sorted(below[i])] + [(i, b) for b in range(n) if i in below[b]]
                      for i in range(n)]
-    owners = {so[0][1] for so in cs.sym_owner if so is not None and so[0][0] != "c"}
+    owners = {so.owner.root for so in cs.sym_owner if so is not None and not isinstance(so.owner, Value)}
     free_root = [not by_root_conds[i] and i not in owners for i in range(n)]
     hit = cache[ordered] = (by_root_conds, by_root_distinct, by_root_order, order_closure, free_root)
     return hit
@@ -194,34 +95,34 @@ class Binder:
         self._members: dict = {}  # (owner, group, type) -> members of that type (static)
 
     # -- terms
-    def obj_of(self, t, bound) -> int | None:
-        obj = 0 if t[1] == WORLD_ROOT else bound[t[1]]
+    def obj_of(self, t: ObjectAt | PropertyOf, bound) -> int | None:
+        root = t.root
+        obj = 0 if root == WORLD_ROOT else bound[root]
         if obj is None:
             return None
         fixed = self.structure.fixed
-        for name in t[2]:
+        for name in t.path:
             obj = fixed[obj].get(name)
             if obj is None:
                 return None
         return obj
 
-    def var_of(self, t, bound) -> int | None:
+    def var_of(self, t: PropertyOf, bound) -> int | None:
         obj = self.obj_of(t, bound)
-        return None if obj is None else self._var.get((obj, t[3]))
+        return None if obj is None else self._var.get((obj, t.prop))
 
-    def values_of(self, t, bound, view):
-        if t[0] == "c":
-            return (t[1],)
-        if t[0] == "o":
+    def values_of(self, t: Term, bound, view):
+        if type(t) is Value:
+            return (t.value,)
+        if type(t) is ObjectAt:
             return (self.obj_of(t, bound),)
         var = self.var_of(t, bound)
         return () if var is None else view.values(var)
 
-    def check(self, cond, bound, view) -> bool:
-        op, left, right, _ = cond
-        lv = self.values_of(left, bound, view)
-        rv = self.values_of(right, bound, view)
-        if op == "==":
+    def check(self, cond: Condition, bound, view) -> bool:
+        lv = self.values_of(cond.left, bound, view)
+        rv = self.values_of(cond.right, bound, view)
+        if cond.op == "==":
             if len(lv) <= len(rv):
                 return any(x in rv for x in lv)
             return any(x in lv for x in rv)
@@ -232,8 +133,9 @@ class Binder:
         """Candidates for root i given the bound roots, or None if not yet bindable."""
         base = cs.base[i]
         if base is None:
-            owner_t, group, type_name = cs.sym_owner[i]
-            if owner_t[1] != WORLD_ROOT and bound[owner_t[1]] is None:
+            so = cs.sym_owner[i]
+            owner_t, group, type_name = so.owner, so.group, so.type
+            if owner_t.root != WORLD_ROOT and bound[owner_t.root] is None:
                 return None
             owner = self.obj_of(owner_t, bound)
             key = (owner, group, type_name)
@@ -251,31 +153,31 @@ class Binder:
             base = fb
         allowed = None
         for ci, mine, other in cs.props[i]:
-            if any(bound[j] is None for j in cs.conds[ci][3] if j != i):
+            if any(bound[j] is None for j in cs.conds[ci].roots if j != i):
                 continue
             ovals = self.values_of(other, bound, view)
             found = set()
-            if mine[0] == "o":
+            if type(mine) is ObjectAt:
                 for v in ovals:
                     if isinstance(v, int) and not isinstance(v, bool):
-                        x = self.structure.up(v, mine[2])
+                        x = self.structure.up(v, mine.path)
                         if x is not None:
                             found.add(x)
             else:
                 cache = getattr(view, "up_cache", None)
                 for v in ovals:
-                    hs = view.holders(mine[3], v)
+                    hs = view.holders(mine.prop, v)
                     if cache is not None:
-                        key = (mine[3], v, mine[2])
+                        key = (mine.prop, v, mine.path)
                         hit = cache.get(key)
                         if hit is None or hit[0] != len(hs):  # holder sets only grow: same size, same set
                             up = self.structure.up
-                            hit = (len(hs), frozenset(x for x in (up(o, mine[2]) for o in hs) if x is not None))
+                            hit = (len(hs), frozenset(x for x in (up(o, mine.path) for o in hs) if x is not None))
                             cache[key] = hit
                         found |= hit[1]
                         continue
                     for o in hs:
-                        x = self.structure.up(o, mine[2])
+                        x = self.structure.up(o, mine.path)
                         if x is not None:
                             found.add(x)
             allowed = found if allowed is None else (allowed & found)
@@ -288,17 +190,10 @@ class Binder:
             return tuple(sorted(x for x in allowed if x in bset))
         return tuple(x for x in base if x in allowed)
 
-    def bindings(self, cs: CompiledSchema, view, partial: dict[Root, int] | None = None,
-                 use_order: bool = True, first: frozenset | None = None, prune=None,
-                 defer_free: bool = False) -> Iterator[tuple]:
-        """Every binding (a tuple aligned with cs.roots) satisfying the preconditions in view.
-
-        `defer_free`: bind the roots that no condition mentions (and that own no symbol)
-        after the others; the same bindings, in another order, with less backtracking.
-
-        With `first` (root indices), those roots are bound first; once they all are,
-        `prune(bound)` may reject the partial binding, and only one completion of it
-        is yielded (the relaxed heuristics need one achiever per new effect, not all)."""
+    def bindings(self, cs: CompiledSchema, view, query: Query = EVERY) -> Iterator[tuple]:
+        """The bindings (tuples aligned with cs.roots) satisfying the preconditions in view
+        that `query` asks for (default: all of them, one order of symmetric roots)."""
+        partial, first, prune, defer_free = query.partial, query.first, query.prune, query.defer_free
         n = len(cs.roots)
         bound: list = [None] * n
         if partial:
@@ -308,12 +203,12 @@ class Binder:
         # conditions fully bound by the partial binding are checked up front
         pre_bound = {i for i in range(n) if bound[i] is not None}
         for cond in cs.conds:
-            if cond[3] <= pre_bound and not self.check(cond, bound, view):
+            if cond.roots <= pre_bound and not self.check(cond, bound, view):
                 return
         for a, b in cs.distinct:
             if a in pre_bound and b in pre_bound and bound[a] == bound[b]:
                 return
-        order = cs.order if use_order and not partial else ()
+        order = cs.order if not query.every_order and not partial else ()
         by_root_conds, by_root_distinct, by_root_order, order_closure, free_root = _setup(cs, bool(order))
         # static candidate set for symbols whose owner is the world is computed lazily by candidates()
 
@@ -327,7 +222,7 @@ class Binder:
                 if bound[a] is not None and bound[b] is not None and not bound[a] < bound[b]:
                     return False
             for cond in by_root_conds[i]:
-                if all(bound[j] is not None for j in cond[3]) and not self.check(cond, bound, view):
+                if all(bound[j] is not None for j in cond.roots) and not self.check(cond, bound, view):
                     return False
             return True
 

@@ -18,7 +18,8 @@ import math
 from ..analysis.structure import Structure
 from ..analysis.symmetry import Canonicalizer, state_swaps
 from ..ir.model import Program
-from .bind import Binder, RelaxedView, StateView
+from .bind import Binder, Query, RelaxedView, StateView
+from .compiled import PropertyOf, Value
 from .ground import compile_action, first_instance, instantiate
 from .task import PlanStep
 
@@ -142,7 +143,7 @@ class LazySpace:
                     continue
                 first = self.effect_roots[ai]
                 prune = self._pruner(ca, view, pending) if first is not None else None
-                for b in binder.bindings(ca.cs, view, first=first, prune=prune, defer_free=self.defer_free):
+                for b in binder.bindings(ca.cs, view, Query(first=first, prune=prune, defer_free=self.defer_free)):
                     for pre, eff in instantiate(binder, ca, b, view):
                         for fact in eff:
                             if fact[1] not in view.values(fact[0]) and fact not in pending:
@@ -165,7 +166,7 @@ class LazySpace:
         def prune(bound) -> bool:
             for target, value in ca.effects:
                 var = binder.var_of(target, bound)
-                if value[0] == "p":
+                if type(value) is PropertyOf:
                     return False
                 val = binder.values_of(value, bound, view)[0]
                 if val not in view.values(var) and (var, val) not in pending:
@@ -219,17 +220,17 @@ def _read_keys(program: Program, ca) -> frozenset:
     property (`!=`, against an object or another property) and any copied effect value
     sees every new value of that property."""
     keys = set()
-    for op, left, right, _ in ca.cs.conds:
-        for mine, other in ((left, right), (right, left)):
-            if mine[0] != "p":
+    for cond in ca.cs.conds:
+        for mine, other in ((cond.left, cond.right), (cond.right, cond.left)):
+            if type(mine) is not PropertyOf:
                 continue
-            if op == "==" and other[0] == "c":
-                keys.add((mine[3], other[1]))
+            if cond.op == "==" and type(other) is Value:
+                keys.add((mine.prop, other.value))
             else:
-                keys.add((mine[3], _ANY))
+                keys.add((mine.prop, _ANY))
     for _, value in ca.effects:
-        if value[0] == "p":
-            keys.add((value[3], _ANY))
+        if type(value) is PropertyOf:
+            keys.add((value.prop, _ANY))
     return frozenset(keys)
 
 
@@ -238,8 +239,8 @@ def _effect_roots(ca) -> frozenset | None:
     roots = set()
     for target, value in ca.effects:
         for t in (target, value):
-            if t[0] != "c" and t[1] >= 0:
-                roots.add(t[1])
+            if type(t) is not Value and t.root >= 0:
+                roots.add(t.root)
     # a symbol's owner must be bound before the symbol
     if len(roots) >= len(ca.cs.roots):
         return None

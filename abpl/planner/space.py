@@ -12,7 +12,7 @@ from .heuristics import HFF, HMax, RelaxedTask
 from .task import Operator, PlanStep, Task
 
 
-def naive_successors(task: Task, state: tuple) -> list[tuple[int, tuple]]:
+def reference_successors(task: Task, state: tuple) -> list[tuple[int, tuple]]:
     """Reference: test every operator."""
     return [(i, op.apply(state)) for i, op in enumerate(task.operators) if op.applicable(state)]
 
@@ -23,7 +23,7 @@ class SuccessorGenerator:
     Each operator is filed under its precondition fact shared by the fewest operators (the
     first such in its precondition order), so that a state fact true in most states (a
     table still upside down) does not make every operator needing it a candidate; the other
-    preconditions are tested. Successors come in operator order, as in `naive_successors`."""
+    preconditions are tested. Successors come in operator order, as in `reference_successors`."""
 
     def __init__(self, task: Task):
         self.by_fact: dict = {}

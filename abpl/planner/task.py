@@ -53,7 +53,7 @@ class Task:
                 return False
         return True
 
-    def naive_is_goal(self, state: tuple) -> bool:
+    def reference_is_goal(self, state: tuple) -> bool:
         """Reference for is_goal: every alternative of every goal tested."""
         return all(any(all(state[v] == x for v, x in alt) for alt in goal) for goal in self.goals)
 

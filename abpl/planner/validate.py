@@ -16,7 +16,7 @@ from ..analysis.goal_binding import ground_binding
 from ..analysis.structure import Structure
 from ..ir.evaluate import apply_effects, holds
 from ..ir.model import Program, Root, Step
-from .bind import Binder, StateView
+from .bind import Binder, Query, StateView
 from .ground import compile_action
 from .task import PlanStep, step_text
 
@@ -108,7 +108,7 @@ def execute_recipe(program: Program, steps: tuple[Step, ...] | None = None) -> E
         choice = dict(step.choices)
         view = StateView(program, state)
         found = None
-        for b in binder.bindings(ca.cs, view, partial, use_order=False):
+        for b in binder.bindings(ca.cs, view, Query.extending(partial)):
             full = dict(zip(ca.cs.roots, b))
             if all(full[Root.param(pi, k)] in cands
                    for pi, cands in choice.items() for k in range(action.params[pi].size or 0)):

@@ -31,7 +31,7 @@ from abpl.planner.ground import (_combine, _disjoint_product, _increasing, _simp
 from abpl.planner.heuristics import HAdd, HFF, HMax, RelaxedTask, reference_hadd, reference_hmax, reference_hff
 from abpl.planner.planner import plan
 from abpl.planner.search import SearchConfig
-from abpl.planner.space import SuccessorGenerator, naive_successors
+from abpl.planner.space import SuccessorGenerator, reference_successors
 from abpl.planner.task import Operator, Task, _GoalTrie
 
 from planner_cases import DATA, ROOT, walk_states  # noqa: E402
@@ -158,8 +158,8 @@ def test_exploration_and_hff_match_the_reference(name):
         if size < 2000:  # the naive fixpoints are quadratic
             assert hmax(state) == reference_hmax(task, state)
             assert hadd(state) == reference_hadd(task, state)
-        assert gen(state) == naive_successors(task, state)
-        assert task.is_goal(state) == task.naive_is_goal(state)
+        assert gen(state) == reference_successors(task, state)
+        assert task.is_goal(state) == task.reference_is_goal(state)
 
 
 @pytest.mark.parametrize("name", ["lack1", "gripper4", "shelf2", "lack_example", "gripper_example"])
@@ -172,7 +172,7 @@ def test_ground_search_is_deterministic(name, optimal):
                                                                            b.evaluated)
 
 
-def brute_increasing(domains):
+def reference_increasing(domains):
     return sorted(t for t in itertools.product(*domains) if all(x < y for x, y in zip(t, t[1:])))
 
 
@@ -181,9 +181,9 @@ def brute_increasing(domains):
                 min_size=1, max_size=5))
 def test_increasing_sequences_match_brute_force(domains):
     got = _increasing(domains, 10_000)
-    assert got is not None and sorted(got) == brute_increasing(domains)
+    assert got is not None and sorted(got) == reference_increasing(domains)
     small = _increasing(domains, 2)
-    assert small is None or sorted(small) == brute_increasing(domains)
+    assert small is None or sorted(small) == reference_increasing(domains)
 
 
 def _goal_program(n_items: int, size: int, conds: list[tuple[int, str]], extra_single: bool) -> str:
@@ -286,7 +286,7 @@ def test_disjoint_product_matches_the_general_combination(choices):
 
 
 def test_disjoint_product_is_taken_for_a_disjunctive_goal(monkeypatch):
-    import abpl.planner.ground as ground_module
+    import abpl.planner.instantiate as instantiate_module
 
     program = program_of("shelf2")
     binder = Binder(program, Structure.of(program))
@@ -298,7 +298,7 @@ def test_disjoint_product_is_taken_for_a_disjunctive_goal(monkeypatch):
     def general(choices):
         raise AssertionError("the general combination ran")
 
-    monkeypatch.setattr(ground_module, "_combine", general)
+    monkeypatch.setattr(instantiate_module, "_combine", general)
     forms = instantiate(binder, goal, b, view)
     assert len(forms) > 1 and all(not eff for _, eff in forms)
     assert len(set(forms)) == len(forms)
@@ -319,6 +319,6 @@ def test_goal_trie_is_used_for_many_alternatives():
     task = ground(program, None)
     assert max(len(g) for g in task.goals) > 16
     for state in walk(program, task, n=20, seed=4):
-        assert task.is_goal(state) == task.naive_is_goal(state)
+        assert task.is_goal(state) == task.reference_is_goal(state)
     assert any(isinstance(t, _GoalTrie) for t in task.__dict__["_goal_tests"])
     assert task == Task(task.program, task.init, task.operators, task.goals)  # the index is no field

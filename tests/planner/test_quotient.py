@@ -128,12 +128,12 @@ def test_order_constraints_match_the_reference(programs):
 def test_deferring_free_roots_keeps_the_bindings(programs, name):
     program = programs[name]
     _, lazy = spaces(program)
-    from abpl.planner.bind import StateView
+    from abpl.planner.bind import Query, StateView
     for s in walk_states(program, lazy.successors, n=30, seed=4):
         view = StateView(program, s)
         for ca in lazy.actions:
             a = set(lazy.binder.bindings(ca.cs, view))
-            b = set(lazy.binder.bindings(ca.cs, view, defer_free=True))
+            b = set(lazy.binder.bindings(ca.cs, view, Query(defer_free=True)))
             assert a == b
 
 

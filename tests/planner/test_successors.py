@@ -1,4 +1,4 @@
-"""Differential tests: ground, lazy and naive successor generation agree; grounding agrees with the cross product."""
+"""Differential tests: ground, lazy and reference successor generation agree; grounding agrees with the cross product."""
 
 from __future__ import annotations
 
@@ -6,15 +6,17 @@ import pytest
 
 from abpl.analysis.structure import Structure
 from abpl.ir.evaluate import apply_effects, bindings, holds
-from abpl.planner.bind import Binder, StateView, compile_schema
+from abpl.planner.bind import Binder, Query, StateView, compile_schema
 from abpl.planner.ground import ground
 from abpl.planner.lazy import LazySpace
-from abpl.planner.space import SuccessorGenerator, naive_successors
+from abpl.planner.space import SuccessorGenerator
+from abpl.planner.space import reference_successors as reference_task_successors
 
 from planner_cases import walk_states
 
 
 def reference_successors(program, state):
+    """Successors by the IR's evaluator over the cross product of the roots."""
     out = set()
     for action in program.actions:
         for b in bindings(program, action):
@@ -26,14 +28,14 @@ def reference_successors(program, state):
 
 
 @pytest.mark.parametrize("name", ["lack", "gripper", "lack_broken", "exclusive", "no_flip"])
-def test_ground_lazy_and_naive_successors_agree(programs, name):
+def test_ground_lazy_and_reference_successors_agree(programs, name):
     program = programs[name]
     task = ground(program, None, symmetric=False)
     gen = SuccessorGenerator(task)
     lazy = LazySpace(program)
     for state in walk_states(program, gen, n=12):
         fast = {s for _, s in gen(state) if s != state}
-        assert fast == {s for _, s in naive_successors(task, state) if s != state}
+        assert fast == {s for _, s in reference_task_successors(task, state) if s != state}
         assert fast == reference_successors(program, state)
         assert {s for _, s in lazy.successors(state)} == fast
 
@@ -45,7 +47,7 @@ def test_binder_finds_exactly_the_naive_bindings_without_symmetry_breaking(progr
     state = program.initial_state()
     for schema in tuple(program.actions) + tuple(program.goals):
         cs = compile_schema(program, schema)
-        mine = {tuple(b) for b in binder.bindings(cs, StateView(program, state), partial={}, use_order=False)}
+        mine = {tuple(b) for b in binder.bindings(cs, StateView(program, state), Query.extending({}))}
         ref = {tuple(b[r] for r in cs.roots) for b in bindings(program, schema)
                if all(holds(program, c, b, state) for c in schema.pre)}
         assert mine == ref, schema.name
@@ -55,7 +57,7 @@ def test_symmetry_breaking_keeps_one_binding_per_ground_action(programs):
     program = programs["lack"]
     binder = Binder(program, Structure.of(program))
     flip = compile_schema(program, program.action("flip_table"))
-    robots = [b[:2] for b in binder.bindings(flip, StateView(program, program.initial_state()), {}, use_order=True)]
+    robots = [b[:2] for b in binder.bindings(flip, StateView(program, program.initial_state()), Query(partial={}))]
     assert robots == []  # no leg is attached: flip_table is not applicable
     task = ground(program, None)
     flips = [op for op in task.operators if op.action == "flip_table"]
@@ -103,7 +105,7 @@ def test_binder_memo_follows_a_growing_relaxed_view(programs, name):
 
 @pytest.mark.parametrize("name", ["lack", "gripper", "shelf"])
 def test_first_roots_get_one_completion_each(programs, name):
-    """bindings(first=...) yields one completion for every binding of the first roots that has
+    """bindings(Query(first=...)) yields one completion for every binding of the first roots that has
     one (an abandoned completion must not leave its roots bound for the next)."""
     from abpl.planner.bind import RelaxedView
     from abpl.planner.ground import compile_action, instantiate
@@ -120,7 +122,7 @@ def test_first_roots_get_one_completion_each(programs, name):
             full = list(binder.bindings(ca.cs, view))
             first = _effect_roots(ca)
             if first is not None:
-                got = list(binder.bindings(ca.cs, view, first=first))
+                got = list(binder.bindings(ca.cs, view, Query(first=first)))
                 def key(b):
                     return tuple(b[i] for i in sorted(first))
                 assert sorted(map(key, got)) == sorted(set(map(key, full)))
