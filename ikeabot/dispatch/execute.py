@@ -252,7 +252,7 @@ def explain(ledger: Ledger, k: int) -> StepFailure:
     open_step, named = alloc.open_step(step, live)
     pool = set()
     for root in roots:
-        cands = alloc.candidates(action, root, named.get(root), live)
+        cands = alloc.candidates(action, root, ledger.role_of_arg(k, root), live)
         if not cands:
             want = named.get(root)
             who = (f"{alloc.name(want)} ({alloc.role(want)})" if want is not None else
