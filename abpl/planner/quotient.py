@@ -111,6 +111,7 @@ class QuotientSpace(LazySpace):
     mode = "quotient"
     defer_free = True
     memo_size = 200_000  # quotient keys kept (each a few hundred bytes)
+    colouring_memo = 4_096  # colourings kept (each one int per object)
 
     def __init__(self, program: Program, structure: Structure, colourer: Canonicalizer,
                  parts: tuple[GoalPart, ...], exact_goal: bool = False):
@@ -121,6 +122,7 @@ class QuotientSpace(LazySpace):
         self.families = tuple(tuple(tuple(sorted(f)) for f in ca.cs.families) for ca in self.actions)
         self.memo: dict = {}  # quotient key -> relaxed plan in key positions (or None: unreachable)
         self.memo_hits = 0
+        self.explorations = 0  # relaxed explorations (memo misses): the costly part of an evaluation
         self.succ_memo: dict = {}  # quotient key -> applicable bindings in key positions
         self.succ_hits = 0
         st = self.structure
@@ -130,6 +132,7 @@ class QuotientSpace(LazySpace):
         self.var_owner = tuple(v.object for v in program.variables)
         self.quota = self._quotas()
         self._ctx: _Context | None = None
+        self._colourings: dict = {}  # state -> its colour refinement (bounded, see `colouring`)
 
     @classmethod
     def build(cls, program: Program, structure: Structure, colourer: Canonicalizer) -> "QuotientSpace | None":
@@ -169,7 +172,7 @@ class QuotientSpace(LazySpace):
         ctx = self._ctx
         if ctx is not None and ctx.state == state:
             return ctx
-        colour = self.colourer.colours(state)
+        colour = self.colouring(state)
         unsat = [p for p in self.parts if not self._holds(p, state)]
         goal_objs: dict = {}  # colour -> unsatisfied goal members, in id order
         for p in unsat:
@@ -244,6 +247,44 @@ class QuotientSpace(LazySpace):
         self._ctx = ctx
         return ctx
 
+    def colouring(self, state: tuple) -> list:
+        """The state's colour refinement, memoised for the last `colouring_memo` states
+        (a certificate and a context of one state, and the anytime phase's revisits of the
+        greedy search's states, colour it once)."""
+        memo = self._colourings
+        colour = memo.get(state)
+        if colour is None:
+            colour = self.colourer.colours(state)
+            if len(memo) >= self.colouring_memo:
+                del memo[next(iter(memo))]  # the oldest
+            memo[state] = colour
+        return colour
+
+    def certificate(self, state: tuple) -> tuple:
+        """An invariant of the state under symmetry: per colour class, (colour, size, owner's
+        colour, values with references by colour) of its first member, sorted. Colours are
+        ranks of refinement signatures, so symmetric states have equal certificates, and the
+        refinement gives the members of a class the same entry. Colour refinement is
+        incomplete, so two states that are not symmetric can share one (the anytime phase's
+        duplicate key, anytime.py, accepts that), as can a refinement cut short by its round
+        limit, which may also give symmetric states different ones."""
+        colour = self.colouring(state)
+        parent, obj_vars, is_ref = self.parent, self.obj_vars, self.is_ref
+        count: dict = {}
+        for c in colour:
+            count[c] = count.get(c, 0) + 1
+        items = {}
+        for o, c in enumerate(colour):
+            if c in items:
+                continue
+            p = parent[o]
+            items[c] = (c, count[c], colour[p] if p >= 0 else -1,
+                        tuple((0, 0) if x is None else (1, colour[x]) if is_ref[v] else (2, int(x))
+                              for v in obj_vars[o] for x in (state[v],)))
+            if len(items) == len(count):
+                break
+        return tuple(sorted(items.values()))
+
     # -- the space
     def is_goal(self, state: tuple) -> bool:
         if not self.exact_goal:
@@ -300,6 +341,7 @@ class QuotientSpace(LazySpace):
                 return math.inf, frozenset()
             plan = [self._unmap(lab, pre, order) for lab, pre in stored]
         else:
+            self.explorations += 1
             plan = self._relaxed_plan(ctx)
             if len(self.memo) < self.memo_size:
                 pos = {o: i for i, o in enumerate(order)}
