@@ -133,6 +133,7 @@ class Screw(Skill):
                 return RUNNING
             weld_now(r.model, r.data, self.joint)
             weld_off(r.data, self.ring)
+            r.set_ring(0.0, 0.0)  # the empty ring's slide back to the middle of its stroke for the next screw
             lateral, axial, angle = self.capture_error()
             self.result.update(final_lateral_m=lateral, final_axial_m=axial, final_angle_deg=math.degrees(angle),
                                turns=self.turned)
