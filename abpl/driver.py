@@ -7,7 +7,9 @@
     backend PDDL, recipes, plans                         (backends, planner)
 
 Each stage hands an immutable value to the next; options are passed in, never
-read from globals. The CLI and the language server both call `compile_*`.
+read from globals. The CLI and the language server both call `compile_*`; the
+CLI reaches the back end through `emit_pddl`, `plan`, `read_plan` and `render_plan`
+(the back ends are imported when first used: checking a file never loads them).
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from .diagnostics.diagnostic import Diagnostic, DiagnosticSink
 from .diagnostics.codes import Severity
 from .diagnostics.span import SourceFile
 from .ir.model import Program
+from .planner.request import PlanRequest
 from .semantics.check import check_modules
 from .semantics.imports import ParseCache, Reader, load_program, read_disk
 from .semantics.index import SymbolIndex
@@ -99,3 +102,39 @@ def compile_text(text: str, path: str = "<input>", overlay: Mapping[str, str] | 
 def _analyse(program: Program) -> tuple[Diagnostic, ...]:
     """Warnings from the analyses of the IR (group symmetry, W0002)."""
     return tuple(analyse(program).diagnostics)
+
+
+# ------------------------------------------------------------------ backend
+def emit_pddl(program: Program, profile: str = "adl") -> tuple[str, str]:
+    """The PDDL domain and problem texts (raises backends.pddl.PddlUnsupported when the
+    profile cannot express the program)."""
+    from .backends.pddl import emit_pddl as emit
+
+    return emit(program, profile)
+
+
+def plan(program: Program, request: PlanRequest = PlanRequest()):
+    """A plan by the requested planner, executed against the program: (summary dict,
+    steps or None), or an error message string (planner.request)."""
+    from .planner.request import plan_program
+
+    return plan_program(program, request)
+
+
+def read_plan(program: Program, text: str, profile: str = "adl"):
+    """An external planner's PDDL plan as ABPL steps (raises backends.pddl.PlanFileError)."""
+    from .backends.pddl import read_pddl_plan
+
+    return read_pddl_plan(program, text, profile)
+
+
+def render_plan(program: Program, steps, emit: str = "recipe", header: str | None = None) -> str:
+    """A plan as an ABPL recipe (deordered into a partial order) or as a PDDL plan."""
+    if emit == "pddl-plan":
+        from .backends.pddl import write_pddl_plan
+
+        return write_pddl_plan(program, steps)
+    from .backends.recipe import emit_recipe
+    from .planner.partial_order import deorder
+
+    return emit_recipe(program, steps, deorder(program, steps), header=header)

@@ -12,7 +12,9 @@ from __future__ import annotations
 import os
 import sys
 
+from .. import driver
 from ..diagnostics import codes
+from ..planner.request import PlanRequest
 from .common import EXIT_OK, EXIT_USER_ERROR, program_error, write_output
 
 
@@ -27,14 +29,14 @@ def no_goal(result, args, what: str) -> int:
 
 
 def emit_pddl_files(result, args) -> int:
-    from ..backends.pddl import PddlUnsupported, emit_pddl
+    from ..backends.pddl import PddlUnsupported
 
     program = result.program
     if not program.goals:
         return no_goal(result, args, "no PDDL problem to write")
     profile = getattr(args, "pddl_profile", "adl") or "adl"
     try:
-        domain, problem = emit_pddl(program, profile)
+        domain, problem = driver.emit_pddl(program, profile)
     except PddlUnsupported as exc:
         return _err(f"the {profile} PDDL profile cannot express this program: {exc}")
     out = getattr(args, "output", None) or "pddl"
@@ -50,22 +52,20 @@ def emit_pddl_files(result, args) -> int:
 
 
 def emit_recipe_file(result, args) -> int:
-    from ..backends.recipe import emit_recipe
-    from ..planner.partial_order import deorder
-    from ..planner.planner import plan
-    from ..planner.search import SearchConfig
-
     program = result.program
     if not program.goals:
         return no_goal(result, args, "no plan to print as a recipe")
-    cfg = SearchConfig(optimal=bool(getattr(args, "optimal", False)), time_limit=getattr(args, "time_limit", None),
-                       memory_limit_mb=getattr(args, "memory_limit", None))
-    res = plan(program, cfg)
-    if res.status == "unsolvable":
-        return unsolvable(result, args, res.message, res.unreachable)
-    if not res.solved:
-        return _err(f"no plan: {res.message}")
-    return write_output(emit_recipe(program, res.plan, deorder(program, res.plan)), getattr(args, "output", None))
+    request = PlanRequest(optimal=bool(getattr(args, "optimal", False)), time_limit=getattr(args, "time_limit", None),
+                          memory_limit_mb=getattr(args, "memory_limit", None))
+    outcome = driver.plan(program, request)
+    if isinstance(outcome, str):
+        return _err(outcome)
+    summary, steps = outcome
+    if steps is None and summary["status"] == "unsolvable":
+        return unsolvable(result, args, summary["message"], summary.get("unreachable", ()))
+    if steps is None:
+        return _err(f"no plan: {summary['message']}")
+    return write_output(driver.render_plan(program, steps), getattr(args, "output", None))
 
 
 def unsolvable(result, args, message: str, unreachable=()) -> int:
@@ -75,9 +75,7 @@ def unsolvable(result, args, message: str, unreachable=()) -> int:
 
 
 def plan_file(result, path: str, args) -> int:
-    from ..backends.pddl import PlanFileError, read_pddl_plan
-    from ..backends.recipe import emit_recipe
-    from ..planner.partial_order import deorder
+    from ..backends.pddl import PlanFileError
     from ..planner.validate import execute_plan
     from ..syntax.source_text import SourceError, read_source
 
@@ -94,7 +92,7 @@ def plan_file(result, path: str, args) -> int:
         return bad(f"cannot read the plan file: {exc.reason}")
     profile = getattr(args, "pddl_profile", "adl") or "adl"
     try:
-        steps = read_pddl_plan(program, text, profile)
+        steps = driver.read_plan(program, text, profile)
     except PlanFileError as exc:
         return bad(str(exc))
     ex = execute_plan(program, steps)
@@ -105,7 +103,7 @@ def plan_file(result, path: str, args) -> int:
     if not ex.goals_hold:
         return bad(f"the plan executes but goal{'s' if len(ex.unmet_goals) > 1 else ''} "
                    f"{', '.join(ex.unmet_goals)} do{'es' if len(ex.unmet_goals) == 1 else ''} not hold")
-    return write_output(emit_recipe(program, steps, deorder(program, steps)), getattr(args, "output", None))
+    return write_output(driver.render_plan(program, steps), getattr(args, "output", None))
 
 
 EMITTERS = {"pddl": emit_pddl_files, "recipe": emit_recipe_file}

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import sys
 
+from .. import driver
+from ..planner.request import PLANNERS, SEARCHES, PlanRequest
 from .common import EXIT_USER_ERROR, add_format_option, compile_and_report, dump_json, write_output
 from .emit_backends import no_goal, unsolvable
-
-PLANNERS = ("native", "fd", "pyperplan")
 
 
 def register(subparsers) -> None:
@@ -29,7 +29,7 @@ def register(subparsers) -> None:
     p.add_argument("--memory-limit", type=float, default=None, metavar="MB", help="memory limit in MB")
     p.add_argument("--planner", choices=PLANNERS, default="native", help="which planner (default: native)")
     p.add_argument("--no-symmetry", action="store_true", help="native: search without group-symmetry reduction")
-    p.add_argument("--search", choices=("auto", "quotient", "ground", "lazy"), default="auto",
+    p.add_argument("--search", choices=SEARCHES, default="auto",
                    help="native: auto (the symmetry quotient first, then the complete search), or one search "
                         "space (quotient still falls back to the complete lazy search when it fails)")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of the plan")
@@ -59,72 +59,17 @@ def run(args) -> int:
         print(f"error: no plan: {summary['message']}", file=sys.stderr)
         return EXIT_USER_ERROR
     print(f"plan: {len(steps)} step{'' if len(steps) == 1 else 's'} ({summary['planner']}, {summary['time_s']:.3f} s)", file=sys.stderr)
-    return write_output(render_plan(program, steps, args.emit), args.output)
+    return write_output(driver.render_plan(program, steps, args.emit), args.output)
 
 
-def render_plan(program, steps, emit: str) -> str:
-    if emit == "pddl-plan":
-        from ..backends.pddl import write_pddl_plan
-
-        return write_pddl_plan(program, steps)
-    from ..backends.recipe import emit_recipe
-    from ..planner.partial_order import deorder
-
-    return emit_recipe(program, steps, deorder(program, steps))
+def request_of(args) -> PlanRequest:
+    """The planning request of a command line (`plan`'s options; others take the defaults)."""
+    return PlanRequest(planner=getattr(args, "planner", "native"), optimal=bool(getattr(args, "optimal", False)),
+                       time_limit=getattr(args, "time_limit", None),
+                       memory_limit_mb=getattr(args, "memory_limit", None),
+                       symmetry=not getattr(args, "no_symmetry", False), search=getattr(args, "search", "auto"))
 
 
 def plan_with(program, args):
-    """(summary dict, steps or None), or an error message string."""
-    from ..planner.task import step_text
-    from ..planner.validate import execute_plan
-
-    planner = getattr(args, "planner", "native")
-    if planner == "native":
-        from ..planner.planner import plan
-        from ..planner.search import SearchConfig
-
-        cfg = SearchConfig(optimal=args.optimal, time_limit=args.time_limit, memory_limit_mb=args.memory_limit,
-                           symmetry=not getattr(args, "no_symmetry", False))
-        res = plan(program, cfg, mode=getattr(args, "search", "auto"))
-        steps = res.plan
-        summary = {"planner": "native", "status": res.status, "solved": res.solved, "mode": res.mode,
-                   "expanded": res.expanded, "generated": res.generated, "evaluated": res.evaluated,
-                   "time_s": round(res.time_s, 6), "message": res.message, "unreachable": list(res.unreachable),
-                   "optimal": bool(args.optimal)}
-    else:
-        from ..backends.pddl import PddlUnsupported, PlanFileError, emit_pddl, read_pddl_plan
-        from ..planner.external import run_fast_downward, run_pyperplan
-
-        profile = "adl" if planner == "fd" else "strips"
-        try:
-            domain, problem = emit_pddl(program, profile)
-        except PddlUnsupported as exc:
-            return f"the {profile} PDDL profile cannot express this program: {exc}"
-        timeout = args.time_limit if args.time_limit is not None else 600.0
-        if planner == "fd":
-            ext = run_fast_downward(domain, problem, "seq-opt-lmcut" if args.optimal else "lama-first", timeout,
-                                    int(args.memory_limit) if args.memory_limit else None)
-        else:
-            ext = run_pyperplan(domain, problem, "astar" if args.optimal else "gbf",
-                                "hmax" if args.optimal else "hff", timeout)
-        steps = None
-        if ext.plan_text is not None:
-            try:
-                steps = read_pddl_plan(program, ext.plan_text, profile)
-            except PlanFileError as exc:
-                return f"cannot read the plan of {ext.planner}: {exc}"
-        summary = {"planner": ext.planner, "status": ext.status, "solved": steps is not None,
-                   "time_s": round(ext.time_s, 6), "message": ext.message, "optimal": bool(args.optimal)}
-    if steps is not None:
-        ex = execute_plan(program, steps)
-        if not ex.ok:
-            where = f"step {ex.failure.index + 1} `{ex.failure.text}`" if ex.failure else "the end state"
-            return f"the plan of {summary['planner']} does not execute ({where}); this is a bug, please report it"
-        summary["steps"] = [step_text(program, s) for s in steps]
-        summary["length"] = len(steps)
-    else:
-        summary["steps"] = []
-        summary["length"] = None
-    return summary, steps
-
-
+    """(summary dict, steps or None), or an error message string (driver.plan)."""
+    return driver.plan(program, request_of(args))

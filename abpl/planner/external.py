@@ -100,3 +100,34 @@ def run_pyperplan(domain: str, problem: str, search: str = "gbf", heuristic: str
 
 def planner_env_ok() -> bool:
     return fast_downward_script() is not None and os.access(sys.executable, os.X_OK)
+
+
+def plan_with_pddl_planner(program, planner: str, optimal: bool, time_limit: float | None,
+                           memory_limit_mb: float | None):
+    """The external-planner pipeline: emit PDDL (Fast Downward: the adl profile, pyperplan:
+    strips), run the planner, read its plan back as ABPL steps.
+
+    Returns (summary dict, steps or None), or an error message string when the program
+    cannot be put to that planner or its plan cannot be read."""
+    from ..backends.pddl import PddlUnsupported, PlanFileError, emit_pddl, read_pddl_plan
+
+    profile = "adl" if planner == "fd" else "strips"
+    try:
+        domain, problem = emit_pddl(program, profile)
+    except PddlUnsupported as exc:
+        return f"the {profile} PDDL profile cannot express this program: {exc}"
+    timeout = time_limit if time_limit is not None else 600.0
+    if planner == "fd":
+        ext = run_fast_downward(domain, problem, "seq-opt-lmcut" if optimal else "lama-first", timeout,
+                                int(memory_limit_mb) if memory_limit_mb else None)
+    else:
+        ext = run_pyperplan(domain, problem, "astar" if optimal else "gbf", "hmax" if optimal else "hff", timeout)
+    steps = None
+    if ext.plan_text is not None:
+        try:
+            steps = read_pddl_plan(program, ext.plan_text, profile)
+        except PlanFileError as exc:
+            return f"cannot read the plan of {ext.planner}: {exc}"
+    summary = {"planner": ext.planner, "status": ext.status, "solved": steps is not None,
+               "time_s": round(ext.time_s, 6), "message": ext.message, "optimal": bool(optimal)}
+    return summary, steps
