@@ -26,7 +26,7 @@ from ..diagnostics.diagnostic import error
 from ..diagnostics.render_text import render_all
 from ..diagnostics.span import SourceFile, Span
 from ..syntax.format import format_source
-from ..syntax.source_text import BOM, SourceError, decode_source, read_limited
+from ..syntax.source_text import BOM, SourceError, decode_source, open_source, read_limited
 from .common import DEFAULT_MAX_ERRORS, add_max_errors_option
 
 STDIN = "-"
@@ -52,7 +52,7 @@ def _read(name: str, stdin: TextIO) -> tuple[str, bool]:
         raw = getattr(stdin, "buffer", None)
         data = read_limited(raw) if raw is not None else stdin.read().encode("utf-8")
     else:
-        with open(name, "rb") as handle:
+        with open_source(name) as handle:
             data = read_limited(handle)
     return decode_source(data), data.startswith(BOM.encode("utf-8"))
 

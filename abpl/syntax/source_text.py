@@ -4,9 +4,18 @@
 what is wrong and, for a byte that is not UTF-8, where: the file's text decoded with
 replacement characters and the character offset of the bad byte, so that the
 diagnostic can point at its line and column.
+
+Only regular files and character devices are read (`open_source`): a named pipe
+(FIFO), a socket or a block device is refused before anything is read, since
+opening or reading one can block (a FIFO without a writer); a character device
+such as /dev/zero is read up to the size limit.
 """
 
 from __future__ import annotations
+
+import errno
+import os
+import stat
 
 MAX_SOURCE_BYTES = 32 * 1024 * 1024
 """The largest source file read (32 MiB): larger inputs are refused before they are
@@ -30,9 +39,35 @@ class SourceError(Exception):
 
 def read_source(path: str, limit: int = MAX_SOURCE_BYTES) -> str:
     """The text of the file `path` (OSError if it cannot be opened or read)."""
-    with open(path, "rb") as handle:
+    with open_source(path) as handle:
         data = read_limited(handle, limit)
     return decode_source(data)
+
+
+_REFUSED = ((stat.S_ISFIFO, "a named pipe (FIFO)"), (stat.S_ISSOCK, "a socket"), (stat.S_ISBLK, "a block device"))
+
+
+def open_source(path: str):
+    """A binary stream of the file `path`, opened without blocking: SourceError if it is
+    not a regular file or a character device, IsADirectoryError for a directory, OSError
+    if it cannot be opened."""
+    _refuse(os.stat(path).st_mode, path)  # a socket cannot even be opened
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)  # a FIFO opens at once, without a writer
+    try:
+        _refuse(os.fstat(fd).st_mode, path)  # what was opened (it may have been replaced since)
+        os.set_blocking(fd, True)
+        return os.fdopen(fd, "rb")
+    except BaseException:
+        os.close(fd)
+        raise
+
+
+def _refuse(mode: int, path: str) -> None:
+    if stat.S_ISDIR(mode):
+        raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), path)
+    for test, what in _REFUSED:
+        if test(mode):
+            raise SourceError(f"it is {what}, not a regular file")
 
 
 def read_limited(handle, limit: int = MAX_SOURCE_BYTES) -> bytes:
