@@ -214,6 +214,9 @@ def plan_assembly(kit: Kit, params: ScoringParams = DEFAULT_PARAMS, progress=Non
                 result = r2
             if r2.best is not None:
                 break
+        if result is None:  # the strict search was skipped (problems) and no time was left for a relaxed one
+            raise InfeasibleError(problems + [f"{kit.path}: no relaxed search ran: the time limit "
+                                              f"({params.time_limit_s:g} s) was used up before it"])
         if result.best is None and incumbent is not None:
             result = dataclasses.replace(result, best=incumbent, plausible=1)
     result = dataclasses.replace(result, time_s=time.perf_counter() - started)
