@@ -79,7 +79,7 @@ def _ratio(a: dict | None, b) -> str:
 
 
 def lack_rows(ks, timeout: float, expert_timeout: float, memory_mb: int) -> None:
-    print("## Lack: Fast Downward lama-first, emitted PDDL (adl) vs the expert encodings\n")
+    print("### Lack: Fast Downward lama-first, emitted PDDL (adl) vs the expert encodings\n")
     print("| k | ours | ours plan | ours valid | exact expert | expert | expert plan | ours/expert | "
           "ours/exact expert | target ≤ 1.5× of expert |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -109,7 +109,7 @@ def lack_rows(ks, timeout: float, expert_timeout: float, memory_mb: int) -> None
 
 
 def pyperplan_rows(timeout: float, domains) -> None:
-    print("## pyperplan (gbf, h_FF) on the strips profile\n")
+    print("### pyperplan (gbf, h_FF) on the strips profile\n")
     print("| task | time | plan | valid | PDDL size |")
     print("|---|---|---|---|---|")
     tasks = [("lack k=1 (target < 5 s)", lack_text(1))]
@@ -131,7 +131,7 @@ def other_rows(domains, ns, timeout: float, memory_mb: int) -> None:
         if dom not in makers:
             continue
         make, unit, per = makers[dom]
-        print(f"## {dom}: Fast Downward lama-first on the emitted PDDL (adl)\n")
+        print(f"### {dom}: Fast Downward lama-first on the emitted PDDL (adl)\n")
         print(f"| {unit} | time | plan | valid |")
         print("|---|---|---|---|")
         for n in ns:
