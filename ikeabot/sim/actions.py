@@ -244,6 +244,7 @@ def make_action(task, ex) -> Skill:
 MAX_SCREW_THROUGH = 0.06  # m of a part a screw is driven through to reach a joint (longer: no such screw)
 FASTEN_REACH_LEVEL = 0.5  # m: the entry ahead of the base centre for a level screw (the ring's axis toward the robot)
 FASTEN_REACH_DOWN = 0.64  # m: the same for a screw going down (as for screwing a leg in)
+FASTEN_BACK_OFF = 0.15  # m the ring (and the base with it) backs out along the screw's axis before the arm parks
 
 
 def screw_entry(ex, part: str, ph: int, target: str, th: int):
@@ -301,10 +302,20 @@ def _fasten(task, ex, obstacles, others) -> Skill:
     fasten = Fasten(r, (body[outer], point, d), body[part], believed_hole(ex, part, ph, rng, False)[:2], body[target],
                     believed_hole(ex, target, th, rng, False)[:2], joint, true_part_hole=true_hole(ex, part, ph),
                     true_target_hole=true_hole(ex, target, th))
+    def back_off():  # the ring back out along the screw's axis, the base with it, clear of the assembly
+        from .skills.fasten import ring_frame
+        from .skills.reach import Goal, Reach
+
+        ring = r.data.xpos[r.ring_body].copy()
+        out = -(world.pose(outer)[:3, :3] @ np.asarray(d))
+        return Reach(r, Goal(ring + FASTEN_BACK_OFF * out, axis=r.data.xmat[r.ring_body].reshape(3, 3)[:, 0].copy()),
+                     frame=ring_frame(r), whole_body=True, speed=0.06, tol=0.01, tol_deg=5.0, timeout=20.0)
+
     return Sequence(
         Deferred(lambda: Sequence() if toolmod.coupled(r) else toolmod.ToolUndock(r)),
         drive_to(r, spot, reach, obstacles, others(robot), headings=headings),
         fasten,
+        Deferred(back_off),
         park(r),
     )
 
