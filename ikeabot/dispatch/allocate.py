@@ -64,6 +64,8 @@ class Allocator:
         self._role = {obj: spec.role for obj, spec in zip(self.robots, self.team.robots)}
         self._spec = {obj: spec for obj, spec in zip(self.robots, self.team.robots)}
         self._roots: dict[str, list[Root]] = {}
+        self._candidates: dict = {}  # memo of candidates()
+        self._open: dict = {}  # memo of open_step()
         self._actions = {a.name: a for a in program.actions}
 
     def action(self, name: str) -> Action | None:
@@ -137,6 +139,13 @@ class Allocator:
         (any role if the team has no live robot of that role)."""
         if self.keep_robots and named is not None:
             return (named,) if named in live else ()
+        key = (action.name, root.index, root.element, named, tuple(sorted(live)))
+        got = self._candidates.get(key)
+        if got is None:
+            got = self._candidates[key] = self._candidates_of(action, root, named, live)
+        return got
+
+    def _candidates_of(self, action: Action, root: Root, named: int | None, live) -> tuple[int, ...]:
         ptype = action.params[root.index].type
         fit = [r for r in self.robots if r in live and self.program.is_subtype(self.program.objects[r].type, ptype)]
         if not self.is_team(action) and not self.is_delivery_action(action):
@@ -150,6 +159,14 @@ class Allocator:
     def open_step(self, step: Step, robots=None) -> tuple[Step, dict[Root, int]]:
         """The step with its robot roots unbound (and their candidates left to `candidates`), and the
         robots the recipe named per root. With keep_robots the step is unchanged."""
+        key = (step.index, step.text, None if robots is None else tuple(sorted(robots)))
+        got = self._open.get(key)
+        if got is None or got[0] is not step:
+            got = self._open[key] = (step, self._open_step(step, robots))
+        step_open, named = got[1]
+        return step_open, dict(named)
+
+    def _open_step(self, step: Step, robots=None) -> tuple[Step, dict[Root, int]]:
         action = self._actions[step.action]
         roots = set(self.robot_roots(action))
         named = {r: o for r, o in step.binding if r in roots}

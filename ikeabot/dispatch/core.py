@@ -100,6 +100,7 @@ class Ledger:
     time: float = 0.0
     urgency: dict[int, float] = field(default_factory=dict)  # step → longest path from it to the end (s)
     estimate: object = None  # action name → seconds, for `urgency`
+    _accesses: dict = field(default_factory=dict, repr=False)  # (action, objects in root order) → accesses
 
     @staticmethod
     def create(program: Program, steps, alloc: Allocator, order: nx.DiGraph | None = None,
@@ -141,6 +142,14 @@ class Ledger:
 
     def finished(self) -> bool:
         return not self.active and not self.pending()
+
+    def accesses(self, action, binding) -> tuple[frozenset, frozenset]:
+        """dispatch.bind.accesses, memoised on the action and the objects of a complete binding."""
+        key = (action.name, tuple(binding[r] for r in action.roots()))
+        got = self._accesses.get(key)
+        if got is None:
+            got = self._accesses[key] = accesses(self.program, action, binding)
+        return got
 
     def conflicts(self, reads, writes, ignore: str | None = None) -> bool:
         return any((writes & (a.reads | a.writes)) or (reads & a.writes)
@@ -226,7 +235,7 @@ class Ledger:
                 return f"{self.alloc.name(r)} is not free"
         if not all(holds(self.program, c, binding, self.state) for c in action.pre):
             return "its preconditions do not hold"
-        reads, writes = accesses(self.program, action, binding)
+        reads, writes = self.accesses(action, binding)
         if self.conflicts(reads, writes):
             return "it touches what a claimed or running step writes"
         return None
@@ -239,7 +248,7 @@ class Ledger:
             self.log("rejected", t, step=claim.step, claim=claim.id, robots=claim.robots, cause=why)
             return why
         action = self.alloc.action(self.steps[claim.step].action)
-        reads, writes = accesses(self.program, action, dict(claim.binding))
+        reads, writes = self.accesses(action, dict(claim.binding))
         self.active[claim.id] = Active(claim, reads, writes)
         self.by_step[claim.step] = claim.id
         self.status[claim.step] = CLAIMED

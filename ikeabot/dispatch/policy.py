@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from abpl.ir.model import Root
 
-from .bind import accesses, complete
+from .bind import complete
 from .core import Claim, Ledger
 
 
@@ -56,7 +56,7 @@ def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(
                     return False
             if not alloc.role_ok(action, robots):
                 return False
-            reads, writes = accesses(program, action, b)
+            reads, writes = ledger.accesses(action, b)
             if ledger.conflicts(reads, writes):
                 return False
             return not any((writes & (r2 | w2)) or (reads & w2) for r2, w2 in extra)
@@ -73,7 +73,7 @@ def propose(ledger: Ledger, proposer: str = "d", first_id: int = 0, skip_steps=(
             continue
         robots = alloc.robots_of(action, binding)
         taken.update(robots)
-        extra.append(accesses(program, action, binding))
+        extra.append(ledger.accesses(action, binding))
         out.append(Claim(f"{proposer}:{first_id + len(out)}", k, tuple(sorted(binding.items())), robots,
                          ledger.attempt_of(k)))
     return out
