@@ -5,11 +5,14 @@
 1. Makespan for teams of 1..8 robots (mixed roles: delivery robots = floor(n/2),
    the rest assembly robots) on the Lack table and a larger kit (three Lack
    tables, 12 legs), with the paper's durations and a hand-off recipe whose
-   holes are given (generated here). Beside it: the lower bound
-   max(critical path, robot-seconds / n, assembly-robot-seconds / assembly
-   robots, delivery-robot-seconds / delivery robots) and the sequential sum.
-   Also the planner's recipe for Listing 2 with two robots, robots kept and
-   dynamic (284 s and 206 s).
+   holes are given (generated here). Beside it: a lower bound (`bound`: the
+   critical path, each role's work shared by its robots, and the staggered
+   starts of the assembly robots, `staggered`), the makespan with the paper's
+   strict priority (`--priority paper`: team actions always first) and the
+   sequential sum. benchmarks/dispatch_optimum.py computes the exact optimum
+   of the same kits by branch and bound, to tell a weak bound from a weak
+   schedule. Also the planner's recipe for Listing 2 with two robots, robots
+   kept and dynamic (284 s and 206 s).
 2. Overhead per step: CPU time (time.process_time, robust to the shared
    machine's load) of the in-process dispatcher (timed executor,
    compile excluded) per executed step; the agreement protocol of distributed
