@@ -26,6 +26,7 @@
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import sys
 import tempfile
@@ -197,7 +198,8 @@ def overhead(zenoh: bool, out: Path) -> None:
         from ikeabot.dispatch.allocate import Allocator
         from ikeabot.dispatch.core import Ledger
         runs, setups = [], []
-        for _ in range(5):
+        for _ in range(15):  # the least of 15: the shared machine's load only ever adds
+            gc.collect()
             t0 = time.process_time()
             Ledger.create(program, program.steps, Allocator(program, team=team))
             setups.append(time.process_time() - t0)
