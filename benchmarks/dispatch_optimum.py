@@ -15,7 +15,8 @@ previous task (each robot's sequence is kept, so its holding constraints are). S
 the minimum over task orders and robot choices of that placement: a depth-first search with
 symmetry breaking (the legs of a table are picked up in index order; robots of one role in the
 same state are interchangeable), a memo of states already reached no later, and the bound below;
-it stops at `--limit` seconds and then reports the best found and the smallest bound still open.
+it stops at `--limit` seconds and then reports the best found and a lower bound (the larger of
+the bound below at the start and benchmarks/dispatch.py's staggered-start bounds).
 
 Bound on any completion of a partial schedule: the latest end so far; each unfinished leg's chain
 (its remaining pick-up, hand-off, attachment, then its table's flip) from when its robots can first
@@ -29,6 +30,10 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from dataclasses import dataclass
 
 PICK, HAND, ATTACH, FLIP = 20.0, 6.0, 58.0, 50.0
@@ -192,6 +197,12 @@ def optimum(kit: Kit, limit_s: float = 60.0, incumbent: float | None = None):
     start = ((0.0,) * nd, (None,) * nd, (0.0,) * na, (None,) * na, (0,) * legs, (0.0,) * legs,
              (False,) * kit.tables, 0.0)
     root_lb = lower(*start)
+    try:  # the staggered-start bounds of benchmarks/dispatch.py, when it can be imported (the repository's venv)
+        from dispatch import staggered
+        from ikeabot.dispatch.durations import DurationTable
+        root_lb = max([root_lb] + staggered(legs, kit.tables, nd, na, DurationTable()))
+    except ImportError:
+        pass
     search(*start)
     found = None if best[0] == float("inf") or not schedule else best[0]
     if out_of_time[0]:
@@ -218,6 +229,9 @@ def main() -> int:
             name = "Lack" if tables == 1 else f"{tables} Lack tables"
             if complete:
                 print(f"| {name} | {n} ({kit.delivery}+{kit.assembly}) | {best:g} | exact, {took:.1f} s |")
+            elif best is not None and best <= lb + 1e-9:
+                print(f"| {name} | {n} ({kit.delivery}+{kit.assembly}) | {best:g} | exact: a schedule found "
+                      f"equals the lower bound, {took:.0f} s |")
             else:
                 print(f"| {name} | {n} ({kit.delivery}+{kit.assembly}) | ≤ {best:g}, ≥ {lb:g} | stopped at {took:.0f} s |")
             if args.show:
