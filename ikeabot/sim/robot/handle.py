@@ -69,6 +69,8 @@ class RobotHandle:
         self._cs = (float(np.cos(self.start_yaw)), float(np.sin(self.start_yaw)))
         self._range = {int(a): (float(lo), float(hi)) for a, (lo, hi) in
                        ((a, model.actuator_ctrlrange[a]) for a in [*self.base_act, self.grip_act, *self.ring_act])}
+        self._arm_lo = model.actuator_ctrlrange[self.arm_act][:, 0].copy()
+        self._arm_hi = model.actuator_ctrlrange[self.arm_act][:, 1].copy()
         d0 = self.base_dofs[0]
         self._base_dof_slice = slice(d0, d0 + 3) if self.base_dofs == [d0, d0 + 1, d0 + 2] else self.base_dofs
 
@@ -107,14 +109,13 @@ class RobotHandle:
 
     # --- arm ---
     def arm_q(self) -> np.ndarray:
-        return self.data.qpos[self.arm_qadr].copy()
+        return self.data.qpos[self.arm_qadr]  # (a copy: fancy indexing)
 
     def arm_cmd(self) -> np.ndarray:
-        return self.data.ctrl[self.arm_act].copy()
+        return self.data.ctrl[self.arm_act]  # (a copy)
 
     def set_arm(self, q) -> None:
-        r = self.model.actuator_ctrlrange[self.arm_act]
-        self.data.ctrl[self.arm_act] = np.clip(np.asarray(q, float), r[:, 0], r[:, 1])
+        self.data.ctrl[self.arm_act] = np.clip(np.asarray(q, float), self._arm_lo, self._arm_hi)
 
     def tcp_pos(self) -> np.ndarray:
         return self.data.site_xpos[self.tcp_site].copy()
@@ -127,7 +128,7 @@ class RobotHandle:
         base's planar joints (when `base`) and the five arm joints."""
         mujoco.mj_jac(self.model, self.data, self._jacp, self._jacr, np.asarray(point, float), body)
         cols = self.dofs if base else self.arm_dofs
-        return self._jacp[:, cols].copy(), self._jacr[:, cols].copy()
+        return self._jacp[:, cols], self._jacr[:, cols]  # (fancy indexing copies)
 
     # --- gripper ---
     def finger_travel(self) -> float:
