@@ -55,14 +55,15 @@ def test_corrupted_plan_is_invalid(programs, tmp_path):
     assert not execute_plan(program, read_pddl_plan(program, "\n".join(lines[1:]))).ok
 
 
+@pytest.mark.parametrize("profile", ["adl", "strips"])
 @pytest.mark.parametrize("name", ["lack", "gripper", "lack_broken"])
-def test_fast_downward_optimal_length_matches_native_optimal(programs, name):
+def test_fast_downward_optimal_length_matches_native_optimal(programs, name, profile):
     program = programs[name]
     native = plan(program, SearchConfig(optimal=True))
-    domain, problem = emit_pddl(program, "adl")
+    domain, problem = emit_pddl(program, profile)
     fd = run_fast_downward(domain, problem, "seq-opt-lmcut", timeout=300)
     assert fd.status == "solved", fd.message
-    steps = read_pddl_plan(program, fd.plan_text)
+    steps = read_pddl_plan(program, fd.plan_text, profile)
     assert execute_plan(program, steps).ok
     assert len(steps) == len(native.plan)
 
