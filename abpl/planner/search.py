@@ -43,7 +43,7 @@ class SearchConfig:
     # times the first search's expansions (0: no phase) and `improve_work` times its relaxed
     # explorations (quotient search; deterministic, unlike `improve_time`, a factor of its time; 0: none)
     improve: float = 1.5
-    improve_work: float = 1.0
+    improve_work: float = 0.5
     improve_time: float = 0.0
     eliminate: bool = True  # satisficing: greedy action elimination on the plan (postprocess.py)
 
