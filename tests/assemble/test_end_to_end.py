@@ -57,7 +57,6 @@ def test_lack_table_end_to_end(lack_run):
         assert f"[{k}/6] {stage}: ok in " in run.err
 
 
-@pytest.mark.xfail(reason="issue #9 open: the physics simulation does not assemble this kit yet (Lack: the flip stops on a joint limit; stool: the seat is too heavy for a youBot); docs/sim.md, Limits", strict=False)
 def test_lack_table_stands_assembled(lack_run):
     """The issue's bar: the physics simulation assembles the Lack table and it stands (exit 0)."""
     out, run = lack_run

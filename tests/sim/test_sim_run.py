@@ -63,8 +63,6 @@ def test_a_part_too_heavy_for_the_robot_fails_with_that_cause():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="known broken (docs/sim.md, Limits): the flip skill gives up at 10-20 deg, and some "
-                          "pick-ups time out; the run fails with the skills' causes", strict=False)
 def test_the_whole_lack_table_is_assembled_by_robots(tmp_path):
     """preplan's Lack blueprint, the planner's recipe, two youBots: assembled, verified, zero teleports."""
     out = tmp_path / "out"
