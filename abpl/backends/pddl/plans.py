@@ -30,8 +30,11 @@ class PlanFileError(Exception):
     """An external plan that does not fit the program."""
 
 
-def _canonical(program: Program, schema, binding: dict) -> dict:
-    return canonical_binding(program, schema_facts(program, schema).families, binding)
+def _canonical(program: Program, schema, binding: dict, cache: dict | None = None) -> dict:
+    cache = {} if cache is None else cache  # schema name -> its fixable families
+    if schema.name not in cache:
+        cache[schema.name] = schema_facts(program, schema).families
+    return canonical_binding(program, cache[schema.name], binding)
 
 
 def write_pddl_plan(program: Program, plan, profile: str = "adl") -> str:
@@ -41,9 +44,10 @@ def write_pddl_plan(program: Program, plan, profile: str = "adl") -> str:
     lays = layouts(program, profile)
     state = program.initial_state()
     lines = []
+    families: dict = {}
     for step in plan:
         action = program.action(step.action)
-        b = _canonical(program, action, step.as_dict())
+        b = _canonical(program, action, step.as_dict(), families)
         args = lays[action.name].values(program, structure, b, state, names)
         lines.append(f"({names.action(action.name, variant_of(program, action, b, state))}"
                      f"{''.join(' ' + a for a in args)})")
@@ -117,6 +121,7 @@ def read_pddl_plan(program: Program, text: str, profile: str = "adl") -> tuple[P
     lays, other_lays = layouts(program, profile), layouts(program, other)
     state = program.initial_state()
     steps = []
+    compiled: dict = {}  # action name -> compiled schema, for completing bindings
     for lineno, raw in enumerate(text.splitlines(), 1):
         line = raw.split(";", 1)[0].strip()
         if not line:
@@ -146,7 +151,9 @@ def read_pddl_plan(program: Program, text: str, profile: str = "adl") -> tuple[P
         action = program.action(aname)
         roots = action.roots()
         if set(partial) != set(roots):
-            ca = compile_action(program, action)
+            if aname not in compiled:
+                compiled[aname] = compile_action(program, action)
+            ca = compiled[aname]
             found = next(binder.bindings(ca.cs, StateView(program, state), Query.extending(partial)), None)
             if found is None:
                 raise PlanFileError(f"line {lineno}: `{raw.strip()}` does not apply in the state the plan reaches "
