@@ -1,12 +1,17 @@
 """Simulator benchmark: the whole Lack assembly by two youBots in MuJoCo, headless, no video.
 
     .venv/bin/python benchmarks/sim.py [--kit lack_table] [--seed 0] [--noise none|paper] [--repeat 1]
+                                       [--frames]
 
 Prints (tables for benchmarks/RESULTS.md): simulated seconds per wall second (target >= 20x on
-this 2-core machine), the makespan, each action's simulated duration beside the paper's figures
+this 2-core machine) and per CPU second of this process (the machine is shared: the load average
+before and after is printed, and the CPU figure is what an idle machine's wall time would
+approach), the makespan, each action's simulated duration beside the paper's figures
 (pick up leg 20 s, place 13 s, hand off 6 s, screw 45 s, flip 50 s; attach = place + screw), and
 each part's position / angle error against assembly.json. The kit's blueprint, recipe and
-assembly are the ones in tests/sim/data (from `ikeabot preplan` and `abplc plan`).
+assembly are the ones in tests/sim/data (from `ikeabot preplan` and `abplc plan`). The runs are
+headless without video; with --frames each run also renders its key frames (as `ikeabot simulate`
+does by default) into a temporary directory, and the table gives their cost.
 """
 from __future__ import annotations
 
@@ -27,6 +32,7 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--noise", default="none", choices=("none", "paper"))
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--frames", action="store_true", help="render the key frames too (the default run's cost)")
     args = ap.parse_args(argv)
 
     from abpl.driver import compile_paths
@@ -38,23 +44,39 @@ def main(argv=None) -> int:
     program = compile_paths([str(data / "blueprint.abpl"), str(data / "recipe.abpl")]).program
     kit = load_assembly(data / "assembly.json", kit_from_spec(ROOT / "examples" / args.kit / "parts.yaml"))
     noise = Noise.paper() if args.noise == "paper" else Noise.none()
+    import tempfile
+
     load0 = os.getloadavg()[0]
-    reports = []
+    reports, cpus = [], []
     for k in range(args.repeat):
-        t = time.perf_counter()
-        r = simulate(program, kit, None, Options(seed=args.seed + k, noise=noise))
-        r.wall_time_s = time.perf_counter() - t
+        with tempfile.TemporaryDirectory() as tmp:
+            t, c = time.perf_counter(), time.process_time()
+            r = simulate(program, kit, None, Options(seed=args.seed + k, noise=noise,
+                                                     frames_dir=tmp if args.frames else None))
+            r.wall_time_s = time.perf_counter() - t
+            cpus.append(time.process_time() - c)
         reports.append(r)
     load1 = os.getloadavg()[0]
     print(f"Simulator, {args.kit}, {len(program.steps)} steps, noise {args.noise}, seed {args.seed}, "
           f"{args.repeat} run(s); load average {load0:.1f} -> {load1:.1f} on {os.cpu_count()} CPUs")
     print()
-    print("| run | success | sim time (s) | wall (s) | sim s / wall s | teleports | collisions | cause |")
-    print("|-----|---------|--------------|----------|----------------|-----------|------------|-------|")
-    for k, r in enumerate(reports):
+    frames = " key frames (s) |" if args.frames else ""
+    print(f"| run | success | sim time (s) | wall (s) | sim s / wall s | CPU (s) | sim s / CPU s |{frames} "
+          "teleports | collisions | cause |")
+    print(f"|-----|---------|--------------|----------|----------------|---------|---------------|"
+          f"{'----------------|' if args.frames else ''}-----------|------------|-------|")
+    for k, (r, cpu) in enumerate(zip(reports, cpus)):
         cause = (r.causes[0] if r.causes else "")[:70].replace("|", "/")
+        keys = f" {len((r.render or {}).get('key_frames') or [])} in {(r.render or {}).get('render_s', 0):.1f} |" \
+            if args.frames else ""
         print(f"| {k + 1} | {r.success} | {r.sim_time_s:.1f} | {r.wall_time_s:.1f} | "
-              f"{r.sim_time_s / max(r.wall_time_s, 1e-9):.1f}x | {r.teleports} | {r.collisions} | {cause} |")
+              f"{r.sim_time_s / max(r.wall_time_s, 1e-9):.1f}x | {cpu:.1f} | {r.sim_time_s / max(cpu, 1e-9):.1f}x |"
+              f"{keys} {r.teleports} | {r.collisions} | {cause} |")
+    if any(len(r.causes) > 1 for r in reports):
+        print()
+        for k, r in enumerate(reports):
+            for c in r.causes:
+                print(f"run {k + 1}: {c}")
     print()
     r = reports[0]
     by_action: dict[str, list[float]] = {}
