@@ -293,6 +293,8 @@ class Navigate(Skill):
         self.grid = Grid(polys, pts.min(axis=0) - 1.0, pts.max(axis=0) + 1.0)
         self.polys = polys
         self.path = plan(self.grid, here, self.goal, self.goal[2], polys)
+        if self.path is not None and len(self.path) < 2:  # start and goal in one cell: a one-segment path
+            self.path = [np.asarray(here[:2], float), np.asarray(self.goal[:2], float)]
         self.k = 1
         self.replanned = with_robots
 
