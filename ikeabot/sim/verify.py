@@ -30,6 +30,7 @@ from abpl.ir.model import Program, Root
 
 from .kit import SimKit
 from .mapping import Mapping
+from .symmetry import angle_error_deg, symmetries
 
 
 @dataclass(frozen=True)
@@ -68,10 +69,6 @@ class Verdict:
     def failures(self) -> list[str]:
         out = [] if self.goal_met else ["goal not met"]
         return out + [f"{c.name}: {c.detail}" for c in self.checks if not c.ok]
-
-
-def angle_deg(R: np.ndarray) -> float:
-    return float(np.degrees(np.arccos(np.clip((np.trace(R) - 1) / 2, -1.0, 1.0))))
 
 
 # ------------------------------------------------------------------ reading physics
@@ -185,7 +182,9 @@ def _roots(cond) -> set:
 # ------------------------------------------------------------------ geometry against the target
 def part_errors(world, kit: SimKit) -> dict:
     """Per instance: position and angle error against its target place relative to the base part,
-    identical parts assigned to the places they fit best (Hungarian assignment per type)."""
+    identical parts assigned to the places they fit best (Hungarian assignment per type). The angle
+    is the least over the part's own symmetry turns (a square leg turned 90° about its axis by the
+    screwing is where it belongs: ikeabot/sim/symmetry.py)."""
     from scipy.optimize import linear_sum_assignment
 
     base_now = world.pose(kit.base)
@@ -200,6 +199,7 @@ def part_errors(world, kit: SimKit) -> dict:
         rel_now = {i: np.linalg.inv(base_now) @ world.pose(i) for i in insts}
         rel_target = {p: np.linalg.inv(base_target) @ kit.poses[p] for p in places}
         centre = kit.types[t].corners().mean(axis=0)
+        syms = symmetries(kit.types[t])
         cost = np.zeros((len(insts), len(places)))
         for r, i in enumerate(insts):
             ci = rel_now[i][:3, :3] @ centre + rel_now[i][:3, 3]
@@ -209,7 +209,7 @@ def part_errors(world, kit: SimKit) -> dict:
         rows, cols = linear_sum_assignment(cost)
         for r, c in zip(rows, cols):
             i, p = insts[r], places[c]
-            da = angle_deg(rel_target[p][:3, :3].T @ rel_now[i][:3, :3])
+            da = angle_error_deg(rel_target[p][:3, :3], rel_now[i][:3, :3], syms)
             out[i] = {"pos_error_m": round(float(cost[r, c]), 6), "angle_error_deg": round(da, 3), "place": p}
     return out
 
