@@ -27,11 +27,11 @@ def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators:
     runs empty the complete search decides: over the grounded task when that has
     at most `max_operators` operators, else lazily from the lifted actions, both
     on canonical states. --optimal (A*) always runs the complete search.
-    A satisficing plan is then improved (anytime.py: A* restarts below its length,
-    within `config.improve` times the first search's expansions and, on the
-    quotient, `config.improve_work` times its relaxed explorations), and a plan of the complete search is
-    post-processed (postprocess.py: greedy action elimination); neither ever makes
-    it longer."""
+    A plan of the quotient search is then improved (anytime.py: A* restarts below
+    its length, within `config.improve` times the first search's expansions and
+    `config.improve_work` times its relaxed explorations), and a satisficing plan of
+    the complete search is post-processed (postprocess.py: greedy action
+    elimination); neither ever makes it longer."""
     structure = Structure.of(program)
     canon = Canonicalizer(program, structure) if config.symmetry else None
     if canon is not None and not config.optimal and mode in ("auto", "quotient"):
@@ -52,8 +52,7 @@ def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators:
     if space is None:
         space = LazySpace(program, structure, optimal=config.optimal, canonicalizer=canon)
     result = search(space, canon, config)
-    if result.solved and not config.optimal:
-        result = _improved(space, result, config)
+    if result.solved and not config.optimal:  # (no anytime phase here: see _improved)
         if config.eliminate:
             result = replace(result, plan=eliminate(program, result.plan, structure))
     if result.status == "unsolvable":
@@ -65,7 +64,10 @@ def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators:
 
 
 def _improved(space, result: SearchResult, config: SearchConfig, explorations: int | None = None) -> SearchResult:
-    """The anytime phase on a solved satisficing result, within its budgets."""
+    """The anytime phase on a solved result of the quotient search, within its budgets.
+    Only there: the quotient's certificates merge symmetric states and its memo makes most
+    evaluations cheap; on the complete search's spaces every A* pop would cost a full
+    (lifted) h_FF evaluation, unbounded by the work budget."""
     if not result.solved or config.improve <= 0:
         return result
     limit = config.improve_time * result.time_s if config.improve_time > 0 else None
