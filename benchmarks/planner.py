@@ -205,6 +205,9 @@ def native_in_process(text: str, path: str, timeout: float, optimal: bool = Fals
 
     t0 = time.perf_counter()
     result = compile_text(text, path)
+    if not result.ok:  # e.g. a group parameter over the language's 1,000 members
+        return {"time_s": time.perf_counter() - t0, "status": "compile error: " + result.errors[0].message,
+                "length": None, "expanded": 0, "mode": "–", "program": None}
     cfg = SearchConfig(time_limit=timeout, optimal=optimal)
     if not improve:
         cfg = SearchConfig(time_limit=timeout, improve=0, eliminate=False)
@@ -227,6 +230,9 @@ def optimal_table(spec: str, timeout: float, memory_mb: int, external: bool) -> 
             text = DOMAINS[domain](k)
             native = native_in_process(text, f"{domain}{k}.abpl", timeout, optimal=True)
             program = native.pop("program")
+            if program is None:
+                print(f"| {domain} | {k} | {native['status']} |", flush=True)
+                break
             fd_cell, fd_len = "–", "–"
             if external:
                 dom, prob = emit_pddl(program, "adl")
@@ -335,6 +341,9 @@ def main() -> int:
                 Path(path).write_text(text)
                 greedy = native_in_process(text, path, args.timeout, improve=False)
                 greedy.pop("program")
+                if greedy["status"].startswith("compile error"):
+                    print(f"| {domain} | {k} | {greedy['status']} |", flush=True)
+                    break
                 native = native_in_process(text, path, args.timeout)
                 proc = native_process(path, args.timeout) if native["status"] == "solved" else {}
                 program = native.pop("program")
