@@ -7,8 +7,10 @@
   queued with its parent's h and evaluated when expanded, which saves one
   heuristic call per generated state (`deferred=False`: eager). The goal
   test runs when a state is generated.
-- Optimal: A* with h_max (admissible, consistent); the goal test runs when a
-  state is expanded, so the plan is shortest.
+- Optimal: A* with the space's admissible heuristic (LM-cut on the ground space,
+  h_max layers on the lazy one); the goal test runs when a state is expanded, and
+  a node reached again more cheaply is reopened (LM-cut is not consistent), so the
+  plan is shortest.
 - Symmetry: every state is replaced by its canonical image (analysis.symmetry),
   and the permutation is kept per node, so the plan found on canonical states
   maps back to concrete members. The canonical image is a symmetric state, so
@@ -184,8 +186,11 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
             cost = g[nid] + 1
             old = index.get(cs)
             if old is not None:
-                if config.optimal and cost < g[old] and old not in closed:
+                if config.optimal and cost < g[old] and hval.get(old, math.inf) < math.inf:
+                    # a cheaper path: reopened even if expanded (LM-cut is admissible but not
+                    # consistent, so a closed node's g can still fall, as in FD's A*)
                     parent[old], label[old], perm[old], g[old] = nid, lab, pm, cost
+                    closed.discard(old)
                     counter += 1
                     heapq.heappush(open_all, (cost + hval[old], hval[old], counter, old))
                 continue
