@@ -1,6 +1,6 @@
 """Flip (Section VIII): two (or more) robots holding an assembly turn it about a virtual hinge.
 
-    Flip(robots, bodies, direction, segments=1, rate_deg=6.0)
+    Flip(robots, bodies, direction, welds=(), segments=1, rate_deg=6.0, stop_deg=90.0, stance=None)
 
 The robots already hold the assembly (their grasp welds are on). The hinge is the assembly's
 bottom edge furthest along `direction` (a horizontal unit vector, where the top tips to): the
@@ -10,8 +10,12 @@ Each robot's tcp tracks its arc about the hinge: the target is the start pose tu
 own angle θᵢ about the hinge axis, which advances at `rate_deg`·kᵢ where kᵢ slows a robot ahead of
 the others and speeds up one behind (their pace is matched); joint velocities come from the
 whole-body Jacobian (base x, y, yaw and the arm, damped least squares, with the velocity of the
-arc as feed-forward). A segment ends when every robot has turned 90°; the hinge then moves to the
-next edge for the next segment.
+arc as feed-forward); with `stance(height) -> m`, a base motion in the null space of that task
+(task priority) keeps the wrist that far ahead of the base, so the arm stays in the middle of its
+range as the arc takes the hand up, down and along. A segment ends when every robot has turned
+`stop_deg` (90°; less where the grips cannot follow further, skills.flip_grips); the hinge then
+moves to the next edge for the next segment. skills.flip_team runs one Flip per segment with a
+fresh grasp for each.
 
 Failed: 'joint limit' (a joint held at a limit for 0.5 s while the others are not done),
 'singular' (the arm's Jacobian loses rank), 'blocked' (tracking error over 4 cm), 'dropped part'

@@ -6,17 +6,22 @@ A youBot's arm turns its hand only about axes perpendicular to its arm plane, ex
 wrist roll A5. So the robots stand at the two SIDES of the flip (across `direction`), facing the
 assembly, the approach horizontal along the hinge axis: turning the assembly about the hinge is
 then a pure wrist roll, and the arc itself is the arm's height plus the base driving along the
-flip direction (whole body). The fingers close along `direction`, across a box geom of the
-assembly that is at most the gripper's opening wide that way and lies on the assembly's outer
-face on that side (so the palm stays outside).
+flip direction (whole body). A candidate approaches a box geom of the assembly horizontally
+through one of its vertical faces (the face normal within 50° of the side direction, so a leg
+the screwing left turned about its axis is gripped square to its faces, the approach yawed); the
+fingers close across the box's other horizontal extent (at most the gripper's opening), the tcp
+`DEPTH` inside the face; the hand, the arm's way in and the base's stance must be clear of the
+rest of the assembly.
 
-Each candidate (a geom, a height on it) is judged by its arc about the hinge: the tcp (with the
-approach horizontal, A4 is at the tcp's height) must stay under `H_MAX` — A4 at most 0.29 m
-(L2 + L3) above A2 (0.245 m) with the elbow bent — and over `H_MIN` (the wrist above the floor),
-and the hand (palm, fingers) must stay `FLOOR_CLEAR` above the floor as the closing axis turns
-toward the vertical. `SideGrip.stop_deg` is how far the segment can be tracked with that grip
-(≤ 90°); the best grip reaches furthest, then has the longest lever about the hinge (the least
-force for the same torque). Pure geometry on the state given; no state is written.
+Each candidate (a face, a height on it, 2 cm apart) is judged by its arc about the hinge: A4
+(0.205 m behind the tcp along the approach) must stay under `H_MAX` (the arm straight up:
+0.245 + L2 + L3) and over `H_MIN` (the lowest A4 goes with the hand level: A2 forward at its
+limit, link 3 down), the approach no steeper than 50° down or 30° up, and the hand (fingers,
+palm, wrist) `FLOOR_CLEAR` above the floor. `SideGrip.stop_deg` is how far the segment can be
+tracked with that grip (≤ 90°); the best grip reaches furthest (in 3° steps), then has the
+longest lever about the hinge (the least force for the same torque). `comfortable_reach(h)` is
+where the base is best kept behind a level hand at height h. Pure geometry on the state given;
+no state is written.
 """
 from __future__ import annotations
 

@@ -34,6 +34,7 @@ import numpy as np
 
 from ..robot.handle import body_pose, eq_id
 from . import tool as toolmod
+from .actions import Deferred
 from .flip import Flip, hinge
 from .flip_grips import comfortable_reach, side_grips
 from .grasp import Grasp, Open, Release
@@ -123,7 +124,7 @@ def team_flip(robots, bodies, weld_of, segments: int = 2, obstacles=(), directio
         plan.direction = d / np.linalg.norm(d)
 
     def dock(r):
-        return _Built(lambda: toolmod.ToolDock(r) if toolmod.coupled(r) else Sequence())
+        return Deferred(lambda: toolmod.ToolDock(r) if toolmod.coupled(r) else Sequence())
 
     def decide():
         m, d = robots[0].model, robots[0].data
@@ -141,25 +142,10 @@ def team_flip(robots, bodies, weld_of, segments: int = 2, obstacles=(), directio
         _, plan.direction, plan.sides = best
         return Sequence()
 
-    steps = [Parallel(*[dock(r) for r in robots]), _Built(decide)]
+    steps = [Parallel(*[dock(r) for r in robots]), Deferred(decide)]
     for k in range(segments):
-        steps.append(_Built(lambda k=k: _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k)))
+        steps.append(Deferred(lambda k=k: _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k)))
     return Sequence(*steps)
-
-
-class _Built(Skill):
-    """A skill built from the state when it starts (or a failed Status the builder returns)."""
-
-    def __init__(self, build):
-        super().__init__()
-        self.build, self.skill = build, None
-
-    def step(self, t, dt):
-        if self.skill is None:
-            self.skill = self.build()
-            if not isinstance(self.skill, Skill):
-                return self.skill
-        return self.skill.tick(t)
 
 
 def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
@@ -191,10 +177,10 @@ def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
             Navigate(r, g.stance, obstacles=list(obstacles), others=mates, tol=0.004),
             Open(r),
             # planned arm move, then whole body: a base a few mm off the arm plane is corrected by the base
-            _Built(lambda: Reach(r, Goal(point() - PRE_GRASP * a, rot=g.rot()), speed=0.12, tol=0.02, tol_deg=4.0)),
-            _Built(lambda: Reach(r, Goal(point() - PRE_GRASP * a, rot=g.rot()), whole_body=True, speed=0.06,
+            Deferred(lambda: Reach(r, Goal(point() - PRE_GRASP * a, rot=g.rot()), speed=0.12, tol=0.02, tol_deg=4.0)),
+            Deferred(lambda: Reach(r, Goal(point() - PRE_GRASP * a, rot=g.rot()), whole_body=True, speed=0.06,
                                  tol=0.003)),
-            _Built(lambda: Reach(r, Goal(point(), rot=g.rot()), whole_body=True, speed=0.04, tol=0.002)),
+            Deferred(lambda: Reach(r, Goal(point(), rot=g.rot()), whole_body=True, speed=0.04, tol=0.002)),
             Grasp(r, g.body, welds[i]),
         )
 
@@ -216,11 +202,11 @@ def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
 
         steps = [Release(r, welds[i])]
         if stop >= 89.5 and abs(float(r.tcp_mat()[2, 1])) > 0.7:  # fingers one above the other: it rests on one
-            steps.append(_Built(unload))
+            steps.append(Deferred(unload))
         return Sequence(
             *steps,
-            _Built(out_of_jaws),
-            _Built(back_off),
+            Deferred(out_of_jaws),
+            Deferred(back_off),
             MoveJoints(r, PARK),
         )
 
@@ -232,7 +218,7 @@ def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
 
     return Sequence(
         Parallel(*[approach(i, r, g) for i, (r, g) in enumerate(zip(robots, chosen))]),
-        _Built(flip),
-        Parallel(*[_Built(lambda i=i, r=r, g=g: release(i, r, g)) for i, (r, g) in enumerate(zip(robots, chosen))]),
+        Deferred(flip),
+        Parallel(*[Deferred(lambda i=i, r=r, g=g: release(i, r, g)) for i, (r, g) in enumerate(zip(robots, chosen))]),
         Settle(robots, bodies, lambda: h[1], lambda: start_R["R"]),
     )
