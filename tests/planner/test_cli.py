@@ -81,9 +81,10 @@ def test_emit_recipe_stdout(capsys):
 
 @pytest.mark.parametrize("content, message", [
     ("(teleport robot_0)\n", "unknown action"),
-    ("(attach_leg_to_top robot_0 leg_0 table_top table_top_hole_0 robot_0_arm leg_0_hole abpl_none)\n",
+    ("(attach_leg_to_top leg_0 table_top_hole_0 robot_0_arm leg_0_hole abpl_none)\n",
      "cannot be executed"),
-    ("(pick_up_leg robot_0 leg_0 robot_0_arm)\n", "does not hold"),
+    ("(pick_up_leg leg_0 robot_0_arm)\n", "does not hold"),
+    ("(pick_up_leg leg_0 robot_0_arm)\n(flip_table)\n", "does not apply in the state the plan reaches"),
 ])
 def test_plan_file_errors(tmp_path, capsys, content, message):
     path = tmp_path / "plan"
