@@ -103,7 +103,9 @@ def test_symmetry_reduction_keeps_optimal_length(programs, name):
     without = plan(program, SearchConfig(optimal=True, symmetry=False))
     assert with_sym.solved and without.solved
     assert len(with_sym.plan) == len(without.plan)
-    assert with_sym.expanded < without.expanded
+    # less search: LM-cut is perfect on lack_broken (7 expansions for 7 steps either way), so the
+    # saving shows in the states evaluated; never more expansions
+    assert with_sym.expanded <= without.expanded and with_sym.evaluated < without.evaluated
     assert execute_plan(program, with_sym.plan).ok
 
 
