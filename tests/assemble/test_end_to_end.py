@@ -65,16 +65,23 @@ def test_lack_table_stands_assembled(lack_run):
     assert run.code == 0 and "[6/6] simulate: ok in " in run.err
 
 
-@pytest.mark.xfail(reason="issue #9: physics cannot assemble the stool with youBots (docs/sim.md, Every kit): its first "
-                          "leg, 0.2 m long, held in the Torq ring puts the ring 0.22 m up, where the ring's axis cannot "
-                          "be vertical (step 5 fails `joint limit`); its seat (1.09 kg) is too heavy for a youBot "
-                          "(0.5 kg) and its posts' places are under the shelf lying on the floor", strict=False)
+STOOL_PHYSICS = ("issue #9: physics cannot assemble the stool with youBots (docs/sim.md, Every kit): its first leg, "
+                 "0.2 m long, held in the Torq ring puts the ring 0.22 m up, where the ring's axis cannot be vertical "
+                 "(step 5 fails `joint limit`); its seat (1.09 kg) is too heavy for a youBot (0.5 kg) and its posts' "
+                 "places are under the shelf lying on the floor")
+
+
 @pytest.mark.parametrize("kit", ["lack_stool"])
-def test_second_kit_stands_assembled(kit, tmp_path):
+def test_second_kit_end_to_end(kit, tmp_path):
+    """Every stage of the pipeline runs for real on a second kit (preplan to simulate, the artefacts
+    consistent, the exit code and summary agreeing with the physics); whether the stool then stands
+    is the simulator's (issue #9), an expected failure until it does."""
     out = tmp_path / kit
     run = assemble(ROOT / "examples" / kit / "parts.yaml", "-o", out, "-q")
     _, sim = check_pipeline(out, run)
-    assert sim["success"] and sim["goal_met"], "\n".join(sim["causes"])
+    if not sim["success"]:
+        pytest.xfail(STOOL_PHYSICS + "; this run: " + "; ".join(sim["causes"][:2]))
+    assert sim["goal_met"]
 
 
 def test_until_stops_early_and_says_so(tmp_path):
