@@ -18,7 +18,6 @@ from __future__ import annotations
 import json
 from collections.abc import Callable
 from pathlib import Path
-from types import SimpleNamespace
 
 from .files import staged_dir, staged_file, write_text
 from .inputs import assembly_from_json, compile_program, load_kit, load_team, need, read_json
@@ -91,8 +90,9 @@ def compile_stage(inp: Inputs, say: Say) -> StageOutcome:
 
 # ------------------------------------------------------------------ plan
 def plan(inp: Inputs, say: Say) -> StageOutcome:
-    from abpl.commands.plan import plan_with
+    from abpl import driver
     from abpl.backends.recipe import emit_recipe
+    from abpl.planner.request import PlanRequest
     from abpl.planner.partial_order import deorder
 
     path = need(inp, "blueprint.abpl", "plan")
@@ -100,9 +100,7 @@ def plan(inp: Inputs, say: Say) -> StageOutcome:
     if not program.goals:
         raise StageError("plan", path, "the blueprint declares no goal, so there is nothing to plan for")
     say("native planner")
-    options = SimpleNamespace(planner="native", optimal=False, time_limit=None, memory_limit=None,
-                              no_symmetry=False, search="auto")
-    outcome = plan_with(program, options)
+    outcome = driver.plan(program, PlanRequest(planner="native"))
     if isinstance(outcome, str):
         raise StageError("plan", path, outcome)
     summary, steps = outcome
