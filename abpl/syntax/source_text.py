@@ -44,13 +44,17 @@ def read_source(path: str, limit: int = MAX_SOURCE_BYTES) -> str:
     return decode_source(data)
 
 
+STDIN = ("-", "/dev/stdin")
 _REFUSED = ((stat.S_ISFIFO, "a named pipe (FIFO)"), (stat.S_ISSOCK, "a socket"), (stat.S_ISBLK, "a block device"))
 
 
 def open_source(path: str):
     """A binary stream of the file `path`, opened without blocking: SourceError if it is
     not a regular file or a character device, IsADirectoryError for a directory, OSError
-    if it cannot be opened."""
+    if it cannot be opened. `-` and `/dev/stdin` are this process's standard input, whatever
+    it is (a pipe there is what the user asked for)."""
+    if path in STDIN:
+        return os.fdopen(os.dup(0), "rb")
     _refuse(os.stat(path).st_mode, path)  # a socket cannot even be opened
     fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)  # a FIFO opens at once, without a writer
     try:
@@ -67,7 +71,8 @@ def _refuse(mode: int, path: str) -> None:
         raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), path)
     for test, what in _REFUSED:
         if test(mode):
-            raise SourceError(f"it is {what}, not a regular file")
+            raise SourceError(f"it is {what}, not a regular file" + (" (`-` reads standard input)"
+                                                                      if test is stat.S_ISFIFO else ""))
 
 
 def read_limited(handle, limit: int = MAX_SOURCE_BYTES) -> bytes:

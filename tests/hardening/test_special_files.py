@@ -42,6 +42,14 @@ def test_a_fifo_named_on_the_command_line_is_refused(fifo, command):
     assert "Traceback" not in p.stderr
 
 
+@pytest.mark.parametrize("name", ["-", "/dev/stdin"])
+def test_standard_input_is_read_even_when_it_is_a_pipe(name):
+    p = run(ABPLC, "check", name, input="type A {}\nobject a(A) {}\n", timeout=60)  # input= is a pipe
+    assert p.returncode == 0 and "1 object" in p.stderr, p.stderr
+    bad = run(ABPLC, "check", name, input="type A {\n", timeout=60)
+    assert bad.returncode == 1 and f"{name}:2:1: error[E0003]" in bad.stderr, bad.stderr
+
+
 def test_a_socket_is_refused(tmp_path):
     path = tmp_path / "s.abpl"
     server = socket.socket(socket.AF_UNIX)
