@@ -41,6 +41,20 @@ def eval_term(program: Program, term: Term, binding: Binding, state: tuple):
     return state[var]
 
 
+def term_slot(program: Program, term: Term, binding: Binding) -> tuple:
+    """A term under a binding: ("v", variable) for a property, ("c", value) otherwise."""
+    if isinstance(term, PropTerm):
+        return ("v", program.var_of(eval_obj(program, term.obj, binding), term.prop))
+    if isinstance(term, ObjTerm):
+        return ("c", eval_obj(program, term, binding))
+    return ("c", term.value)
+
+
+def slot_value(slot: tuple, state: tuple):
+    """A slot's value in a state."""
+    return state[slot[1]] if slot[0] == "v" else slot[1]
+
+
 def holds(program: Program, cond: Condition, binding: Binding, state: tuple) -> bool:
     left = eval_term(program, cond.left, binding, state)
     right = eval_term(program, cond.right, binding, state)

@@ -17,19 +17,10 @@ from __future__ import annotations
 
 from ..analysis.goal_binding import ground_binding
 from ..analysis.structure import Structure
-from ..ir.evaluate import apply_effects, eval_obj, holds
-from ..ir.model import ObjTerm, Program, PropTerm
+from ..ir.evaluate import apply_effects, eval_obj, holds, slot_value, term_slot
+from ..ir.model import Program
 from .task import PlanStep
 from .validate import goals_unmet
-
-
-def _slot(program: Program, term, binding):
-    """A term under a binding: ("v", variable) for a property, ("c", value) otherwise."""
-    if isinstance(term, PropTerm):
-        return ("v", program.var_of(eval_obj(program, term.obj, binding), term.prop))
-    if isinstance(term, ObjTerm):
-        return ("c", eval_obj(program, term, binding))
-    return ("c", term.value)
 
 
 def _compile(program: Program, step: PlanStep) -> tuple[tuple, tuple, bool]:
@@ -37,8 +28,8 @@ def _compile(program: Program, step: PlanStep) -> tuple[tuple, tuple, bool]:
     differ are distinct)."""
     action = program.action(step.action)
     b = step.as_dict()
-    conds = tuple((c.op == "==", _slot(program, c.left, b), _slot(program, c.right, b)) for c in action.pre)
-    effs = tuple((program.var_of(eval_obj(program, e.target.obj, b), e.target.prop), _slot(program, e.value, b))
+    conds = tuple((c.op == "==", term_slot(program, c.left, b), term_slot(program, c.right, b)) for c in action.pre)
+    effs = tuple((program.var_of(eval_obj(program, e.target.obj, b), e.target.prop), term_slot(program, e.value, b))
                  for e in action.post)
     distinct = all(b.get(x) != b.get(y) for x, y in action.distinct)
     return conds, effs, distinct
@@ -57,7 +48,7 @@ class _Goal:
             if b is None:
                 self.other = True
                 continue
-            self.ground.append(tuple((c.op == "==", _slot(program, c.left, b), _slot(program, c.right, b))
+            self.ground.append(tuple((c.op == "==", term_slot(program, c.left, b), term_slot(program, c.right, b))
                                      for c in g.pre))
 
     def __call__(self, state: tuple) -> bool:
@@ -67,13 +58,9 @@ class _Goal:
         return not self.other or not goals_unmet(self.program, state)
 
 
-def _value(slot, state):
-    return state[slot[1]] if slot[0] == "v" else slot[1]
-
-
 def _true(conds, state) -> bool:
     for eq, a, b in conds:
-        if (_value(a, state) == _value(b, state)) != eq:
+        if (slot_value(a, state) == slot_value(b, state)) != eq:
             return False
     return True
 
@@ -187,7 +174,7 @@ def _settle(delta: dict, pos: int, cur: tuple, goal, goal_vars, last_use, last_w
 
 
 def _apply(effs, state: list) -> None:
-    new = [(var, _value(slot, state)) for var, slot in effs]  # effects read the old state
+    new = [(var, slot_value(slot, state)) for var, slot in effs]  # effects read the old state
     for var, val in new:
         state[var] = val
 

@@ -25,7 +25,7 @@ import traceback
 from collections import deque
 from dataclasses import dataclass, field
 
-from ..ir.evaluate import bindings, eval_obj, holds
+from ..ir.evaluate import bindings, eval_obj, holds, slot_value, term_slot
 from ..ir.model import ObjTerm, Program, PropTerm
 
 NATIVE_OPTIMAL = (("ground", True), ("ground", False), ("lazy", True), ("lazy", False))
@@ -60,30 +60,17 @@ def _is_static(cond) -> bool:
     return not isinstance(cond.left, PropTerm) and not isinstance(cond.right, PropTerm)
 
 
-def _slot(program: Program, term, binding):
-    """A term under a binding: ("v", variable) for a property, ("c", value) otherwise."""
-    if isinstance(term, PropTerm):
-        return ("v", program.var_of(eval_obj(program, term.obj, binding), term.prop))
-    if isinstance(term, ObjTerm):
-        return ("c", eval_obj(program, term, binding))
-    return ("c", term.value)
-
-
-def _value(slot, state):
-    return state[slot[1]] if slot[0] == "v" else slot[1]
-
-
 def _instance(program: Program, schema, binding) -> tuple:
     """(conditions as (op, slot, slot), effects as (variable, slot)) of one binding."""
-    conds = tuple((c.op, _slot(program, c.left, binding), _slot(program, c.right, binding)) for c in schema.pre)
+    conds = tuple((c.op, term_slot(program, c.left, binding), term_slot(program, c.right, binding)) for c in schema.pre)
     effs = tuple((program.var_of(eval_obj(program, e.target.obj, binding), e.target.prop),
-                  _slot(program, e.value, binding)) for e in getattr(schema, "post", ()))
+                  term_slot(program, e.value, binding)) for e in getattr(schema, "post", ()))
     return conds, effs
 
 
 def _true(conds, state) -> bool:
     for op, a, b in conds:
-        if (_value(a, state) == _value(b, state)) != (op == "=="):
+        if (slot_value(a, state) == slot_value(b, state)) != (op == "=="):
             return False
     return True
 
@@ -122,7 +109,7 @@ def reference_search(program: Program, max_states: int = 200_000):
             if _true(conds, s):
                 new = list(s)
                 for var, slot in effs:
-                    new[var] = _value(slot, s)
+                    new[var] = slot_value(slot, s)
                 t = tuple(new)
                 if t in dist:
                     continue

@@ -52,8 +52,6 @@ def test_lmcut_is_admissible_on_generated_programs(seed):
     program = result.program
     optimal, complete = reference_search(program, max_states=20_000)
     task = _task(program)
-    if len(task.operators) > 400:
-        pytest.skip("large ground task")
     rt = RelaxedTask(task)
     h = LMCut(task, rt)(task.init)
     assert h == reference_lmcut(task, task.init, rt)
