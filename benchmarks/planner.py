@@ -205,7 +205,7 @@ def native_in_process(text: str, path: str, timeout: float, optimal: bool = Fals
 
     t0 = time.perf_counter()
     result = compile_text(text, path)
-    if not result.ok:  # e.g. a group parameter over the language's 1,000 members
+    if not result.ok:  # e.g. a group parameter over the language's 100,000 members
         return {"time_s": time.perf_counter() - t0, "status": "compile error: " + result.errors[0].message,
                 "length": None, "expanded": 0, "mode": "–", "program": None}
     cfg = SearchConfig(time_limit=timeout, optimal=optimal)

@@ -13,7 +13,9 @@ from .terms import SchemaScope, describe, term_type
 from .types import ERROR_TYPE, TypeTable
 
 
-MAX_GROUP_PARAM = 1000
+# as many as a group may have (types.py, docs/language.md): a group parameter over one whole group
+# of the largest size is valid
+MAX_GROUP_PARAM = 100_000
 
 
 def _params(table: TypeTable, decl, sink: DiagnosticSink, index: IndexBuilder, owner: str, available=None):
