@@ -123,20 +123,44 @@ def _hand_points(p, a, c):
     return np.asarray(pts)
 
 
-def _arc(p0, a0, c0, hinge, axis):
+_SIGNS = np.array([(sc, sx) for sc in (-1, 1) for sx in (-1, 1)], float)  # _hand_points' order
+
+
+def _hand_low(p, a, c) -> np.ndarray:
+    """The lowest z of `_hand_points` for each row of p, a, c (N×3 each): the same points, all arc
+    angles at once (one array expression instead of 12 small vector sums per angle)."""
+    x = np.cross(c, a)
+    sc, sx = _SIGNS[:, 0][None, :, None], _SIGNS[:, 1][None, :, None]
+    P, A, C, X = p[:, None, :], a[:, None, :], c[:, None, :], x[:, None, :]
+    tips = P + A * 0.015 + sc * C * 0.049 + sx * X * 0.012
+    palm = P - A * 0.031 + sc * C * PALM_HALF[0] + sx * X * PALM_HALF[1]
+    wrist = P - A * 0.084 + sc * C * 0.03 + sx * X * 0.03
+    return np.minimum(np.minimum(tips[..., 2].min(axis=1), palm[..., 2].min(axis=1)), wrist[..., 2].min(axis=1))
+
+
+_ARC_DEG = np.arange(0.0, 90.0 + 1e-9, STEP_DEG)
+
+
+def _arc_rotations(axis) -> np.ndarray:
+    """The rotations about `axis` by every angle of _ARC_DEG (n×3×3), by `_rotation` each."""
+    return np.stack([_rotation(axis, math.radians(deg)) for deg in _ARC_DEG])
+
+
+def _arc(p0, a0, c0, hinge, axis, rotations=None):
     """(stop angle deg, peak A4 height) of a grip (tcp p0, approach a0, closing c0) turned about the
     hinge: tracked while A4 (0.205 m behind the tcp along the approach) stays between H_MIN and
-    H_MAX, the approach no steeper than 50° down or 30° up, and the hand above the floor."""
-    peak, stop = -np.inf, 0.0
-    for deg in np.arange(0.0, 90.0 + 1e-9, STEP_DEG):
-        R = _rotation(axis, math.radians(deg))
-        p, a, c = hinge + R @ (p0 - hinge), R @ a0, R @ c0
-        a4 = p[2] - youbot.TCP_PAST_A4 * a[2]
-        low = float(_hand_points(p, a, c)[:, 2].min())
-        if a4 > H_MAX or a4 < H_MIN or low < FLOOR_CLEAR or a[2] < -0.77 or a[2] > 0.5:
-            break
-        peak, stop = max(peak, a4), deg
-    return stop, peak
+    H_MAX, the approach no steeper than 50° down or 30° up, and the hand above the floor.
+    `rotations`: `_arc_rotations(axis)`, when the caller judges many grips about one hinge."""
+    Rs = _arc_rotations(axis) if rotations is None else rotations
+    p = hinge + Rs @ (p0 - hinge)
+    a, c = Rs @ a0, Rs @ c0
+    a4 = p[:, 2] - youbot.TCP_PAST_A4 * a[:, 2]
+    low = _hand_low(p, a, c)
+    bad = (a4 > H_MAX) | (a4 < H_MIN) | (low < FLOOR_CLEAR) | (a[:, 2] < -0.77) | (a[:, 2] > 0.5)
+    n = int(np.argmax(bad)) if bad.any() else len(_ARC_DEG)  # the first angle that breaks a bound
+    if n == 0:
+        return 0.0, -np.inf
+    return float(_ARC_DEG[n - 1]), float(a4[:n].max())
 
 
 def side_grips(model, data, bodies, direction, hinge, why=None) -> dict[int, list[SideGrip]]:
@@ -164,6 +188,7 @@ def side_grips(model, data, bodies, direction, hinge, why=None) -> dict[int, lis
     from .navigate import base_rect, footprint, polys_overlap
 
     feet = [fp for fp in (footprint(model, data, b) for b in bodies) if len(fp)]
+    rotations = _arc_rotations(axis)
     out: dict[int, list[SideGrip]] = {1: [], -1: []}
     for side in (1, -1):
         s = side * np.cross(up, d)
@@ -202,7 +227,7 @@ def side_grips(model, data, bodies, direction, hinge, why=None) -> dict[int, lis
                     if _blocked(boxes, g, p, a, closing, 0.06, back=(0.03, 0.6), tall=0.045):
                         reject(side, "arm's way blocked")  # another part between the face and the robot
                         continue
-                    stop, peak = _arc(p, a, closing, point, axis)
+                    stop, peak = _arc(p, a, closing, point, axis, rotations)
                     if stop < 45.0:
                         reject(side, "arc out of reach")
                         continue
