@@ -1,0 +1,138 @@
+"""Operator counting (planner/opcount.py): equal to its reference LP, admissible, h* on Lack.
+
+Admissibility is tested against true goal distances: on generated programs and the
+planner cases, h of every state on an optimal plan of length L found by A* is at most the
+steps left (a suffix of an optimal plan is optimal), with L checked against the reference
+breadth-first search; dead ends it reports (inf) have no plan in the reference either.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import pytest
+
+from abpl.driver import compile_text
+from abpl.ir.evaluate import apply_effects
+from abpl.planner.instantiate import compile_action
+from abpl.planner.opcount import Clique, flow_roots, matching, needed
+from abpl.planner.optimal_space import OptimalLazySpace
+from abpl.planner.planner import plan
+from abpl.planner.search import SearchConfig
+from abpl.planner.validate import execute_plan
+from abpl.testing.differential import reference_search
+from abpl.testing.generate import program_text
+from planner_cases import walk_states
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "benchmarks"))
+from planner import gripper_text, lack_text, shelf_text  # noqa: E402
+
+
+def _program(text: str, name: str = "t.abpl"):
+    result = compile_text(text, name)
+    assert result.ok, [d.message for d in result.errors]
+    return result.program
+
+
+def _states_on(program, steps):
+    """The concrete states along a plan (initial state first)."""
+    state = program.initial_state()
+    out = [state]
+    for step in steps:
+        state = apply_effects(program, program.action(step.action), step.as_dict(), state)
+        out.append(state)
+    assert execute_plan(program, steps).final_state == state
+    return out
+
+
+def _assert_admissible_along_optimal_plan(program, space=None):
+    space = space or OptimalLazySpace(program)
+    optimal, complete = reference_search(program, max_states=20_000)
+    h0 = space.opcount(program.initial_state())
+    if optimal is None:
+        if complete:
+            assert plan(program, SearchConfig(optimal=True, time_limit=60), mode="lazy").status == "unsolvable"
+        return None
+    assert h0 <= optimal
+    res = plan(program, SearchConfig(optimal=True, time_limit=60), mode="lazy")
+    assert res.solved and len(res.plan) == optimal
+    for i, state in enumerate(_states_on(program, res.plan)):
+        assert space.opcount(state) <= optimal - i
+    return h0, optimal
+
+
+def test_matching_and_needed():
+    assert matching([{1, 2}, {1}, {1}]) == 2
+    assert matching([{1, 2}, {2, 3}, {3, 1}]) == 3
+    assert matching([set(), set()]) == 0
+    # two conditions that both could be met by the one fact of variable 0 holding 5
+    cl = Clique(({0: frozenset({5, 6}), 1: frozenset({5})}, {0: frozenset({5}), 1: frozenset({5})}),
+                frozenset({(0, 5), (0, 6), (1, 5)}))
+    assert needed(cl, (5, 0)) == 1
+    assert needed(cl, (5, 5)) == 0
+    assert needed(cl, (0, 0)) == 2
+
+
+def test_flow_roots_of_the_flip_are_the_table_only():
+    program = _program(lack_text(2))
+    flip = next(a for a in program.actions if a.name == "flip_table")
+    ca = compile_action(program, flip)
+    roots = flow_roots(ca)
+    assert [flip.params[ca.cs.roots[i].index].name for i in roots] == ["table_top"]
+    attach = compile_action(program, next(a for a in program.actions if a.name == "attach_leg_to_top"))
+    assert flow_roots(attach) == frozenset(range(len(attach.cs.roots)))  # every root is in an effect
+
+
+@pytest.mark.parametrize("k", [1, 2, 3, 4])
+def test_lack_initial_value_is_the_optimal_length(k):
+    program = _program(lack_text(k))
+    space = OptimalLazySpace(program)
+    h = space.opcount(program.initial_state())
+    assert h == 9 * k == space.opcount.reference_value(program.initial_state())
+    flips = [op for op in space.opcount.ops if program.actions[op.action].name == "flip_table"]
+    assert len(flips) == k and all(space.opcount.once[space.opcount.ops.index(op)] for op in flips)
+
+
+@pytest.mark.parametrize("name", ["lack", "gripper", "shelf", "lack_broken", "no_flip", "exclusive"])
+def test_matches_the_reference_lp_on_walked_states(programs, name):
+    program = programs[name]
+    space = OptimalLazySpace(program)
+    for state in walk_states(program, space.successors, n=25):
+        assert space.opcount(state) == space.opcount.reference_value(state)
+
+
+@pytest.mark.parametrize("name", ["lack", "gripper", "shelf", "lack_broken", "exclusive"])
+def test_admissible_on_the_planner_cases(programs, name):
+    _assert_admissible_along_optimal_plan(programs[name])
+
+
+def test_dead_end_is_infinite(programs):
+    program = programs["no_flip"]  # nothing writes upside_down: the goal row has no achiever
+    assert OptimalLazySpace(program).opcount(program.initial_state()) == math.inf
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_admissible_on_generated_programs(seed):
+    program = _program(program_text(seed), f"gen{seed}.abpl")
+    space = OptimalLazySpace(program)
+    for state in walk_states(program, space.successors, n=8, seed=seed):
+        assert space.opcount(state) == space.opcount.reference_value(state)
+    _assert_admissible_along_optimal_plan(program, space)
+
+
+@pytest.mark.parametrize("text,k,length", [(lack_text, 3, 27), (gripper_text, 2, 11), (shelf_text, 3, 12)])
+def test_optimal_lazy_search_on_scaled_domains(text, k, length):
+    program = _program(text(k))
+    res = plan(program, SearchConfig(optimal=True, time_limit=120), mode="lazy")
+    assert res.solved and len(res.plan) == length
+    assert execute_plan(program, res.plan).ok
+
+
+def test_lack_three_tables_expands_only_the_plan():
+    """h = h* along the way, ties to the lower h: A* expands one state per step."""
+    program = _program(lack_text(3))
+    res = plan(program, SearchConfig(optimal=True, time_limit=120))
+    assert res.mode == "lazy" and res.solved and len(res.plan) == 27
+    assert res.expanded == 27
