@@ -10,7 +10,7 @@ from ..ir.model import Program
 from .anytime import AnytimeConfig, improve
 from .ground import GroundingTooLarge, ground
 from .lazy import LazySpace
-from .optimal_space import OptimalGroundSpace
+from .optimal_space import OptimalGroundSpace, OptimalLazySpace
 from .postprocess import eliminate
 from .quotient import QuotientSpace
 from .search import SearchConfig, SearchResult, search
@@ -50,7 +50,8 @@ def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators:
         except GroundingTooLarge:
             space = None
     if space is None:
-        space = LazySpace(program, structure, optimal=config.optimal, canonicalizer=canon)
+        space = (OptimalLazySpace(program, structure, canonicalizer=canon) if config.optimal
+                 else LazySpace(program, structure, canonicalizer=canon))
     result = search(space, canon, config)
     if result.solved and not config.optimal:  # (no anytime phase here: see _improved)
         if config.eliminate:
