@@ -9,7 +9,11 @@ in one MuJoCo world and the simulated time of the last outcome is the makespan. 
 `Options.recover` a failed step is not retried and the run stops there (the dispatcher's retries
 and re-planning are what `ikeabot trials` measures with recovery). Then ikeabot.sim.verify reads
 the state back from physics and judges it. The run succeeds only if every step succeeded, the
-goals hold in the physical state, every check passes, and nothing was teleported.
+goals hold in the physical state, every check passes, and nothing was teleported. A run whose
+physics became unstable (ikeabot.sim.guard: NaN or huge accelerations, a full contact buffer)
+fails with cause `unstable` naming the physics step and the simulated time; its diverged state is
+not read back (the one check, `physics stable`, fails and says why). MuJoCo's warnings are counted
+in `SimReport.warnings` (sim.json's `"warnings"`, by name).
 """
 from __future__ import annotations
 
@@ -35,6 +39,7 @@ class Options:
     recover: bool = False  # let the dispatcher retry failed steps and re-plan
     frames_dir: str | None = None  # key-frame PNGs here (start, each step's end, end; small and fast)
     video_dir: str | None = None  # run.mp4 here (slow: seconds a frame in software GL)
+    prepare: object = None  # prepare(world): set-up before the world is sealed (tests: PhysicsExecutor's)
 
 
 @dataclass
@@ -55,12 +60,13 @@ class SimReport:
     seed: int = 0
     noise: dict | None = None
     collision_log: list = field(default_factory=list)
+    warnings: dict = field(default_factory=dict)  # MuJoCo's warnings of the run, by name (ikeabot.sim.guard)
 
     def to_json(self) -> dict:
         return {"success": self.success, "goal_met": self.goal_met, "parts": self.parts, "steps": self.steps,
                 "sim_time_s": round(self.sim_time_s, 3), "wall_time_s": round(self.wall_time_s, 3),
                 "teleports": self.teleports, "collisions": self.collisions, "causes": self.causes,
-                "checks": [c.to_json() for c in self.checks], "guard_events": self.guard,
+                "checks": [c.to_json() for c in self.checks], "warnings": self.warnings, "guard_events": self.guard,
                 "collision_events": self.collision_log,
                 "dispatch": self.dispatch, "render": self.render, "seed": self.seed, "noise": self.noise}
 
@@ -106,7 +112,7 @@ def simulate(program: Program, kit: SimKit, team=None, options: Options = Option
 
         recorder = Recorder(options.frames_dir, options.video_dir)
     executor = PhysicsExecutor(program, kit, team, options.noise, options.seed, options.layout, options.limits,
-                               on_step=recorder if options.video_dir is not None else None)
+                               on_step=recorder if options.video_dir is not None else None, prepare=options.prepare)
     if recorder is not None:
         recorder.attach(executor.world, kit.base)
         recorder.key("frame_start", executor, f"t = {executor.now:.1f} s   start")
@@ -116,8 +122,11 @@ def simulate(program: Program, kit: SimKit, team=None, options: Options = Option
     result = dispatch(program, team=team, executor=executor, max_attempts=attempts,
                       max_replans=2 if options.recover else 0)
     sim_end = executor.now
-    verdict: Verdict = verify(program, executor.mapping, kit, executor.world, executor.crew, result.final_state,
-                              options.tolerances, settle=executor.settle)
+    if executor.unstable is None:
+        verdict: Verdict = verify(program, executor.mapping, kit, executor.world, executor.crew, result.final_state,
+                                  options.tolerances, settle=executor.settle)
+    else:
+        verdict = _not_verified(executor.unstable)
     if recorder is not None:
         recorder.key("frame_end", executor, f"t = {executor.now:.1f} s   end: "
                                             + ("goal met" if verdict.goal_met else "goal NOT met"))
@@ -136,16 +145,26 @@ def simulate(program: Program, kit: SimKit, team=None, options: Options = Option
             if not any(line.startswith(f"step {f.step + 1} ") for line in causes):
                 causes.append(line)
     causes += [c for c in verdict.failures()]
+    if executor.unstable is not None and not any(r.cause == "unstable" for r in executor.records):
+        causes.append(f"unstable: {executor.unstable.what}")  # (while no step ran, or in the final settling)
     if executor.teleports:
         causes.append(f"{executor.teleports} teleports (state written outside physics)")
     success = not causes and verdict.ok and executor.teleports == 0
     report = SimReport(success, verdict.goal_met, verdict.parts, steps, sim_end, time.perf_counter() - wall,
                        executor.teleports, executor.crew.collisions, causes, verdict.checks,
                        [e.text() for e in executor.world.guard.events], _dispatch_json(result),
-                       None, options.seed, options.noise.to_json(), list(executor.crew.collision_log))
+                       None, options.seed, options.noise.to_json(), list(executor.crew.collision_log),
+                       dict(executor.world.guard.warnings))
     if recorder is not None:
         report.render = recorder.close().to_json()
     return report
+
+
+def _not_verified(event) -> Verdict:
+    """The verdict on a run whose physics diverged: nothing is read back from a NaN state."""
+    from .verify import Check
+
+    return Verdict(False, [Check("physics stable", False, f"the state was not verified: {event.what}")], {}, [])
 
 
 def _key_caption(record) -> str:

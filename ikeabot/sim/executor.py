@@ -14,7 +14,10 @@ is the makespan). A job's action is chosen from its effects (ikeabot.sim.tasks) 
 ikeabot.sim.actions from the robots' skills. Before a pick-up or hand-off the part's mass (with
 whatever is joined to it) is compared with what the carrying robot can lift: a part too heavy for
 the team fails with cause `too heavy`. An action that outlasts `Limits.action_s` fails with cause
-`timeout`.
+`timeout`. When the physics becomes unstable (the guard's first MuJoCo warning of an unstable kind:
+NaN or huge accelerations, a full contact buffer, ikeabot.sim.guard) every running step fails with
+cause `unstable`, naming the physics step and the simulated time; from then on physics is not
+stepped again and every step started fails the same way (`unstable` is set).
 
 Each job leaves a `StepRecord` (action, robots, simulated start and end, ok, cause) in `records`.
 """
@@ -112,7 +115,9 @@ class PhysicsExecutor:
     # ------------------------------------------------------------ Executor
     @property
     def now(self) -> float:
-        return self.world.time
+        """Simulated seconds; frozen at the physics call that became unstable (nothing runs after it)."""
+        u = self.world.unstable
+        return self.world.time if u is None else u.time
 
     def start(self, job: Job, state: tuple) -> None:
         task = task_of(self.program, self.mapping, job, state)
@@ -121,7 +126,9 @@ class PhysicsExecutor:
         self.records.append(record)
         busy = {r for run in self.running.values() for r in run.task.robots}
         problem = None
-        if any(r in self.stopped for r in task.robots):
+        if self.unstable is not None:
+            problem = ("unstable", f"not started: {self.unstable.what}")
+        elif any(r in self.stopped for r in task.robots):
             problem = ("robot stopped", f"{', '.join(r for r in task.robots if r in self.stopped)} has stopped")
         elif busy & set(task.robots):
             problem = ("robot busy", f"{', '.join(sorted(busy & set(task.robots)))} is doing another step")
@@ -146,9 +153,14 @@ class PhysicsExecutor:
             return out
         while True:
             if not self.running:
-                while until is not None and self.now < until - 1e-9:
+                while until is not None and self.now < until - 1e-9 and self.unstable is None:
                     self._step()
                 return []
+            if self.unstable is not None:  # the last physics step diverged: nothing runs on
+                for run in list(self.running.values()):
+                    self._end(run, False, "unstable", self.unstable.what)
+                    out.append(self._outcome(run))
+                return out
             t = self.now
             for run in list(self.running.values()):
                 if run.action is None:
@@ -206,9 +218,12 @@ class PhysicsExecutor:
         return Outcome(run.job.id, bool(r.ok), r.end_s, r.cause, r.detail, bool(kept), state)
 
     def state_from_physics(self, fallback: tuple) -> tuple:
-        """The symbolic state as the world has it now (ikeabot.sim.verify.physical_state)."""
+        """The symbolic state as the world has it now (ikeabot.sim.verify.physical_state); `fallback`
+        once the physics is unstable (a diverged state says nothing)."""
         from .verify import Tolerances, physical_state
 
+        if self.unstable is not None:
+            return fallback
         return physical_state(self.program, self.mapping, self.kit, self.world, self.crew, fallback, Tolerances())[0]
 
     def _too_heavy(self, task: Task):
@@ -226,9 +241,16 @@ class PhysicsExecutor:
     def teleports(self) -> int:
         return self.world.teleports
 
+    @property
+    def unstable(self):
+        """The first instability of the physics (ikeabot.sim.guard.Event), or None."""
+        return self.world.unstable
+
     def settle(self, seconds: float) -> None:
-        """Physics on with every robot holding still (for the final stability check)."""
+        """Physics on with every robot holding still (for the final stability check); none once unstable."""
         n = max(1, int(round(seconds / self.world.control_dt)))
         for _ in range(n):
+            if self.unstable is not None:
+                return
             self._step()
 

@@ -13,6 +13,17 @@ Two independent checks, both run by ikeabot.sim.world around every physics call:
 
 `Guard.teleports` is the sum of door writes after initialisation and unaccounted writes: the
 figure `sim.json` reports, which must be 0. `Guard.jumps` are reported alongside.
+
+It also counts MuJoCo's own warnings (`data.warning`, read and cleared after every physics call,
+so each is counted once per occurrence): `Guard.warnings`, by name (`BADQACC`, `CONTACTFULL`,
+...), is sim.json's `"warnings"`. The ones that mean the physics can no longer be trusted
+(UNSTABLE: a NaN, infinite or huge position, velocity, acceleration or control, or a full
+contact / constraint buffer that drops contacts) make `Guard.unstable` the first such event,
+with the physics steps and the simulated time of the call it happened in; the executor then fails
+every running step with cause `unstable` and steps physics no more. (MuJoCo's auto-reset stays on:
+a diverged step puts the state back at the model's start, clock included, which keeps MuJoCo
+from computing on NaN (with auto-reset off, the remaining steps of the same call segfaulted in a
+test); the reset is never taken for physics, since nothing runs on after it.)
 """
 from __future__ import annotations
 
@@ -23,12 +34,18 @@ import numpy as np
 
 MAX_SPEED = 5.0  # m/s: nothing here moves faster (youBot base 0.8 m/s, arm tip < 2 m/s, a part dropped 1 m 4.4 m/s)
 TOLERANCE = 0.01  # m per physics call
+WARNINGS = tuple(mujoco.mjtWarning(i).name.removeprefix("mjWARN_") for i in range(int(mujoco.mjtWarning.mjNWARNING)))
+UNSTABLE = ("BADQPOS", "BADQVEL", "BADQACC", "BADCTRL", "CONTACTFULL", "CNSTRFULL")
+_WHAT = {"BADQPOS": "a NaN, infinite or huge position", "BADQVEL": "a NaN, infinite or huge velocity",
+         "BADQACC": "a NaN, infinite or huge acceleration", "BADCTRL": "a NaN, infinite or huge control",
+         "CONTACTFULL": "the contact buffer is full (contacts dropped)",
+         "CNSTRFULL": "the constraint buffer is full (constraints dropped)", "INERTIA": "an invalid inertia"}
 
 
 @dataclass
 class Event:
     time: float
-    kind: str  # 'write' (through the door), 'unaccounted' (behind its back), 'jump'
+    kind: str  # 'write' (through the door), 'unaccounted' (behind its back), 'jump', 'warning', 'unstable'
     what: str
 
     def text(self) -> str:
@@ -49,6 +66,9 @@ class Guard:
     writes: int = 0  # door writes after initialisation
     unaccounted: int = 0
     jumps: int = 0
+    steps: int = 0  # physics steps taken after sealing
+    warnings: dict = field(default_factory=lambda: dict.fromkeys(WARNINGS, 0))  # MuJoCo's, by name
+    unstable: Event | None = None  # the first warning of an UNSTABLE kind
     events: list[Event] = field(default_factory=list)
     _qpos: bytes = b""
     _qvel: bytes = b""
@@ -66,6 +86,8 @@ class Guard:
     def seal(self) -> None:
         """From now on every state write counts."""
         self.sealed = True
+        if self.data.warning.number.any():  # left by the set-up: counted as at step 0
+            self._warnings(0)
         self._snapshot()
 
     def door_write(self, what: str) -> None:
@@ -94,10 +116,13 @@ class Guard:
         self._log("unaccounted", "state written outside World.write_state: " + ", ".join(sorted(set(changed))))
         self._snapshot()
 
-    def after_step(self) -> None:
+    def after_step(self, nstep: int = 1) -> None:
         if not self.sealed:
             return
         d = self.data
+        self.steps += nstep
+        if d.warning.number.any():
+            self._warnings(nstep)
         dt = d.time - self._t
         limit = MAX_SPEED * max(dt, 0.0) + TOLERANCE
         diff = np.subtract(d.xpos, self._xpos, out=self._diff)
@@ -110,6 +135,37 @@ class Guard:
                 name = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, b) or f"body {b}"
                 self._log("jump", f"{name} moved {moved[b]:.3f} m in {dt:.3f} s (limit {limit:.3f} m)")
         self._snapshot()
+
+    def _warnings(self, nstep: int) -> None:
+        """Count and clear MuJoCo's warnings of the last physics call (nstep steps from the time of the
+        last snapshot); the first UNSTABLE one is kept."""
+        d = self.data
+        number, info = d.warning.number.copy(), d.warning.lastinfo.copy()
+        d.warning.number[:] = 0  # (not state: counted once each)
+        t0, dt = self._t, float(self.model.opt.timestep)
+        when = (f"at physics step {self.steps - nstep + 1}" if nstep <= 1 else
+                f"in physics steps {self.steps - nstep + 1}-{self.steps}") + \
+            (f" (t = {t0:.3f}-{t0 + nstep * dt:.3f} s)" if nstep > 1 else f" (t = {t0:.3f} s)")
+        for k in np.flatnonzero(number):
+            name = WARNINGS[k]
+            self.warnings[name] += int(number[k])
+            what = f"MuJoCo warning {name}: {_WHAT.get(name, name)}{self._where(name, int(info[k]))} {when}"
+            if name in UNSTABLE and self.unstable is None:
+                self.unstable = Event(t0, "unstable", what)
+                self.events.append(self.unstable)  # (always kept, past MAX_EVENTS too)
+            else:
+                self._log("warning", what)
+
+    def _where(self, name: str, info: int) -> str:
+        m, O = self.model, mujoco.mjtObj
+        if name in ("BADQVEL", "BADQACC") and 0 <= info < m.nv:
+            return f" at DOF {info} (joint {mujoco.mj_id2name(m, O.mjOBJ_JOINT, int(m.dof_jntid[info])) or '?'})"
+        if name == "BADQPOS" and 0 <= info < m.nq:
+            j = int(np.searchsorted(m.jnt_qposadr, info, side="right") - 1)
+            return f" at qpos {info} (joint {mujoco.mj_id2name(m, O.mjOBJ_JOINT, j) or '?'})"
+        if name == "BADCTRL" and 0 <= info < m.nu:
+            return f" at actuator {mujoco.mj_id2name(m, O.mjOBJ_ACTUATOR, info) or info}"
+        return ""
 
     def _joints(self, idx, adr, what) -> list[str]:
         out = []

@@ -56,11 +56,16 @@ class World:
         for _ in range(n):
             self.guard.before_step()
             mujoco.mj_step(self.model, self.data, nstep=CONTROL_STEPS)
-            self.guard.after_step()
+            self.guard.after_step(CONTROL_STEPS)
 
     @property
     def teleports(self) -> int:
         return self.guard.teleports
+
+    @property
+    def unstable(self):
+        """The guard's first instability event (a MuJoCo warning of an UNSTABLE kind), or None."""
+        return self.guard.unstable
 
     # ------------------------------------------------------------ the one door for state writes
     def write_state(self, joint: str, qpos=None, qvel=None) -> None:

@@ -9,7 +9,8 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
-CAUSES = ("missed hole", "dropped part", "joint limit", "singular", "unreachable", "blocked", "timeout")
+CAUSES = ("missed hole", "dropped part", "joint limit", "singular", "unreachable", "blocked", "timeout", "unstable")
+# ('unstable' is the executor's: the physics diverged or dropped contacts, ikeabot.sim.guard)
 
 
 @dataclass(frozen=True)
