@@ -87,7 +87,7 @@ def cmd_preplan(args) -> int:
     from .preplan.output import OutputError, check_output_dir, write_outputs
     from .preplan.score import ScoringParams, params_for
     from .preplan.search import plan_assembly
-    from .preplan.stable import resting_pose
+    from .preplan.build import plan_build
 
     from abpl.commands.limits import LimitExceeded, enforced
 
@@ -107,9 +107,9 @@ def cmd_preplan(args) -> int:
                 result = plan_assembly(kit, params, progress)
             except InfeasibleError as exc:
                 raise UserError(exc.problems) from None
-            rest = resting_pose(kit, result.best)
-            text = generate_blueprint(kit, result.best, rest, spec_name=Path(args.spec).name, score=-result.best.cost)
-            data = write_outputs(args.output, kit, result, rest, text, render=not args.no_render)
+            build = plan_build(kit, result.best)
+            text = generate_blueprint(kit, result.best, build, spec_name=Path(args.spec).name, score=-result.best.cost)
+            data = write_outputs(args.output, kit, result, build, text, render=not args.no_render)
     except LimitExceeded as exc:
         raise UserError([f"{args.spec}: {exc} (the search's limit time_limit_s is {limit:g} s; the run as a whole "
                          f"gets {max(POST_SEARCH_S, limit / 2):g} s more); nothing was written"]) from None

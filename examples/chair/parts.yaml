@@ -3,6 +3,7 @@
 # screws. One screw hole per leg leaves its rotation free (it is round); the
 # back's second hole resolves its rotation.
 parts: {seat: 1, leg: 4, back: 1}
+base_part: seat   # built on the seat, as the Lack table on its top (the back is a little larger)
 attach_parts: {double_screw: 6}
 hole_diameters: [0.006]
 attach_diameters: {double_screw: 0.006}

@@ -32,40 +32,39 @@ def preplan(inp: Inputs, say: Say) -> StageOutcome:
     from ikeabot.preplan.output import assembly_data, dumps
     from ikeabot.preplan.render import render_assembly
     from ikeabot.preplan.score import ScoringParams, params_for
+    from ikeabot.preplan.build import plan_build
     from ikeabot.preplan.search import plan_assembly
-    from ikeabot.preplan.stable import resting_pose
 
     kit = load_kit(inp.spec, "preplan")
     try:
         result = plan_assembly(kit, params_for(kit, ScoringParams()), say)
     except InfeasibleError as exc:
         raise StageError("preplan", inp.spec, exc.problems) from None
-    asm = result.best
-    rest = resting_pose(kit, asm)
-    data = assembly_data(kit, result, rest)
+    build = plan_build(kit, result.best)
+    data = assembly_data(kit, result, build)
     with staged_file(inp.out / "assembly.png") as tmp:
-        render_assembly(kit, asm, tmp, rest.transform)
+        render_assembly(kit, build.placed_in_build_frame(result.best), tmp, build.rest_transform)
     write_text(inp.out / "assembly.json", dumps(data))
     notes = () if result.complete else ("the search budget ran out: the assembly is the best found, not proven best",)
     return StageOutcome(("assembly.json", "assembly.png"), {
         "parts": len(data["parts"]), "matings": len(data["matings"]), "score": data["score"],
         "plausible assemblies": result.plausible, "search nodes": result.nodes,
-        "reorientation": rest.reorientation or "none"}, notes)
+        "reorientation": build.reorientation or "none"}, notes)
 
 
 # ------------------------------------------------------------------ blueprint
 def blueprint(inp: Inputs, say: Say) -> StageOutcome:
     from ikeabot.preplan.blueprint import generate_blueprint
-    from ikeabot.preplan.stable import resting_pose
+    from ikeabot.preplan.build import plan_build
 
     path = need(inp, "assembly.json", "blueprint")
     kit = load_kit(inp.spec, "blueprint")
     data = read_json(path, "blueprint")
     asm = assembly_from_json(kit, data, path)
-    say("resting pose of the assembly")
-    rest = resting_pose(kit, asm)
+    say("resting pose and build of the assembly")
+    build = plan_build(kit, asm)   # assembly.json is in the build frame: the same build again
     # one robot of each role, as in the paper: the dispatcher binds the team's robots to the steps
-    text = generate_blueprint(kit, asm, rest, spec_name=inp.spec.name, score=-asm.cost)
+    text = generate_blueprint(kit, asm, build, spec_name=inp.spec.name, score=-asm.cost)
     write_text(inp.out / "blueprint.abpl", text)
     return StageOutcome(("blueprint.abpl",), {"lines": text.count("\n")})
 

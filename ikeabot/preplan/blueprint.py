@@ -11,7 +11,9 @@ What is emitted:
   ``fasten_<part>_to_<other>`` for further matings between installed parts
   (both need the assembly robot's Torq tool coupled: stdlib ``undock_tool``),
   and a team re-orientation action (``flip_<base>``) when the assembly's
-  stable resting pose differs from how the base part lies at the start (the
+  stable resting pose differs from how it stands during the build
+  (ikeabot.preplan.build: every attach before it requires the base part's
+  property still True, every attach the build leaves for after it False; the
   robots grip with their grippers: the flip docks their Torq tools, so its
   effects set ``tool_coupled`` False; a separate ``dock_tool`` step would
   not stay ordered before it, since the dispatcher relaxes orderings that
@@ -24,7 +26,7 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 from .spec import Kit
-from .stable import Rest
+from .build import Build
 
 
 KEYWORDS = {"type", "object", "group", "property", "action", "pre", "post", "goal", "step", "import",
@@ -99,14 +101,15 @@ def _hole_ref(groups, hole_index, through_of):
     raise KeyError(hole_index)
 
 
-def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score: float | None = None,
+def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", score: float | None = None,
                        delivery_robots: int = 1, assembly_robots: int = 1) -> str:
     groups = hole_groups(kit, asm)
     base_inst = asm.placed[0].instance
     base_type = asm.placed[0].type
-    reorient = rest.reorientation
+    reorient = build.reorientation
     prop = {"flip": "upside_down", "tip": "on_its_side"}.get(reorient)
     base_var = ident(base_type)
+    base_count = kit.part(base_type).count
 
     def through_of(t):
         return lambda i: kit.part(t).holes[i].through
@@ -121,8 +124,11 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
     if score is not None:
         w(f"// Best plausible assembly: score {score:.4f}, {len(asm.placed)} parts, {len(asm.matings)} matings.")
     if reorient:
-        w(f"// The assembly rests tilted {rest.tilt_deg:.0f} degrees from how {base_type} lies at the start:"
-          f" the team must {'flip it' if reorient == 'flip' else 'stand it upright'} at the end.")
+        turn = 'flip it' if reorient == 'flip' else 'stand it upright'
+        w(f"// The assembly rests tilted {build.tilt_deg:.0f} degrees from how {base_type} lies at the start:"
+          + (f" the team must {turn} at the end." if not build.between else
+             f" the team must {turn} once the {', '.join(_phase_types(asm, build, 1))} parts are attached,"
+             f" then attach the {', '.join(_phase_types(asm, build, 2))} parts."))
     w("import assembly;")
     w("")
     for part in kit.parts:
@@ -175,7 +181,7 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
         ta, tb = asm.type_of(m.a[0]), asm.type_of(m.b[0])
         verb = "fasten" if m.b[0] in joined else "attach"
         joined.add(m.b[0])
-        kinds.setdefault((verb, ta, ga.name, tb, gb.name), "")
+        kinds.setdefault((verb, ta, ga.name, tb, gb.name), max(build.phase.get(m.a[0], 1), build.phase.get(m.b[0], 1)))
     names = {}
     for (verb, ta, ga, tb, gb) in kinds:
         base = f"{verb}_{tb}_to_{ta}"
@@ -187,7 +193,8 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
         gb = next(g for g in groups[tb] if g.name == gb_name)
         va, vb = (ident(ta), ident(tb)) if ta != tb else (f"{ta}_a", f"{tb}_b")
         params = [f"robot(AssemblyRobot)", f"{vb}({camel(tb)})", f"{va}({camel(ta)})"]
-        need_base = prop and base_type not in (ta, tb)
+        # the base part must be named itself when it has siblings (never re-oriented: `side[0]`)
+        need_base = prop and base_type not in (ta, tb) and base_count == 1
         if need_base:
             params.append(f"{base_var}({camel(base_type)})")
         spot_a, spot_b = f"{va}.{ga.ref(0)}", f"{vb}.{gb.ref(0)}"
@@ -204,8 +211,11 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
         w(f"    {va}.installed == True;")
         w(f"    {spot_a}.attached_to == None;")
         w(f"    {spot_b}.attached_to == None;")
-        if prop:
-            w(f"    {base_var if need_base else (va if ta == base_type else vb)}.{prop} == True;")
+        if prop:   # before the re-orientation: still as built; after it: as it rests
+            who = base_var if need_base else (concrete_names(kit, asm)[base_inst] if base_count > 1
+                                              else (va if ta == base_type else vb))
+            w(f"    {who}.{prop} == "
+              f"{'True' if kinds[key] == 1 else 'False'};")
         w("  }")
         w("  post {")
         if verb == "attach":
@@ -270,38 +280,54 @@ def generate_blueprint(kit: Kit, asm, rest: Rest, *, spec_name: str = "", score:
     return "\n".join(lines) + "\n"
 
 
-def witness_recipe(kit: Kit, asm, rest: Rest) -> str:
+def witness_recipe(kit: Kit, asm, build: Build) -> str:
     """A recipe (``step`` lines) that builds the assembly in the order the
-    preplanner found it: evidence that the blueprint's actions reach its
+    preplanner found it, the parts the build leaves for after the
+    re-orientation after it: evidence that the blueprint's actions reach its
     goal. (The symbolic planner is free to find another order.)"""
     groups = hole_groups(kit, asm)
     base_type = asm.placed[0].type
     member = concrete_names(kit, asm)
+    kinds = _mating_kinds(kit, asm, groups)
+    turn = build.reorientation
 
     def hole_of(inst, i):
         t = asm.type_of(inst)
         return _hole_ref(groups[t], i, lambda j: kit.part(t).holes[j].through)
 
+    def reorient():
+        act = f"flip_{base_type}" if turn == "flip" else f"stand_{base_type}_upright"
+        return [f"step {act}([delivery_robot[0], assembly_robot[0]], {member[asm.placed[0].instance]});"]
+
     steps, joined = ["step undock_tool(assembly_robot[0]);"], set()
-    for m in asm.matings:
-        ta, tb = asm.type_of(m.a[0]), asm.type_of(m.b[0])
-        ga, _ = hole_of(*m.a)
-        gb, _ = hole_of(*m.b)
-        verb = "fasten" if m.b[0] in joined else "attach"
-        same = {(t[1], t[3]) for t in _mating_kinds(kit, asm, groups) if t[0] == verb and t[1] == ta and t[3] == tb}
-        kinds = [k for k in _mating_kinds(kit, asm, groups) if k[0] == verb and k[1] == ta and k[3] == tb]
-        name = f"{verb}_{tb}_to_{ta}" if len(kinds) == 1 else f"{verb}_{tb}_to_{ta}_{ga.name}_{gb.name}"
-        args = [member[m.b[0]], member[m.a[0]]]
-        if rest.reorientation and base_type not in (ta, tb):
-            args.append(member[asm.placed[0].instance])
-        if verb == "attach":
-            steps.append(f"step pick_up_{tb}(delivery_robot[0], {member[m.b[0]]});")
-            steps.append(f"step hand_off(delivery_robot[0], assembly_robot[0], {member[m.b[0]]});")
-        steps.append(f"step {name}(assembly_robot[0], {', '.join(args)});")
+    phase_of = {m: max(build.phase.get(m.a[0], 1), build.phase.get(m.b[0], 1)) for m in asm.matings}
+    verbs = {}
+    for m in asm.matings:   # attach or fasten as the blueprint names them: in the search's order
+        verbs[m] = "fasten" if m.b[0] in joined else "attach"
         joined.add(m.b[0])
-    if rest.reorientation:
-        act = f"flip_{base_type}" if rest.reorientation == "flip" else f"stand_{base_type}_upright"
-        steps.append(f"step {act}([delivery_robot[0], assembly_robot[0]], {member[asm.placed[0].instance]});")
+    for phase in (1, 2):
+        if phase == 2:
+            if not turn:
+                break
+            steps += reorient()
+            if build.between:   # the re-orientation docks the tools
+                steps.append("step undock_tool(assembly_robot[0]);")
+        for m in asm.matings:
+            if phase_of[m] != phase:
+                continue
+            ta, tb = asm.type_of(m.a[0]), asm.type_of(m.b[0])
+            ga, _ = hole_of(*m.a)
+            gb, _ = hole_of(*m.b)
+            verb = verbs[m]
+            same = [k for k in kinds if k[0] == verb and k[1] == ta and k[3] == tb]
+            name = f"{verb}_{tb}_to_{ta}" if len(same) == 1 else f"{verb}_{tb}_to_{ta}_{ga.name}_{gb.name}"
+            args = [member[m.b[0]], member[m.a[0]]]
+            if turn and base_type not in (ta, tb) and kit.part(base_type).count == 1:
+                args.append(member[asm.placed[0].instance])
+            if verb == "attach":
+                steps.append(f"step pick_up_{tb}(delivery_robot[0], {member[m.b[0]]});")
+                steps.append(f"step hand_off(delivery_robot[0], assembly_robot[0], {member[m.b[0]]});")
+            steps.append(f"step {name}(assembly_robot[0], {', '.join(args)});")
     return "\n".join(steps) + "\n"
 
 
@@ -320,6 +346,15 @@ def concrete_names(kit: Kit, asm) -> dict:
             out[base.instance] = f"{ident(part.name)}_base"
         for n, inst in enumerate(rest):
             out[inst] = f"{ident(part.name)}[{n}]"
+    return out
+
+
+def _phase_types(asm, build: Build, phase: int) -> list[str]:
+    """The part types attached in `phase` (1: before the re-orientation, 2: after), in order."""
+    out = []
+    for p in asm.placed[1:]:
+        if build.phase.get(p.instance, 1) == phase and p.type not in out:
+            out.append(p.type)
     return out
 
 

@@ -41,31 +41,42 @@ class OutputError(Exception):
     """The outputs cannot be written; the message says where and why (nothing was written)."""
 
 
-def assembly_data(kit, result, rest) -> dict:
-    """The content of assembly.json for a search result and its resting pose."""
-    asm = result.best
-    return assembly_dict(kit, asm, -asm.cost, result.time_s, {
+def _vec(v) -> list:
+    return [round(float(x), 6) + 0.0 for x in v]
+
+
+def assembly_data(kit, result, build) -> dict:
+    """The content of assembly.json for a search result and its build (ikeabot.preplan.build):
+    poses in the build frame (the base part as it lies during the build, z up)."""
+    asm = build.placed_in_build_frame(result.best)
+    extra = {
         "plausible_assemblies": result.plausible,
         "search_nodes": result.nodes,
         "search_complete": result.complete,
-        "rest_up": [round(float(x), 6) + 0.0 for x in rest.up],
-        "reorientation": rest.reorientation,
-    })
+        "rest_up": _vec(build.rest_up),
+        "reorientation": build.reorientation,
+        "build": {"base_up": _vec(build.up),
+                  "after_reorientation": sorted(i for i, p in build.phase.items() if p == 2),
+                  "feasible": build.feasible},
+    }
+    if not build.feasible:
+        extra["build"]["reason"] = build.reason
+    return assembly_dict(kit, asm, -asm.cost, result.time_s, extra)
 
 
-def write_outputs(out_dir, kit, result, rest, blueprint_text, render=True) -> dict:
+def write_outputs(out_dir, kit, result, build, blueprint_text, render=True) -> dict:
     """Write blueprint.abpl, assembly.json and (with ``render``) assembly.png into
     ``out_dir`` (created if missing), all or nothing: each is written to a temporary name
     in ``out_dir`` first, and renamed only once every one has been written.
     Raises :class:`OutputError` (nothing written, nothing left behind)."""
     from .render import render_assembly
     out_dir = Path(out_dir)
-    asm = result.best
-    data = assembly_data(kit, result, rest)
+    asm = build.placed_in_build_frame(result.best)
+    data = assembly_data(kit, result, build)
     writers = {"assembly.json": lambda p: p.write_text(dumps(data), encoding="utf-8"),
                "blueprint.abpl": lambda p: p.write_text(blueprint_text, encoding="utf-8")}
     if render:
-        writers["assembly.png"] = lambda p: render_assembly(kit, asm, p, rest.transform)
+        writers["assembly.png"] = lambda p: render_assembly(kit, asm, p, build.rest_transform)
     write_all(out_dir, writers)
     return data
 

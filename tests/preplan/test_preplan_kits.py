@@ -9,7 +9,7 @@ from ikeabot.geometry.transforms import apply_dirs, apply_points, inverse
 from ikeabot.preplan.blueprint import generate_blueprint, witness_recipe
 from ikeabot.preplan.search import plan_assembly
 from ikeabot.preplan.spec import load_kit
-from ikeabot.preplan.stable import resting_pose
+from ikeabot.preplan.build import plan_build
 
 from clis import ABPLC
 from preplan_helpers import EXAMPLES, abplc_check
@@ -23,7 +23,7 @@ def solved():
     for k in KITS:
         kit = load_kit(EXAMPLES / k / "parts.yaml")
         r = plan_assembly(kit)
-        out[k] = (kit, r.best, resting_pose(kit, r.best))
+        out[k] = (kit, r.best, plan_build(kit, r.best))
     return out
 
 
@@ -50,7 +50,8 @@ def test_every_kit_is_plausible(solved):
 
 
 def test_stool_posts_between_shelf_and_seat_legs_below(solved):
-    kit, asm, rest = solved["lack_stool"]
+    kit, asm, build = solved["lack_stool"]
+    rest = build.rest
     assert rest.reorientation == "flip"
     h = {p.instance: height(kit, asm, rest, p.instance) for p in asm.placed}
     legs = [h[f"leg_{i}"] for i in range(4)]
@@ -64,7 +65,8 @@ def test_stool_posts_between_shelf_and_seat_legs_below(solved):
 
 
 def test_chair_back_stands_on_the_seat_and_legs_below(solved):
-    kit, asm, rest = solved["chair"]
+    kit, asm, build = solved["chair"]
+    rest = build.rest
     assert rest.reorientation is None and np.allclose(rest.up, [0, 0, 1])
     to_seat = inverse(asm.pose("seat"))                     # look at it in the seat's frame
 
@@ -80,8 +82,8 @@ def test_chair_back_stands_on_the_seat_and_legs_below(solved):
 
 
 def test_bench_trestles_face_each_other(solved):
-    kit, asm, rest = solved["bench"]
-    assert rest.reorientation is None
+    kit, asm, build = solved["bench"]
+    assert build.rest.reorientation is None
     xs = []
     for i in range(2):
         T = asm.pose(f"trestle_{i}")
@@ -95,8 +97,8 @@ def test_bench_trestles_face_each_other(solved):
 
 
 def test_bookshelf_dowels_and_shelves(solved):
-    kit, asm, rest = solved["bookshelf"]
-    assert rest.reorientation is None
+    kit, asm, build = solved["bookshelf"]
+    assert build.rest.reorientation is None
     assert len(asm.matings) == 24                           # each dowel joins a side and a shelf
     for i in range(12):
         partners = sorted(asm.type_of(m.a[0] if m.b[0] == f"dowel_{i}" else m.b[0])
@@ -149,8 +151,13 @@ def test_blueprint_plans_to_its_goal(solved, tmp_path, kit_name):
     steps = [l for l in p.stdout.splitlines() if l.startswith("step ")]
     n_joined = len({m.b[0] for m in asm.matings})
     assert sum("attach_" in l for l in steps) == n_joined          # every part that joins is attached once
-    if rest.reorientation:
-        assert "flip_" in steps[-1]
+    turn = [i for i, l in enumerate(steps) if "flip_" in l or "_upright(" in l]
+    assert len(turn) == (1 if rest.reorientation else 0)
+    if rest.reorientation and not rest.between:
+        assert turn == [len(steps) - 1]                               # the re-orientation at the end
+    if rest.between:                                                  # parts attached after it
+        after = " ".join(steps[turn[0] + 1:])
+        assert all(f"attach_{asm.type_of(i)}_to" in after for i, ph in rest.phase.items() if ph == 2)
 
 
 @pytest.mark.parametrize("kit_name", KITS)

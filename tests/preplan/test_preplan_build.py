@@ -1,0 +1,159 @@
+"""The build orientation and order (ikeabot.preplan.build): every part's place above the floor,
+the assembly standing at every step; decided from geometry, whatever the parts are called."""
+import json
+
+import numpy as np
+import pytest
+
+from ikeabot.geometry.transforms import apply_points
+from ikeabot.preplan.build import FLOOR_TOL, plan_build
+from ikeabot.preplan.search import plan_assembly
+from ikeabot.preplan.spec import load_kit
+
+from preplan_helpers import EXAMPLES
+
+
+def solve(path):
+    kit = load_kit(path)
+    asm = plan_assembly(kit).best
+    return kit, asm, plan_build(kit, asm)
+
+
+def lowest(kit, asm, inst, up):
+    p = next(p for p in asm.placed if p.instance == inst)
+    return float((apply_points(p.pose, kit.part(p.type).geometry.mesh.vertices) @ up).min())
+
+
+def assert_above_floor(kit, asm, build):
+    """Phase 1 parts above the floor the base lies on; phase 2 parts above the floor the
+    re-oriented phase 1 parts stand on (the resting pose)."""
+    base = asm.placed[0].instance
+    first = [i for i, ph in build.phase.items() if ph == 1]
+    floor = lowest(kit, asm, base, build.up)
+    for inst in first:
+        assert lowest(kit, asm, inst, build.up) >= floor - FLOOR_TOL, inst
+    if build.between:
+        floor2 = min(lowest(kit, asm, i, build.rest.up) for i in first)
+        for inst in (i for i, ph in build.phase.items() if ph == 2):
+            assert lowest(kit, asm, inst, build.rest.up) >= floor2 - FLOOR_TOL, inst
+
+
+BENCH_LIKE = """
+parts: {plank: 1, panel: 2}
+attach_parts: {screw: 4}
+hole_diameters: [0.006]
+attach_diameters: {screw: 0.006}
+plank: {box: [1.0, 0.3, 0.04], center: [0.5, 0.15, 0.02], holes: [
+  {diameter: screw, position: [0.1, 0.08, 0.0], direction: [0, 0, 1]},
+  {diameter: screw, position: [0.1, 0.22, 0.0], direction: [0, 0, 1]},
+  {diameter: screw, position: [0.9, 0.08, 0.0], direction: [0, 0, 1]},
+  {diameter: screw, position: [0.9, 0.22, 0.0], direction: [0, 0, 1]}]}
+panel: {box: [0.04, 0.3, 0.4], center: [0.02, 0.15, 0.2], holes: [
+  {diameter: screw, position: [0.02, 0.08, 0.4], direction: [0, 0, -1]},
+  {diameter: screw, position: [0.02, 0.22, 0.4], direction: [0, 0, -1]}]}
+"""
+
+CHAIR_LIKE = """
+parts: {plate: 1, peg: 4, board: 1}
+base_part: plate
+attach_parts: {screw: 6}
+hole_diameters: [0.006]
+attach_diameters: {screw: 0.006}
+plate: {box: [0.4, 0.4, 0.03], center: [0.2, 0.2, 0.015], holes: [
+  {diameter: screw, position: [0.04, 0.04, 0.0], direction: [0, 0, 1]},
+  {diameter: screw, position: [0.36, 0.04, 0.0], direction: [0, 0, 1]},
+  {diameter: screw, position: [0.04, 0.36, 0.0], direction: [0, 0, 1]},
+  {diameter: screw, position: [0.36, 0.36, 0.0], direction: [0, 0, 1]},
+  {diameter: screw, position: [0.10, 0.385, 0.03], direction: [0, 0, -1]},
+  {diameter: screw, position: [0.30, 0.385, 0.03], direction: [0, 0, -1]}]}
+peg: {box: [0.4, 0.04, 0.04], center: [0.2, 0.02, 0.02], holes: [
+  {diameter: screw, position: [0.0, 0.02, 0.02], direction: [1, 0, 0]}]}
+board: {box: [0.4, 0.03, 0.45], center: [0.2, 0.015, 0.225], holes: [
+  {diameter: screw, position: [0.10, 0.015, 0.0], direction: [0, 0, 1]},
+  {diameter: screw, position: [0.30, 0.015, 0.0], direction: [0, 0, 1]}]}
+"""
+
+
+def test_bench_like_assembly_is_built_upside_down_and_flipped(tmp_path):
+    # the plank lies as the furniture rests, the panels hang below it: in the floor
+    (tmp_path / "k.yaml").write_text(BENCH_LIKE)
+    kit, asm, build = solve(tmp_path / "k.yaml")
+    assert np.allclose(build.rest.up, [0, 0, 1]) and build.rest.reorientation is None
+    assert np.allclose(build.up, [0, 0, -1], atol=1e-6)        # upside down
+    assert build.feasible and build.reorientation == "flip" and not build.between
+    assert_above_floor(kit, asm, build)
+    # as it rests (the old build), the panels' places are in the floor
+    assert lowest(kit, asm, "panel_0", build.rest.up) < lowest(kit, asm, "plank", build.rest.up) - 0.1
+
+
+def test_chair_like_assembly_flips_between_its_legs_and_its_back(tmp_path):
+    # pegs below the plate, the board above it: no one orientation holds both above the floor
+    (tmp_path / "k.yaml").write_text(CHAIR_LIKE)
+    kit, asm, build = solve(tmp_path / "k.yaml")
+    assert build.feasible and build.reorientation == "flip" and build.between
+    assert {i for i, ph in build.phase.items() if ph == 2} == {"board"}
+    assert {i for i, ph in build.phase.items() if ph == 1} == {"plate", "peg_0", "peg_1", "peg_2", "peg_3"}
+    assert_above_floor(kit, asm, build)
+
+
+def test_the_names_do_not_decide(tmp_path):
+    # the bench-like kit with its parts renamed: the same build
+    renamed = BENCH_LIKE.replace("plank", "zz_top").replace("panel", "aa_side")
+    (tmp_path / "a.yaml").write_text(BENCH_LIKE)
+    (tmp_path / "b.yaml").write_text(renamed)
+    _, _, a = solve(tmp_path / "a.yaml")
+    _, _, b = solve(tmp_path / "b.yaml")
+    assert np.allclose(a.up, b.up) and a.reorientation == b.reorientation
+
+
+@pytest.mark.parametrize("name, up, turn, after", [
+    ("lack_table", [0, 0, 1], "flip", set()),                 # as before: holes up, flip at the end
+    ("lack_stool", [0, 0, 1], "flip", {"post_0", "post_1", "post_2", "post_3", "seat"}),
+    ("chair", [0, 0, -1], "flip", {"back"}),
+    ("bench", [0, 0, -1], "flip", set()),
+    ("bookshelf", [0, 1, 0], "tip", set()),                   # a side alone on its edge stands, not with a shelf
+])
+def test_example_kits(name, up, turn, after):
+    kit, asm, build = solve(EXAMPLES / name / "parts.yaml")
+    assert build.feasible
+    assert np.allclose(build.up, up, atol=1e-6) and build.reorientation == turn
+    assert {i for i, ph in build.phase.items() if ph == 2} == after
+    assert_above_floor(kit, asm, build)
+
+
+def test_assembly_json_is_in_the_build_frame_and_the_build_is_found_again(tmp_path):
+    from ikeabot.assemble.inputs import assembly_from_json
+    from ikeabot.preplan.output import assembly_data
+
+    kit = load_kit(EXAMPLES / "bench" / "parts.yaml")
+    result = plan_assembly(kit)
+    build = plan_build(kit, result.best)
+    data = json.loads(json.dumps(assembly_data(kit, result, build)))
+    assert data["reorientation"] == "flip" and data["build"]["base_up"] == [0.0, 0.0, -1.0]
+    assert data["rest_up"] == [0.0, 0.0, -1.0]                 # the bench rests the other way up
+    top = np.asarray(data["parts"]["top"]["pose"])
+    assert np.allclose(top[:3, :3] @ [0, 0, 1], [0, 0, -1])    # the top lies upside down
+    for inst, p in data["parts"].items():                      # every part above the top's lowest point
+        assert p["center"][2] > top[2, 3] - 0.05, inst
+    again = plan_build(kit, assembly_from_json(kit, data, tmp_path / "assembly.json"))
+    assert np.allclose(again.up, [0, 0, 1]) and again.reorientation == "flip" and not again.between
+
+
+def test_an_assembly_that_cannot_stand_says_why(tmp_path):
+    # a small cube as the base, a large plate screwed by its corner onto the cube's top: lying on
+    # the cube it tips over, on the cube's sides too, and below the cube it is in the floor
+    (tmp_path / "k.yaml").write_text("""
+parts: {cube: 1, plate: 1}
+base_part: cube
+attach_parts: {screw: 1}
+hole_diameters: [0.006]
+attach_diameters: {screw: 0.006}
+cube: {box: [0.05, 0.05, 0.05], center: [0.025, 0.025, 0.025], holes: [
+  {diameter: screw, position: [0.025, 0.025, 0.05], direction: [0, 0, -1]}]}
+plate: {box: [0.6, 0.6, 0.01], center: [0.3, 0.3, 0.005], holes: [
+  {diameter: screw, position: [0.02, 0.02, 0.0], direction: [0, 0, 1]}]}
+""")
+    kit, asm, build = solve(tmp_path / "k.yaml")
+    assert not build.feasible
+    assert "cannot be attached" in build.reason and "plate" in build.reason
+    assert np.allclose(build.up, [0, 0, 1])                     # as before: the base part's own frame
