@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/planner.py [--ks 1,2,4,8,16,32,64] [--timeout 60] [--domains lack,gripper,shelf]
                                            [--fd-timeout 120] [--fd-memory-mb 4000] [--fd-always 8,64]
-                                           [--no-external] [--optimal-ks lack:1,2,3,4,8;gripper:1,2,4]
+                                           [--no-external] [--optimal-ks lack:1,2,3,4,8;gripper:1,2,4] [--optimal-only]
 
 Per row: native time (compile + plan, in process), plan length, expansions,
 peak memory of a fresh process running the native planner, Fast Downward
@@ -16,8 +16,9 @@ a lower bound too. "greedy length" is the first plan, before the anytime
 phase and action elimination (SearchConfig(improve=0, eliminate=False));
 "growth" is the in-process time over the previous row's (per doubling of k
 when the ks double). With --optimal-ks a second table compares `--optimal`
-(native A*, LM-cut on the ground space, h_max layers on the lazy one) with
-Fast Downward seq-opt-lmcut on the emitted PDDL, both given --timeout.
+(native A*, LM-cut on the ground space, operator counting on the lazy one) with
+Fast Downward seq-opt-lmcut on the emitted PDDL, both given --timeout, wall and
+CPU time beside each other with the load average (--optimal-only: that table alone).
 Never run by the tests.
 """
 
@@ -26,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -203,47 +205,62 @@ def native_in_process(text: str, path: str, timeout: float, optimal: bool = Fals
     from abpl.planner.planner import plan
     from abpl.planner.search import SearchConfig
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     result = compile_text(text, path)
     if not result.ok:  # e.g. a group parameter over the language's 100,000 members
         return {"time_s": time.perf_counter() - t0, "status": "compile error: " + result.errors[0].message,
-                "length": None, "expanded": 0, "mode": "–", "program": None}
+                "length": None, "expanded": 0, "evaluated": 0, "mode": "–", "plan": None, "program": None,
+                "cpu_s": time.process_time() - c0}
     cfg = SearchConfig(time_limit=timeout, optimal=optimal)
     if not improve:
         cfg = SearchConfig(time_limit=timeout, improve=0, eliminate=False)
     res = plan(result.program, cfg)
     return {"time_s": time.perf_counter() - t0, "status": res.status,
-            "length": len(res.plan) if res.plan else None, "expanded": res.expanded, "mode": res.mode,
-            "program": result.program}
+            "length": len(res.plan) if res.plan is not None else None, "expanded": res.expanded, "mode": res.mode,
+            "evaluated": res.evaluated, "plan": res.plan, "program": result.program,
+            "cpu_s": time.process_time() - c0}
 
 
 def optimal_table(spec: str, timeout: float, memory_mb: int, external: bool) -> None:
-    """native --optimal against Fast Downward seq-opt-lmcut, per domain and k."""
+    """native --optimal against Fast Downward seq-opt-lmcut, per domain and k: wall and CPU
+    time (this process's for the native planner, the child's for Fast Downward), the load
+    average before each row, h of the initial state and whether the plan executes."""
     from abpl.backends.pddl import emit_pddl
     from abpl.planner.external import run_fast_downward
+    from abpl.planner.validate import execute_plan
 
-    print("\n| domain | k | native --optimal s | length | expanded | mode | FD seq-opt-lmcut s | FD length |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("\n| domain | k | load | native --optimal s | CPU s | length | valid | expanded | evaluated | mode "
+          "| FD seq-opt-lmcut s | FD CPU s | FD length |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for part in spec.split(";"):
         domain, ks = part.split(":")
         for k in [int(x) for x in ks.split(",")]:
             text = DOMAINS[domain](k)
+            load = os.getloadavg()[0]
             native = native_in_process(text, f"{domain}{k}.abpl", timeout, optimal=True)
+            cpu = native["cpu_s"]
             program = native.pop("program")
             if program is None:
-                print(f"| {domain} | {k} | {native['status']} |", flush=True)
+                print(f"| {domain} | {k} | {load:.1f} | {native['status']} |", flush=True)
                 break
-            fd_cell, fd_len = "–", "–"
+            valid = "–"
+            if native["plan"] is not None:
+                valid = "yes" if execute_plan(program, native["plan"]).ok else "NO"
+            fd_cell, fd_cpu, fd_len = "–", "–", "–"
             if external:
                 dom, prob = emit_pddl(program, "adl")
+                ch0 = resource.getrusage(resource.RUSAGE_CHILDREN)
                 fd = run_fast_downward(dom, prob, "seq-opt-lmcut", timeout=timeout, memory_mb=memory_mb)
+                ch1 = resource.getrusage(resource.RUSAGE_CHILDREN)
                 fd_cell = fmt_time(fd)
+                fd_cpu = f"{(ch1.ru_utime + ch1.ru_stime) - (ch0.ru_utime + ch0.ru_stime):.2f}"
                 if fd.status == "solved":
                     fd_len = str(len([ln for ln in fd.plan_text.splitlines()
                                       if ln.startswith("(") and not ln.startswith("(reach_")]))
             status = "" if native["status"] == "solved" else f" ({native['status']})"
-            print(f"| {domain} | {k} | {native['time_s']:.2f}{status} | {native['length']} | {native['expanded']} "
-                  f"| {native['mode']} | {fd_cell} | {fd_len} |", flush=True)
+            print(f"| {domain} | {k} | {load:.1f} | {native['time_s']:.2f}{status} | {cpu:.2f} | {native['length']} "
+                  f"| {valid} | {native['expanded']} | {native['evaluated']} | {native['mode']} | {fd_cell} | {fd_cpu} "
+                  f"| {fd_len} |", flush=True)
             if native["status"] != "solved":
                 break
 
@@ -313,7 +330,11 @@ def main() -> int:
     ap.add_argument("--pyperplan-max", type=int, default=2, help="largest k given to pyperplan")
     ap.add_argument("--optimal-ks", default="", help="e.g. 'lack:1,2,3,4,8;gripper:1,2,4': the optimal table")
     ap.add_argument("--fd-max", type=int, default=1024, help="largest k given to Fast Downward lama-first")
+    ap.add_argument("--optimal-only", action="store_true", help="only the optimal table (--optimal-ks)")
     args = ap.parse_args()
+    if args.optimal_only:
+        optimal_table(args.optimal_ks, args.timeout, args.fd_memory_mb, not args.no_external)
+        return 0
     from abpl.backends.pddl import emit_pddl, read_pddl_plan
     from abpl.planner.external import run_fast_downward, run_pyperplan
     from abpl.planner.validate import execute_plan
@@ -341,12 +362,14 @@ def main() -> int:
                 Path(path).write_text(text)
                 greedy = native_in_process(text, path, args.timeout, improve=False)
                 greedy.pop("program")
+                greedy.pop("plan")
                 if greedy["status"].startswith("compile error"):
                     print(f"| {domain} | {k} | {greedy['status']} |", flush=True)
                     break
                 native = native_in_process(text, path, args.timeout)
                 proc = native_process(path, args.timeout) if native["status"] == "solved" else {}
                 program = native.pop("program")
+                native.pop("plan")
                 dom, prob = emit_pddl(program, "adl")
                 fd = pp = None
                 fd_len = "–"
