@@ -324,7 +324,9 @@ class Ledger:
                 claim.step, action.name, step.text, grounded_text(self.program, action, binding),
                 tuple((root_text(action, root), value_text(self.program, obj)) for root, obj in sorted(binding.items())),
                 self.robot_names(claim), a.start, t, self.alloc.is_team(action)))
-            self.log("done", t, step=claim.step, claim=claim_id, robots=claim.robots, job=a.job, start=a.start)
+            extra = {"detail": detail} if detail else {}  # e.g. how a retried attachment found its hole
+            self.log("done", t, step=claim.step, claim=claim_id, robots=claim.robots, job=a.job, start=a.start,
+                     **extra)
             return
         self.status[claim.step] = PENDING
         self.failures[claim.step] = self.failures.get(claim.step, 0) + 1

@@ -18,7 +18,10 @@ frame — and this module supplies it from the kit and the scene:
   robot of the team, for reciprocal avoidance.
 
 - attach: a part whose place, mated to the target where the target is now, lies in the floor fails
-  at once with cause `blocked` (no robot can put it there);
+  at once with cause `blocked` (no robot can put it there); a retried attach (the dispatcher's
+  attempt 2, 3, ...: the first missed its hole) senses the target afresh and, on a miss, searches
+  about the believed hole (skills.search: a spiral of probes, each felt for capture), and says in
+  its detail where it was captured;
 - fasten: a screw into a joint between two installed parts (skills.fasten), driven along the
   joint's axis through the thinner part (`screw_entry`), with the tool taken first if it is docked.
 
@@ -169,9 +172,16 @@ def true_hole(ex, inst: str, k: int) -> tuple:
     return (np.asarray(h.position, float) + ex.scene.hole_offsets[(inst, k)], np.asarray(h.direction, float))
 
 
+def _attempt(ex) -> int:
+    """The attempt (1, 2, ...) of the job whose action is being made: PhysicsExecutor.start records the
+    job (StepRecord.attempt = Job.attempt) just before it asks for the action."""
+    return ex.records[-1].attempt if getattr(ex, "records", None) else 1
+
+
 def make_action(task, ex) -> Skill:
     from .skills import actions as A
     from .skills.actions import Deferred
+    from .skills.search import Reported, Search
     from .skills.status import Sequence
 
     crew, world, rng = ex.crew, ex.world, ex.rng
@@ -226,10 +236,13 @@ def make_action(task, ex) -> Skill:
         if not world.data.eq_active[eq_id(world.model, ring_weld)] and crew.held_parts().get(robot) == part:
             return Refusal("no skill", f"{part} is in {robot}'s gripper, not its Torq ring (the ring does not go over "
                                        f"it): screwing it in while it is held needs a second robot's tool")
-        return A.attach(crew.handle(robot), body[part], believed_hole(ex, part, ph, rng, False), body[target],
-                        believed_hole(ex, target, th, rng, True), joint,
-                        crew.holds[robot].ring[ex.scene.part_body[part]], obstacles, others(robot),
-                        true_part_hole=true_hole(ex, part, ph), true_target_hole=true_hole(ex, target, th))
+        search = Search.spiral() if _attempt(ex) > 1 else None  # a retry feels around the hole (skills.search)
+        action = A.attach(crew.handle(robot), body[part], believed_hole(ex, part, ph, rng, False), body[target],
+                          believed_hole(ex, target, th, rng, True), joint,
+                          crew.holds[robot].ring[ex.scene.part_body[part]], obstacles, others(robot),
+                          true_part_hole=true_hole(ex, part, ph), true_target_hole=true_hole(ex, target, th),
+                          search=search)
+        return action if search is None else Reported(action, search)
     if task.kind == "fasten":
         return _fasten(task, ex, obstacles, others)
     if task.kind == "tool_undock":

@@ -9,7 +9,11 @@ re-planning; dispatch.execute). Counts are per executed job, in the paper's
 three kinds: pickups (pick_up*, pickup*, fetch*), placements and attachments
 (attach* counts as both, place*/insert* as a placement, screw* as an
 attachment). A placement fails with `missed hole` or `dropped part`, an
-attachment with any other cause.
+attachment with any other cause. On the physics executor a run the dispatcher
+finished counts as complete only when the physical end state says so too
+(ikeabot.sim.verify, as `ikeabot simulate` judges it); its failed checks are
+its causes then. With recovery a retried attachment searches for the hole it
+missed (ikeabot.sim.skills.search).
 """
 from __future__ import annotations
 
@@ -143,8 +147,37 @@ def one_run(config: TrialConfig, seed: int, recovery: bool) -> dict:
     names = {k + 1: s.action for k, s in enumerate(result.steps)}
     events = [dict(e, action_name=names.get(e.get("step"), "")) for e in result.events]
     causes = sorted({e["cause"] for e in events if e["event"] == "failed" and e.get("cause")})
-    return {"success": bool(result.ok and result.goal_met is not False), "counts": counts(events),
-            "causes": causes, "makespan_s": result.makespan}
+    success = bool(result.ok and result.goal_met is not False)
+    if config.executor == "physics" and success:  # the dispatcher's word checked against physics
+        try:
+            judged = physics_verdict(program, executor, result)
+        except Exception as exc:  # noqa: BLE001 - reported by the command as an internal error
+            import os
+            if os.environ.get("IKEABOT_DEBUG"):
+                raise
+            return {"success": False, "counts": counts(events), "causes": causes + ["internal error"],
+                    "makespan_s": result.makespan, "error": f"{type(exc).__name__}: {exc}"}
+        success = not judged
+        causes += judged
+    return {"success": success, "counts": counts(events), "causes": causes, "makespan_s": result.makespan}
+
+
+def physics_verdict(program, executor, result) -> list[str]:
+    """What the physical end state says against the run (ikeabot.sim.verify, as `ikeabot simulate`
+    judges it: the goal read back from physics, parts in place, upright, nothing dropped, on its feet,
+    stable; zero teleports); [] when the furniture stands assembled."""
+    from ikeabot.sim.verify import verify
+
+    unstable = getattr(executor, "unstable", None)
+    if unstable is not None:
+        return ["unstable"]
+    verdict = verify(program, executor.mapping, executor.kit, executor.world, executor.crew, result.final_state,
+                     settle=executor.settle)
+    out = [] if verdict.goal_met else ["goal not met (physics)"]
+    out += [f"{c.name} (physics)" for c in verdict.checks if not c.ok]
+    if executor.teleports:
+        out.append("teleports")
+    return out
 
 
 def run_trial(config: TrialConfig, seed: int) -> TrialResult:

@@ -13,7 +13,13 @@ holes really are, and only they decide the capture. Steps:
    opposite directions, else failed 'missed hole' (the paper's main failure);
 3. screw: the ring turns at `rate` rev/s (velocity actuator, ≤ 3 N·m) while its slide advances
    the part along the ring axis by `pitch` per turn, for engagement/pitch whole turns;
-4. fix: the joint weld part ↔ target is switched on at the pose reached, the ring weld off.
+4. fix: the joint weld part ↔ target is switched on, the ring weld off: the part seated with its TRUE
+   hole on the target's (skills.seat: the thread has drawn it onto the hole's axis and against the face).
+
+With `search` (a skills.search.Search: the retry of a missed attachment), a miss in step 2 is not
+final: the part is lifted 3 mm, moved to the search's next lateral offset in the target hole's
+plane, advanced again and felt for capture, until one is captured or the search is spent
+('missed hole', with the probes tried). Only the yes/no of each capture is read.
 """
 from __future__ import annotations
 
@@ -21,8 +27,9 @@ import math
 
 import numpy as np
 
-from ..robot.handle import RobotHandle, body_pose, eq_id, weld_now, weld_off
+from ..robot.handle import RobotHandle, body_pose, eq_id, weld_off
 from .reach import Frame, Goal, Reach, norm
+from .seat import weld_seated
 from .status import DONE, RUNNING, Skill, failed
 
 PITCH = 0.001  # M6 coarse thread
@@ -49,7 +56,7 @@ class Screw(Skill):
     def __init__(self, robot: RobotHandle, part: int, part_hole, target: int, target_hole, joint_weld: str,
                  ring_weld: str, true_part_hole=None, true_target_hole=None, engagement: float = ENGAGEMENT,
                  pitch: float = PITCH, rate: float = 1.0, approach: float = 0.04, capture_m: float = 0.004,
-                 capture_deg: float = 4.0, timeout: float = 60.0):
+                 capture_deg: float = 4.0, timeout: float = 60.0, search=None):
         super().__init__()
         self.robot, self.part, self.target = robot, part, target
         self.part_hole, self.target_hole = part_hole, target_hole
@@ -65,12 +72,16 @@ class Screw(Skill):
         self.approach = approach
         self.turned = 0.0
         self.result = {}
+        self.search = search
+        self.shift = (0.0, 0.0)  # the search's lateral offset (m) in the target hole's plane
 
     def _align(self, offset: float, speed: float, tol: float, tol_deg: float) -> Reach:
         r, d = self.robot, self.robot.data
         p, a = hole_world(d, self.part, self.part_hole)
         h, n = hole_world(d, self.target, self.target_hole)
         frame = Frame.held(r, frame_from_axis(p, a), axis=(1.0, 0.0, 0.0))
+        plane = frame_from_axis(h, n)  # its y and z axes span the hole's plane
+        h = h + self.shift[0] * plane[:3, 1] + self.shift[1] * plane[:3, 2]
         return Reach(r, Goal(h - offset * n, axis=-n), frame=frame, speed=speed, tol=tol, tol_deg=tol_deg,
                      timeout=20.0, plan=False)  # Cartesian: the held part stays clear of the floor
 
@@ -85,13 +96,29 @@ class Screw(Skill):
         angle = math.acos(max(-1.0, min(1.0, float(-a @ n))))
         return lateral, axial, angle
 
+    def captured(self) -> bool:
+        """Whether the screw bites where the part is now: the TRUE holes within the capture tolerances
+        (the simulator's contact model of the thread; a skill reads only this yes/no)."""
+        lateral, axial, angle = self.capture_error()
+        self.result.update(capture_lateral_m=lateral, capture_axial_m=axial, capture_angle_deg=math.degrees(angle))
+        return lateral <= self.capture_m and angle <= self.capture and -0.002 < axial < self.engagement + 0.005
+
     def step(self, t, dt):
         r = self.robot
-        if self.elapsed(t) > self.timeout:
+        probes = self.search.tried if self.search is not None else 0
+        if self.elapsed(t) > self.timeout + 3.0 * probes:
             r.set_ring(r.ring_slide(), 0.0)
             return failed("timeout", f"screwing took longer than {self.timeout:g} s")
         if self.phase == "approach":
             self.reach = self.reach or self._align(self.engagement + self.approach, 0.1, 0.003, 2.0)
+            st = self.reach.tick(t)
+            if st.failed:
+                return st
+            if st.done:
+                self.phase, self.reach = "align", None
+            return RUNNING
+        if self.phase == "shift":  # the search: 3 mm clear of the surface to the next offset
+            self.reach = self.reach or self._align(self.engagement + 0.003, 0.02, 0.001, 1.0)
             st = self.reach.tick(t)
             if st.failed:
                 return st
@@ -105,12 +132,18 @@ class Screw(Skill):
                 return st
             if not st.done:
                 return RUNNING
-            lateral, axial, angle = self.capture_error()
-            self.result.update(capture_lateral_m=lateral, capture_axial_m=axial, capture_angle_deg=math.degrees(angle))
-            if lateral > self.capture_m or angle > self.capture or not -0.002 < axial < self.engagement + 0.005:
+            if not self.captured():
+                nxt = self.search.next() if self.search is not None else None
+                if nxt is not None:
+                    self.shift, self.phase, self.reach = nxt, "shift", None
+                    return RUNNING
+                lateral, _, angle = self.capture_error()
+                more = f"; {self.search.summary()}" if self.search is not None else ""
                 return failed("missed hole", f"the screw is {lateral * 1000:.1f} mm off the hole's axis and "
                                              f"{math.degrees(angle):.1f} deg askew (capture: {self.capture_m * 1000:g} mm, "
-                                             f"{math.degrees(self.capture):g} deg)")
+                                             f"{math.degrees(self.capture):g} deg){more}")
+            if self.search is not None and self.search.tried:
+                self.search.found()
             self.phase = "screw"
             self.theta0, self.s0 = r.ring_angle(), float(r.data.ctrl[r.ring_act[0]])  # the setpoint, not the sagged position
             ring_x = r.data.xmat[r.ring_body].reshape(3, 3)[:, 0]
@@ -131,7 +164,8 @@ class Screw(Skill):
         if self.phase == "settle":
             if t - self.t_fix < 0.2:
                 return RUNNING
-            weld_now(r.model, r.data, self.joint)
+            weld_seated(r.model, r.data, self.joint, self.part, self.true_part_hole, self.target,
+                        self.true_target_hole)  # the thread draws the part onto the true hole (skills.seat)
             weld_off(r.data, self.ring)
             r.set_ring(0.0, 0.0)  # the empty ring's slide back to the middle of its stroke for the next screw
             lateral, axial, angle = self.capture_error()
