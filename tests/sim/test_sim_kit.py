@@ -135,7 +135,7 @@ def test_listing2_blueprint_maps_to_the_lack_kit():
 GRASPS = {
     "lack_table": {"leg": "top"},
     "lack_stool": {"seat": None, "leg": "top", "post": "top"},
-    "chair": {"seat": None, "leg": "top"},
+    "chair": {"leg": "top", "back": "side"},
     "bookshelf": {"side": "side", "shelf": None, "dowel": "top"},
     "bench": {"trestle": "side", "stretcher": "top"},
 }

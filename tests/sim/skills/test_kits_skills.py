@@ -141,7 +141,7 @@ def test_a_part_too_heavy_for_the_team_fails_with_too_heavy():
 
 
 def test_a_panel_lying_flat_cannot_be_grasped():
-    report = _run_steps("chair", "step pick_up_seat(delivery_robot[0], seat);\n")
+    report = _run_steps("bookshelf", "step pick_up_shelf(delivery_robot[0], shelf[0]);\n")
     (step,) = report.steps
     assert not step["ok"] and step["cause"] == "cannot grasp"
     assert "through the floor" in step["detail"]
@@ -174,10 +174,10 @@ def test_a_fasten_step_is_the_fasten_skill_and_a_place_in_the_floor_is_refused()
     ex = _executor("lack_stool")
     action = make_action(Task("fasten", ("assembly_robot[0]",), "seat", "post_1", (("seat", 1), ("post_1", 1))), ex)
     assert any(isinstance(p, Fasten) for p in action.parts)
-    ex = _executor("chair")  # the back stands on the floor; the seat's place is under it
-    refused = make_action(Task("attach", ("assembly_robot[0]",), "seat", "back", (("seat", 4), ("back", 0))), ex)
+    ex = _executor("chair")  # the seat lies upside down until the flip; the back's place is under it
+    refused = make_action(Task("attach", ("assembly_robot[0]",), "back", "seat", (("back", 0), ("seat", 4))), ex)
     assert isinstance(refused, Refusal) and refused.cause == "blocked"
-    assert "30 mm below the floor" in refused.detail
+    assert "back's place on seat is 500 mm below the floor" in refused.detail
 
 
 def _bench_standing(kit):
@@ -186,8 +186,15 @@ def _bench_standing(kit):
     import mujoco
 
     def prepare(world):
-        frame = world.scene.start_poses[kit.base] @ np.linalg.inv(kit.poses[kit.base])
-        frame[2, 3] += 0.451
+        # as it rests: the top as in its own frame (the blueprint builds it upside down), over the base's
+        # start, its lowest point 1 mm up
+        frame = np.eye(4)
+        frame[:3, :3] = kit.poses[kit.base][:3, :3].T
+        assert np.allclose(frame[:3, :3] @ kit.rest_up, [0, 0, 1])
+        pts = np.vstack([kit.part(i).corners() @ (frame[:3, :3] @ kit.poses[i][:3, :3]).T
+                         + frame[:3, :3] @ kit.poses[i][:3, 3] for i in kit.instances])
+        frame[:2, 3] = world.scene.start_poses[kit.base][:2, 3] - (pts[:, :2].max(0) + pts[:, :2].min(0)) / 2
+        frame[2, 3] = 0.001 - pts[:, 2].min()
         for inst in kit.instances:
             T = frame @ kit.poses[inst]
             q = np.zeros(4)
@@ -229,3 +236,42 @@ def test_fasten_in_the_bench_aligns_and_captures_by_the_true_holes():
         assert st.failed and st.cause == "missed hole" and "two holes" in st.detail, st
         assert not ex.world.weld_active("stretcher", "trestle_1")
     assert ex.world.teleports == 0
+
+
+SHORT_LEG = (0.2, 0.05, 0.05)  # the stool's leg: frame at its centre, the hole end at -x, axis +x
+SHORT_LEG_HOLE = ((-0.1, 0.0, 0.0), (1.0, 0.0, 0.0))
+BOARD_CORNER_HOLE = ((-0.2495, -0.2495, 0.025), (0.0, 0.0, -1.0))  # a corner hole on a 0.551 m board's upper face
+
+
+def test_a_short_leg_is_screwed_in_with_the_ring_along_it():
+    """The stool's 0.2 m leg into a board on the floor: held 0.17 m up in the ring, the ring is 0.22 m
+    up, too low for its axis to be vertical with the wrist under it, so the taker takes the leg from
+    above with the ring's axis along the leg (the wrist above the ring, the arm turned back over the
+    base), and screws it in vertically; the giver grips it near its far end so its hole end hangs low."""
+    from ikeabot.sim.skills import actions
+
+    cell = workcell.build(parts=[P("leg", SHORT_LEG, (0.5, 0.0, 0.025)),
+                                 P("top", (0.551, 0.551, 0.05), (1.3, 1.3, 0.025), fixed=True)],
+                          robots=[(0.0, 0.0, 0.0), (1.2, -0.4, 90.0)], joints=[("leg", "top")])
+    g, k = cell.robots
+    leg, top = cell.body("leg"), cell.body("top")
+    grasp = actions.GraspSpec((-0.1 + 0.13, 0.0, 0.005), x_axis=(-1.0, 0.0, 0.0))  # 65 % of the way up
+    (st,) = cell.run([actions.pick_up(g, leg, grasp, cell.holds[0].grip["leg"], [leg, top], [k])], 60.0)
+    assert st.done, st
+    station = (0.1 - 0.03, 0.0, 0.0)
+    (st,) = cell.run([actions.hand_off(g, k, leg, cell.holds[0].grip["leg"], cell.holds[1].ring["leg"], station,
+                                       obstacles=[leg, top], ring_along=True)], 60.0)
+    assert st.done, st
+    assert cell.data.xmat[k.ring_body].reshape(3, 3)[:, 0] @ [0, 0, 1] > 0.99  # the ring's axis up, along the leg
+    assert cell.data.xpos[k.ring_body][2] < 0.3  # lower than a vertical ring goes with the wrist under it
+    at = actions.attach(k, leg, SHORT_LEG_HOLE, top, BOARD_CORNER_HOLE, cell.joints[("leg", "top")],
+                        cell.holds[1].ring["leg"], [leg, top], [g], ring_along=True, clear_end=0.23)
+    (st,) = cell.run([at], 60.0)
+    assert st.done, st
+    T = relative(cell, "top", "leg")
+    assert np.linalg.norm(T[:3, 3] - (np.asarray(BOARD_CORNER_HOLE[0]) + [0, 0, 0.1])) < 0.002
+    assert T[2, 0] > np.cos(np.radians(1.0))  # standing vertical on the board
+    assert at.parts[1].result["turns"] == pytest.approx(12.0, abs=0.05)
+    assert cell.data.eq_active[eq_id(cell.model, cell.joints[("leg", "top")])]
+    assert not cell.data.eq_active[eq_id(cell.model, cell.holds[1].ring["leg"])]
+    assert cell.guard.writes == 0
