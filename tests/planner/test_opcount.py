@@ -136,3 +136,40 @@ def test_lack_three_tables_expands_only_the_plan():
     res = plan(program, SearchConfig(optimal=True, time_limit=120))
     assert res.mode == "lazy" and res.solved and len(res.plan) == 27
     assert res.expanded == 27
+
+
+def _random_symmetric_lp(seed: int):
+    """min 1.x, A x <= b, x >= 0 with A built from a random block repeated over a few copies
+    (plus a coupling row over all copies): symmetric, so the reduction merges the copies."""
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    n_var, n_row, copies = int(rng.integers(2, 5)), int(rng.integers(1, 4)), int(rng.integers(1, 4))
+    block = rng.choice([-2.0, -1.0, 0.0, 0.0, 1.0], size=(n_row, n_var))
+    need = -rng.integers(0, 3, size=n_row).astype(float)
+    a = np.kron(np.eye(copies), block)
+    b = np.tile(need, copies)
+    coupling = -np.ones((1, n_var * copies))
+    a = np.vstack([a, coupling])
+    b = np.append(b, -float(rng.integers(0, 4)))
+    if seed % 3 == 0:  # break the symmetry of one copy
+        a[0, 0] -= 1.0
+    return a, b
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_lp_reduction_keeps_the_optimum(seed):
+    import numpy as np
+    from scipy.optimize import linprog
+
+    from abpl.planner.opcount import reduce_lp
+
+    a, b = _random_symmetric_lp(seed)
+    rows, cols = np.nonzero(a)
+    full = linprog(np.ones(a.shape[1]), A_ub=a, b_ub=b, bounds=(0, None), method="highs")
+    red_a, red_b, cost = reduce_lp(rows.astype(np.int64), cols.astype(np.int64), a[rows, cols], b, *a.shape)
+    red = linprog(cost, A_ub=red_a, b_ub=red_b, bounds=(0, None), method="highs")
+    assert red.status == full.status
+    if full.status == 0:
+        assert abs(red.fun - full.fun) < 1e-7
+    assert red_a.shape[1] <= a.shape[1]
