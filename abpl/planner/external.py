@@ -15,7 +15,11 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-FD_ALIASES = {"lama-first": ["--alias", "lama-first"], "seq-opt-lmcut": ["--alias", "seq-opt-lmcut"]}
+FD_ALIASES = {"lama-first": ["--alias", "lama-first"], "seq-opt-lmcut": ["--alias", "seq-opt-lmcut"],
+              "seq-opt-blind": ["--search", "astar(blind())"]}
+# LM-cut does not support axioms (Fast Downward exits 34): an optimal run on a domain with
+# derived predicates is A* with the blind heuristic, which does and is as exact
+AXIOM_FALLBACK = {"seq-opt-lmcut": "seq-opt-blind"}
 
 
 @dataclass(frozen=True)
@@ -58,6 +62,8 @@ def _run(cmd: list[str], cwd: str, timeout: float | None) -> tuple[int | None, s
 def run_fast_downward(domain: str, problem: str, alias: str = "lama-first",
                       timeout: float | None = 60.0, memory_mb: int | None = None) -> ExternalResult:
     script = fast_downward_script()
+    if ":derived-predicates" in domain:
+        alias = AXIOM_FALLBACK.get(alias, alias)
     name = f"fd:{alias}"
     if script is None:
         return ExternalResult(name, "error", None, 0.0, "up-fast-downward is not installed")
@@ -67,7 +73,8 @@ def run_fast_downward(domain: str, problem: str, alias: str = "lama-first",
         cmd = [sys.executable, str(script), "--plan-file", "plan"]
         if memory_mb:
             cmd += ["--overall-memory-limit", f"{memory_mb}M"]
-        cmd += FD_ALIASES[alias] + ["domain.pddl", "problem.pddl"]
+        opts = FD_ALIASES[alias]  # an alias precedes the input files, a --search follows them
+        cmd += opts + ["domain.pddl", "problem.pddl"] if opts[0] == "--alias" else ["domain.pddl", "problem.pddl"] + opts
         rc, out, dt = _run(cmd, tmp, timeout)
         if rc is None:
             return ExternalResult(name, "timeout", None, dt, f"no plan within {timeout:g} s")

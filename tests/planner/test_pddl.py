@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import pytest
 
-from abpl.backends.pddl import PlanFileError, emit_pddl, equivalent_plans, read_pddl_plan, write_pddl_plan
+from abpl.backends.pddl import PlanFileError, emit_model, emit_pddl, equivalent_plans, read_pddl_plan, write_pddl_plan
+from abpl.backends.pddl.printer import print_domain, print_problem
+from abpl.backends.pddl.syntax import inline_derived
 from abpl.ir.model import Root
 from abpl.planner.external import run_fast_downward, run_pyperplan
 from abpl.planner.planner import plan
@@ -13,6 +15,13 @@ from abpl.planner.search import SearchConfig
 from abpl.planner.validate import execute_plan
 
 from planner_cases import GOLDENS, SOLVABLE
+
+
+def validator_pddl(program, profile: str) -> tuple[str, str]:
+    """The emitted domain and problem for unified-planning's validator, which has no derived
+    predicates: the adl profile's are inlined (syntax.inline_derived, PDDL's own semantics)."""
+    domain, problem = emit_model(program, profile)
+    return print_domain(inline_derived(domain), problem), print_problem(problem)
 
 
 def up_validate(domain: str, problem: str, plan_text: str, tmp_path) -> str:
@@ -38,7 +47,7 @@ def test_native_plans_validate_against_emitted_pddl(programs, name, profile, tmp
     for optimal in (False, True):
         result = plan(program, SearchConfig(optimal=optimal))
         assert result.solved
-        domain, problem = emit_pddl(program, profile)
+        domain, problem = validator_pddl(program, profile)
         text = write_pddl_plan(program, result.plan, profile)
         assert up_validate(domain, problem, text, tmp_path) == "VALID"
         back = read_pddl_plan(program, text, profile)
@@ -49,7 +58,7 @@ def test_native_plans_validate_against_emitted_pddl(programs, name, profile, tmp
 def test_corrupted_plan_is_invalid(programs, tmp_path):
     program = programs["gripper"]
     result = plan(program)
-    domain, problem = emit_pddl(program, "adl")
+    domain, problem = validator_pddl(program, "adl")
     lines = write_pddl_plan(program, result.plan).splitlines()
     assert up_validate(domain, problem, "\n".join(lines[1:]) + "\n", tmp_path) == "INVALID"
     assert not execute_plan(program, read_pddl_plan(program, "\n".join(lines[1:]))).ok

@@ -20,7 +20,7 @@ from abpl.planner.search import SearchConfig
 from abpl.planner.validate import execute_plan, goals_unmet
 
 from planner_cases import ROOT
-from test_pddl import up_validate
+from test_pddl import up_validate, validator_pddl
 
 _spec = importlib.util.spec_from_file_location("abpl_bench_planner", ROOT / "benchmarks" / "planner.py")
 bench = importlib.util.module_from_spec(_spec)
@@ -151,7 +151,7 @@ def test_ground_goal_holds_exactly_when_some_binding_does(name):
 @pytest.mark.parametrize("name", ["lack1", "gripper2", "shelf1", "one_of_two_tables", "two_of_four_balls"])
 def test_native_plans_validate_against_emitted_pddl(name, profile, tmp_path):
     program = compile_({**GROUND, **CHOICE}[name])
-    domain, problem = emit_pddl(program, profile)
+    domain, problem = validator_pddl(program, profile)
     # unified-planning's validator evaluates an existential precondition by enumerating every
     # binding: the flip of two tables quantifies 8 hole variables over 16 spots (16^8 bindings;
     # it ran for over 20 minutes). There the plan is checked by reading it back and executing it
@@ -189,7 +189,7 @@ def test_fast_downward_solves_ground_goals(name, text):
 def test_ground_goal_comparing_properties_reads_values_in_one_action(profile, tmp_path):
     program = compile_(TWO_ROOMS + "goal g(b(Ball) [2]) { b[0].at == b[1].at; b[0].at != None; b[1].at != None; }\n")
     assert ground_binding(program, program.goals[0]) is not None
-    domain, problem = emit_pddl(program, profile)
+    domain, problem = validator_pddl(program, profile)
     # one action per group of conditions sharing a value
     assert reach_actions(domain) == {"reach_g_0": "?ball_0_at - object", "reach_g_1": "?ball_1_at - object"}
     assert "(:goal (and (goal_g_0) (goal_g_1)))" in problem

@@ -1,15 +1,18 @@
 """The PDDL model (abpl/backends/pddl/syntax.py) and its printer: formulas print as PDDL, the
 requirements are derived from what is used, declarations come out sorted, and a printed
-domain and problem parse with unified-planning's PDDL reader."""
+domain and problem parse with Fast Downward's PDDL parser (and unified-planning's reader,
+which has no derived predicates, where there are none); the miniscoping of an action's
+existential variables into derived predicates (emit.quantify)."""
 
 from __future__ import annotations
 
 import pytest
 
 from abpl.backends.pddl import emit_model, emit_pddl
+from abpl.backends.pddl.emit import quantify
 from abpl.backends.pddl.printer import formula, print_domain, print_problem
-from abpl.backends.pddl.syntax import (ActionDef, And, Atom, Domain, Equal, Exists, Not, Or, Predicate, Problem,
-                                       TypedVar, When, conj, constants, requirements, variables)
+from abpl.backends.pddl.syntax import (ActionDef, And, Atom, Derived, Domain, Equal, Exists, Not, Or, Predicate,
+                                       Problem, TypedVar, When, conj, constants, requirements, variables)
 
 X, Y = TypedVar("?x", "thing"), TypedVar("?y", "thing")
 
@@ -84,17 +87,76 @@ def test_emitted_model_prints_the_emitted_text_and_parses(programs, name, profil
     d, p = tmp_path / "d.pddl", tmp_path / "p.pddl"
     d.write_text(print_domain(domain, problem))
     p.write_text(print_problem(problem))
-    parsed = PDDLReader().parse_problem(str(d), str(p))
-    assert {a.name for a in parsed.actions} == {a.name for a in domain.actions}
+    task = _fd_parse(d, p)
+    assert {a.name for a in task.actions} == {a.name for a in domain.actions}
+    assert sorted(x.name for x in task.axioms) == sorted(x.pred.name for x in domain.derived)
+    if not domain.derived:
+        parsed = PDDLReader().parse_problem(str(d), str(p))
+        assert {a.name for a in parsed.actions} == {a.name for a in domain.actions}
     if profile == "strips":
         assert requirements(domain, problem) == (":strips", ":typing")
+        assert not domain.derived
+
+
+def _fd_parse(d, p):
+    from fast_downward.translate.pddl_parser import open as fd_open
+    return fd_open(str(d), str(p))
+
+
+def test_derived_predicates_print_declared_and_required(tmp_path):
+    part = Predicate("part", (TypedVar("?x", "thing"),))
+    body = Exists((Y,), And((Atom("on", ("?y",)), Atom("r", ("?x", "?y")))))
+    preds = (Predicate("on", (TypedVar("?o", "object"),)), Predicate("r", (TypedVar("?a", "object"), TypedVar("?b", "object"))), part)
+    d = Domain("d", (("thing", "object"),), (), preds,
+               (ActionDef("act", (X,), And((Atom("part", ("?x",)),)), And((Atom("on", ("?x",)),))),), (Derived(part, body),))
+    assert requirements(d) == (":strips", ":typing", ":existential-preconditions", ":derived-predicates")
+    text = print_domain(d)
+    assert "  (:derived (part ?x - thing)\n    (exists (?y - thing) (and (on ?y) (r ?x ?y))))\n" in text
+    assert text.index("(:derived") < text.index("(:action")
+    prob = Problem("p", "d", (TypedVar("t", "thing"),), (Atom("on", ("t",)), Atom("r", ("t", "t"))), And((Atom("on", ("t",)),)))
+    (tmp_path / "d.pddl").write_text(text)
+    (tmp_path / "p.pddl").write_text(print_problem(prob))
+    task = _fd_parse(tmp_path / "d.pddl", tmp_path / "p.pddl")
+    assert [a.name for a in task.axioms] == ["part"]
+
+
+H = TypedVar("?h", "thing")
+
+
+def test_quantify_splits_independent_existentials_into_derived_predicates():
+    # two hidden variables that share no conjunct: a product in Fast Downward, a sum as axioms
+    pre = And((Atom("up", ("?x",)), Atom("r", ("?x", "?y")), Atom("s", ("?h",)), Atom("r", ("?h", "c"))))
+    f, parts = quantify(pre, (Y, H), (X,), "act", True, set())
+    assert f == And((Atom("up", ("?x",)), Atom("abpl_act_part0", ("?x",)), Atom("abpl_act_part1", ())))
+    assert parts == (Derived(Predicate("abpl_act_part0", (X,)), Exists((Y,), And((Atom("r", ("?x", "?y")),)))),
+                     Derived(Predicate("abpl_act_part1", ()), Exists((H,), And((Atom("s", ("?h",)), Atom("r", ("?h", "c")))))))
+
+
+def test_quantify_keeps_one_exists_for_connected_variables_and_in_strips():
+    linked = And((Atom("r", ("?x", "?y")), Atom("r", ("?y", "?h"))))  # ?y and ?h share a conjunct
+    assert quantify(linked, (Y, H), (X,), "act", True, set()) == (Exists((Y, H), linked), ())
+    inequality = And((Atom("p", ("?y",)), Atom("p", ("?h",)), Not(Equal("?y", "?h"))))  # the `!=` links them
+    assert quantify(inequality, (Y, H), (), "act", True, set()) == (Exists((Y, H), inequality), ())
+    split = And((Atom("p", ("?y",)), Atom("p", ("?h",))))
+    assert quantify(split, (Y, H), (), "act", False, set()) == (Exists((Y, H), split), ())
+
+
+def test_quantify_never_reuses_a_taken_predicate_name():
+    taken = {"abpl_act_part0"}
+    _, parts = quantify(And((Atom("p", ("?y",)), Atom("p", ("?h",)))), (Y, H), (), "act", True, taken)
+    assert [d.pred.name for d in parts] == ["abpl_act_part0_", "abpl_act_part1"]
+    assert {"abpl_act_part0_", "abpl_act_part1"} <= taken
 
 
 def test_lack_flip_names_no_robot_and_no_leg(programs):
     domain, _ = emit_model(programs["lack"], "adl")
     flip = next(a for a in domain.actions if a.name == "flip_table")
     assert flip.params == ()  # one table: its holes are constants; robots unused; legs through their holes
-    assert isinstance(flip.pre, Exists) and all(v.name.endswith("_hole") for v in flip.pre.vars)
+    # adl: one derived predicate per hole ("some leg's hole is attached to it"), four in all
+    parts = [d for d in domain.derived if d.pred.name.startswith("abpl_flip_table_part")]
+    assert len(parts) == 4 and all(d.pred.params == () for d in parts)
+    assert all(isinstance(d.body, Exists) and [v.name[-5:] for v in d.body.vars] == ["_hole"] for d in parts)
+    assert set(flip.pre.items) >= {Atom(d.pred.name) for d in parts} and not any(isinstance(x, Exists) for x in flip.pre.items)
     domain, _ = emit_model(programs["lack"], "strips")
     flip = next(a for a in domain.actions if a.name == "flip_table")
     assert [v.name for v in flip.params] == ["?leg2_hole", "?leg3_hole", "?leg0_hole", "?leg1_hole"]

@@ -23,8 +23,8 @@ from .builder import FALSE, SchemaBuilder, Statics, nth_pred
 from .facts import schema_facts
 from .naming import NONE, NONE_TYPE, Layout, Names, alias_pairs, case_key, case_suffix, case_terms, sanitize, variant_keys
 from .printer import print_domain, print_problem
-from .syntax import (ActionDef, And, Atom, Domain, Exists, Not, Or, Predicate, Problem, TypedVar, atoms, conj,
-                     constants, variables)
+from .syntax import (ActionDef, And, Atom, Derived, Domain, Exists, Not, Or, Predicate, Problem, TypedVar, atoms,
+                     conj, constants, variables)
 
 PROFILES = ("adl", "strips")
 ACTING = Atom("abpl_acting")
@@ -126,6 +126,56 @@ def ground_goal(program: Program, names: Names, goal, profile: str, statics: Sta
     return literals, aux
 
 
+def quantify(pre: And, hidden: tuple[TypedVar, ...], params: tuple[TypedVar, ...], action: str, derive: bool,
+             taken: set[str]) -> tuple:
+    """An action's precondition with its existential variables `hidden` quantified: (formula,
+    derived predicates).
+
+    The conjuncts fall into components, two conjuncts being connected when they share a
+    hidden variable; components share none, so `exists H. (c1 and c2 and ...)` is `(exists
+    H1. c1) and (exists H2. c2) and ...` (miniscoping, an exact rewriting). Fast Downward's
+    translator turns the existential variables of a precondition into parameters of the
+    action, so with several components it grounds the product of their bindings (Lack's
+    flip: one leg hole per table hole, (4k)^4 per table). With `derive` (the adl profile)
+    and more than one component, each component becomes a derived predicate over the
+    action parameters it mentions (`:derived`, ground per component: a sum, not a
+    product); otherwise the one `exists` is kept."""
+    names = {v.name for v in hidden}
+    parent: dict = {}
+
+    def find(x):
+        while parent.setdefault(x, x) != x:
+            x = parent[x]
+        return x
+    for f in pre.items:
+        hv = [v for v in variables(f) if v in names]
+        for v in hv[1:]:
+            parent[find(v)] = find(hv[0])
+    comps: dict = {}
+    top = []
+    for f in pre.items:
+        hv = [v for v in variables(f) if v in names]
+        if hv:
+            comps.setdefault(find(hv[0]), []).append(f)
+        else:
+            top.append(f)
+    if not derive or len(comps) < 2:
+        return Exists(hidden, pre), ()
+    ptype = {v.name: v.type for v in params}
+    parts = []
+    for i, fs in enumerate(comps.values()):
+        free = [v for v in variables(conj(fs)) if v not in names]
+        bound = tuple(v for v in hidden if v.name in set(variables(conj(fs))))
+        name = f"abpl_{action}_part{i}"
+        while name in taken:
+            name += "_"
+        taken.add(name)
+        pred = Predicate(name, tuple(TypedVar(v, ptype[v]) for v in free))
+        parts.append(Derived(pred, Exists(bound, conj(fs))))
+        top.append(Atom(name, tuple(free)))
+    return conj(top), tuple(parts)
+
+
 def _typed(vars_, idx) -> tuple[TypedVar, ...]:
     return tuple(TypedVar(vars_[i].name, vars_[i].type) for i in idx)
 
@@ -169,24 +219,29 @@ def emit_model(program: Program, profile: str = "adl", name: str | None = None) 
     # Reach actions end the plan: once one has run, no action may change the state, so a
     # goal reached earlier and undone later never counts (the `abpl_acting` phase).
     phase = bool(reach)
-    actions = []
+    actions, derived = [], []
+    taken = {p for p, _ in names.predicates()}
     for a in program.actions:
         for values, b, lay in build_variants(program, names, a, profile, statics):
             if not b.feasible:
                 continue
             used_consts |= b.constants
             hidden = [i for i, v in enumerate(b.vars) if v.kind != "const" and i not in lay.header]
+            aname = names.action(a.name, values)
+            params = _typed(b.vars, lay.header)
             pre = conj(([ACTING] if phase else []) + b.pre)
             if hidden:
-                pre = Exists(_typed(b.vars, hidden), pre)
-            actions.append(ActionDef(names.action(a.name, values), _typed(b.vars, lay.header), pre, conj(b.eff)))
+                pre, parts = quantify(pre, _typed(b.vars, hidden), params, aname, profile == "adl", taken)
+                derived.extend(parts)
+            actions.append(ActionDef(aname, params, pre, conj(b.eff)))
     for pred, aname, params, pre in reach:
         actions.append(ActionDef(aname, params, pre, conj([pred, Not(ACTING)])))
     if not goal_parts:  # a goal that always holds: Fast Downward compiles `(and)` into an axiom
         goal_parts.append(TRUE)
     goal = conj(goal_parts)
     domain = Domain(domain_name, _types(program, names), _constants(program, names, used_consts),
-                    _predicates(program, names, statics, actions, goal, phase, strips), tuple(actions))
+                    _predicates(program, names, statics, actions, goal, phase, strips) + tuple(d.pred for d in derived),
+                    tuple(actions), tuple(derived))
     objects = tuple(TypedVar(names.obj(o.id), names.type(o.type)) for o in program.objects
                     if o.id not in used_consts and (o.id != 0 or o.properties))
     init = _init(program, names, statics, strips, phase, goal)

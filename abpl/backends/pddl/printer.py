@@ -1,14 +1,14 @@
 """Printing the PDDL model (syntax.py) as text: deterministic, declarations sorted.
 
-Types, predicates and actions are sorted by name; constants and objects keep the order
+Types, predicates, derived predicates and actions are sorted by name; constants and objects keep the order
 the backend gives (program order); a formula prints as built. The requirements line is
 derived from the model (`syntax.requirements`).
 """
 
 from __future__ import annotations
 
-from .syntax import (ActionDef, And, Atom, Domain, Equal, Exists, Formula, Not, Or, Predicate, Problem, TypedVar,
-                     When, requirements)
+from .syntax import (ActionDef, And, Atom, Derived, Domain, Equal, Exists, Formula, Not, Or, Predicate, Problem,
+                     TypedVar, When, requirements)
 
 
 def formula(f: Formula) -> str:
@@ -44,6 +44,10 @@ def _action(a: ActionDef) -> str:
             f"    :effect {formula(a.eff)})")
 
 
+def _derived(d: Derived) -> str:
+    return f"  (:derived {_predicate(d.pred)}\n    {formula(d.body)})"
+
+
 def _block(head: str, lines: list[str]) -> str:
     return f"  ({head}\n    " + "\n    ".join(lines) + ")\n"
 
@@ -55,6 +59,7 @@ def print_domain(d: Domain, problem: Problem | None = None) -> str:
     if d.constants:
         out.append(_block(":constants", [f"{c.name} - {c.type}" for c in d.constants]))
     out.append(_block(":predicates", sorted(_predicate(p) for p in d.predicates)))
+    out.append("".join(_derived(x) + "\n" for x in sorted(d.derived, key=lambda x: x.pred.name)))
     out.append("".join(_action(a) + "\n" for a in sorted(d.actions, key=lambda a: a.name)))
     out.append(")\n")
     return "".join(out)

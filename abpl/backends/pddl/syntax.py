@@ -74,12 +74,20 @@ class ActionDef:
 
 
 @dataclass(frozen=True)
+class Derived:
+    """A derived predicate (PDDL 2.2 axiom): `pred` holds of its arguments exactly when `body` does."""
+    pred: Predicate
+    body: Formula
+
+
+@dataclass(frozen=True)
 class Domain:
     name: str
     types: tuple[tuple[str, str], ...]  # (type, supertype)
     constants: tuple[TypedVar, ...]
-    predicates: tuple[Predicate, ...]
+    predicates: tuple[Predicate, ...]  # the derived ones included
     actions: tuple[ActionDef, ...]
+    derived: tuple[Derived, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -141,6 +149,53 @@ def atoms(f: Formula) -> tuple[Atom, ...]:
     return tuple(x for x in walk(f) if isinstance(x, Atom))
 
 
+def substitute(f: Formula, mapping: dict[str, str]) -> Formula:
+    """f with its terms renamed by `mapping` (free and bound alike: a renaming, not capture-aware)."""
+    r = lambda t: mapping.get(t, t)  # noqa: E731
+    if isinstance(f, Atom):
+        return Atom(f.pred, tuple(map(r, f.args)))
+    if isinstance(f, Not):
+        return Not(substitute(f.arg, mapping))
+    if isinstance(f, Equal):
+        return Equal(r(f.a), r(f.b))
+    if isinstance(f, And):
+        return And(tuple(substitute(x, mapping) for x in f.items))
+    if isinstance(f, Or):
+        return Or(tuple(substitute(x, mapping) for x in f.items))
+    if isinstance(f, Exists):
+        return Exists(tuple(TypedVar(r(v.name), v.type) for v in f.vars), substitute(f.body, mapping))
+    if isinstance(f, When):
+        return When(substitute(f.cond, mapping), substitute(f.effect, mapping))
+    raise TypeError(f"not a PDDL formula: {f!r}")
+
+
+def inline_derived(domain: Domain) -> Domain:
+    """The same domain without derived predicates: every derived atom in a precondition replaced
+    by its definition (PDDL's semantics of non-recursive axioms; the bound variables of each copy
+    renamed apart). For tools without `:derived-predicates`, e.g. unified-planning's validator."""
+    defs = {d.pred.name: d for d in domain.derived}
+    if not defs:
+        return domain
+    count = [0]
+
+    def expand(f: Formula) -> Formula:
+        if isinstance(f, Atom) and f.pred in defs:
+            d = defs[f.pred]
+            count[0] += 1
+            bound = {v.name: f"{v.name}_d{count[0]}" for x in walk(d.body) if isinstance(x, Exists) for v in x.vars}
+            return substitute(d.body, {**bound, **{p.name: a for p, a in zip(d.pred.params, f.args)}})
+        if isinstance(f, Not):
+            return Not(expand(f.arg))
+        if isinstance(f, (And, Or)):
+            return type(f)(tuple(expand(x) for x in f.items))
+        if isinstance(f, Exists):
+            return Exists(f.vars, expand(f.body))
+        return f
+    actions = tuple(ActionDef(a.name, a.params, expand(a.pre), a.eff) for a in domain.actions)
+    preds = tuple(p for p in domain.predicates if p.name not in defs)
+    return Domain(domain.name, domain.types, domain.constants, preds, actions)
+
+
 def _precondition_requirements(f: Formula, out: set) -> None:
     for x in walk(f):
         if isinstance(x, Not):
@@ -156,6 +211,9 @@ def _precondition_requirements(f: Formula, out: set) -> None:
 def requirements(domain: Domain, problem: Problem | None = None) -> tuple[str, ...]:
     """The `:requirements` the domain (and problem goal) use: `:strips :typing` and what else appears."""
     out = {":strips", ":typing"}
+    for d in domain.derived:
+        out.add(":derived-predicates")
+        _precondition_requirements(d.body, out)
     for a in domain.actions:
         _precondition_requirements(a.pre, out)
         for x in walk(a.eff):
@@ -165,5 +223,5 @@ def requirements(domain: Domain, problem: Problem | None = None) -> tuple[str, .
     if problem is not None:
         _precondition_requirements(problem.goal, out)
     order = [":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions", ":equality",
-             ":existential-preconditions", ":conditional-effects"]
+             ":existential-preconditions", ":conditional-effects", ":derived-predicates"]
     return tuple(r for r in order if r in out)
