@@ -36,6 +36,7 @@ import numpy as np
 from .skills.status import Skill, Status
 
 GRASP_AT = 0.3  # the grasp's distance from the attachment hole, as a fraction of the part's length
+GRASP_AT_SHORT = 0.65  # the same for a short part (`ring_along`): near its free end, so its hole end hangs low
 STATION_FROM_END = 0.03  # m: the hand-off station short of the part's free end
 
 
@@ -74,7 +75,8 @@ def grasp_spec(ex, inst: str, rng):
 
     part = ex.kit.part(inst)
     hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
-    g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, along_hole=GRASP_AT)  # on the floor
+    at = GRASP_AT_SHORT if ring_along(ex, inst) else GRASP_AT
+    g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, along_hole=at)  # on the floor
     if isinstance(g, NoGrasp):
         return Refusal("cannot grasp", f"{inst}: {g.reason}")
     if ex.noise.grasp_offset_m > 0:
@@ -142,6 +144,31 @@ def station(ex, inst: str):
 
 
 RING_STATION_Z = 0.40  # m: the lowest a hand-off station may be for the taker's Torq ring to come down over it
+RING_ALONG_BELOW = 0.30  # m: a ring station nearer its part's hole than this is taken with the ring's axis along it
+
+
+def ring_along(ex, inst: str) -> bool:
+    """Whether the Torq ring takes `inst` with its axis along the part (skills.actions.hand_off): a part
+    that fits the ring and is so short that, screwed into a floor-level part, the ring would be too low
+    for its axis to be vertical with the wrist below it (the stool's 0.2 m legs; not the Lack's 0.4 m)."""
+    from .grasps import ring_fits
+    from .robot import youbot
+
+    part = ex.kit.part(inst)
+    if not part.holes:
+        return False
+    hole = part.holes[_attach_hole(ex, inst)]
+    st, a = station(ex, inst)
+    along = float((np.asarray(st) - np.asarray(hole.position, float)) @ np.asarray(a))
+    return along < RING_ALONG_BELOW and ring_fits(part, hole, youbot.RING_RADIUS)[0]
+
+
+def _clear_end(ex, inst: str, margin: float) -> float:
+    """How far from its attachment hole along its axis the ring is off the part: its length and `margin`."""
+    part = ex.kit.part(inst)
+    hole = part.holes[_attach_hole(ex, inst)]
+    p, a = np.asarray(hole.position, float), np.asarray(hole.direction, float)
+    return float(np.max((part.corners() - p) @ a)) + margin
 
 
 def _raise_station(giver, part: int, station_local) -> Skill:
@@ -216,9 +243,10 @@ def make_action(task, ex) -> Skill:
             if not fits:  # (a panel): the taker takes it in its gripper
                 ring, taker_weld = False, crew.holds[taker].grip[pb]
         g = crew.handle(giver)
+        along = ring and ring_along(ex, task.part)
         handoff = A.hand_off(g, crew.handle(taker), body[task.part], crew.holds[giver].grip[pb], taker_weld, st, axis,
-                             obstacles, with_ring=ring)
-        if not ring:
+                             obstacles, with_ring=ring, ring_along=along)
+        if not ring or along:  # (the ring's axis along the part: taken as low as the giver holds it)
             return handoff
         return Sequence(Deferred(lambda: _raise_station(g, body[task.part], st)), handoff)
     if task.kind == "attach":
@@ -236,12 +264,16 @@ def make_action(task, ex) -> Skill:
         if not world.data.eq_active[eq_id(world.model, ring_weld)] and crew.held_parts().get(robot) == part:
             return Refusal("no skill", f"{part} is in {robot}'s gripper, not its Torq ring (the ring does not go over "
                                        f"it): screwing it in while it is held needs a second robot's tool")
+        handle = crew.handle(robot)
+        axis = world.pose(part)[:3, :3] @ np.asarray(ex.kit.part(part).holes[ph].direction, float)
+        along = float(world.data.xmat[handle.ring_body].reshape(3, 3)[:, 0] @ axis) > 0.5  # as it was taken
         search = Search.spiral() if _attempt(ex) > 1 else None  # a retry feels around the hole (skills.search)
         action = A.attach(crew.handle(robot), body[part], believed_hole(ex, part, ph, rng, False), body[target],
                           believed_hole(ex, target, th, rng, True), joint,
                           crew.holds[robot].ring[ex.scene.part_body[part]], obstacles, others(robot),
                           true_part_hole=true_hole(ex, part, ph), true_target_hole=true_hole(ex, target, th),
-                          search=search)
+                          search=search, ring_along=along,
+                          clear_end=_clear_end(ex, part, 0.03 if along else 0.05))  # (the wrist above: as low as it goes)
         return action if search is None else Reported(action, search)
     if task.kind == "fasten":
         return _fasten(task, ex, obstacles, others)

@@ -42,6 +42,9 @@ PRESENT = (0.55, 0.16)  # part held up, tcp (ahead of the base centre, height), 
 TURN = (0.55, 0.28)  # where the part is turned up before it is lowered to PRESENT
 SCREW_REACH = 0.64  # target hole ahead of the base centre when screwing
 HANDOFF_REACH = 0.65  # part ahead of the taker's base centre (Torq ring)
+HANDOFF_LOW_REACH = 0.42  # the same with the ring's axis along the part (the wrist above the ring)
+SCREW_LOW_REACH = 0.42  # the target hole ahead of the base centre, the same
+LOW_YAW = 0.3  # rad the base is turned from facing the part, the same: A1 turned back (its range is ±169°)
 HANDOFF_GRIP_REACH = 0.55  # the same for a taker that grips with its fingers
 PARK = (0.0, 0.0, 0.0, 0.0, 0.0)
 
@@ -58,8 +61,9 @@ def heading_to(frm, to) -> float:
 
 
 def standoff(robot: RobotHandle, point, reach: float, obstacles=(), ignore=(), headings=None, others=(),
-             heading_ok=None):
-    """A base pose (x, y, yaw) with `point` `reach` m straight ahead, clear of the obstacles' footprints
+             heading_ok=None, yaw_offset: float = 0.0):
+    """A base pose (x, y, yaw) with `point` `reach` m straight ahead (or, with `yaw_offset`, that far
+    along a heading the base's yaw is turned `yaw_offset` rad from), clear of the obstacles' footprints
     and of other robots (and for which `heading_ok(yaw)` holds); the one nearest the robot. None if
     there is none."""
     m, d = robot.model, robot.data
@@ -71,13 +75,14 @@ def standoff(robot: RobotHandle, point, reach: float, obstacles=(), ignore=(), h
     best = None
     for h in headings if headings is not None else np.radians(np.arange(0, 360, 15)):
         x, y = point[0] - reach * math.cos(h), point[1] - reach * math.sin(h)
-        if heading_ok is not None and not heading_ok(h):
+        yaw = h + yaw_offset
+        if heading_ok is not None and not heading_ok(yaw):
             continue
-        if any(polys_overlap(base_rect(x, y, h, 0.02), p) for p in polys):
+        if any(polys_overlap(base_rect(x, y, yaw, 0.02), p) for p in polys):
             continue
-        cost = math.hypot(x - here[0], y - here[1]) + 0.1 * abs((h - here[2] + math.pi) % (2 * math.pi) - math.pi)
+        cost = math.hypot(x - here[0], y - here[1]) + 0.1 * abs((yaw - here[2] + math.pi) % (2 * math.pi) - math.pi)
         if best is None or cost < best[0]:
-            best = (cost, (x, y, float(h)))
+            best = (cost, (x, y, float(yaw)))
     return None if best is None else best[1]
 
 
@@ -97,10 +102,11 @@ class Deferred(Skill):
         return self.skill.tick(t)
 
 
-def drive_to(robot, point, reach, obstacles, others, ignore=(), headings=None, heading_ok=None) -> Skill:
+def drive_to(robot, point, reach, obstacles, others, ignore=(), headings=None, heading_ok=None,
+             yaw_offset: float = 0.0) -> Skill:
     def build():
         pose = standoff(robot, point() if callable(point) else point, reach, obstacles, ignore, headings, others,
-                        heading_ok)
+                        heading_ok, yaw_offset)
         if pose is None:
             return failed("blocked", f"{robot.names.prefix.rstrip('/')}: no free place for the base within "
                                      f"reach of the part")
@@ -179,9 +185,14 @@ def pick_up(robot: RobotHandle, part: int, grasp: GraspSpec, weld: str, obstacle
 
 
 def hand_off(giver: RobotHandle, taker: RobotHandle, part: int, giver_weld: str, taker_weld: str,
-             station, axis=(1.0, 0.0, 0.0), obstacles=(), with_ring: bool = True) -> Skill:
+             station, axis=(1.0, 0.0, 0.0), obstacles=(), with_ring: bool = True, ring_along: bool = False) -> Skill:
     """The taker drives to face the part the giver holds up (from the giver's far side), takes the Torq
-    tool if it needs it and has not, and takes the part; the giver lets go and backs off."""
+    tool if it needs it and has not, and takes the part; the giver lets go and backs off.
+
+    `ring_along`: the ring's axis along the part's (from its hole to its free end), the hand pointing
+    45° down with the wrist above the ring — the posture for a short part whose ring station is too low
+    for the wrist to be below it; the arm reaches it turned back over the base (A1 near ±169°), so the
+    taker stands turned `LOW_YAW` from facing the part, nearer (`HANDOFF_LOW_REACH`)."""
     def where():
         p = _world(giver, part, station)
         gx, gy, _ = giver.base_pose()
@@ -190,17 +201,45 @@ def hand_off(giver: RobotHandle, taker: RobotHandle, part: int, giver_weld: str,
 
     def drive():
         p, h = where()
-        yaw = (h + 2 * math.pi) % (2 * math.pi) - math.pi  # facing back at the giver
-        reach = HANDOFF_REACH if with_ring else HANDOFF_GRIP_REACH
-        return Navigate(taker, (p[0] + reach * math.cos(h), p[1] + reach * math.sin(h), yaw),
-                        obstacles=obstacles, others=[giver], ignore=[part])
+        yaw = (h + 2 * math.pi) % (2 * math.pi) - math.pi + (LOW_YAW if ring_along else 0.0)  # facing back at the giver
+        reach = (HANDOFF_LOW_REACH if ring_along else HANDOFF_REACH) if with_ring else HANDOFF_GRIP_REACH
+        pose = (p[0] + reach * math.cos(h), p[1] + reach * math.sin(h), yaw)
+        if ring_along:  # the giver has come to the taker: where it stands, or the nearest free turn of it
+            tx, ty, _ = taker.base_pose()
+            h = heading_to((p[0], p[1]), (tx, ty))
+            pose = standoff(taker, p, reach, obstacles, [part], [h + math.pi + a for a in _TURNS], [giver],
+                            yaw_offset=LOW_YAW) or pose
+        elif standoff(taker, p, reach, obstacles, [part], [h + math.pi], [giver], yaw_offset=0.0) is None:
+            # straight through the part from the giver is taken (a part lying there): the free place
+            # nearest the taker up to 60° round the part from it
+            pose = standoff(taker, p, reach, obstacles, [part], [h + math.pi + a for a in _TURNS], [giver]) or pose
+        return Navigate(taker, pose, obstacles=obstacles, others=[giver], ignore=[part])
 
-    steps = [Deferred(drive)]
+    def meet():
+        """The giver brings the part to where the taker stands (`ring_along`: a short part, taken from
+        above, needs no way past the giver's hand): the part `HANDOFF_LOW_REACH` from the taker toward
+        the giver, or turned round the taker as far as 60° where that is taken, the giver facing the
+        taker with the part held `PRESENT` ahead. The taker need not cross the rows of parts."""
+        tx, ty, _ = taker.base_pose()
+        gx, gy, _ = giver.base_pose()
+        u = heading_to((tx, ty), (gx, gy))
+        for a in _TURNS:
+            meet_at = (tx + HANDOFF_LOW_REACH * math.cos(u + a), ty + HANDOFF_LOW_REACH * math.sin(u + a), 0.0)
+            pose = standoff(giver, meet_at, PRESENT[0], obstacles, [part], [u + a + math.pi], [taker])
+            if pose is not None:
+                return Navigate(giver, pose, obstacles=obstacles, others=[taker], ignore=[part])
+        return Sequence()  # no free place: the taker goes to the giver
+
+    steps = [Deferred(meet), Deferred(drive)] if ring_along else [Deferred(drive)]
     if with_ring:
         steps.append(Deferred(lambda: Sequence() if toolmod.coupled(taker) else toolmod.ToolUndock(taker)))
-    steps.append(HandOff(giver, taker, part, giver_weld, taker_weld, station, axis, with_ring=with_ring))
+    steps.append(HandOff(giver, taker, part, giver_weld, taker_weld, station, axis, with_ring=with_ring,
+                         ring_along=ring_along))
     steps.append(park(giver))
     return Sequence(*steps)
+
+
+_TURNS = [math.radians(a) for a in (0, 15, -15, 30, -30, 45, -45, 60, -60)]
 
 
 def park(robot: RobotHandle) -> Skill:
@@ -214,9 +253,12 @@ def _heading_vec(robot) -> np.ndarray:
 
 
 def attach(robot: RobotHandle, part: int, part_hole, target: int, target_hole, joint_weld: str, ring_weld: str,
-           obstacles=(), others=(), true_part_hole=None, true_target_hole=None, **screw) -> Skill:
+           obstacles=(), others=(), true_part_hole=None, true_target_hole=None, ring_along: bool = False,
+           clear_end: float = 0.45, **screw) -> Skill:
     """With the part in the Torq ring: drive to face the target hole, align, screw, fix, pull the ring
-    off over the part's end (the base helps), and park the arm."""
+    off over the part's end (the base helps), and park the arm. `ring_along`: the part was taken with
+    the ring's axis along it (hand_off): the base stands nearer and turned as for that hand-off.
+    `clear_end`: how far from its hole along its axis the ring is off the part (its length and a margin)."""
     def hole_point():
         return hole_world(robot.data, target, target_hole)[0]
 
@@ -227,11 +269,13 @@ def attach(robot: RobotHandle, part: int, part_hole, target: int, target_hole, j
         # beyond the part's far end along its axis: the ring's distance from the hole plus clearance
         along = float((ring - p) @ a)
         frame = _ring_frame(robot)
-        return Reach(robot, Goal(ring + a * max(0.05, 0.45 - along), axis=-a), frame=frame, whole_body=True,
+        keep = d.xmat[robot.ring_body].reshape(3, 3)[:, 0].copy()  # the ring's axis as it is (±a)
+        return Reach(robot, Goal(ring + a * max(0.05, clear_end - along), axis=keep), frame=frame, whole_body=True,
                      speed=0.06, tol=0.01, tol_deg=5.0, timeout=20.0)
 
     return Sequence(
-        drive_to(robot, hole_point, SCREW_REACH, obstacles, others, ignore=[part]),
+        drive_to(robot, hole_point, SCREW_LOW_REACH if ring_along else SCREW_REACH, obstacles, others, ignore=[part],
+                 yaw_offset=LOW_YAW if ring_along else 0.0),
         Screw(robot, part, part_hole, target, target_hole, joint_weld, ring_weld, true_part_hole=true_part_hole,
               true_target_hole=true_target_hole, **screw),
         Deferred(lift_off),

@@ -22,17 +22,21 @@ from .screw import frame_from_axis
 from .status import DONE, RUNNING, Skill, failed
 
 PRE = 0.14
+PRE_ALONG = 0.07  # the same for a ring whose axis runs along the part (the wrist above it: as low as it goes)
 BACK = 0.07  # the finger tips (15 mm past the tcp) clear the far side of a 50 mm part
 
 
 class HandOff(Skill):
     def __init__(self, giver: RobotHandle, taker: RobotHandle, part: int, giver_weld: str, taker_weld: str,
-                 station, axis=(1.0, 0.0, 0.0), with_ring: bool = True, capture_m: float = 0.005):
+                 station, axis=(1.0, 0.0, 0.0), with_ring: bool = True, capture_m: float = 0.005,
+                 ring_along: bool = False):
         super().__init__()
         self.giver, self.taker, self.part = giver, taker, part
         self.giver_weld, self.taker_weld = giver_weld, taker_weld
         self.station, self.axis = np.asarray(station, float), np.asarray(axis, float)
         self.with_ring, self.capture_m = with_ring, capture_m
+        self.ring_sign = 1.0 if ring_along else -1.0  # the ring's axis along ±axis
+        self.pre = PRE_ALONG if ring_along else PRE
         self.phase = "pre"
         self.skill = None
 
@@ -52,7 +56,7 @@ class HandOff(Skill):
             if self.skill is None:
                 p, a = self._station()
                 if self.with_ring:
-                    self.skill = Reach(k, Goal(p + PRE * a, axis=-a), frame=self._ring_frame(), timeout=20.0)
+                    self.skill = Reach(k, Goal(p + self.pre * a, axis=self.ring_sign * a), frame=self._ring_frame(), timeout=20.0)
                 else:
                     self.skill = Open(k)
             st = self.skill.tick(t)
@@ -65,7 +69,7 @@ class HandOff(Skill):
             if self.skill is None:
                 p, a = self._station()
                 if self.with_ring:
-                    self.skill = Reach(k, Goal(p, axis=-a), frame=self._ring_frame(), speed=0.04, tol=0.002,
+                    self.skill = Reach(k, Goal(p, axis=self.ring_sign * a), frame=self._ring_frame(), speed=0.04, tol=0.002,
                                        timeout=20.0)
                 else:
                     # approach from the taker's arm toward the part, perpendicular to the part's axis

@@ -205,6 +205,11 @@ def seeds(robot: RobotHandle, goal: Goal) -> list[np.ndarray]:
             for a4 in (0.0, -1.1, 1.1):
                 out.append(np.array([az, a2, a3, a4, 0.0]))
     out += [np.array([az, 0.9, 1.2, a4, 2.6]) for a4 in (-1.0, 1.0)]
+    # last, the arm turned back over the base (A1 half a turn round, as far as its ±169° go) and bent the
+    # other way: the hand's roll is then the other half turn, which A5's ±167.5° alone cannot give (a
+    # Torq ring with its axis up, the wrist above it)
+    back = float(np.clip(wrap_angle(az + np.pi), -2.9, 2.9))
+    out += [np.array([back, a2, a3, a4, 0.0]) for a2 in (-0.1, -0.5) for a3 in (-1.2, -0.6, -1.8) for a4 in (-1.0, -0.4)]
     return out
 
 
