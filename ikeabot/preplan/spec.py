@@ -19,7 +19,8 @@ from ..geometry.meshes import (GeometryError, PartGeometry, Shape, box_geometry,
 from ..geometry.transforms import make_pose, quat_wxyz_to_matrix
 from .errors import SpecError
 
-TOP_KEYS = {"parts", "attach_parts", "hole_diameters", "attach_diameters", "base_part", "scoring"}
+TOP_KEYS = {"parts", "attach_parts", "hole_diameters", "attach_diameters", "base_part", "scoring",
+            "layout"}  # layout: read by ikeabot.sim.kit
 PART_KEYS = {"file", "box", "shapes", "center", "holes", "scale", "collides", "mass", "density"}  # mass/density: read by ikeabot.sim.kit
 HOLE_KEYS = {"diameter", "position", "direction", "pass_through", "name", "kind",
              "mates_with", "angles", "x_axis", "optional", "tag"}

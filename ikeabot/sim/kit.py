@@ -108,6 +108,7 @@ class SimKit:
     poses: dict[str, np.ndarray] = field(default_factory=dict)  # target poses in the assembly frame
     matings: tuple[tuple[tuple[str, int], tuple[str, int]], ...] = ()
     rest_up: np.ndarray | None = None  # world up in the assembly frame, once assembled and at rest
+    layout: tuple = ()  # (field, value) of ikeabot.sim.scene.Layout the kit sets (its `layout:` section)
 
     def part(self, instance: str) -> SimPartType:
         return self.types[self.instances[instance]]
@@ -207,7 +208,7 @@ def kit_from_spec(path) -> SimKit:
     order = tuple((str(i), str(t)) for i, t in spec.instances)
     base_type = choose_base(spec)
     base = next(i for i, t in order if t == base_type)  # the preplanner's root: by_type[base][0]
-    return SimKit(types, dict(order), order, base)
+    return SimKit(types, dict(order), order, base, layout=_layout_overrides(path))
 
 
 def _geom(shape) -> Geom:
@@ -246,6 +247,37 @@ def _mass_overrides(path, names) -> dict:
     if problems:
         raise KitError(problems)
     return out
+
+
+LAYOUT_KEYS = ("gap", "front", "row_gap")
+"""Fields of ikeabot.sim.scene.Layout a kit may set in its `layout:` section (metres): how far apart
+the parts wait on the floor, as a real kit would present them."""
+
+
+def _layout_overrides(path) -> tuple:
+    """The kit's `layout:` section, validated: ((field, metres), ...)."""
+    import yaml
+
+    try:
+        data = yaml.safe_load(open(path, encoding="utf-8"))
+    except (OSError, yaml.YAMLError):
+        return ()
+    sec = data.get("layout") if isinstance(data, dict) else None
+    if sec is None:
+        return ()
+    if not isinstance(sec, dict):
+        raise KitError([f"{path}: field 'layout': expected a mapping of {', '.join(LAYOUT_KEYS)} (m), got {sec!r}"])
+    problems, out = [], []
+    for key, v in sec.items():
+        if key not in LAYOUT_KEYS:
+            problems.append(f"{path}: field 'layout.{key}': unknown; expected one of {', '.join(LAYOUT_KEYS)}")
+        elif isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 10:
+            problems.append(f"{path}: field 'layout.{key}': expected a distance in metres, 0 < d <= 10, got {v!r}")
+        else:
+            out.append((str(key), float(v)))
+    if problems:
+        raise KitError(problems)
+    return tuple(out)
 
 
 def _mass(name, geoms, given) -> float:
@@ -334,7 +366,7 @@ def assembly_from_data(data, kit: SimKit, source: str = "assembly.json") -> SimK
         problems.insert(0, f"{source}: field \"parts\": no pose for {', '.join(missing)} of the part specification")
     if problems:
         raise KitError(problems)
-    return SimKit(kit.types, kit.instances, kit.order, kit.base, poses, tuple(out), rest)
+    return SimKit(kit.types, kit.instances, kit.order, kit.base, poses, tuple(out), rest, kit.layout)
 
 
 def _matrix(value) -> np.ndarray | None:

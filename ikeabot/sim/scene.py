@@ -19,7 +19,7 @@ exists; `Scene` records it. After this, nothing writes a part's or a robot's pos
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import mujoco
 import numpy as np
@@ -202,6 +202,7 @@ def build_scene(kit: SimKit, robots, noise: Noise = Noise(), seed: int = 0, layo
                    friction=list(FRICTION), contype=FLOOR_CONTYPE, conaffinity=FLOOR_CONAFFINITY)
     given = [tuple(p) for _, p in robots if p is not None and any(abs(float(x)) > 1e-12 for x in p)]
     side = 1 if given and np.mean([p[1] for p in given]) < 0 else -1  # parts away from where robots wait
+    layout = replace(layout, **dict(kit.layout))  # the kit's own `layout:` (ikeabot.sim.kit)
     nominal = start_layout(kit, layout, side)
     platform = None
     if layout.platform:

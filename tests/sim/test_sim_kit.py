@@ -38,6 +38,32 @@ def test_spec_overrides_mass_and_density(tmp_path):
     assert "part 'table_top', field 'mass'" in str(err.value)
 
 
+def test_a_kit_sets_its_layout(tmp_path):
+    """The kit's `layout:` section (how far apart its parts wait) reaches the scene; a bad one is
+    a clear error naming the field."""
+    from ikeabot.sim.scene import Layout, build_scene
+
+    spec = (ROOT / "examples" / "lack_table" / "parts.yaml").read_text()
+    for name in ("table_top.xml", "leg.xml"):
+        (tmp_path / name).write_text((ROOT / "examples" / "lack_table" / name).read_text())
+    (tmp_path / "parts.yaml").write_text(spec + "\nlayout: {gap: 0.55}\n")
+    plain = load_assembly(DATA / "lack_table" / "assembly.json", kit_from_spec(ROOT / "examples" / "lack_table" / "parts.yaml"))
+    wide = load_assembly(DATA / "lack_table" / "assembly.json", kit_from_spec(tmp_path / "parts.yaml"))
+    assert dict(wide.layout) == {"gap": 0.55} and plain.layout == ()
+
+    def gaps(kit):
+        scene = build_scene(kit, [], layout=Layout(), add_robot=lambda *a: None)
+        xs = sorted(scene.start_poses[f"leg_{i}"][0, 3] for i in range(4))
+        return np.diff(xs)
+    assert np.allclose(gaps(wide) - gaps(plain), 0.10)       # 0.55 m instead of 0.45 between the legs
+    for bad, words in (("layout: {gap: -1}", "field 'layout.gap'"), ("layout: {gapp: 1}", "field 'layout.gapp': unknown"),
+                       ("layout: 3", "field 'layout'")):
+        (tmp_path / "parts.yaml").write_text(spec + "\n" + bad + "\n")
+        with pytest.raises(KitError) as err:
+            kit_from_spec(tmp_path / "parts.yaml")
+        assert words in str(err.value)
+
+
 def test_assembly_matches_the_built_in_lack_kit():
     kit, built = kit_of("lack_table"), lack_kit()
     for inst in built.instances:
