@@ -141,6 +141,13 @@ def test_quantify_keeps_one_exists_for_connected_variables_and_in_strips():
     assert quantify(split, (Y, H), (), "act", False, set()) == (Exists((Y, H), split), ())
 
 
+def test_quantify_keeps_the_exists_of_a_variable_in_no_conjunct():
+    pre = And((Atom("p", ("?y",)), Atom("p", ("?h",))))  # ?z is in no conjunct: false if its type is empty
+    Z = TypedVar("?z", "thing")
+    assert len(quantify(pre, (Y, H), (X,), "act", True, set())[1]) == 2
+    assert quantify(pre, (Y, H, Z), (X,), "act", True, set()) == (Exists((Y, H, Z), pre), ())
+
+
 def test_quantify_never_reuses_a_taken_predicate_name():
     taken = {"abpl_act_part0"}
     _, parts = quantify(And((Atom("p", ("?y",)), Atom("p", ("?h",)))), (Y, H), (), "act", True, taken)

@@ -3,7 +3,8 @@
 Profiles:
 - "adl": negative preconditions, equality, existential quantification (variables that no
   effect needs, roots included: they need no action parameter, and a plan read back
-  completes them), conditional effects only for copied bools.
+  completes them), derived predicates for independent existential components (`quantify`),
+  conditional effects only for copied bools.
 - "strips": what pyperplan accepts: typed STRIPS. Negation becomes a complement predicate
   `not_p`, inequality a static `ne` relation, equality a static `eq` relation.
 Goals (both profiles): a goal with parameters whose binding is forced and exact
@@ -159,7 +160,9 @@ def quantify(pre: And, hidden: tuple[TypedVar, ...], params: tuple[TypedVar, ...
             comps.setdefault(find(hv[0]), []).append(f)
         else:
             top.append(f)
-    if not derive or len(comps) < 2:
+    mentioned = {v for f in pre.items for v in variables(f)}
+    if not derive or len(comps) < 2 or not names <= mentioned:
+        # (a variable in no conjunct still needs its `exists`: it is false over an empty type)
         return Exists(hidden, pre), ()
     ptype = {v.name: v.type for v in params}
     parts = []
