@@ -28,6 +28,11 @@ their sub-objects, and the objects they refer to.
   conditions are ground and can be split over the representatives. The goal
   *test* is the real one (any binding).
 
+- States: the search's states are `DiffState`s (qstate.py): each holds its parent,
+  the variables its action changed and an incremental Zobrist hash, and the whole
+  tuple only every few levels, so that storing every generated state of a large task
+  takes little memory. The methods also accept plain tuples (then they return tuples).
+
 Colour classes are not always orbits, so the pruning is not complete in
 general: the planner runs this search first and falls back to the complete
 search (lazy.py with canonical states) if its open list runs empty.
@@ -42,11 +47,15 @@ from dataclasses import dataclass, replace
 from ..analysis.goal_binding import forced_binding, is_exact
 from ..analysis.structure import Structure
 from ..analysis.symmetry import Canonicalizer
+from ..analysis.symmetry.incremental import TreeColours
 from ..ir.model import Program
 from .bind import Binder, Query, RelaxedView, StateView
+from .colour_cursor import ColourCursor
 from .compiled import ObjectAt, Value
 from .ground import CompiledAction, first_instance
+from .instantiate import instantiate
 from .lazy import LazySpace, relaxed_plan
+from .qstate import DiffState
 
 
 @dataclass(frozen=True)
@@ -105,6 +114,7 @@ class _Context:
     parts: list  # goal parts on representatives
     view: StateView
     key: tuple | None = None  # (key, order) of QuotientSpace._key, once computed
+    handle: object = None  # the state as the caller gave it (a DiffState or the tuple)
 
 
 class QuotientSpace(LazySpace):
@@ -115,6 +125,8 @@ class QuotientSpace(LazySpace):
 
     def __init__(self, program: Program, structure: Structure, colourer: Canonicalizer,
                  parts: tuple[GoalPart, ...], exact_goal: bool = False):
+        self._root: DiffState | None = None
+        self._parts_of_var: dict = {}
         super().__init__(program, structure, optimal=False, canonicalizer=None)
         self.colourer = colourer
         self.parts = parts
@@ -131,8 +143,48 @@ class QuotientSpace(LazySpace):
         self.is_ref = tuple(not v.type.is_bool for v in program.variables)
         self.var_owner = tuple(v.object for v in program.variables)
         self.quota = self._quotas()
+        self._fixed_children = tuple(tuple(st.fixed[o].values()) for o in range(len(program.objects)))
+        member = bytearray(len(program.objects))
+        for o in range(len(program.objects)):
+            for members in st.groups[o].values():
+                for m in members:
+                    member[m] = 1
+        self._is_member = bytes(member)
+        self._own_refs = tuple(tuple(v for v in vs if self.is_ref[v]) for vs in self.obj_vars)
+        self._index_parts()
         self._ctx: _Context | None = None
         self._colourings: dict = {}  # state -> its colour refinement (bounded, see `colouring`)
+        # colourings kept: fewer for larger tasks (each is one int per object)
+        self.colouring_memo = min(self.colouring_memo, max(64, 2_000_000 // max(1, len(program.objects))))
+        self._tuples: dict = {}  # id(DiffState) -> (it, its values): the last few materialised
+        self._cursor: ColourCursor | None = None  # the colouring of DiffStates (colour_cursor.py)
+
+    # -- states: DiffStates for the search (tuples accepted everywhere)
+    @property
+    def init(self):
+        """The initial state as a DiffState (setting a tuple restarts from that state)."""
+        if self._root is None:
+            self._root = DiffState.root(self._init_values)
+            self._root.unsat = sum(1 for p in self.parts if not self._holds(p, self._init_values))
+        return self._root
+
+    @init.setter
+    def init(self, values) -> None:
+        self._init_values = values.values() if isinstance(values, DiffState) else tuple(values)
+        self._root = None
+
+    def values(self, state) -> tuple:
+        """The tuple of a state (a DiffState is rebuilt once and kept among the last few)."""
+        if type(state) is not DiffState:
+            return state
+        hit = self._tuples.get(id(state))
+        if hit is not None and hit[0] is state:
+            return hit[1]
+        values = state.values()
+        if len(self._tuples) >= 8:
+            del self._tuples[next(iter(self._tuples))]
+        self._tuples[id(state)] = (state, values)
+        return values
 
     @classmethod
     def build(cls, program: Program, structure: Structure, colourer: Canonicalizer) -> "QuotientSpace | None":
@@ -142,7 +194,18 @@ class QuotientSpace(LazySpace):
         if found is None:
             return None
         space.parts, space.exact_goal = found
+        space._index_parts()
         return space
+
+    def _index_parts(self) -> None:
+        """{variable: indices of the goal parts that read it}."""
+        index: dict = {}
+        for i, p in enumerate(self.parts):
+            for t in p.fast[1:]:
+                if t[0] == "v":
+                    index.setdefault(t[1], []).append(i)
+        self._parts_of_var = index
+        self._root = None
 
     @property
     def goal_on_expand(self) -> bool:
@@ -168,11 +231,110 @@ class QuotientSpace(LazySpace):
         return tuple(by_type[o.type] for o in program.objects)
 
     # -- the quotient of a state
-    def context(self, state: tuple) -> _Context:
+    def context(self, state) -> _Context:
+        """The quotient of a state (memoised for the last state): a DiffState's through the
+        colour cursor's indexes (`_context_fast`), a tuple's by `reference_context`."""
         ctx = self._ctx
-        if ctx is not None and ctx.state == state:
+        if ctx is not None and (ctx.handle is state or ctx.state == state):
             return ctx
+        if type(state) is DiffState and self.colourer._ascending:
+            ctx = self._context_fast(state)
+        else:
+            ctx = self.reference_context(state)
+        self._ctx = ctx
+        return ctx
+
+    def _context_fast(self, handle: DiffState) -> _Context:
+        """`reference_context` from the cursor's members per class: in proportion to the
+        representatives and the unsatisfied goal parts, not to the objects. A group's
+        representatives per class are the first members by index (the reference's member
+        order, when every group lists its members in index order)."""
+        colour = self.colouring(handle)
+        cursor = self._cursor
+        cursor.move(handle)
+        state = self.values(handle)
+        unsat = [p for p in self.parts if not self._holds(p, state)]
+        goal_objs: dict = {}  # colour -> unsatisfied goal members, in order of appearance
+        seen_goal = set()
+        for p in unsat:
+            for o in p.objects:
+                if o not in seen_goal:
+                    seen_goal.add(o)
+                    members = goal_objs.get(colour[o])
+                    if members is None:
+                        goal_objs[colour[o]] = [o]
+                    else:
+                        members.append(o)
+        parent, quota, ids = self.parent, self.quota, cursor.ids
+        fixed_children, is_member, by_parent = self._fixed_children, self._is_member, cursor.by_parent
+        allowed = bytearray(len(colour))
+        out: list = []
+
+        def subtree(o: int) -> None:  # o, its fixed sub-objects, and per group and class its quota
+            allowed[o] = 1
+            out.append(o)
+            for child in fixed_children[o]:
+                if not allowed[child]:
+                    subtree(child)
+            classes = by_parent.get(o)
+            if classes:
+                for members in classes.values():
+                    m = members[0]
+                    if not is_member[m]:
+                        continue
+                    for m in members[:quota[m]]:  # (no member is allowed before its owner)
+                        if not allowed[m]:
+                            subtree(m)
+
+        def admit(o: int) -> None:  # o and the owners it needs, each with its own representatives
+            chain = []
+            while o >= 0 and not allowed[o]:
+                chain.append(o)
+                o = parent[o]
+            for x in reversed(chain):
+                if not allowed[x]:
+                    subtree(x)
+
+        subtree(0)
+        for c, members in goal_objs.items():  # every goal-carrying class keeps a goal member
+            if not any(allowed[o] for o in members):
+                admit(members[0])
+        # and whatever holds a goal part's subject (the gripper holding a ball to deliver)
+        reps = {t[1] for p in unsat for t in p.resolved[1:] if t[0] == "p" and allowed[t[1]]}
+        holders = sorted(v for x in reps for v in cursor.inc.get(x, ()))
+        var_owner = self.var_owner
+        for v in holders:
+            if not allowed[var_owner[v]]:
+                admit(var_owner[v])
+        own_refs = self._own_refs
+        i = 0
+        while i < len(out):  # and what the representatives refer to
+            o = out[i]
+            i += 1
+            for v in own_refs[o]:
+                x = state[v]
+                if x is not None and not allowed[x]:
+                    admit(x)
+        out.sort()
+        mult: dict = {}
+        for c, members in goal_objs.items():
+            reps = [o for o in members if allowed[o]]
+            for o in reps:
+                mult[o] = len(members) / len(reps)
+        for o in out:  # sub-objects stand for as many as their owner
+            if o:
+                m = mult.get(parent[o])
+                if m is not None and m > mult.get(o, 1):
+                    mult[o] = m
+        keep = frozenset(out)
+        parts = [p for p in unsat if all(allowed[o] for o in p.objects)]
+        return _Context(state, colour, keep, mult, parts, StateView(self.program, state, keep), handle=handle)
+
+    def reference_context(self, state) -> _Context:
+        """The quotient of a state by its definition (loops over every object and variable)."""
+        handle = state
         colour = self.colouring(state)
+        state = self.values(state)
         unsat = [p for p in self.parts if not self._holds(p, state)]
         goal_objs: dict = {}  # colour -> unsatisfied goal members, in id order
         for p in unsat:
@@ -243,18 +405,21 @@ class QuotientSpace(LazySpace):
                     mult[o] = m
         keep = frozenset(o for o in range(n) if allowed[o])
         parts = [p for p in unsat if all(o in keep for o in p.objects)]
-        ctx = _Context(state, colour, keep, mult, parts, StateView(self.program, state, keep))
-        self._ctx = ctx
-        return ctx
+        return _Context(state, colour, keep, mult, parts, StateView(self.program, state, keep), handle=handle)
 
-    def colouring(self, state: tuple) -> list:
+    def colouring(self, state) -> list:
         """The state's colour refinement, memoised for the last `colouring_memo` states
         (a certificate and a context of one state, and the anytime phase's revisits of the
         greedy search's states, colour it once)."""
         memo = self._colourings
         colour = memo.get(state)
         if colour is None:
-            colour = self.colourer.colours(state)
+            if type(state) is DiffState:  # incremental, from the last state coloured
+                if self._cursor is None:
+                    self._cursor = ColourCursor(TreeColours(self.colourer))
+                colour = self._cursor.colours(state)
+            else:
+                colour = self.colourer.colours(state)
             if len(memo) >= self.colouring_memo:
                 del memo[next(iter(memo))]  # the oldest
             memo[state] = colour
@@ -269,6 +434,7 @@ class QuotientSpace(LazySpace):
         duplicate key, anytime.py, accepts that), as can a refinement cut short by its round
         limit, which may also give symmetric states different ones."""
         colour = self.colouring(state)
+        state = self.values(state)
         parent, obj_vars, is_ref = self.parent, self.obj_vars, self.is_ref
         count: dict = {}
         for c in colour:
@@ -286,7 +452,10 @@ class QuotientSpace(LazySpace):
         return tuple(sorted(items.values()))
 
     # -- the space
-    def is_goal(self, state: tuple) -> bool:
+    def is_goal(self, state) -> bool:
+        if self.exact_goal and type(state) is DiffState and state.unsat is not None:
+            return state.unsat == 0  # counted from the parent's (`_apply`)
+        state = self.values(state)
         if not self.exact_goal:
             return super().is_goal(state)
         return all(self._holds(p, state) for p in self.parts)
@@ -307,7 +476,8 @@ class QuotientSpace(LazySpace):
                 sig[i] = v
         return (ai, tuple(sig))
 
-    def successors(self, state: tuple, symmetry: bool = True) -> list[tuple[tuple, tuple]]:
+    def successors(self, state, symmetry: bool = True) -> list[tuple[tuple, object]]:
+        """(label, next state); DiffStates for a DiffState, tuples for a tuple."""
         ctx = self.context(state)
         view, colour = ctx.view, ctx.colour
         key, order = self._key(ctx)
@@ -315,7 +485,7 @@ class QuotientSpace(LazySpace):
         if stored is not None:  # an isomorphic quotient was seen: its bindings, renamed
             self.succ_hits += 1
             keys = [(ai, tuple(order[o] for o in b)) for ai, b in stored]
-            return self.apply(state, view, keys)
+            return self._apply(state, ctx.state, view, keys)
         keys = []
         seen_sig = set()
         for ai, ca in enumerate(self.actions):
@@ -327,10 +497,37 @@ class QuotientSpace(LazySpace):
         if len(self.succ_memo) < self.memo_size:
             pos = {o: i for i, o in enumerate(order)}
             self.succ_memo[key] = tuple((ai, tuple(pos[o] for o in b)) for ai, b in keys)
-        return self.apply(state, view, keys)
+        return self._apply(state, ctx.state, view, keys)
 
-    def heuristic(self, state: tuple) -> tuple[float, frozenset]:
+    def _apply(self, state, values: tuple, view, keys) -> list:
+        """`LazySpace.apply` (new states only, in order), as DiffStates of a DiffState."""
+        if type(state) is not DiffState:
+            return self.apply(values, view, keys)
+        out = []
+        seen = set()
+        parts_of, parts, holds = self._parts_of_var, self.parts, self._holds
+        for ai, b in keys:
+            for _, eff in instantiate(self.binder, self.actions[ai], b, view):
+                changes = {}
+                for var, val in eff:  # the last write wins, as in `apply`
+                    changes[var] = val
+                new = state.child(values, changes)
+                if new.diff and new.diff not in seen:
+                    seen.add(new.diff)
+                    if state.unsat is not None:  # the parts whose variables changed, again
+                        touched = {i for var, _ in new.diff for i in parts_of.get(var, ())}
+                        if touched:
+                            after = _Overlay(values, changes)
+                            delta = sum(holds(parts[i], values) - holds(parts[i], after) for i in touched)
+                            new.unsat = state.unsat + delta
+                        else:
+                            new.unsat = state.unsat
+                    out.append(((ai, b), new))
+        return out
+
+    def heuristic(self, state) -> tuple[float, frozenset]:
         ctx = self.context(state)
+        state = ctx.state
         if not ctx.parts:
             return 0.0, frozenset()
         key, order = self._key(ctx)
@@ -423,6 +620,19 @@ class QuotientSpace(LazySpace):
         b = tuple(order[o[1]] if isinstance(o, tuple) else o for o in mb)
         upre = tuple((var_of[(order[p], prop)], order[x[1]] if isinstance(x, tuple) else x) for p, prop, x in pre)
         return (ai, b), upre
+
+
+class _Overlay:
+    """A state's values with some changed: `overlay[var]`."""
+
+    __slots__ = ("values", "changes")
+
+    def __init__(self, values: tuple, changes: dict):
+        self.values, self.changes = values, changes
+
+    def __getitem__(self, var: int):
+        c = self.changes
+        return c[var] if var in c else self.values[var]
 
 
 class _QuotientRelaxedView(RelaxedView):
