@@ -2,7 +2,7 @@
 
     .venv/bin/python benchmarks/pddl.py [--ks 1,2,4,8,16,32,64] [--timeout 120] [--expert-timeout 300]
                                         [--memory-mb 3000] [--pyperplan-timeout 120] [--ns 4,16,64]
-                                        [--domains lack,gripper,shelf]
+                                        [--domains lack,gripper,shelf] [--no-exact] [--no-pyperplan]
 
 - Lack: Fast Downward `lama-first` on our emitted PDDL (adl profile) beside the same
   planner on the expert encoding (benchmarks/expert/lack_domain.pddl) and on an
@@ -14,12 +14,18 @@
 - pyperplan (gbf, h_FF) on the strips profile of one Lack table (target: < 5 s).
 - gripper and shelf: Fast Downward `lama-first` on our adl PDDL, pyperplan on strips.
 Every plan of ours is read back (`read_pddl_plan`) and executed against the program.
+Times are wall-clock and, beside them, the CPU time of the planner's processes
+(`getrusage(RUSAGE_CHILDREN)` around each run: Fast Downward's driver, translator and
+search; a run ended by the timeout loses its killed children's share); the Lack ratios
+are given for both, and the load average is printed with every row (the machine is shared).
 Never run by the tests; the output goes to benchmarks/RESULTS.md.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import resource
 import sys
 from pathlib import Path
 
@@ -36,6 +42,22 @@ from abpl.planner.external import run_fast_downward, run_pyperplan  # noqa: E402
 from abpl.planner.validate import execute_plan  # noqa: E402
 
 
+def _cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _timed(run, *args):
+    """run(*args) and the CPU seconds its child processes used."""
+    c0 = _cpu()
+    res = run(*args)
+    return res, _cpu() - c0
+
+
+def _load() -> str:
+    return "/".join(f"{x:.1f}" for x in os.getloadavg())
+
+
 def _program(text: str, name: str):
     result = compile_text(text, name)
     if not result.ok:
@@ -45,9 +67,9 @@ def _program(text: str, name: str):
 
 def _ours(program, profile: str, run) -> dict:
     domain, problem = emit_pddl(program, profile)
-    res = run(domain, problem)
-    row = {"status": res.status, "time": res.time_s, "length": None, "valid": None, "message": res.message,
-           "size_kb": (len(domain) + len(problem)) / 1024}
+    res, cpu = _timed(run, domain, problem)
+    row = {"status": res.status, "time": res.time_s, "cpu": cpu, "length": None, "valid": None,
+           "message": res.message, "size_kb": (len(domain) + len(problem)) / 1024}
     if res.status == "solved":
         steps = read_pddl_plan(program, res.plan_text, profile)
         row["length"], row["valid"] = len(steps), execute_plan(program, steps).ok
@@ -58,7 +80,7 @@ def _cell(row: dict) -> str:
     if row is None:
         return "—"
     if row["status"] == "solved":
-        return f"{row['time']:.2f} s"
+        return f"{row['time']:.2f} s ({row['cpu']:.2f} s CPU)"
     if row["status"] == "timeout":
         return f"> {row['time']:.0f} s"
     return row["status"]
@@ -68,43 +90,44 @@ def _plan_len(res) -> int | None:
     return sum(1 for line in (res.plan_text or "").splitlines() if line.startswith("(")) or None
 
 
-def _ratio(a: dict | None, b) -> str:
-    if a is None or b.status != "solved":
+def _ratio(a: dict | None, b: dict, key: str = "time") -> str:
+    if a is None or b["status"] != "solved":
         return "—"
     if a["status"] == "solved":
-        return f"{a['time'] / b.time_s:.2f}×"
-    if a["status"] == "timeout":
-        return f"> {a['time'] / b.time_s:.0f}×"
+        return f"{a[key] / max(b[key], 1e-9):.2f}×"
+    if a["status"] == "timeout" and key == "time":
+        return f"> {a['time'] / b['time']:.0f}×"
     return "—"
 
 
-def lack_rows(ks, timeout: float, expert_timeout: float, memory_mb: int) -> None:
+def lack_rows(ks, timeout: float, expert_timeout: float, memory_mb: int, exact_on: bool = True) -> None:
     print("### Lack: Fast Downward lama-first, emitted PDDL (adl) vs the expert encodings\n")
-    print("| k | ours | ours plan | ours valid | exact expert | expert | expert plan | ours/expert | "
-          "ours/exact expert | target ≤ 1.5× of expert |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    stopped = stopped_exact = False
+    print(f"load average at the start: {_load()}\n")
+    print("| k | ours | ours plan | ours valid | exact expert | expert | expert plan | ours/expert (wall) | "
+          "ours/expert (CPU) | ours/exact expert (CPU) | target ≤ 1.5× of expert | load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    stopped, stopped_exact = False, not exact_on
     for k in ks:
         program = _program(lack_text(k), f"lack{k}.abpl")
-        fd = lambda d, p: run_fast_downward(d, p, "lama-first", timeout, memory_mb)  # noqa: E731
+        fd = lambda d, p, t=timeout: run_fast_downward(d, p, "lama-first", t, memory_mb)  # noqa: E731
         ours = None if stopped else _ours(program, "adl", fd)
         stopped = stopped or ours["status"] != "solved"
         exact = None
         if not stopped_exact:
-            e = fd(exact_domain(), exact_problem(k))
-            exact = {"status": e.status, "time": e.time_s}
+            e, cpu = _timed(fd, exact_domain(), exact_problem(k))
+            exact = {"status": e.status, "time": e.time_s, "cpu": cpu}
             stopped_exact = e.status != "solved"
-        ex = run_fast_downward(expert_domain(), expert_problem(k), "lama-first", expert_timeout, memory_mb)
-        r = _ratio(ours, ex)
-        met = "yes" if r.endswith("×") and not r.startswith(">") and float(r[:-1]) <= 1.5 else "no"
-        exact_ratio = "—"
-        if ours is not None and exact is not None and ours["status"] == exact["status"] == "solved":
-            exact_ratio = f"{ours['time'] / exact['time']:.2f}×"
+        e, cpu = _timed(fd, expert_domain(), expert_problem(k), expert_timeout)
+        ex = {"status": e.status, "time": e.time_s, "cpu": cpu}
+        r, rc = _ratio(ours, ex), _ratio(ours, ex, "cpu")
+        met = "yes" if rc.endswith("×") and not rc.startswith(">") and float(rc[:-1]) <= 1.5 else "no"
+        exact_ratio = _ratio(ours, exact, "cpu") if exact is not None else "—"
         not_run = "not run (timed out at a smaller k)"
+        exact_cell = _cell(exact) if exact else not_run if exact_on else "not run (--no-exact)"
         print(f"| {k} | {_cell(ours) if ours else not_run} | {(ours or {}).get('length') or '—'} | "
               f"{ours['valid'] if ours and ours['valid'] is not None else '—'} | "
-              f"{_cell(exact) if exact else not_run} | {_cell({'status': ex.status, 'time': ex.time_s})} | "
-              f"{_plan_len(ex) or '—'} | {r} | {exact_ratio} | {met} |", flush=True)
+              f"{exact_cell} | {_cell(ex)} | "
+              f"{_plan_len(e) or '—'} | {r} | {rc} | {exact_ratio} | {met} | {_load()} |", flush=True)
     print()
 
 
@@ -151,6 +174,8 @@ def main() -> int:
     ap.add_argument("--memory-mb", type=int, default=3000)
     ap.add_argument("--pyperplan-timeout", type=float, default=120.0)
     ap.add_argument("--domains", default="lack,gripper,shelf")
+    ap.add_argument("--no-exact", action="store_true", help="skip the exact expert encoding (lack)")
+    ap.add_argument("--no-pyperplan", action="store_true", help="skip the pyperplan rows")
     args = ap.parse_args()
     try:
         ks = [int(x) for x in args.ks.split(",")]
@@ -163,8 +188,9 @@ def main() -> int:
         return 1
     domains = args.domains.split(",")
     if "lack" in domains:
-        lack_rows(ks, args.timeout, args.expert_timeout, args.memory_mb)
-    pyperplan_rows(args.pyperplan_timeout, domains)
+        lack_rows(ks, args.timeout, args.expert_timeout, args.memory_mb, not args.no_exact)
+    if not args.no_pyperplan:
+        pyperplan_rows(args.pyperplan_timeout, domains)
     other_rows(domains, ns, args.timeout, args.memory_mb)
     return 0
 
