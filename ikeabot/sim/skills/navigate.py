@@ -12,8 +12,9 @@ the disc allows (a pick-up pose beside a leg), the final stretch is a straight l
 nearest free cell along which the base RECTANGLE at the goal heading stays clear.
 
 Following: pure pursuit (a carrot 0.12 m along the path past the robot's projection on its
-segment, so it does not cut corners the planner checked; 0.4 m with another robot within 1.5 m,
-to leave room to swerve) gives the preferred velocity (≤ 0.8 m/s·speed, slowing down
+segment; 0.4 m with another robot within 1.5 m, to leave room to swerve), the lookahead halved
+until the straight line to the carrot stays on free cells (a carrot past a corner would take the
+base across it, inside the clearance the planner kept), gives the preferred velocity (≤ 0.8 m/s·speed, slowing down
 near the goal); reciprocal avoidance between moving robots picks, among sampled velocities, the
 one closest to the preferred that keeps out of the other robots' reciprocal velocity obstacles
 (a moving robot is assumed to take half of the avoidance, as in RVO, with a bias to pass on the
@@ -143,6 +144,7 @@ class Grid:
         self._lo = (float(self.lo[0]), float(self.lo[1]))  # plain floats for the per-tick look-ups
         self._n = (int(self.n[0]), int(self.n[1]))
         self._top = self.n - 1
+        self._rows = None  # self.free as nested lists, for segment_free (built on first use)
 
     def cell(self, p) -> tuple[int, int]:
         i = min(max(int(round((float(p[0]) - self._lo[0]) / RES)), 0), self._n[0] - 1)
@@ -161,6 +163,22 @@ class Grid:
         pts = a + np.outer(np.linspace(0, 1, n), b - a)
         cells = np.clip(np.round((pts - self.lo) / RES).astype(int), 0, self.n - 1)
         return bool(self.free[cells[:, 0], cells[:, 1]].all())
+
+    def segment_free(self, ax: float, ay: float, bx: float, by: float) -> bool:
+        """`line_free` for a short segment in plain floats (the per-tick form: no arrays built); the
+        same samples, RES/2 apart, each rounded to its cell."""
+        n = max(2, int(math.sqrt((bx - ax) ** 2 + (by - ay) ** 2) / (RES / 2)) + 1)
+        (lx, ly), (nx_, ny_) = self._lo, self._n
+        rows = self._rows
+        if rows is None:
+            rows = self._rows = self.free.tolist()
+        x0, y0, sx, sy = (ax - lx) / RES, (ay - ly) / RES, (bx - ax) / RES / (n - 1), (by - ay) / RES / (n - 1)
+        for k in range(n):
+            i = min(max(round(x0 + sx * k), 0), nx_ - 1)
+            j = min(max(round(y0 + sy * k), 0), ny_ - 1)
+            if not rows[i][j]:
+                return False
+        return True
 
     def shortest(self, start, goal):
         """Cells of a shortest 8-connected path over the free cells (Dijkstra on a sparse grid graph,
@@ -331,7 +349,19 @@ class Navigate(Skill):
                                      f"{dist:.2f} m from the goal")
         others = [o.base_pose() for o in self.others]
         crowded = any(math.sqrt((q[0] - x) ** 2 + (q[1] - y) ** 2) < 1.5 for q in others)
-        target, remaining = self._carrot(p, 0.4 if crowded else 0.12)  # room to swerve round a robot
+        look = 0.4 if crowded else 0.12  # room to swerve round a robot
+        target, remaining = self._carrot(p, look)
+        grid = self.grid
+        if grid.free[grid.cell(p)]:
+            # the pursuit clamped to the free corridor: a carrot past a corner of the path would take the
+            # base straight across the corner, inside the clearance the planner kept (a carrot on the
+            # last stretch into a goal beside a part is exempt: that stretch was checked with the base
+            # rectangle, the disc's cells forbid it)
+            into_part = not grid.is_free(self.goal[:2])
+            while look > RES and not (into_part and self.carrot_segment == len(self.path) - 1) and \
+                    not grid.segment_free(x, y, float(target[0]), float(target[1])):
+                look /= 2
+                target, remaining = self._carrot(p, look)
         to = target - p
         n = math.sqrt(float(to[0]) ** 2 + float(to[1]) ** 2)
         speed = min(self.vmax, math.sqrt(2 * 0.5 * remaining), 2.0 * remaining + 0.01)
@@ -373,6 +403,7 @@ class Navigate(Skill):
             s -= n
             cx, cy = float(path[k][0]), float(path[k][1])
             k += 1
+        self.carrot_segment = k  # the carrot lies on the segment into path[k]
         end = path[-1]
         return np.array([cx, cy]), (max(left, math.sqrt((float(end[0]) - px) ** 2 + (float(end[1]) - py) ** 2))
                                     if self.k == len(path) - 1 else left)
