@@ -10,7 +10,8 @@
   robots may pick up one leg, as in the blueprint), at every k; the ratios are ours over
   their whole-process times (target: within 1.5x of the expert at every k). Our runs and
   the exact encoding's stop after their first timeout (a larger k only takes longer);
-  the expert's always run, with --expert-timeout.
+  the expert's always run, with --expert-timeout. `--counter` adds lack_counter_domain.pddl,
+  an exact encoding that counts a leg's attachments instead of naming its old hole.
 - pyperplan (gbf, h_FF) on the strips profile of one Lack table (target: < 5 s).
 - gripper and shelf: Fast Downward `lama-first` on our adl PDDL, pyperplan on strips.
 Every plan of ours is read back (`read_pddl_plan`) and executed against the program.
@@ -33,7 +34,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from expert.lack import exact_domain, exact_problem, expert_domain, expert_problem  # noqa: E402
+from expert.lack import (counter_domain, counter_problem, exact_domain, exact_problem, expert_domain,  # noqa: E402
+                         expert_problem)
 from planner import gripper_text, lack_text, shelf_text  # noqa: E402
 
 from abpl.backends.pddl import emit_pddl, read_pddl_plan  # noqa: E402
@@ -100,13 +102,15 @@ def _ratio(a: dict | None, b: dict, key: str = "time") -> str:
     return "—"
 
 
-def lack_rows(ks, timeout: float, expert_timeout: float, memory_mb: int, exact_on: bool = True) -> None:
+def lack_rows(ks, timeout: float, expert_timeout: float, memory_mb: int, exact_on: bool = True,
+              counter_on: bool = False) -> None:
     print("### Lack: Fast Downward lama-first, emitted PDDL (adl) vs the expert encodings\n")
     print(f"load average at the start: {_load()}\n")
     print("| k | ours | ours plan | ours valid | exact expert | expert | expert plan | ours/expert (wall) | "
-          "ours/expert (CPU) | ours/exact expert (CPU) | target ≤ 1.5× of expert | load |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    stopped, stopped_exact = False, not exact_on
+          "ours/expert (CPU) | ours/exact expert (CPU) | target ≤ 1.5× of expert | load |"
+          + (" counting encoding | counting/expert (CPU) |" if counter_on else ""))
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|" + ("---|---|" if counter_on else ""))
+    stopped, stopped_exact, stopped_counter = False, not exact_on, False
     for k in ks:
         program = _program(lack_text(k), f"lack{k}.abpl")
         fd = lambda d, p, t=timeout: run_fast_downward(d, p, "lama-first", t, memory_mb)  # noqa: E731
@@ -124,10 +128,19 @@ def lack_rows(ks, timeout: float, expert_timeout: float, memory_mb: int, exact_o
         exact_ratio = _ratio(ours, exact, "cpu") if exact is not None else "—"
         not_run = "not run (timed out at a smaller k)"
         exact_cell = _cell(exact) if exact else not_run if exact_on else "not run (--no-exact)"
+        counter = ""
+        if counter_on:
+            cell, ratio = not_run, "—"
+            if not stopped_counter:
+                c, cpu = _timed(fd, counter_domain(), counter_problem(k))
+                row = {"status": c.status, "time": c.time_s, "cpu": cpu}
+                stopped_counter = c.status != "solved"
+                cell, ratio = _cell(row), _ratio(row, ex, "cpu")
+            counter = f" {cell} | {ratio} |"
         print(f"| {k} | {_cell(ours) if ours else not_run} | {(ours or {}).get('length') or '—'} | "
               f"{ours['valid'] if ours and ours['valid'] is not None else '—'} | "
               f"{exact_cell} | {_cell(ex)} | "
-              f"{_plan_len(e) or '—'} | {r} | {rc} | {exact_ratio} | {met} | {_load()} |", flush=True)
+              f"{_plan_len(e) or '—'} | {r} | {rc} | {exact_ratio} | {met} | {_load()} |{counter}", flush=True)
     print()
 
 
@@ -176,6 +189,8 @@ def main() -> int:
     ap.add_argument("--domains", default="lack,gripper,shelf")
     ap.add_argument("--no-exact", action="store_true", help="skip the exact expert encoding (lack)")
     ap.add_argument("--no-pyperplan", action="store_true", help="skip the pyperplan rows")
+    ap.add_argument("--counter", action="store_true",
+                    help="also the exact counting encoding (benchmarks/expert/lack_counter_domain.pddl)")
     args = ap.parse_args()
     try:
         ks = [int(x) for x in args.ks.split(",")]
@@ -188,7 +203,7 @@ def main() -> int:
         return 1
     domains = args.domains.split(",")
     if "lack" in domains:
-        lack_rows(ks, args.timeout, args.expert_timeout, args.memory_mb, not args.no_exact)
+        lack_rows(ks, args.timeout, args.expert_timeout, args.memory_mb, not args.no_exact, args.counter)
     if not args.no_pyperplan:
         pyperplan_rows(args.pyperplan_timeout, domains)
     other_rows(domains, ns, args.timeout, args.memory_mb)
