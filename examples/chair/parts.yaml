@@ -4,7 +4,7 @@
 # back's second hole resolves its rotation.
 parts: {seat: 1, leg: 4, back: 1}
 base_part: seat   # built on the seat, as the Lack table on its top (the back is a little larger)
-layout: {gap: 0.55}   # the parts wait 0.55 m apart (at 0.45 the taker's way to the first hand-off was blocked)
+layout: {gap: 0.5}   # the parts wait 0.5 m apart (docs/sim.md, Every kit: at 0.45 the way to the first hand-off was blocked)
 attach_parts: {double_screw: 6}
 hole_diameters: [0.006]
 attach_diameters: {double_screw: 0.006}
