@@ -321,12 +321,11 @@ class OperatorCounting:
             r += 1
         self._achievers = []
         for lm in self.landmarks:
-            ach = {}
-            for i, op in enumerate(ops):
-                k = sum(1 for f in op.effects if f in lm.clique.facts)
-                if k:
-                    ach[i] = k
-            self._achievers.append(ach)
+            ach: dict = {}
+            for f in lm.clique.facts:  # (the producers of a fact, once per effect adding it)
+                for i in produced.get(f, ()):
+                    ach[i] = ach.get(i, 0) + 1
+            self._achievers.append(dict(sorted(ach.items())))
             for i, k in ach.items():
                 rows.append(r), cols.append(i), vals.append(-float(k))
             r += 1

@@ -3,7 +3,8 @@
 Admissibility is tested against true goal distances: on generated programs and the
 planner cases, h of every state on an optimal plan of length L found by A* is at most the
 steps left (a suffix of an optimal plan is optimal), with L checked against the reference
-breadth-first search; dead ends it reports (inf) have no plan in the reference either.
+breadth-first search (generated programs) or A* with LM-cut on the ground space (the
+planner cases); where the reference proves a task unsolvable, so does the lazy A*.
 """
 
 from __future__ import annotations
@@ -47,9 +48,11 @@ def _states_on(program, steps):
     return out
 
 
-def _assert_admissible_along_optimal_plan(program, space=None):
+def _assert_admissible_along_optimal_plan(program, space=None, optimal=None, complete=True):
+    """optimal: the optimal length (default: the reference breadth-first search's)."""
     space = space or OptimalLazySpace(program)
-    optimal, complete = reference_search(program, max_states=20_000)
+    if optimal is None:
+        optimal, complete = reference_search(program, max_states=20_000)
     h0 = space.opcount(program.initial_state())
     if optimal is None:
         if complete:
@@ -103,9 +106,24 @@ def test_matches_the_reference_lp_on_walked_states(programs, name):
         assert space.opcount(state) == space.opcount.reference_value(state)
 
 
-@pytest.mark.parametrize("name", ["lack", "gripper", "shelf", "lack_broken", "exclusive"])
+@pytest.mark.parametrize("name", ["lack", "gripper", "lack_broken"])
 def test_admissible_on_the_planner_cases(programs, name):
-    _assert_admissible_along_optimal_plan(programs[name])
+    """The optimum from A* with LM-cut on the ground space (a different heuristic; its lengths
+    are checked against Fast Downward in test_pddl.py): the reference search is slow here."""
+    program = programs[name]
+    ground = plan(program, SearchConfig(optimal=True, time_limit=60), mode="ground")
+    assert ground.solved
+    _assert_admissible_along_optimal_plan(program, optimal=len(ground.plan))
+
+
+def test_admissible_on_shelf(programs):
+    """Six holes, a take and an insert each: 12 (test_search.py; the ground space needs seconds
+    for its 8^6 goal forms, the reference search minutes)."""
+    assert _assert_admissible_along_optimal_plan(programs["shelf"], optimal=12) == (12, 12)
+
+
+def test_admissible_on_an_unsolvable_case(programs):
+    assert _assert_admissible_along_optimal_plan(programs["exclusive"]) is None
 
 
 def test_dead_end_is_infinite(programs):
