@@ -277,8 +277,16 @@ class OperatorCounting:
             seen = set()
             for b in binder.bindings(ca.cs, view, Query(first=first, every_order=True)):
                 fb = tuple(o if i in first else None for i, o in enumerate(b))
+                forms = instantiate(binder, ca, b, view)
+                if not forms:  # this completion's open conditions clash (`p != q` on one variable):
+                    # another completion may not, and all that do share the flow parts
+                    partial = {ca.cs.roots[i]: b[i] for i in first}
+                    for other in binder.bindings(ca.cs, view, Query.extending(partial)):
+                        forms = instantiate(binder, ca, other, view)
+                        if forms:
+                            break
                 cliques = None
-                for pre, eff in instantiate(binder, ca, b, view):
+                for pre, eff in forms:
                     written = {v for v, _ in eff}
                     cons = tuple(sorted((v, x) for v, x in pre if v in written and (v, x) not in eff))
                     key = (fb, cons, eff)
