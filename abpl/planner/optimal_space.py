@@ -61,6 +61,7 @@ class OptimalLazySpace(LazySpace):
     """The lazy space with the operator-counting heuristic (and the layer count, when `layers`)."""
 
     heuristic_name = "opcount"
+    defer_heuristic = True  # an LP per state: A* evaluates a state when it is popped (search.py)
 
     def __init__(self, program: Program, structure: Structure | None = None,
                  canonicalizer: Canonicalizer | None = None, layers: bool = False):

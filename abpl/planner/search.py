@@ -8,9 +8,12 @@
   heuristic call per generated state (`deferred=False`: eager). The goal
   test runs when a state is generated.
 - Optimal: A* with the space's admissible heuristic (LM-cut on the ground space,
-  h_max layers on the lazy one); the goal test runs when a state is expanded, and
+  operator counting on the lazy one); the goal test runs when a state is expanded, and
   a node reached again more cheaply is reopened (LM-cut is not consistent), so the
-  plan is shortest.
+  plan is shortest. Where the space says its heuristic is costly (`defer_heuristic`),
+  a successor is queued under g + max(h(parent) - 1, 0) and evaluated when popped, then
+  queued again if its f is higher: a key at most C* on every state of an optimal path
+  (h(parent) <= h*(parent) <= 1 + h*(child)), so the first goal expanded is still optimal.
 - Symmetry: every state is replaced by its canonical image (analysis.symmetry),
   and the permutation is kept per node, so the plan found on canonical states
   maps back to concrete members. The canonical image is a symmetric state, so
@@ -139,6 +142,11 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
     helpful: dict[int, frozenset] = {root: pref0}
     closed: set[int] = set()
     lazy = config.deferred and not config.optimal
+    # A* with deferred evaluation, where the space's heuristic is costly (an LP per state): a
+    # successor is queued under g + max(h(parent) - 1, 0) and evaluated when popped; if its
+    # h raises f above that key it is queued again, else expanded
+    defer_astar = config.optimal and config.deferred and getattr(space, "defer_heuristic", False)
+    estimate: dict[int, float] = {}
     goal_on_expand = lazy and getattr(space, "goal_on_expand", False)  # the goal test, when costly: at expansion
     boost = 0
     best_h = h0
@@ -164,6 +172,17 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
         nid = key[-1]
         if nid in closed:
             continue
+        if defer_astar and nid not in hval:
+            h, _ = space.heuristic(states[nid])
+            evaluated += 1
+            hval[nid] = h
+            if h == math.inf:
+                closed.add(nid)
+                continue
+            if g[nid] + h > key[0]:
+                counter += 1
+                heapq.heappush(open_all, (g[nid] + h, h, counter, nid))
+                continue
         closed.add(nid)
         state = states[nid]
         if (config.optimal or goal_on_expand) and space.is_goal(state):
@@ -186,15 +205,23 @@ def search(space, canonicalizer: Canonicalizer | None, config: SearchConfig) -> 
             cost = g[nid] + 1
             old = index.get(cs)
             if old is not None:
-                if config.optimal and cost < g[old] and hval.get(old, math.inf) < math.inf:
+                if config.optimal and cost < g[old] and hval.get(old, estimate.get(old, math.inf)) < math.inf:
                     # a cheaper path: reopened even if expanded (LM-cut is admissible but not
-                    # consistent, so a closed node's g can still fall, as in FD's A*)
+                    # consistent, so a closed node's g can still fall, as in FD's A*); a node
+                    # not evaluated yet keeps its estimate
                     parent[old], label[old], perm[old], g[old] = nid, lab, pm, cost
                     closed.discard(old)
                     counter += 1
-                    heapq.heappush(open_all, (cost + hval[old], hval[old], counter, old))
+                    h_old = hval.get(old, estimate.get(old))
+                    heapq.heappush(open_all, (cost + h_old, h_old, counter, old))
                 continue
             child = add(cs, nid, lab, pm, cost)
+            if defer_astar:
+                est = max(hval[nid] - 1, 0)
+                estimate[child] = est
+                counter += 1
+                heapq.heappush(open_all, (cost + est, est, counter, child))
+                continue
             if lazy:
                 if not goal_on_expand and space.is_goal(cs):
                     return result("solved", child)
