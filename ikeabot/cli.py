@@ -128,6 +128,14 @@ def cmd_preplan(args) -> int:
               f"{data['score']:.4f}, {result.plausible} plausible assemblies, {result.nodes} nodes, "
               f"{result.time_s:.3f} s{'' if result.complete else ' (search budget exhausted)'}",
               file=sys.stderr)
+        b = data.get("build", {})
+        if not b.get("feasible", True):
+            print(f"preplan: note: {b.get('reason')} (built as the base part lies at the start)", file=sys.stderr)
+        elif data.get("reorientation"):
+            print(f"preplan: built with up {b.get('base_up')} in the base part's frame, then "
+                  f"{'flipped' if data['reorientation'] == 'flip' else 'stood upright'}"
+                  + (f" before attaching {', '.join(b['after_reorientation'])}" if b.get("after_reorientation") else ""),
+                  file=sys.stderr)
         print(f"preplan: wrote {Path(args.output) / 'blueprint.abpl'}, assembly.json"
               + ("" if args.no_render else ", assembly.png"), file=sys.stderr)
     return EXIT_OK
