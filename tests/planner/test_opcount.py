@@ -191,3 +191,25 @@ def test_lp_reduction_keeps_the_optimum(seed):
     if full.status == 0:
         assert abs(red.fun - full.fun) < 1e-7
     assert red_a.shape[1] <= a.shape[1]
+
+
+@pytest.mark.parametrize("seed", range(0, 40, 3))
+def test_deferred_evaluation_keeps_optimal_lengths(seed):
+    """A* evaluating the LP when a state is popped (search.py, defer_heuristic) finds plans as
+    short as A* evaluating every generated state, and evaluates no more states."""
+    program = _program(program_text(seed), f"gen{seed}.abpl")
+    lazy = plan(program, SearchConfig(optimal=True, time_limit=60), mode="lazy")
+    eager = plan(program, SearchConfig(optimal=True, time_limit=60, deferred=False), mode="lazy")
+    assert lazy.status == eager.status
+    if lazy.solved:
+        assert len(lazy.plan) == len(eager.plan)
+        assert execute_plan(program, lazy.plan).ok
+    assert lazy.evaluated <= eager.evaluated
+
+
+def test_deferred_evaluation_on_lack():
+    program = _program(lack_text(2))
+    lazy = plan(program, SearchConfig(optimal=True, time_limit=60))
+    eager = plan(program, SearchConfig(optimal=True, time_limit=60, deferred=False))
+    assert len(lazy.plan) == len(eager.plan) == 18
+    assert lazy.evaluated < eager.evaluated
