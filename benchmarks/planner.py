@@ -253,6 +253,8 @@ def optimal_table(spec: str, timeout: float, memory_mb: int, external: bool) -> 
                 fd = run_fast_downward(dom, prob, "seq-opt-lmcut", timeout=timeout, memory_mb=memory_mb)
                 ch1 = resource.getrusage(resource.RUSAGE_CHILDREN)
                 fd_cell = fmt_time(fd)
+                if fd.planner != "fd:seq-opt-lmcut":  # (derived predicates: LM-cut does not apply)
+                    fd_cell += f" [{fd.planner[3:]}]"
                 fd_cpu = f"{(ch1.ru_utime + ch1.ru_stime) - (ch0.ru_utime + ch0.ru_stime):.2f}"
                 if fd.status == "solved":
                     fd_len = str(len([ln for ln in fd.plan_text.splitlines()
