@@ -27,8 +27,8 @@ import numpy as np
 from .kit import SimKit, rotation_between
 from .noise import Noise
 
-TIMESTEP = 0.004  # s, physics step
-CONTROL_STEPS = 5  # physics steps per control step (controllers run at 50 Hz)
+TIMESTEP = 0.005  # s, physics step (4 ms until the 5 ms step passed every sim test and the whole Lack run)
+CONTROL_STEPS = 4  # physics steps per control step (controllers run at 50 Hz)
 FRICTION = (0.9, 0.02, 0.0005)
 WELD_SOLREF = (2 * TIMESTEP, 1.0)  # as stiff as MuJoCo keeps stable (a joint at (0.01, 1) sagged > 4 mm under the standing table)
 WELD_SOLIMP = (0.99, 0.999, 0.001, 0.5, 2.0)

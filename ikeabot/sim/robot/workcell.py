@@ -15,11 +15,11 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
+from ..scene import CONTROL_STEPS, TIMESTEP  # the kit scene's physics step and control rate
 from . import youbot
 from .handle import PhysicsGuard, RobotHandle
 
-TIMESTEP = 0.004  # as the kit scene (ikeabot/sim/scene.py)
-CONTROL_DT = 0.02  # skills tick every 5 physics steps (50 Hz), as the kit scene
+CONTROL_DT = CONTROL_STEPS * TIMESTEP  # skills tick every CONTROL_STEPS physics steps (50 Hz), as in the kit scene
 
 
 @dataclass(frozen=True)
