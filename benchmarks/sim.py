@@ -8,7 +8,8 @@ this 2-core machine) and per CPU second of this process (the machine is shared: 
 before and after is printed, and the CPU figure is what an idle machine's wall time would
 approach), the makespan, each action's simulated duration beside the paper's figures
 (pick up leg 20 s, place 13 s, hand off 6 s, screw 45 s, flip 50 s; attach = place + screw), and
-each part's position / angle error against assembly.json. The kit's blueprint, recipe and
+each part's position / angle error against assembly.json, and MuJoCo's warnings counted by the guard
+(a run with an instability fails with cause `unstable`). The kit's blueprint, recipe and
 assembly are the ones in tests/sim/data (from `ikeabot preplan` and `abplc plan`). The runs are
 headless without video; with --frames each run also renders its key frames (as `ikeabot simulate`
 does by default) into a temporary directory, and the table gives their cost.
@@ -62,16 +63,16 @@ def main(argv=None) -> int:
     print()
     frames = " key frames (s) |" if args.frames else ""
     print(f"| run | success | sim time (s) | wall (s) | sim s / wall s | CPU (s) | sim s / CPU s |{frames} "
-          "teleports | collisions | cause |")
+          "teleports | collisions | MuJoCo warnings | cause |")
     print(f"|-----|---------|--------------|----------|----------------|---------|---------------|"
-          f"{'----------------|' if args.frames else ''}-----------|------------|-------|")
+          f"{'----------------|' if args.frames else ''}-----------|------------|-----------------|-------|")
     for k, (r, cpu) in enumerate(zip(reports, cpus)):
         cause = (r.causes[0] if r.causes else "")[:70].replace("|", "/")
         keys = f" {len((r.render or {}).get('key_frames') or [])} in {(r.render or {}).get('render_s', 0):.1f} |" \
             if args.frames else ""
         print(f"| {k + 1} | {r.success} | {r.sim_time_s:.1f} | {r.wall_time_s:.1f} | "
               f"{r.sim_time_s / max(r.wall_time_s, 1e-9):.1f}x | {cpu:.1f} | {r.sim_time_s / max(cpu, 1e-9):.1f}x |"
-              f"{keys} {r.teleports} | {r.collisions} | {cause} |")
+              f"{keys} {r.teleports} | {r.collisions} | {_warnings(r.warnings)} | {cause} |")
     if any(len(r.causes) > 1 for r in reports):
         print()
         for k, r in enumerate(reports):
@@ -99,6 +100,12 @@ def main(argv=None) -> int:
     for inst, e in r.parts.items():
         print(f"| {inst} | {e['pos_error_m'] * 1000:.1f} | {e['angle_error_deg']:.1f} |")
     return 0
+
+
+def _warnings(counts: dict) -> str:
+    """MuJoCo's warnings of a run (ikeabot.sim.guard): the non-zero ones by name, or 0."""
+    shown = [f"{n} {k}" for k, n in counts.items() if n]
+    return ", ".join(shown) if shown else "0"
 
 
 if __name__ == "__main__":

@@ -65,6 +65,7 @@ class Crew:
                 self._robot_of_body[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b)] = name
         for h in self.handles.values():  # servo setpoints where the joints are: nothing moves at t = 0
             h.set_arm(h.arm_q())
+        self._idle = frozenset()  # robots whose base hold_idle has stopped and that have stayed idle since
         self.collisions = 0
         self.collision_log: list[str] = []
         self._touching: set = set()
@@ -94,9 +95,12 @@ class Crew:
             h.stop_base()
 
     def hold_idle(self, busy) -> None:
-        for name, h in self.handles.items():
-            if name not in busy:
-                h.stop_base()
+        """Stop the base of every robot that has become idle (not in `busy`) since the last call; an
+        idle robot is then skipped (its zero velocity command stays in ctrl: no skill writes it)."""
+        idle = frozenset(self.handles) - frozenset(busy)
+        for name in idle - self._idle:
+            self.handles[name].stop_base()
+        self._idle = idle
 
     def count_collisions(self) -> None:
         """Count contact onsets robot-robot and robot (not its gripper or tool) - part.

@@ -76,6 +76,7 @@ class Guard:
     _xpos: np.ndarray | None = None
     _diff: np.ndarray | None = None
     _t: float = 0.0
+    _wnum: np.ndarray | None = None  # data.warning.number (a live view), looked up once
 
     MAX_EVENTS = 50
 
@@ -121,7 +122,9 @@ class Guard:
             return
         d = self.data
         self.steps += nstep
-        if d.warning.number.any():
+        if self._wnum is None:
+            self._wnum = d.warning.number
+        if self._wnum.any():
             self._warnings(nstep)
         dt = d.time - self._t
         limit = MAX_SPEED * max(dt, 0.0) + TOLERANCE

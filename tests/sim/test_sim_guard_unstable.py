@@ -8,7 +8,7 @@ import numpy as np
 from ikeabot.sim.execute import Options, simulate
 from ikeabot.sim.executor import robot_entries
 from ikeabot.sim.guard import WARNINGS
-from ikeabot.sim.scene import build_scene
+from ikeabot.sim.scene import CONTROL_STEPS, build_scene
 from ikeabot.sim.world import World
 
 from .helpers import kit_of, kit_program
@@ -48,7 +48,7 @@ def test_a_stable_world_has_no_warnings():
     world = World(build_scene(kit, robot_entries(program)))
     world.seal()
     world.step(50)
-    assert world.guard.steps == 50 * 5
+    assert world.guard.steps == 50 * CONTROL_STEPS
     assert world.unstable is None
     assert world.guard.warnings == dict.fromkeys(WARNINGS, 0)
     assert np.isfinite(world.data.qacc).all()
