@@ -333,7 +333,8 @@ class OperatorCounting:
             for f in lm.clique.facts:  # (the producers of a fact, once per effect adding it)
                 for i in produced.get(f, ()):
                     ach[i] = ach.get(i, 0) + 1
-            self._achievers.append(dict(sorted(ach.items())))
+            ach = dict(sorted(ach.items()))
+            self._achievers.append(ach)
             for i, k in ach.items():
                 rows.append(r), cols.append(i), vals.append(-float(k))
             r += 1
