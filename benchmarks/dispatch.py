@@ -132,7 +132,8 @@ def staggered(legs: int, tables: int, nd: int, na: int, table: DurationTable) ->
     attachment at >= s_i + L_i (hand-off + attachment), and a flip follows the last attachment: the
     least over L (sum = legs) of max(s_i + L_i (hand-off + attachment)) + flip. (2) Each robot works
     from s_i: the latest end >= (sum s_i + the role's work) / na, the work counting a flip when there
-    are fewer than 2 delivery robots (else a flip follows)."""
+    are fewer than 2 delivery robots (else a flip follows). (3) The integral load bound from those
+    starts (dispatch_optimum.load_bound: whole legs and flips per robot, idle outside the last flip)."""
     if not nd or not na or not legs:
         return []
     pick, hand, attach, flip = (table.duration(a) for a in ("pick_up_leg", "hand_off", "attach_leg_to_top",
@@ -145,7 +146,12 @@ def staggered(legs: int, tables: int, nd: int, na: int, table: DurationTable) ->
     whole = max(s[i] + count[i] * (hand + attach) for i in range(na) if count[i]) + flip
     need = max(0, 2 - nd)
     work = (sum(s) + legs * (hand + attach) + tables * need * flip) / na + (0.0 if need else flip)
-    return [whole, work]
+    # (3) whole legs and whole flips per robot, the robots outside the last flip idle during it
+    # (benchmarks/dispatch_optimum.load_bound); with the paper's durations only, as that model's
+    from dispatch_optimum import ATTACH, FLIP, HAND, PICK, load_bound
+    if (pick, hand, attach, flip) != (PICK, HAND, ATTACH, FLIP):
+        return [whole, work]
+    return [whole, work, load_bound(s, [0.0] * na, legs, tables, nd, legs * (pick + hand), 0.0)]
 
 
 def makespans(tables_list, sizes, out: Path) -> None:

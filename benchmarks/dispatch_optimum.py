@@ -50,6 +50,59 @@ class Kit:
         return 4 * self.tables
 
 
+def load_bound(starts, held, legs: int, flips: int, nd: int, d_work: float, d_free: float) -> float:
+    """A lower bound on the makespan from whole tasks per robot (the integral load bound).
+
+    `starts[a]`: the earliest assembly robot a can take a new leg; `held[a]`: its remaining work on the
+    leg it holds (its attachment); `legs`: legs still to be handed off (64 s of assembly work each, on
+    one robot); `flips`: flips to come (50 s each on two robots of any role, at most one per robot;
+    fewer than 2 delivery robots: each needs 2 - nd assembly robots); `d_work`: the delivery robots'
+    remaining work without flips, `d_free`: the sum of their free times.
+
+    Any schedule gives each assembly robot a whole number of legs L_a and flips phi_a, and robot a ends
+    its work at >= starts[a] + held[a] + 64 L_a + 50 phi_a. During the last flip every robot not in it
+    is idle (no attachment may run: all are done before their table's flip, and the other flips are
+    over), so such a robot ends by C - 50. The delivery robots share d_work and the flips' other places
+    (each joins a flip at most once).
+    The bound is the least, over which assembly robots are in the last flip and how many flips each
+    takes, of the largest of those ends (legs spread greedily, which minimises the largest end) and the
+    delivery side."""
+    na = len(starts)
+    if not flips:
+        return 0.0
+    need = max(0, 2 - nd)
+    best = float("inf")
+    import itertools
+    for q in range(need, min(2, na) + 1):
+        if 2 - q > nd:
+            continue
+        for last in itertools.combinations(range(na), q):
+            lo = [1 if a in last else 0 for a in range(na)]
+            ranges = [range(lo[a], flips + 1) for a in range(na)]
+            for phi in itertools.product(*ranges):
+                P = sum(phi)
+                if P < need * flips or P > 2 * flips or 2 * flips - P > nd * (flips - 1) + (2 - q):
+                    continue  # (a delivery robot joins each flip at most once; the last has 2 - q of them)
+                d_side = (d_free + d_work + FLIP * (2 * flips - P)) / nd if nd else 0.0
+                if d_side >= best:
+                    continue
+                tail = [0.0 if a in last else FLIP for a in range(na)]
+                base = [starts[a] + held[a] for a in range(na)]
+                count = [0] * na
+
+                def end(a, extra=0):
+                    n = count[a] + extra
+                    if n == 0 and phi[a] == 0 and held[a] == 0:
+                        return 0.0
+                    return base[a] + n * (HAND + ATTACH) + FLIP * phi[a] + tail[a]
+                for _ in range(legs):
+                    a = min(range(na), key=lambda r: end(r, 1))
+                    count[a] += 1
+                value = max([d_side] + [end(a) for a in range(na)])
+                best = min(best, value)
+    return best
+
+
 def optimum(kit: Kit, limit_s: float = 60.0, incumbent: float | None = None):
     """(best makespan found, proven lower bound, complete: the search finished, the best schedule as
     (start, task, robots, leg or table) in placement order)."""
@@ -101,6 +154,14 @@ def optimum(kit: Kit, limit_s: float = 60.0, incumbent: float | None = None):
             lb = max(lb, (sum(dfree) + rem_d) / nd + (ATTACH + FLIP if any_hand and na >= 2 else 0.0))
         if rem_a:
             lb = max(lb, (sum(afree) + rem_a) / na + (FLIP if nd >= 2 else 0.0))
+        flips_left = sum(1 for f in flipped if not f)
+        if flips_left and lb < best[0]:
+            new = sum(1 for i in range(legs) if stage[i] < 2)
+            first = dmin + (0.0 if any(x == 1 for x in stage) else PICK)  # no new hand-off before this
+            starts = [max(afree[a], first) if ahold[a] is None else afree[a] for a in range(na)]
+            held = [0.0 if ahold[a] is None else ATTACH for a in range(na)]
+            d_work = sum(PICK + HAND if x == 0 else HAND for x in stage if x < 2)
+            lb = max(lb, load_bound(starts, held, new, flips_left, nd, d_work, sum(dfree)))
         return lb
 
     def search(dfree, dhold, afree, ahold, stage, end, flipped, mk) -> None:
@@ -197,6 +258,8 @@ def optimum(kit: Kit, limit_s: float = 60.0, incumbent: float | None = None):
     start = ((0.0,) * nd, (None,) * nd, (0.0,) * na, (None,) * na, (0,) * legs, (0.0,) * legs,
              (False,) * kit.tables, 0.0)
     root_lb = lower(*start)
+    stagger = [PICK + (a // nd) * (PICK + HAND) for a in range(na)]  # the a-th assembly robot's first leg
+    root_lb = max(root_lb, load_bound(stagger, [0.0] * na, legs, kit.tables, nd, legs * (PICK + HAND), 0.0))
     try:  # the staggered-start bounds of benchmarks/dispatch.py, when it can be imported (the repository's venv)
         from dispatch import staggered
         from ikeabot.dispatch.durations import DurationTable

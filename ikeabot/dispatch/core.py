@@ -112,6 +112,11 @@ class Ledger:
         for s in steps:
             if program.action(s.action) is None:
                 raise ValueError(f"step {s.index + 1}: unknown action {s.action!r}")
+        widened = None
+        if order is None and not alloc.keep_robots:  # set-up steps copied for the team's spare robots
+            from .widen import widen
+            steps, widened = widen(program, steps, alloc)
+            steps = list(steps)
         ag = Agents() if alloc.keep_robots else find_agents(program, steps, alloc.robot_roots)
         if order is None:
             order = step_order(program, steps, alloc, ag)
@@ -122,6 +127,8 @@ class Ledger:
             estimate = DurationTable().duration
         ledger.estimate = estimate
         ledger.urgency = remaining_paths(order, steps, estimate)
+        if widened:
+            ledger.log("team", 0.0, cause=widened)
         return ledger
 
     # ------------------------------------------------------------ views

@@ -4,8 +4,12 @@ Shared by the physics executor (which applies it when it builds the scene and
 whenever a robot senses) and by `ikeabot trials` (which draws one seed per
 trial). Every figure is a standard deviation of a zero-mean normal
 distribution, in metres or degrees. `paper()` is the preset called `paper`:
-figures chosen so that, without recovery, a Lack assembly fails about as often
-as the paper's twelve trials did (3 of 12 with a screw that missed its hole).
+figures of the paper's setting (holes drilled 1.5 mm off per axis, Vicon
+localisation 2 mm, grasps 3 mm off, parts laid out within 1 cm and 3 deg). They
+are not fitted to the paper's outcome: with the Torq ring's 4 mm capture the
+aligned screw misses about one placement in three, so without recovery a Lack
+assembly almost never completes on the physics executor (benchmarks/RESULTS.md,
+Trials), against the paper's 9 of 12 (44 of 48 placements).
 """
 from __future__ import annotations
 

@@ -67,24 +67,34 @@ def test_relaxed_order_keeps_what_a_robots_own_state_implies():
     assert not nx.has_path(kept, a, b) and not nx.has_path(kept, b, a)
 
 
-def test_the_robot_that_coupled_its_tool_takes_every_leg():
+def test_each_robot_that_coupled_a_tool_attaches_its_own_share():
+    # four robots, a recipe with one undock_tool and one dock_tool: the dispatcher widens it for the team
+    # (dispatch.widen), so both assembly robots couple a tool, attach legs and dock their own tool
     program, team = compiled(TOOL_BLUEPRINT, TOOL_RECIPE, TEAM4)
     result = dispatch(program, team=team)
     assert result.ok, result.failure.render()
     assert result.goal_met
     check_run(result)
-    ran = {e.step: e for e in result.timeline.executions}
-    undock, = positions(program, "undock_tool")
-    dock, = positions(program, "dock_tool")
-    tooled = ran[undock].robots[0]
-    for e in result.timeline.executions:
+    ex = result.timeline.executions
+    undock = {e.robots[0]: e for e in ex if e.action == "undock_tool"}
+    dock = {e.robots[0]: e for e in ex if e.action == "dock_tool"}
+    assert set(undock) == set(dock) == {"assembler", "assembler_2"}
+    took = {}
+    for e in ex:
         if e.action == "hand_off":
-            assert e.robots[1] == tooled and e.start >= ran[undock].end
+            taker = e.robots[1]
+            assert e.start >= undock[taker].end and e.end <= dock[taker].start
+            took[e.grounded.split(", ")[-1].rstrip(")")] = taker
+    attached = {}
+    for e in ex:
         if e.action == "attach_leg_to_top":
-            assert e.robots == (tooled,) and e.end <= ran[dock].start
-    assert ran[dock].robots == (tooled,)
+            (robot,) = e.robots
+            leg = e.grounded.split(", ")[1]
+            assert took[leg] == robot and e.end <= dock[robot].start  # the robot that took it, before its dock
+            attached[robot] = attached.get(robot, 0) + 1
+    assert attached == {"assembler": 2, "assembler_2": 2}
     # the delivery robots still share the pick-ups
-    assert {ran[k].robots[0] for k in positions(program, "pick_up_leg")} == {"deliverer", "deliverer_2"}
+    assert {e.robots[0] for e in ex if e.action == "pick_up_leg"} == {"deliverer", "deliverer_2"}
 
 
 def test_a_claim_against_the_agent_is_rejected_and_not_proposed():
@@ -102,7 +112,7 @@ def test_a_claim_against_the_agent_is_rejected_and_not_proposed():
         ledger.finish(c.id, 30.0, True)
     tooled = claim.robots[0]
     other = next(r for r in alloc.robots if alloc.role(r) == "assembly" and r != tooled)
-    hand = next(c for c in propose(ledger) if program.steps[c.step].action == "hand_off")
+    hand = next(c for c in propose(ledger) if ledger.steps[c.step].action == "hand_off")
     assert hand.robots[1] == tooled
     wrong = dict(hand.binding)
     taker = alloc.robot_roots(program.action("hand_off"))[1]
@@ -115,16 +125,21 @@ def test_a_claim_against_the_agent_is_rejected_and_not_proposed():
 
 def test_assemble_with_four_robots_binds_the_hand_off_to_the_tooled_robot(tmp_path, capsys):
     # the assemble pipeline's recipe: one undock_tool, then hand-offs and attachments; with four robots
-    # the second assembly robot once took a leg it could never attach (its tool was docked)
+    # the second assembly robot once took a leg it could never attach (its tool was docked); now the
+    # recipe is widened for the team: each assembly robot couples its tool and takes only legs it attaches
     out = tmp_path / "out"
     code = main(["assemble", str(ROOT / "examples" / "lack_table" / "parts.yaml"), "--team", str(TEAM4),
                  "-o", str(out), "--until", "dispatch"])
     assert code == 0, capsys.readouterr().err
     import json
     steps = json.loads((out / "schedule.json").read_text())["steps"]
-    tooled = next(s["robots"][0] for s in steps if s["action"] == "undock_tool")
+    undocked = {s["robots"][0]: s["end_s"] for s in steps if s["action"] == "undock_tool"}
+    assert len(undocked) == 2
+    taker = {}
     for s in steps:
         if s["action"] == "hand_off":
-            assert s["robots"][1] == tooled
+            assert s["robots"][1] in undocked and s["start_s"] >= undocked[s["robots"][1]]
+            taker[s["grounded"].split(", ")[-1].rstrip(")")] = s["robots"][1]
+    for s in steps:
         if s["action"].startswith("attach"):
-            assert s["robots"] == [tooled]
+            assert s["robots"] == [taker[s["grounded"].split(", ")[1]]]
