@@ -219,7 +219,8 @@ def base_orientations(kit, asm) -> list[np.ndarray]:
     com = strictly_inside(hull, apply_points(base.pose, np.asarray(part.center, float)[None])[0])
     if com is None:
         return []
-    transforms, probs = trimesh.poses.compute_stable_poses(hull, center_mass=com, sigma=0.0, n_samples=1)
+    with np.errstate(divide="ignore", invalid="ignore"):   # trimesh on thin or degenerate faces
+        transforms, probs = trimesh.poses.compute_stable_poses(hull, center_mass=com, sigma=0.0, n_samples=1)
     ups = [(float(p), np.asarray(T, float)[2, :3]) for T, p in zip(transforms, probs)]
     ups.sort(key=lambda x: -x[0])
     return [u / np.linalg.norm(u) for p, u in ups if p >= MIN_PROBABILITY]
