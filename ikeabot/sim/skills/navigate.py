@@ -294,6 +294,7 @@ class Navigate(Skill):
         self.best = (math.inf, 0.0)
         self.grid = None
         self.replanned = False
+        self._into_part = False
 
     def _plan(self, t, with_robots: bool = False):
         m, d = self.robot.model, self.robot.data
@@ -311,6 +312,7 @@ class Navigate(Skill):
         self.grid = Grid(polys, pts.min(axis=0) - 1.0, pts.max(axis=0) + 1.0)
         self.polys = polys
         self.path = plan(self.grid, here, self.goal, self.goal[2], polys)
+        self._into_part = not self.grid.is_free(self.goal[:2])  # the goal beside a part (its last stretch exempt)
         if self.path is not None and len(self.path) < 2:  # start and goal in one cell: a one-segment path
             self.path = [np.asarray(here[:2], float), np.asarray(self.goal[:2], float)]
         self.k = 1
@@ -352,13 +354,14 @@ class Navigate(Skill):
         look = 0.4 if crowded else 0.12  # room to swerve round a robot
         target, remaining = self._carrot(p, look)
         grid = self.grid
-        if grid.free[grid.cell(p)]:
+        on_free = bool(grid.free[grid.cell(p)])
+        if on_free:
             # the pursuit clamped to the free corridor: a carrot past a corner of the path would take the
             # base straight across the corner, inside the clearance the planner kept (a carrot on the
             # last stretch into a goal beside a part is exempt: that stretch was checked with the base
             # rectangle, the disc's cells forbid it)
-            into_part = not grid.is_free(self.goal[:2])
-            while look > RES and not (into_part and self.carrot_segment == len(self.path) - 1) and \
+            last = len(self.path) - 1
+            while look > RES and not (self._into_part and self.carrot_segment == last) and \
                     not grid.segment_free(x, y, float(target[0]), float(target[1])):
                 look /= 2
                 target, remaining = self._carrot(p, look)
@@ -366,7 +369,7 @@ class Navigate(Skill):
         n = math.sqrt(float(to[0]) ** 2 + float(to[1]) ** 2)
         speed = min(self.vmax, math.sqrt(2 * 0.5 * remaining), 2.0 * remaining + 0.01)
         v_pref = to / n * speed if n > 1e-9 else np.zeros(2)
-        v = self._avoid(p, v_pref, others)
+        v = self._avoid(p, v_pref, others, on_free)
         wz = max(-1.0, min(1.0, 2.5 * eyaw))
         r.set_base_velocity(v[0], v[1], wz)
         return RUNNING
@@ -408,9 +411,10 @@ class Navigate(Skill):
         return np.array([cx, cy]), (max(left, math.sqrt((float(end[0]) - px) ** 2 + (float(end[1]) - py) ** 2))
                                     if self.k == len(path) - 1 else left)
 
-    def _avoid(self, p, v_pref, others=None):
+    def _avoid(self, p, v_pref, others=None, on_free=None):
         """Reciprocal velocity obstacles against the other robots that are near (candidates vectorised).
-        `others`: the other robots' base poses, when the caller has them already."""
+        `others`: the other robots' base poses, `on_free`: whether p is on a free cell, when the caller
+        has them already."""
         px, py = float(p[0]), float(p[1])
         near = []
         for k, o in enumerate(self.others):
@@ -432,11 +436,13 @@ class Navigate(Skill):
         dx, dy = Vx - vx, Vy - vy
         cost = np.sqrt(dx * dx + dy * dy) + _BIAS
         grid = self.grid
-        final = grid is not None and self.k == len(self.path) - 1 and not grid.is_free(self.goal[:2])
-        if grid is not None and grid.is_free(p) and not final:  # (the last stretch into a
+        final = grid is not None and self.k == len(self.path) - 1 and self._into_part
+        if on_free is None and grid is not None:
+            on_free = grid.is_free(p)
+        if grid is not None and on_free and not final:  # (the last stretch into a
             # goal beside a part was checked with the base rectangle; the disc grid would forbid it)
-            ci = np.minimum(np.maximum(np.rint((px + Vx * 0.6 - grid._lo[0]) / RES).astype(int), 0), grid._top[0])
-            cj = np.minimum(np.maximum(np.rint((py + Vy * 0.6 - grid._lo[1]) / RES).astype(int), 0), grid._top[1])
+            ci = np.clip(np.rint((px + Vx * 0.6 - grid._lo[0]) / RES).astype(int), 0, grid._top[0])
+            cj = np.clip(np.rint((py + Vy * 0.6 - grid._lo[1]) / RES).astype(int), 0, grid._top[1])
             cost[~grid.free[ci, cj]] = np.inf
         R0 = 2 * RADIUS + MARGIN
         gx, gy = self._goal
