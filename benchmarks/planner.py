@@ -15,7 +15,11 @@ runs; a timeout is a lower bound on its time, so the speed-up column
 a lower bound too. "greedy length" is the first plan, before the anytime
 phase and action elimination (SearchConfig(improve=0, eliminate=False));
 "growth" is the in-process time over the previous row's (per doubling of k
-when the ks double). With --optimal-ks a second table compares `--optimal`
+when the ks double). The last columns of the main table are CPU times (this
+process's `time.process_time` in process; user + system of the child from
+RUSAGE_CHILDREN for the fresh process), the CPU growth, and the 1-minute load
+average when the row ends: on the shared machine the wall times are inflated by
+the load, the CPU times much less. With --optimal-ks a second table compares `--optimal`
 (native A*, LM-cut on the ground space, operator counting on the lazy one) with
 Fast Downward seq-opt-lmcut on the emitted PDDL, both given --timeout, wall and
 CPU time beside each other with the load average (--optimal-only: that table alone).
@@ -267,8 +271,16 @@ def optimal_table(spec: str, timeout: float, memory_mb: int, external: bool) -> 
                 break
 
 
+def _children_cpu() -> float:
+    import resource
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def native_process(path: str, timeout: float) -> dict:
-    t0 = time.perf_counter()
+    """A fresh interpreter compiling and planning: wall time, its CPU time (user + system,
+    from RUSAGE_CHILDREN) and peak memory."""
+    t0, c0 = time.perf_counter(), _children_cpu()
     try:
         proc = subprocess.run([sys.executable, "-c", CHILD, path, str(ROOT), str(timeout)],
                               capture_output=True, text=True, timeout=timeout + 30)
@@ -278,6 +290,7 @@ def native_process(path: str, timeout: float) -> dict:
         return {"status": "error", "wall_s": time.perf_counter() - t0, "err": proc.stderr[-300:]}
     out = json.loads(proc.stdout.strip().splitlines()[-1])
     out["wall_s"] = time.perf_counter() - t0
+    out["cpu_s"] = _children_cpu() - c0
     return out
 
 
@@ -347,14 +360,15 @@ def main() -> int:
           f"over 20 runs\n")
     fd_timeout = args.fd_timeout or args.timeout
     fd_always = {int(x) for x in args.fd_always.split(",") if x}
+    print(f"load average at the start: {' '.join(f'{x:.1f}' for x in os.getloadavg())}\n")
     print("| domain | k | native in-process s | growth | length | greedy length | greedy s | expanded | mode "
           "| native process s | peak MB | FD lama-first s | FD length | FD / native | pyperplan s | ABPL bytes "
-          "| PDDL bytes | ABPL/PDDL |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| PDDL bytes | ABPL/PDDL | in-process CPU s | CPU growth | process CPU s | load |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     fd_dead = {}
     for domain in args.domains.split(","):
         native_dead = False
-        previous = None
+        previous = previous_cpu = None
         for k in [int(x) for x in args.ks.split(",")]:
             if native_dead:
                 break
@@ -395,11 +409,15 @@ def main() -> int:
                 native_dead = native["status"] != "solved"
                 growth = f"{native['time_s'] / previous:.1f}×" if previous else "–"
                 previous = native["time_s"]
+                cpu_growth = f"{native['cpu_s'] / previous_cpu:.1f}×" if previous_cpu else "–"
+                previous_cpu = native["cpu_s"]
+                proc_cpu = f"{proc['cpu_s']:.2f}" if proc.get("cpu_s") is not None else "–"
                 print(f"| {domain} | {k} | {native['time_s']:.3f}{'' if native['status'] == 'solved' else ' (' + native['status'] + ')'} "
                       f"| {growth} | {native['length']} | {greedy['length']} | {greedy['time_s']:.3f} | {native['expanded']} "
                       f"| {native['mode']} | {proc.get('wall_s', 0):.2f} | {proc.get('peak_mb', 0):.0f} "
                       f"| {fmt_time(fd) if fd or args.no_external else 'skipped (timed out at smaller k)'} | {fd_len} | {ratio} "
-                      f"| {fmt_time(pp)} | {len(text)} | {size_pddl} | {len(text) / size_pddl:.2f} |", flush=True)
+                      f"| {fmt_time(pp)} | {len(text)} | {size_pddl} | {len(text) / size_pddl:.2f} "
+                      f"| {native['cpu_s']:.2f} | {cpu_growth} | {proc_cpu} | {os.getloadavg()[0]:.1f} |", flush=True)
     if args.optimal_ks:
         optimal_table(args.optimal_ks, args.timeout, args.fd_memory_mb, not args.no_external)
     return 0

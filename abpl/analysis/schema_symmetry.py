@@ -55,10 +55,14 @@ class Swaps:
         for sy in schema.symbols:
             i = self._add(("sym", sy), (sy.owner,), by_root)
             by_root.setdefault(Root.symbol(sy.id), set()).add(i)
-        self.differ: dict = {}  # root -> the roots it must differ from (distinctness, as neighbours)
+        # root -> the roots it must differ from (distinctness, as neighbours), as numbers
+        self.number: dict = {}
+        number = self.number.setdefault
+        self.differ: dict = {}
         for a, b in schema.distinct:
-            self.differ.setdefault(a, set()).add(b)
-            self.differ.setdefault(b, set()).add(a)
+            i, j = number(a, len(self.number)), number(b, len(self.number))
+            self.differ.setdefault(i, set()).add(j)
+            self.differ.setdefault(j, set()).add(i)
         self.by_root = by_root
         self.base = [self._entry(i, {}) for i in range(len(self.items))]
 
@@ -82,10 +86,19 @@ class Swaps:
 
     def fixes(self, m: dict) -> bool:
         # distinctness pairs map onto themselves iff each moved root's neighbours map onto
-        # its image's neighbours (pairs without a moved root stay as they are)
+        # its image's neighbours (pairs without a moved root stay as they are); m permutes
+        # its keys M, so that holds iff the neighbours outside M agree (their symmetric
+        # difference lies in M) and m maps the neighbours inside M onto the image's: set
+        # operations, not a renamed copy of every neighbour set (a group parameter of 1,000
+        # elements has 999 neighbours per element)
         empty: set = set()
+        number = self.number
+        # m on numbers (a root in no distinct pair is in no neighbour set: any unused number)
+        mn = {number.get(r, -1 - 2 * k): number.get(img, -2 - 2 * k) for k, (r, img) in enumerate(m.items())}
+        moved = set(mn)
         for r, img in m.items():
-            if {m.get(y, y) for y in self.differ.get(r, empty)} != self.differ.get(img, empty):
+            dr, di = self.differ.get(number.get(r), empty), self.differ.get(number.get(img), empty)
+            if len(dr) != len(di) or not (dr ^ di) <= moved or {mn[y] for y in dr & moved} != di & moved:
                 return False
         touched = set()
         for r in m:

@@ -64,6 +64,7 @@ class ColourCursor:
         self.ids: list = []
         self.count: dict = {}
         self.moves = 0  # edges walked (for profiles)
+        self.tracker = None  # kept up to date with the position if set (goal_tracker.GoalTracker)
 
     def colours(self, node: DiffState) -> "Colours":
         """The state's colours, equal to `Canonicalizer.reference_colours(node.values())`."""
@@ -111,6 +112,8 @@ class ColourCursor:
             if p >= 0:
                 by_parent.setdefault(p, {}).setdefault(i, []).append(o)
         self.members, self.by_parent = members, by_parent
+        if self.tracker is not None:
+            self.tracker.reset(self.values, self.ids)
 
     def _set(self, diff, olds, forward: bool) -> None:
         values, inc, is_ref = self.values, self.inc, self.trees.is_ref
@@ -130,6 +133,8 @@ class ColourCursor:
                         inc[new] = {var}
                     else:
                         s.add(var)
+        if self.tracker is not None:
+            self.tracker.changed([var for var, _ in diff], values, self.ids)
 
     def _recount(self, cdiff, forward: bool) -> None:
         ids, count, members, by_parent, parent = self.ids, self.count, self.members, self.by_parent, self.trees.parent
@@ -147,6 +152,8 @@ class ColourCursor:
             p = parent[o]
             if p >= 0:
                 _move(by_parent[p], o, old, new)
+            if self.tracker is not None:
+                self.tracker.reclass(o, old, new)
 
     def _redo(self, node: DiffState) -> None:
         self.moves += 1

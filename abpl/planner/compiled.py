@@ -102,9 +102,14 @@ def compile_schema(program: Program, schema: Schema) -> CompiledSchema:
         left, right = compile_term(c.left, index), compile_term(c.right, index)
         conds.append(Condition(c.op, left, right, term_roots(left) | term_roots(right)))
     base, sym_owner = [], []
+    by_type: dict = {}  # (a group parameter of 1,000 elements has 1,000 roots of one type)
     for r in roots:
         if r.kind == "param":
-            base.append(program.objects_of_type(schema.params[r.index].type))
+            t = schema.params[r.index].type
+            objs = by_type.get(t)
+            if objs is None:
+                objs = by_type[t] = program.objects_of_type(t)
+            base.append(objs)
             sym_owner.append(None)
         else:
             s = schema.symbols[r.index]

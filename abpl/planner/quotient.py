@@ -51,6 +51,7 @@ from ..analysis.symmetry.incremental import TreeColours
 from ..ir.model import Program
 from .bind import Binder, Query, RelaxedView, StateView
 from .colour_cursor import ColourCursor
+from .goal_tracker import GoalTracker
 from .compiled import ObjectAt, Value
 from .ground import CompiledAction, first_instance
 from .instantiate import instantiate
@@ -251,20 +252,16 @@ class QuotientSpace(LazySpace):
         order, when every group lists its members in index order)."""
         colour = self.colouring(handle)
         cursor = self._cursor
+        if cursor.tracker is None:  # the goal parts by class, kept with the cursor's position
+            cursor.tracker = GoalTracker(self.parts, self._holds, self._parts_of_var)
+            cursor.node = None
         cursor.move(handle)
+        tracker = cursor.tracker
         state = self.values(handle)
-        unsat = [p for p in self.parts if not self._holds(p, state)]
-        goal_objs: dict = {}  # colour -> unsatisfied goal members, in order of appearance
-        seen_goal = set()
-        for p in unsat:
-            for o in p.objects:
-                if o not in seen_goal:
-                    seen_goal.add(o)
-                    members = goal_objs.get(colour[o])
-                    if members is None:
-                        goal_objs[colour[o]] = [o]
-                    else:
-                        members.append(o)
+        # goal-carrying classes in the order the reference meets their first member
+        by_class = tracker.by_class
+        classes = sorted(by_class, key=lambda c: by_class[c][0])
+        key = tracker.key
         parent, quota, ids = self.parent, self.quota, cursor.ids
         fixed_children, is_member, by_parent = self._fixed_children, self._is_member, cursor.by_parent
         allowed = bytearray(len(colour))
@@ -296,11 +293,24 @@ class QuotientSpace(LazySpace):
                     subtree(x)
 
         subtree(0)
-        for c, members in goal_objs.items():  # every goal-carrying class keeps a goal member
-            if not any(allowed[o] for o in members):
-                admit(members[0])
+        goal_allowed: dict = {}  # class -> its allowed goal members
+        scanned = 0
+
+        def scan() -> None:
+            nonlocal scanned
+            for o in out[scanned:]:
+                if o in key:
+                    goal_allowed[ids[o]] = goal_allowed.get(ids[o], 0) + 1
+            scanned = len(out)
+
+        scan()
+        for c in classes:  # every goal-carrying class keeps a goal member
+            if not goal_allowed.get(c):
+                admit(by_class[c][0][1])
+                scan()
         # and whatever holds a goal part's subject (the gripper holding a ball to deliver)
-        reps = {t[1] for p in unsat for t in p.resolved[1:] if t[0] == "p" and allowed[t[1]]}
+        subjects = tracker.subjects
+        reps = [o for o in out if o in subjects]
         holders = sorted(v for x in reps for v in cursor.inc.get(x, ()))
         var_owner = self.var_owner
         for v in holders:
@@ -315,19 +325,21 @@ class QuotientSpace(LazySpace):
                 x = state[v]
                 if x is not None and not allowed[x]:
                     admit(x)
+        scan()
         out.sort()
         mult: dict = {}
-        for c, members in goal_objs.items():
-            reps = [o for o in members if allowed[o]]
-            for o in reps:
-                mult[o] = len(members) / len(reps)
+        for o in out:
+            if o in key:
+                mult[o] = len(by_class[ids[o]]) / goal_allowed[ids[o]]
         for o in out:  # sub-objects stand for as many as their owner
             if o:
                 m = mult.get(parent[o])
                 if m is not None and m > mult.get(o, 1):
                     mult[o] = m
         keep = frozenset(out)
-        parts = [p for p in unsat if all(allowed[o] for o in p.objects)]
+        anchored, objects = tracker.anchored, tracker.objects
+        found = sorted([i for o in out for i in anchored.get(o, ())] + anchored.get(-1, []))
+        parts = [self.parts[i] for i in found if all(allowed[o] for o in objects[i])]
         return _Context(state, colour, keep, mult, parts, StateView(self.program, state, keep), handle=handle)
 
     def reference_context(self, state) -> _Context:
