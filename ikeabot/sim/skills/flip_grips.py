@@ -37,6 +37,7 @@ H_MAX = 0.533  # m: highest tcp with a horizontal approach (A4 ≤ 0.245 + 0.29,
 H_MIN = 0.13  # m: lowest tcp with a horizontal approach (A2 forward to its limit, link 3 down: A4 ≥ 0.11)
 FLOOR_CLEAR = 0.012  # m: the hand's lowest point above the floor along the tracked arc
 DEPTH = 0.025  # m: the tcp inside the outer face (fingers reach 0.015 past the tcp, the palm starts 0.031 behind)
+MIN_DEPTH_EXTENT = 0.035  # m: a part at least this deep along the approach (the tcp at its middle, the palm 0.031 behind)
 PALM_HALF = (0.047, 0.025)  # m: the palm's half width along the closing axis and along tcp x
 FINGER_OUT = 0.014  # m: a finger's outer face beyond its pad
 STEP_DEG = 1.0
@@ -94,16 +95,28 @@ def _rotation(axis, angle) -> np.ndarray:
     return R.reshape(3, 3)
 
 
+BOXED = (int(mujoco.mjtGeom.mjGEOM_MESH), int(mujoco.mjtGeom.mjGEOM_CYLINDER))
+"""Geoms taken as their bounding box in their own frame (MuJoCo's geom_aabb): a round leg is gripped
+across its diameter, its box's faces tangent to it."""
+
+
 def _boxes(model, data, bodies):
-    """(geom, body, centre, R, half sizes) of the colliding box geoms of `bodies`."""
+    """(geom, body, centre, R, half sizes) of the colliding box geoms of `bodies`, and of their mesh
+    and cylinder geoms as their bounding boxes."""
     out = []
     for g in range(model.ngeom):
         b = int(model.geom_bodyid[g])
-        if b not in bodies or model.geom_type[g] != mujoco.mjtGeom.mjGEOM_BOX:
+        kind = int(model.geom_type[g])
+        if b not in bodies or (kind != int(mujoco.mjtGeom.mjGEOM_BOX) and kind not in BOXED):
             continue
         if model.geom_contype[g] == 0 and model.geom_conaffinity[g] == 0:
             continue
-        out.append((g, b, data.geom_xpos[g].copy(), data.geom_xmat[g].reshape(3, 3).copy(), model.geom_size[g].copy()))
+        R = data.geom_xmat[g].reshape(3, 3).copy()
+        if kind == int(mujoco.mjtGeom.mjGEOM_BOX):
+            out.append((g, b, data.geom_xpos[g].copy(), R, model.geom_size[g].copy()))
+        else:
+            aabb = model.geom_aabb[g]
+            out.append((g, b, data.geom_xpos[g] + R @ aabb[:3], R, aabb[3:].copy()))
     return out
 
 
@@ -208,9 +221,10 @@ def side_grips(model, data, bodies, direction, hinge, why=None) -> dict[int, lis
                 if 2 * h[m] > gap - 0.006:
                     reject(side, "too wide")
                     continue
-                if 2 * h[k] < 2 * DEPTH - 0.005:
+                if 2 * h[k] < MIN_DEPTH_EXTENT:
                     reject(side, "too thin")
                     continue
+                depth = min(DEPTH, float(h[k]))  # a part thinner than 2 DEPTH (a 40 mm round leg): at its middle
                 found = True
                 a = -n
                 closing = np.cross(up, a)  # horizontal, ⟂ approach; sign: tcp x = closing × approach down
@@ -219,7 +233,7 @@ def side_grips(model, data, bodies, direction, hinge, why=None) -> dict[int, lis
                     closing = -closing
                 wz = h[k_up]
                 for z in np.arange(c[2] - wz + 0.03, c[2] + wz - 0.03 + 1e-9, 0.02):
-                    p = c + (h[k] - DEPTH) * n
+                    p = c + (h[k] - depth) * n
                     p[2] = z
                     if _blocked(boxes, g, p, a, closing, h[m]):
                         reject(side, "hand meets the assembly")

@@ -109,3 +109,47 @@ def test_one_robot_cannot_flip():
     action = make_action(Task("flip", ("assembly_robot[0]",), "table_top", flip_prop="upside_down"), ex)
     st = action.tick(0.0)
     assert st.failed and st.cause == "no skill" and "two robots" in st.detail
+
+
+def _chair_legs_joined(kit):
+    """prepare(world): the chair's four round legs welded at their places in the seat lying upside
+    down (the build's first phase done; the back still waits on the floor)."""
+    legs = [i for i in kit.instances if i.startswith("leg_")]
+
+    def prepare(world):
+        frame = world.scene.start_poses[kit.base] @ np.linalg.inv(kit.poses[kit.base])
+        for inst in legs:
+            T = frame @ kit.poses[inst]
+            q = np.zeros(4)
+            mujoco.mju_mat2Quat(q, T[:3, :3].reshape(9))
+            world.write_state(world.scene.part_body[inst], qpos=np.concatenate([T[:3, 3], q]))
+            world.join(inst, kit.base)
+    return prepare, legs
+
+
+def test_round_legs_are_gripped_for_the_chairs_flip():
+    """The chair after its first phase (legs into the seat lying upside down): its legs are meshes
+    (round, 40 mm across); each side's best grip of the first segment is a leg beside the hinge,
+    gripped across its diameter with the tcp at its middle (a box's tcp is 25 mm inside the face)."""
+    kit = kit_of("chair")
+    prepare, legs = _chair_legs_joined(kit)
+    ex = PhysicsExecutor(program_of(DATA / "chair" / "blueprint.abpl"), kit, None, prepare=prepare)
+    w = ex.world
+    bodies = [w.body[i] for i in ["seat"] + legs]
+    d = np.array([1.0, 0.0, 0.0])
+    point, axis = hinge(w.model, w.data, bodies, d)
+    grips = side_grips(w.model, w.data, bodies, d, (point, axis))
+    inst_of = {b: i for i, b in w.body.items()}
+    for side in (1, -1):
+        assert grips[side], side
+        best = grips[side][0]
+        assert inst_of[best.body].startswith("leg_")
+        assert best.width_m == pytest.approx(0.04, abs=1e-3)             # across the round leg's diameter
+        leg = inst_of[best.body]                                          # the tcp on the leg's axis
+        hole = kit.part(leg).holes[0]
+        T = w.pose(leg)
+        tcp = T[:3, :3] @ np.asarray(best.point) + T[:3, 3]
+        o, u = T[:3, :3] @ hole.position + T[:3, 3], T[:3, :3] @ hole.direction
+        assert np.linalg.norm(np.cross(tcp - o, u)) < 0.002
+        assert 45.0 <= best.stop_deg <= 90.0
+    assert ex.teleports == 0
