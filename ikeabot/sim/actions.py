@@ -144,23 +144,49 @@ def station(ex, inst: str):
 
 
 RING_STATION_Z = 0.40  # m: the lowest a hand-off station may be for the taker's Torq ring to come down over it
-RING_ALONG_BELOW = 0.30  # m: a ring station nearer its part's hole than this is taken with the ring's axis along it
+LOW_APPROACH = 0.025  # m: the screw's first stop outside the hole with the ring along the part (4 cm otherwise)
+
+
+def _held_by_its_ends(ex, giver, inst: str) -> bool:
+    """Whether the giver's fingers close along `inst`'s attachment axis (a dowel gripped across its ends)."""
+    part = ex.kit.part(inst)
+    axis = ex.world.pose(inst)[:3, :3] @ np.asarray(part.holes[_attach_hole(ex, inst)].direction, float)
+    return abs(float(giver.tcp_mat()[:, 1] @ axis)) > 0.9
+
+
+def _mate(ex, inst: str, k: int):
+    """(instance, hole) that hole `k` of `inst` mates with in the target assembly, or None."""
+    for a, b in ex.kit.matings:
+        for (i, h), other in ((a, b), (b, a)):
+            if i == inst and h == k:
+                return other
+    return None
 
 
 def ring_along(ex, inst: str) -> bool:
     """Whether the Torq ring takes `inst` with its axis along the part (skills.actions.hand_off): a part
-    that fits the ring and is so short that, screwed into a floor-level part, the ring would be too low
-    for its axis to be vertical with the wrist below it (the stool's 0.2 m legs; not the Lack's 0.4 m)."""
+    that fits the ring and is so short that, screwed into the hole it mates with where that hole is
+    now, the ring would be lower than RING_STATION_Z, too low for its axis to be vertical with the wrist
+    under it (the stool's 0.2 m legs into the shelf on the floor; not the Lack's 0.4 m legs, nor the
+    stool's posts into the shelf standing on its legs)."""
     from .grasps import ring_fits
     from .robot import youbot
 
     part = ex.kit.part(inst)
     if not part.holes:
         return False
-    hole = part.holes[_attach_hole(ex, inst)]
+    k = _attach_hole(ex, inst)
+    hole = part.holes[k]
+    if not ring_fits(part, hole, youbot.RING_RADIUS)[0]:
+        return False
     st, a = station(ex, inst)
     along = float((np.asarray(st) - np.asarray(hole.position, float)) @ np.asarray(a))
-    return along < RING_ALONG_BELOW and ring_fits(part, hole, youbot.RING_RADIUS)[0]
+    mate = _mate(ex, inst, k)
+    z = 0.0
+    if mate is not None:
+        T = ex.world.pose(mate[0])
+        z = float(T[2, :3] @ np.asarray(ex.kit.part(mate[0]).holes[mate[1]].position, float) + T[2, 3])
+    return z + along < RING_STATION_Z
 
 
 def _clear_end(ex, inst: str, margin: float) -> float:
@@ -239,9 +265,17 @@ def make_action(task, ex) -> Skill:
             from .robot import youbot
 
             part = ex.kit.part(task.part)
-            fits, _ = ring_fits(part, part.holes[_attach_hole(ex, task.part)], youbot.RING_RADIUS)
+            fits, radius = ring_fits(part, part.holes[_attach_hole(ex, task.part)], youbot.RING_RADIUS)
             if not fits:  # (a panel): the taker takes it in its gripper
                 ring, taker_weld = False, crew.holds[taker].grip[pb]
+            elif _held_by_its_ends(ex, crew.handle(giver), task.part):
+                from .grasps import Gripper
+
+                return Refusal("cannot grasp", f"{task.part} is held by its ends, the fingers closing along its axis (it is "
+                                               f"{2 * radius * 1000:.0f} mm across; the gripper closes to "
+                                               f"{Gripper.youbot().min_gap * 1000:.0f} mm): the Torq ring would pass "
+                                               f"over a finger to go over either end, and a second gripper has no face "
+                                               f"left to close on")
         g = crew.handle(giver)
         along = ring and ring_along(ex, task.part)
         handoff = A.hand_off(g, crew.handle(taker), body[task.part], crew.holds[giver].grip[pb], taker_weld, st, axis,
@@ -273,7 +307,8 @@ def make_action(task, ex) -> Skill:
                           crew.holds[robot].ring[ex.scene.part_body[part]], obstacles, others(robot),
                           true_part_hole=true_hole(ex, part, ph), true_target_hole=true_hole(ex, target, th),
                           search=search, ring_along=along,
-                          clear_end=_clear_end(ex, part, 0.03 if along else 0.05))  # (the wrist above: as low as it goes)
+                          clear_end=_clear_end(ex, part, 0.03 if along else 0.05),  # (the wrist above: as low as it goes)
+                          **({"approach": LOW_APPROACH} if along else {}))
         return action if search is None else Reported(action, search)
     if task.kind == "fasten":
         return _fasten(task, ex, obstacles, others)

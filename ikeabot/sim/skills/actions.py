@@ -33,7 +33,7 @@ from .handoff import HandOff
 from .navigate import Navigate, base_rect, footprint, polys_overlap
 from .reach import Goal, MoveJoints, Reach
 from .screw import Screw, hole_world
-from .status import RUNNING, Call, Sequence, Skill, failed
+from .status import DONE, RUNNING, Call, Sequence, Skill, failed
 
 A1_AHEAD = youbot.ARM_MOUNT[0] + youbot.A1_OFFSET[0]  # A1 axis ahead of the base centre
 PICK_REACH = 0.40  # grasp point ahead of the base centre for a pick from the floor
@@ -43,7 +43,10 @@ TURN = (0.55, 0.28)  # where the part is turned up before it is lowered to PRESE
 SCREW_REACH = 0.64  # target hole ahead of the base centre when screwing
 HANDOFF_REACH = 0.65  # part ahead of the taker's base centre (Torq ring)
 HANDOFF_LOW_REACH = 0.42  # the same with the ring's axis along the part (the wrist above the ring)
-SCREW_LOW_REACH = 0.42  # the target hole ahead of the base centre, the same
+SCREW_LOW_REACH = 0.48  # the target hole ahead of the base centre, the same
+GIVER_LEAVES = 0.5  # m the giver backs away after handing a part over where the taker stood
+LOW_BACK_OFF = 0.25  # m the base backs away from the assembly after screwing a part held that way
+LOW_CARRY_Z = 0.25  # m: the ring's height while the base drives with a part held that way (as high as it goes)
 LOW_YAW = 0.3  # rad the base is turned from facing the part, the same: A1 turned back (its range is ±169°)
 HANDOFF_GRIP_REACH = 0.55  # the same for a taker that grips with its fingers
 PARK = (0.0, 0.0, 0.0, 0.0, 0.0)
@@ -236,7 +239,25 @@ def hand_off(giver: RobotHandle, taker: RobotHandle, part: int, giver_weld: str,
     steps.append(HandOff(giver, taker, part, giver_weld, taker_weld, station, axis, with_ring=with_ring,
                          ring_along=ring_along))
     steps.append(park(giver))
+    if ring_along:  # the giver came to the taker beside the assembly: it leaves the taker room to drive
+        def leave():
+            x, y, yaw = giver.base_pose()
+            return Navigate(giver, (x - GIVER_LEAVES * math.cos(yaw), y - GIVER_LEAVES * math.sin(yaw), yaw),
+                            obstacles=obstacles, others=[taker], tol=0.05, timeout=15.0)
+        steps.append(Untroubled(Deferred(leave)))
     return Sequence(*steps)
+
+
+class Untroubled(Skill):
+    """A courtesy move whose failure does not fail the action (the part is already where it must be)."""
+
+    def __init__(self, skill: Skill):
+        super().__init__()
+        self.skill = skill
+
+    def step(self, t, dt):
+        st = self.skill.tick(t)
+        return DONE if st.failed else st
 
 
 _TURNS = [math.radians(a) for a in (0, 15, -15, 30, -30, 45, -45, 60, -60)]
@@ -273,13 +294,33 @@ def attach(robot: RobotHandle, part: int, part_hole, target: int, target_hole, j
         return Reach(robot, Goal(ring + a * max(0.05, clear_end - along), axis=keep), frame=frame, whole_body=True,
                      speed=0.06, tol=0.01, tol_deg=5.0, timeout=20.0)
 
+    def back_off():
+        """(ring_along) The base backs LOW_BACK_OFF straight away from the assembly it stood close to (turned,
+        0.48 m from the hole), so that the next drive or turn does not begin against it."""
+        x, y, yaw = robot.base_pose()
+        goal = (x - LOW_BACK_OFF * math.cos(yaw), y - LOW_BACK_OFF * math.sin(yaw), yaw)
+        return Navigate(robot, goal, obstacles=obstacles, others=others, tol=0.03, timeout=15.0)
+
+    def carry():
+        """(ring_along) The ring up to LOW_CARRY_Z before the base drives: the part hangs from it, its end
+        down near the floor as it was taken, and would sweep the target part (the shelf) along."""
+        d = robot.data
+        ring = d.xpos[robot.ring_body].copy()
+        if ring[2] >= LOW_CARRY_Z - 0.005:
+            return Sequence()
+        keep = d.xmat[robot.ring_body].reshape(3, 3)[:, 0].copy()
+        return Reach(robot, Goal(ring + [0.0, 0.0, LOW_CARRY_Z - ring[2]], axis=keep), frame=_ring_frame(robot),
+                     speed=0.08, tol=0.01, tol_deg=3.0, plan=False)
+
     return Sequence(
+        *([Deferred(carry)] if ring_along else []),
         drive_to(robot, hole_point, SCREW_LOW_REACH if ring_along else SCREW_REACH, obstacles, others, ignore=[part],
                  yaw_offset=LOW_YAW if ring_along else 0.0),
         Screw(robot, part, part_hole, target, target_hole, joint_weld, ring_weld, true_part_hole=true_part_hole,
               true_target_hole=true_target_hole, **screw),
         Deferred(lift_off),
         park(robot),
+        *([Untroubled(Deferred(back_off))] if ring_along else []),
     )
 
 

@@ -265,13 +265,16 @@ def test_a_short_leg_is_screwed_in_with_the_ring_along_it():
     assert cell.data.xmat[k.ring_body].reshape(3, 3)[:, 0] @ [0, 0, 1] > 0.99  # the ring's axis up, along the leg
     assert cell.data.xpos[k.ring_body][2] < 0.3  # lower than a vertical ring goes with the wrist under it
     at = actions.attach(k, leg, SHORT_LEG_HOLE, top, BOARD_CORNER_HOLE, cell.joints[("leg", "top")],
-                        cell.holds[1].ring["leg"], [leg, top], [g], ring_along=True, clear_end=0.23)
+                        cell.holds[1].ring["leg"], [leg, top], [g], ring_along=True, clear_end=0.23, approach=0.025)
     (st,) = cell.run([at], 60.0)
     assert st.done, st
     T = relative(cell, "top", "leg")
     assert np.linalg.norm(T[:3, 3] - (np.asarray(BOARD_CORNER_HOLE[0]) + [0, 0, 0.1])) < 0.002
     assert T[2, 0] > np.cos(np.radians(1.0))  # standing vertical on the board
-    assert at.parts[1].result["turns"] == pytest.approx(12.0, abs=0.05)
+    from ikeabot.sim.skills.screw import Screw
+
+    (screw,) = [p for p in at.parts if isinstance(p, Screw)]
+    assert screw.result["turns"] == pytest.approx(12.0, abs=0.05)
     assert cell.data.eq_active[eq_id(cell.model, cell.joints[("leg", "top")])]
     assert not cell.data.eq_active[eq_id(cell.model, cell.holds[1].ring["leg"])]
     assert cell.guard.writes == 0
