@@ -65,10 +65,12 @@ def test_lack_table_stands_assembled(lack_run):
     assert run.code == 0 and "[6/6] simulate: ok in " in run.err
 
 
-STOOL_PHYSICS = ("issue #9: physics cannot assemble the stool with youBots (docs/sim.md, Every kit): its first leg, "
-                 "0.2 m long, held in the Torq ring puts the ring 0.22 m up, where the ring's axis cannot be vertical "
-                 "(step 5 fails `joint limit`); its seat (1.09 kg) is too heavy for a youBot (0.5 kg) and its posts' "
-                 "places are under the shelf lying on the floor")
+STOOL_PHYSICS = ("issue #9: physics cannot finish the stool with youBots (docs/sim.md, Every kit): its four legs "
+                 "are screwed into the shelf (the Torq ring along each 0.2 m leg, the wrist above the ring), but "
+                 "its seat (1.09 kg) is too heavy for a youBot (0.5 kg) and no action carries a part with two; "
+                 "with the blueprint's two robots the flip after the legs does not even start (the dispatcher's "
+                 "relaxed order lets the delivery robot pick the first post while the last leg is screwed in, "
+                 "and the flip needs both robots' hands free)")
 
 
 @pytest.mark.parametrize("kit", ["lack_stool"])
