@@ -140,11 +140,13 @@ class Grid:
         for p in polys:
             d = np.minimum(d, poly_distance(p, pts))
         self.clear = d.reshape(self.n)  # distance to the nearest obstacle
+        self.radius = radius
         self.free = self.clear > radius
         self._lo = (float(self.lo[0]), float(self.lo[1]))  # plain floats for the per-tick look-ups
         self._n = (int(self.n[0]), int(self.n[1]))
         self._top = self.n - 1
-        self._rows = None  # self.free as nested lists, for segment_free (built on first use)
+        self._rows = None  # self.free and self.clear as nested lists, for segment_free (built on first use)
+        self._clear_rows = None
 
     def cell(self, p) -> tuple[int, int]:
         i = min(max(int(round((float(p[0]) - self._lo[0]) / RES)), 0), self._n[0] - 1)
@@ -166,12 +168,19 @@ class Grid:
 
     def segment_free(self, ax: float, ay: float, bx: float, by: float) -> bool:
         """`line_free` for a short segment in plain floats (the per-tick form: no arrays built); the
-        same samples, RES/2 apart, each rounded to its cell."""
-        n = max(2, int(math.sqrt((bx - ax) ** 2 + (by - ay) ** 2) / (RES / 2)) + 1)
+        same samples, RES/2 apart, each rounded to its cell. When the start's cell is clear by more
+        than the segment's length (plus 1.5 cells for the rounding, the clearance being 1-Lipschitz)
+        every sample is on a free cell and none is looked at (open floor: one look-up)."""
+        length = math.sqrt((bx - ax) ** 2 + (by - ay) ** 2)
+        n = max(2, int(length / (RES / 2)) + 1)
         (lx, ly), (nx_, ny_) = self._lo, self._n
+        if self._rows is None:
+            self._rows, self._clear_rows = self.free.tolist(), self.clear.tolist()
         rows = self._rows
-        if rows is None:
-            rows = self._rows = self.free.tolist()
+        i = min(max(round((ax - lx) / RES), 0), nx_ - 1)
+        j = min(max(round((ay - ly) / RES), 0), ny_ - 1)
+        if self._clear_rows[i][j] - length - 1.5 * RES > self.radius:
+            return True
         x0, y0, sx, sy = (ax - lx) / RES, (ay - ly) / RES, (bx - ax) / RES / (n - 1), (by - ay) / RES / (n - 1)
         for k in range(n):
             i = min(max(round(x0 + sx * k), 0), nx_ - 1)
