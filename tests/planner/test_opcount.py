@@ -180,7 +180,7 @@ def test_lp_reduction_keeps_the_optimum(seed):
     import numpy as np
     from scipy.optimize import linprog
 
-    from abpl.planner.opcount import reduce_lp
+    from abpl.planner.lp_reduce import reduce_lp
 
     a, b = _random_symmetric_lp(seed)
     rows, cols = np.nonzero(a)
