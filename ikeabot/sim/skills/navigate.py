@@ -167,26 +167,29 @@ class Grid:
         return bool(self.free[cells[:, 0], cells[:, 1]].all())
 
     def segment_free(self, ax: float, ay: float, bx: float, by: float) -> bool:
-        """`line_free` for a short segment in plain floats (the per-tick form: no arrays built); the
-        same samples, RES/2 apart, each rounded to its cell. When the start's cell is clear by more
-        than the segment's length (plus 1.5 cells for the rounding, the clearance being 1-Lipschitz)
-        every sample is on a free cell and none is looked at (open floor: one look-up)."""
+        """`line_free` for a short segment in plain floats (the per-tick form: no arrays built): the
+        same samples, RES/2 apart, each rounded to its cell, and the same answer; but a sample whose
+        cell is clear by `c` vouches for every sample closer to it than c - radius - 1.5 cells (the
+        clearance is 1-Lipschitz, a sample is at most 0.71 cells from its cell's centre), and those
+        are skipped: on open floor one look-up answers, beside a part a few."""
         length = math.sqrt((bx - ax) ** 2 + (by - ay) ** 2)
         n = max(2, int(length / (RES / 2)) + 1)
         (lx, ly), (nx_, ny_) = self._lo, self._n
         if self._rows is None:
             self._rows, self._clear_rows = self.free.tolist(), self.clear.tolist()
-        rows = self._rows
-        i = min(max(round((ax - lx) / RES), 0), nx_ - 1)
-        j = min(max(round((ay - ly) / RES), 0), ny_ - 1)
-        if self._clear_rows[i][j] - length - 1.5 * RES > self.radius:
-            return True
+        rows, clear, r = self._rows, self._clear_rows, self.radius + 1.5 * RES
+        step = length / (n - 1)  # m between samples
         x0, y0, sx, sy = (ax - lx) / RES, (ay - ly) / RES, (bx - ax) / RES / (n - 1), (by - ay) / RES / (n - 1)
-        for k in range(n):
+        k = 0
+        while k < n:
             i = min(max(round(x0 + sx * k), 0), nx_ - 1)
             j = min(max(round(y0 + sy * k), 0), ny_ - 1)
             if not rows[i][j]:
                 return False
+            safe = clear[i][j] - r  # samples closer than this to sample k are on free cells
+            k += max(1, math.ceil(safe / step) if step > 0 and safe > 0 else 1)
+            if step <= 0 and safe > 0:
+                return True
         return True
 
     def shortest(self, start, goal):
