@@ -187,9 +187,9 @@ class Grid:
             if not rows[i][j]:
                 return False
             safe = clear[i][j] - r  # samples closer than this to sample k are on free cells
-            k += max(1, math.ceil(safe / step) if step > 0 and safe > 0 else 1)
-            if step <= 0 and safe > 0:
+            if safe > length - k * step:  # (also: no obstacle at all, an infinite clearance)
                 return True
+            k += math.ceil(safe / step) if safe > 0 else 1
         return True
 
     def shortest(self, start, goal):
