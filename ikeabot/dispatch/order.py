@@ -22,6 +22,15 @@ the two steps' robot arguments on that robot are one *agent*
 implies stays: `undock_tool` before the hand-off to that robot, its
 attachments before its `dock_tool`). Which robot does a step is then decided
 at run time, with its preconditions re-checked.
+
+One more kind of edge stays, so that dropping the others cannot deadlock the
+team: i → j where i is a team action that wants the hands of two or more of
+its robots free and j takes a robot's hand (puts a part into a variable that i
+wants None) for a chain of hand-overs (j, then the steps it gives the part to)
+that can only end after i. (A one-robot step is left to the run time: another
+robot of the team may do it.) Without it a robot may pick up the stool's post
+before the flip, hand it on, and every hand the flip needs stays full until
+the post is attached, which waits for the flip.
 """
 from __future__ import annotations
 
@@ -167,6 +176,42 @@ def _needs(program: Program, step) -> dict[int, set]:
     return _var_values(program, step, pairs)
 
 
+def _needs_free(program: Program, step) -> dict:
+    """Root of the action -> the variables a precondition wants None under some binding (a hand that must
+    be free)."""
+    from abpl.ir.model import Const, PropTerm
+
+    from .bind import _var, root_possibilities
+
+    action = program.action(step.action)
+    poss = root_possibilities(program, action, step)
+    out: dict = {}
+    for cond in action.pre:
+        if cond.op != "==":
+            continue
+        for term, other in ((cond.left, cond.right), (cond.right, cond.left)):
+            if not (isinstance(term, PropTerm) and isinstance(other, Const) and other.value is None):
+                continue
+            root = term.obj.root
+            for o in [None] if root.kind == "world" else sorted(poss.get(root, ())):
+                v = _var(program, term, {} if o is None else {root: o})
+                if v is not None:
+                    out.setdefault(root, set()).add(v)
+    return out
+
+
+def _hand_chain(graph: nx.DiGraph, j: int, hand_edge) -> set[int]:
+    """j and the steps a part it takes is handed on to, following hand-over edges."""
+    chain, todo = {j}, [j]
+    while todo:
+        a = todo.pop()
+        for b in graph.successors(a):
+            if b not in chain and hand_edge(a, b):
+                chain.add(b)
+                todo.append(b)
+    return chain
+
+
 def _hands_over(gives: dict, needs: dict, shared) -> bool:
     """The earlier step may put into a shared variable a value the later one needs there."""
     for v in shared:
@@ -207,8 +252,29 @@ def relax(program: Program, steps, order: nx.DiGraph, robot_vars, agents=None) -
         if direct_unexplained or (shared - robot_vars) or _hands_over(gives[i], needs[j], wi & rj & robot_vars) \
                 or _one_agent(steps, i, j, {owners[v] for v in shared if v in owners}, agents):
             graph.add_edge(i, j, **order.edges[i, j]) if order.has_edge(i, j) else graph.add_edge(i, j, reason="implied")
+    _keep_hands_free(program, steps, closure, graph, access, gives, needs, robot_vars)
     reduced = nx.transitive_reduction(graph)
     reduced.add_nodes_from(graph.nodes)
     for u, v in reduced.edges:
         reduced.edges[u, v].update(graph.edges[u, v])
     return reduced
+
+
+def _keep_hands_free(program, steps, closure, graph, access, gives, needs, robot_vars) -> None:
+    """Adds the edges i → j of the module doc's last paragraph to `graph` (in place)."""
+    def hand_edge(a: int, b: int) -> bool:
+        return _hands_over(gives[a], needs[b], access[a][1] & access[b][0] & robot_vars)
+
+    free = {}
+    for i, j in sorted(closure.edges):
+        if graph.has_edge(i, j):
+            continue
+        if i not in free:
+            hands = [vs & robot_vars for vs in _needs_free(program, steps[i]).values()]
+            hands = [vs for vs in hands if vs]
+            free[i] = frozenset().union(*hands) if len(hands) >= 2 else frozenset()
+        if not free[i] or not (set(gives[j]) & free[i]):
+            continue
+        chain = _hand_chain(graph, j, hand_edge)
+        if any(k != j and nx.has_path(graph, i, k) for k in chain):
+            graph.add_edge(i, j, reason="hands")
