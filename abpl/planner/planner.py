@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 from dataclasses import replace
 
 from ..analysis.structure import Structure
@@ -20,6 +21,22 @@ from .unreachable import unreachable_goal_conditions
 
 def plan(program: Program, config: SearchConfig = SearchConfig(), max_operators: int = 2_000,
          mode: str = "auto") -> SearchResult:
+    """`_plan` with Python's cyclic garbage collector run less often (restored afterwards): a
+    search keeps tens of thousands of long-lived states, which every full collection walks
+    (Lack with 512 tables: 23 s of CPU with the default thresholds, 17 s with these, 14 s
+    without collection). Results do not depend on it."""
+    old = gc.get_threshold()
+    gc.set_threshold(max(old[0], GC_THRESHOLD[0]), max(old[1], GC_THRESHOLD[1]), max(old[2], GC_THRESHOLD[2]))
+    try:
+        return _plan(program, config, max_operators, mode)
+    finally:
+        gc.set_threshold(*old)
+
+
+GC_THRESHOLD = (100_000, 50, 100)  # generation 0 every 100,000 allocations (Python's default: 700, 10, 10)
+
+
+def _plan(program: Program, config: SearchConfig, max_operators: int, mode: str) -> SearchResult:
     """Plan for every goal of the program. mode: "auto", "quotient", "ground" or "lazy".
 
     auto: a satisficing search runs on the symmetry quotient first (quotient.py),

@@ -153,3 +153,14 @@ def test_a_goal_group_parameter_may_have_more_than_1000_members():
     assert result.ok, [d.message for d in result.errors]
     res = plan(result.program, SearchConfig(improve=0, eliminate=False))
     assert res.solved and res.mode == "quotient" and execute_plan(result.program, res.plan).ok
+
+
+def test_plan_restores_the_collector_thresholds():
+    import gc
+    old = gc.get_threshold()
+    try:
+        gc.set_threshold(900, 11, 12)
+        res = plan(scaled("lack", 2))
+        assert res.solved and gc.get_threshold() == (900, 11, 12)
+    finally:
+        gc.set_threshold(*old)
