@@ -127,6 +127,15 @@ class Diagnoser:
         if best is None:
             return StepFailure(position, step.text, loc, "precondition",
                                "no objects can be given to its open arguments (the distinct members it needs do not exist)")
+        if not best_false:  # every precondition holds, but only with robots whose role may not do the step
+            names = ", ".join(program.objects[r].path for r in self.alloc.robots_of(action, best))
+            return StepFailure(position, step.text, loc, "role",
+                               f"its preconditions hold only with {names}, whose role may not do it (a delivery "
+                               f"robot gets no singleton action other than delivery: "
+                               f"{', '.join(self.alloc.roles.delivery_actions)})",
+                               grounded_text(program, action, best),
+                               help="an earlier step must free a robot that may do it (the one that failed, or "
+                                    "one the team lacks)")
         conds = tuple(self._false(c, best, state, position) for c in best_false)
         n = len(conds)
         from .bind import condition_roots

@@ -42,3 +42,19 @@ def test_the_lack_order_is_unchanged_by_the_rule():
     steps = program.steps
     relaxed = relax(program, steps, partial_order(program, steps), robot_owners(program, alloc.all_robots))
     assert not any(d.get("reason") == "hands" for _, _, d in relaxed.edges(data=True))
+
+
+def test_a_step_only_a_wrong_role_could_do_says_so():
+    # the stool's last leg fails (no recovery): the assembly robot keeps holding it, so undock_tool's
+    # preconditions hold only with the delivery robot, which may not do it. The report said
+    # "0 preconditions are false: " before.
+    from ikeabot.dispatch.timed import FaultModel
+
+    program, _ = compiled(STOOL / "blueprint.abpl", STOOL / "recipe.abpl")
+    faults = FaultModel(script=(("attach_leg_to_shelf(*, leg[3], *", 1, "missed hole"),))
+    result = dispatch(program, faults=faults, max_attempts=1, max_replans=0)
+    assert not result.ok
+    undock = next(f for f in result.failure.failures if "undock_tool" in f.text)
+    assert undock.reason == "role", undock.message
+    assert "delivery_robot[0]" in undock.message and "preconditions are false" not in undock.message
+    assert "0 preconditions" not in result.failure.render()
