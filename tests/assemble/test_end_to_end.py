@@ -65,19 +65,10 @@ def test_lack_table_stands_assembled(lack_run):
     assert run.code == 0 and "[6/6] simulate: ok in " in run.err
 
 
-STOOL_PHYSICS = ("issue #9: physics cannot finish the stool with youBots (docs/sim.md, Every kit): its four legs "
+STOOL_PHYSICS = ("issue #9: physics cannot finish the stool with youBots (docs/sim.md, Every kit): its legs "
                  "are screwed into the shelf (the Torq ring along each 0.2 m leg, the wrist above the ring), but "
-                 "its seat (1.09 kg) is too heavy for a youBot (0.5 kg) and no action carries a part with two; "
-                 "with the blueprint's two robots the flip after the legs does not even start (the dispatcher's "
-                 "relaxed order lets the delivery robot pick the first post while the last leg is screwed in, "
-                 "and the flip needs both robots' hands free)")
-
-
-STOOL_DISPATCH = ("the dispatcher deadlocks on the stool's recipe (its legs, the flip, then its posts and seat): "
-                  "the order relaxed for dynamic allocation (ikeabot/dispatch/order.relax) drops the edge from the "
-                  "flip to the first post's pick-up, which share only the delivery robot's hand, so the delivery "
-                  "robot picks the post while the last leg is screwed in and the flip, which needs both robots' "
-                  "hands free, can never start: the dispatch stage fails and simulate does not run")
+                 "the last leg's drive to its hole can time out beside the idle delivery robot, and its seat "
+                 "(1.09 kg) is too heavy for a youBot (0.5 kg) and no action carries a part with two")
 
 
 @pytest.mark.parametrize("kit", ["lack_stool"])
@@ -87,9 +78,6 @@ def test_second_kit_end_to_end(kit, tmp_path):
     is the simulator's (issue #9), an expected failure until it does."""
     out = tmp_path / kit
     run = assemble(ROOT / "examples" / kit / "parts.yaml", "-o", out, "-q")
-    if run.code == 1 and "FAILED at stage dispatch" in run.out and "`flip_shelf(" in run.err \
-            and "can never become executable" in run.err:
-        pytest.xfail(STOOL_DISPATCH)  # (only this deadlock: any other dispatch failure fails the checks below)
     _, sim = check_pipeline(out, run)
     if not sim["success"]:
         pytest.xfail(STOOL_PHYSICS + "; this run: " + "; ".join(sim["causes"][:2]))
