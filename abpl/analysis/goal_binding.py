@@ -22,6 +22,8 @@ IR only: this module imports nothing from the planner.
 
 from __future__ import annotations
 
+from operator import attrgetter
+
 from ..ir.model import Program, Root, Schema
 from .schema_symmetry import Swaps, signature
 from .structure import Structure
@@ -69,14 +71,27 @@ def _walk(structure: Structure, obj: int | None, path: tuple[str, ...]) -> int |
     return structure.down(obj, path)
 
 
+_root_key = attrgetter("kind", "index", "element")  # a Root's fields as a plain tuple (C-level)
+
+
 def forced_binding(program: Program, schema: Schema, structure: Structure | None = None) -> dict[Root, int] | None:
     """The canonical binding (objects in program order) when every root is forced, else None."""
     structure = structure or Structure.of(program)
     binding: dict[Root, int] = {}
-    distinct = {frozenset(p) for p in schema.distinct}
+    # roots as numbers once, so the pairwise checks below (quadratic in a large group parameter:
+    # 523,776 pairs for 1,024 members) compare small ints instead of hashing Roots
+    # (keyed by the Roots' fields as plain tuples: hashing the dataclass itself is Python code)
+    key = _root_key
+    number = {k: i for i, k in enumerate(dict.fromkeys(key(r) for pair in schema.distinct for r in pair))}
+    pairs = [(number[key(a)], number[key(b)]) for a, b in schema.distinct]
+    distinct = {(a, b) if a < b else (b, a) for a, b in pairs}
 
     def all_distinct(fam: list[Root]) -> bool:
-        return all(frozenset((a, b)) in distinct for i, a in enumerate(fam) for b in fam[i + 1:])
+        keys = [key(r) for r in fam]
+        if any(k not in number for k in keys):
+            return len(fam) < 2
+        ids = [number[k] for k in keys]
+        return all(((a, b) if a < b else (b, a)) in distinct for i, a in enumerate(ids) for b in ids[i + 1:])
 
     for pi, p in enumerate(schema.params):
         objs = program.objects_of_type(p.type)
@@ -108,7 +123,13 @@ def forced_binding(program: Program, schema: Schema, structure: Structure | None
             return None
         seen_instances.add(instance)
         binding.update(zip(fam, members))
-    if set(binding) != set(schema.roots()) or any(binding[a] == binding[b] for a, b in schema.distinct):
+    if set(binding) != set(schema.roots()):
+        return None
+    by_key = {key(r): o for r, o in binding.items()}
+    bound = [None] * len(number)
+    for k, i in number.items():
+        bound[i] = by_key[k]
+    if any(bound[a] == bound[b] for a, b in pairs):
         return None
     return binding
 
@@ -121,3 +142,49 @@ def ground_binding(program: Program, schema: Schema, structure: Structure | None
     if b is None or not is_exact(schema):
         return None
     return b
+
+
+def reference_forced_binding(program: Program, schema: Schema,
+                             structure: Structure | None = None) -> dict[Root, int] | None:
+    """`forced_binding` with its distinctness checks on the Roots themselves, as first written
+    (for the differential tests)."""
+    structure = structure or Structure.of(program)
+    binding: dict[Root, int] = {}
+    distinct = {frozenset(p) for p in schema.distinct}
+
+    def all_distinct(fam: list[Root]) -> bool:
+        return all(frozenset((a, b)) in distinct for i, a in enumerate(fam) for b in fam[i + 1:])
+
+    for pi, p in enumerate(schema.params):
+        objs = program.objects_of_type(p.type)
+        if p.size is None:
+            if len(objs) != 1:
+                return None
+            binding[Root.param(pi)] = objs[0]
+            continue
+        fam = [Root.param(pi, k) for k in range(p.size)]
+        if len(objs) != p.size or not all_distinct(fam):
+            return None
+        binding.update(zip(fam, sorted(objs)))
+    groups: dict = {}
+    for s in schema.symbols:
+        groups.setdefault((_owner_key(s), s.group, s.type), []).append(s)
+    seen_instances: set = set()
+    for syms in groups.values():
+        s0 = syms[0]
+        root = s0.owner.root
+        owner = 0 if root.kind == "world" else binding.get(root)
+        owner = _walk(structure, owner, s0.owner.path)
+        if owner is None:
+            return None
+        members = tuple(o for o in structure.groups[owner].get(s0.group, ())
+                        if program.is_subtype(program.objects[o].type, s0.type))
+        fam = [Root.symbol(s.id) for s in syms]
+        instance = (owner, s0.group)
+        if len(members) != len(syms) or instance in seen_instances or not all_distinct(fam):
+            return None
+        seen_instances.add(instance)
+        binding.update(zip(fam, members))
+    if set(binding) != set(schema.roots()) or any(binding[a] == binding[b] for a, b in schema.distinct):
+        return None
+    return binding
