@@ -75,6 +75,16 @@ class Screw(Skill):
         self.search = search
         self.shift = (0.0, 0.0)  # the search's lateral offset (m) in the target hole's plane
 
+    def _reach_then_align(self, t: float, *align_args):
+        """One tick of a reach to `_align(*align_args)`; the phase `align` once it is there."""
+        self.reach = self.reach or self._align(*align_args)
+        st = self.reach.tick(t)
+        if st.failed:
+            return st
+        if st.done:
+            self.phase, self.reach = "align", None
+        return RUNNING
+
     def _align(self, offset: float, speed: float, tol: float, tol_deg: float) -> Reach:
         r, d = self.robot, self.robot.data
         p, a = hole_world(d, self.part, self.part_hole)
@@ -110,21 +120,9 @@ class Screw(Skill):
             r.set_ring(r.ring_slide(), 0.0)
             return failed("timeout", f"screwing took longer than {self.timeout:g} s")
         if self.phase == "approach":
-            self.reach = self.reach or self._align(self.engagement + self.approach, 0.1, 0.003, 2.0)
-            st = self.reach.tick(t)
-            if st.failed:
-                return st
-            if st.done:
-                self.phase, self.reach = "align", None
-            return RUNNING
+            return self._reach_then_align(t, self.engagement + self.approach, 0.1, 0.003, 2.0)
         if self.phase == "shift":  # the search: 3 mm clear of the surface to the next offset
-            self.reach = self.reach or self._align(self.engagement + 0.003, 0.02, 0.001, 1.0)
-            st = self.reach.tick(t)
-            if st.failed:
-                return st
-            if st.done:
-                self.phase, self.reach = "align", None
-            return RUNNING
+            return self._reach_then_align(t, self.engagement + 0.003, 0.02, 0.001, 1.0)
         if self.phase == "align":
             self.reach = self.reach or self._align(self.engagement, 0.02, 0.001, 1.0)
             st = self.reach.tick(t)
