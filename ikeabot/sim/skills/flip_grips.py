@@ -37,6 +37,7 @@ from ..robot import youbot
 H_MAX = 0.533  # m: highest tcp with a horizontal approach (A4 ≤ 0.245 + 0.29, the arm straight up)
 H_MIN = 0.13  # m: lowest tcp with a horizontal approach (A2 forward to its limit, link 3 down: A4 ≥ 0.11)
 FLOOR_CLEAR = 0.012  # m: the hand's lowest point above the floor along the tracked arc
+PRE_GRASP = 0.08  # m: the tcp backed out along the approach before it closes in (skills.flip_team)
 DEPTH = 0.025  # m: the tcp inside the outer face (fingers reach 0.015 past the tcp, the palm starts 0.031 behind)
 MIN_DEPTH_EXTENT = 0.035  # m: a part at least this deep along the approach (the tcp at its middle, the palm 0.031 behind)
 PALM_HALF = (0.047, 0.025)  # m: the palm's half width along the closing axis and along tcp x
@@ -70,6 +71,13 @@ def comfortable_reach(height: float) -> float:
     """How far ahead of the base centre the tcp is best held at `height` with the approach horizontal
     and straight ahead: the middle of the range the arm's planar chain (A2-A4, 0.1 rad inside the
     joint limits) can put it at that height (youbot's link lengths and ranges)."""
+    band = reach_band(height)
+    return 0.5 if band is None else (band[0] + band[1]) / 2
+
+
+def reach_band(height: float):
+    """(nearest, furthest) the tcp can be ahead of the base centre at `height` with the approach
+    horizontal and straight ahead (as comfortable_reach), or None."""
     if not _REACH:
         lo, hi = np.array(youbot.JOINT_RANGE[1:4]).T
         a2, a3 = np.meshgrid(np.linspace(lo[0] + 0.1, hi[0] - 0.1, 160), np.linspace(lo[1] + 0.1, hi[1] - 0.1, 160))
@@ -87,8 +95,8 @@ def comfortable_reach(height: float) -> float:
         lo, hi = bisect.bisect_right(z, height - tol), bisect.bisect_left(z, height + tol)
         if hi - lo >= 3:  # the points with |z - height| < tol
             band = x[lo:hi]
-            return float((band.min() + band.max()) / 2)
-    return 0.5
+            return float(band.min()), float(band.max())
+    return None
 
 
 def _rotation(axis, angle) -> np.ndarray:
@@ -162,24 +170,26 @@ def _arc_rotations(axis) -> np.ndarray:
     return np.stack([_rotation(axis, math.radians(deg)) for deg in _ARC_DEG])
 
 
-def _arc(p0, a0, c0, hinge, axis, rotations=None):
+def _arc(p0, a0, c0, hinge, axis, rotations=None, turn_deg: float = 90.0):
     """(stop angle deg, peak A4 height) of a grip (tcp p0, approach a0, closing c0) turned about the
-    hinge: tracked while A4 (0.205 m behind the tcp along the approach) stays between H_MIN and
-    H_MAX, the approach no steeper than 50° down or 30° up, and the hand above the floor.
-    `rotations`: `_arc_rotations(axis)`, when the caller judges many grips about one hinge."""
+    hinge by up to `turn_deg`: tracked while A4 (0.205 m behind the tcp along the approach) stays
+    between H_MIN and H_MAX, the approach no steeper than 50° down or 30° up, and the hand above the
+    floor. `rotations`: `_arc_rotations(axis)`, when the caller judges many grips about one hinge."""
     Rs = _arc_rotations(axis) if rotations is None else rotations
+    Rs = Rs[: int(np.searchsorted(_ARC_DEG, turn_deg + 1e-9))]
     p = hinge + Rs @ (p0 - hinge)
     a, c = Rs @ a0, Rs @ c0
     a4 = p[:, 2] - youbot.TCP_PAST_A4 * a[:, 2]
     low = _hand_low(p, a, c)
     bad = (a4 > H_MAX) | (a4 < H_MIN) | (low < FLOOR_CLEAR) | (a[:, 2] < -0.77) | (a[:, 2] > 0.5)
-    n = int(np.argmax(bad)) if bad.any() else len(_ARC_DEG)  # the first angle that breaks a bound
+    n = int(np.argmax(bad)) if bad.any() else len(Rs)  # the first angle that breaks a bound
     if n == 0:
         return 0.0, -np.inf
     return float(_ARC_DEG[n - 1]), float(a4[:n].max())
 
 
-def side_grips(model, data, bodies, direction, hinge, why=None) -> dict[int, list[SideGrip]]:
+def side_grips(model, data, bodies, direction, hinge, why=None, turn_deg: float = 90.0,
+               min_deg: float = 45.0) -> dict[int, list[SideGrip]]:
     """Candidate side grips on the assembly `bodies` for a segment about `hinge` = (point, axis),
     the assembly tipping toward `direction`; each side's list best first. `why` (a dict), if given,
     counts the rejected candidates by reason, per side.
@@ -201,7 +211,7 @@ def side_grips(model, data, bodies, direction, hinge, why=None) -> dict[int, lis
     point, axis = np.asarray(hinge[0], float), np.asarray(hinge[1], float)
     boxes = _boxes(model, data, bodies)
     gap = youbot.FINGER_GAP0 + 2 * youbot.FINGER_TRAVEL
-    from .navigate import base_rect, footprint, polys_overlap
+    from .navigate import footprint
 
     feet = [fp for fp in (footprint(model, data, b) for b in bodies) if len(fp)]
     rotations = _arc_rotations(axis)
@@ -210,58 +220,86 @@ def side_grips(model, data, bodies, direction, hinge, why=None) -> dict[int, lis
         s = side * np.cross(up, d)
         for g, b, c, R, h in boxes:
             k_up = int(np.argmax(np.abs(R[2, :])))
-            if abs(R[2, k_up]) < math.cos(math.radians(6.0)):
-                reject(side, "not upright")  # no vertical faces to approach horizontally
-                continue
+            upright = abs(R[2, k_up]) >= math.cos(math.radians(6.0))
             found = False
-            for k in (x for x in range(3) if x != k_up):
+            for k in range(3):
+                if k == k_up if upright else abs(R[2, k]) > math.sin(math.radians(6.0)):
+                    continue  # the face approached must be vertical (its normal level)
                 n = R[:, k] * (1 if float(R[:, k] @ s) >= 0 else -1)  # the face normal toward this side
                 n[2] = 0.0
                 n /= np.linalg.norm(n)
                 if float(n @ s) < math.cos(math.radians(50.0)):
                     continue
-                m = 3 - k - k_up  # the other horizontal axis: across it the fingers close
-                if 2 * h[m] > gap - 0.006:
-                    reject(side, "too wide")
-                    continue
-                if 2 * h[k] < MIN_DEPTH_EXTENT:
-                    reject(side, "too thin")
-                    continue
-                depth = min(DEPTH, float(h[k]))  # a part thinner than 2 DEPTH (a 40 mm round leg): at its middle
-                found = True
-                a = -n
-                closing = np.cross(up, a)  # horizontal, ⟂ approach; sign: tcp x = closing × approach down
-                closing /= np.linalg.norm(closing)
-                if float(np.cross(closing, a) @ up) > 0:
-                    closing = -closing
-                wz = h[k_up]
-                for z in np.arange(c[2] - wz + 0.03, c[2] + wz - 0.03 + 1e-9, 0.02):
-                    p = c + (h[k] - depth) * n
-                    p[2] = z
-                    if _blocked(boxes, g, p, a, closing, h[m]):
-                        reject(side, "hand meets the assembly")
+                # (across, along): an upright box is closed across its other horizontal axis, the tcp at
+                # heights up its vertical one; a box tilted about the approach (part of a turn done) across
+                # either of its two axes across the approach, the tcp along the other
+                pairs = [(3 - k - k_up, k_up)] if upright else [(j, 3 - k - j) for j in range(3) if j != k]
+                for m, u in pairs:
+                    if 2 * h[m] > gap - 0.006:
+                        reject(side, "too wide")
                         continue
-                    if _blocked(boxes, g, p, a, closing, 0.06, back=(0.03, 0.6), tall=0.045):
-                        reject(side, "arm's way blocked")  # another part between the face and the robot
+                    if 2 * h[k] < MIN_DEPTH_EXTENT:
+                        reject(side, "too thin")
                         continue
-                    stop, peak = _arc(p, a, closing, point, axis, rotations)
-                    if stop < 45.0:
-                        reject(side, "arc out of reach")
-                        continue
-                    Rb = data.xmat[b].reshape(3, 3)
-                    local = Rb.T @ (p - data.xpos[b])
-                    lever = float(np.linalg.norm(np.cross(p - point, axis)))
-                    reach = comfortable_reach(p[2])
-                    stance = (float(p[0] - reach * a[0]), float(p[1] - reach * a[1]), math.atan2(a[1], a[0]))
-                    if any(polys_overlap(base_rect(*stance, 0.03), fp) for fp in feet):
-                        reject(side, "no room for the base")
-                        continue
-                    out[side].append(SideGrip(b, tuple(local), tuple(a), tuple(closing), side, stop, lever, peak,
-                                              stance, 2 * float(h[m])))
+                    depth = min(DEPTH, float(h[k]))  # a part thinner than 2 DEPTH (a 40 mm round leg): at its middle
+                    found = True
+                    a = -n
+                    if upright:
+                        closing = np.cross(up, a)  # horizontal, ⟂ approach; sign: tcp x = closing × approach down
+                    else:
+                        closing = R[:, m] - float(R[:, m] @ a) * a  # the box's axis, ⟂ approach
+                    closing /= np.linalg.norm(closing)
+                    if float(np.cross(closing, a) @ up) > 0:
+                        closing = -closing
+                    face = c + (h[k] - depth) * n
+                    if upright:
+                        wz = h[k_up]
+                        points = [np.concatenate([face[:2], [z]])
+                                  for z in np.arange(c[2] - wz + 0.03, c[2] + wz - 0.03 + 1e-9, 0.02)]
+                    else:
+                        points = [face + t * R[:, u] for t in np.arange(-h[u] + 0.03, h[u] - 0.03 + 1e-9, 0.02)]
+                    for p in points:
+                        grip = _candidate(side, reject, boxes, feet, data, b, g, p, a, closing, h[m], point, axis,
+                                          rotations, turn_deg, min_deg)
+                        if grip is not None:
+                            out[side].append(grip)
             if not found:
                 reject(side, "no face toward this side")
         out[side].sort(key=lambda gp: (-round(gp.stop_deg / 3.0), -gp.lever_m))
     return out
+
+
+def _candidate(side, reject, boxes, feet, data, b, g, p, a, closing, half_c, point, axis, rotations, turn_deg,
+               min_deg):
+    """The SideGrip with the tcp at `p` (approach a, closing c) on geom g of body b, or None (the reason
+    counted by `reject`)."""
+    from .navigate import base_rect, polys_overlap
+
+    if _blocked(boxes, g, p, a, closing, half_c):
+        reject(side, "hand meets the assembly")
+        return None
+    if _blocked(boxes, g, p, a, closing, 0.06, back=(0.03, 0.6), tall=0.045):
+        reject(side, "arm's way blocked")  # another part between the face and the robot
+        return None
+    stop, peak = _arc(p, a, closing, point, axis, rotations, turn_deg)
+    if stop < min_deg:
+        reject(side, "arc out of reach")
+        return None
+    band = reach_band(float(p[2]))
+    reach = comfortable_reach(float(p[2]))
+    if band is not None and reach - PRE_GRASP < band[0] + 0.01:  # the pre-grasp nearer than the arm puts the hand
+        reach = band[0] + 0.01 + PRE_GRASP  # (the base further back)
+        if reach > band[1]:
+            reject(side, "pre-grasp out of reach")  # the band at that height narrower than the way in
+            return None
+    stance = (float(p[0] - reach * a[0]), float(p[1] - reach * a[1]), math.atan2(a[1], a[0]))
+    if any(polys_overlap(base_rect(*stance, 0.03), fp) for fp in feet):
+        reject(side, "no room for the base")
+        return None
+    Rb = data.xmat[b].reshape(3, 3)
+    local = Rb.T @ (p - data.xpos[b])
+    lever = float(np.linalg.norm(np.cross(p - point, axis)))
+    return SideGrip(b, tuple(local), tuple(a), tuple(closing), side, stop, lever, peak, stance, 2 * float(half_c))
 
 
 def _blocked(boxes, own, p, a, c, half_c, back=(-0.02, 0.09), tall=0.018) -> bool:

@@ -22,6 +22,13 @@ for the shortest drives. Then for each segment:
    let go before its lower finger meets the floor); the segment fails with 'dropped part' if
    the assembly did not come to rest turned by about 90°.
 
+When the grips of step 2 stop short of the segment's tipping angle (where the centre of mass passes
+over the hinge, `tipping_deg`; let go before it, the assembly would fall back: the stool's shelf
+with its 0.2 m legs tips at 76°, its leg grips reach 59°), the segment is turned in two parts: after
+step 4 the robots re-grasp one at a time, the one nearest the hinge first, while the others hold the
+assembly where it is; each takes the best grip for the rest of the turn (side_grips of the tilted
+assembly, which must reach `TIP_MARGIN` past the tipping angle), and Flip turns it on from there.
+
 So one continuous grasp never has to cover 180° (the second segment would turn a rigid hand to
 point back at its own robot): the re-grasp between segments is the paper's "the position of the
 virtual hinge is then updated to the next corner" with the arm's starting shape chosen anew.
@@ -36,13 +43,13 @@ from ..robot.handle import body_pose, eq_id
 from . import tool as toolmod
 from .actions import Deferred
 from .flip import Flip, hinge
-from .flip_grips import comfortable_reach, side_grips
+from .flip_grips import PRE_GRASP, comfortable_reach, side_grips
 from .grasp import Grasp, Open, Release
 from .navigate import Navigate
 from .reach import Goal, MoveJoints, Reach
 from .status import DONE, RUNNING, Parallel, Sequence, Skill, failed
 
-PRE_GRASP = 0.08  # m: the tcp backed out along the approach before it closes in
+TIP_MARGIN = 4.0  # deg past its tipping angle the assembly is let go of short of 90° (it falls onto its side)
 BACK_OFF = 0.40  # m: along the approach after letting go (clear of what lies above the hand before the arm rises)
 UNLOAD = 0.012  # m: the hand lowered after letting go of an assembly that rests on its lower finger
 FINGERS_OUT = 0.07  # m: the fingers (46 mm past the palm, 15 mm past the tcp) off the part
@@ -69,6 +76,17 @@ def flip_directions(model, data, bodies) -> list[np.ndarray]:
             h /= np.linalg.norm(h)
             out += [h, -h]
     return out or [np.array([1.0, 0.0, 0.0]), np.array([-1.0, 0.0, 0.0])]
+
+
+def tipping_deg(model, data, bodies, hinge) -> float:
+    """The turn about `hinge` = (point, axis) at which the bodies' centre of mass passes over the hinge
+    (turning about axis = up × direction takes the top toward direction)."""
+    point, axis = np.asarray(hinge[0], float), np.asarray(hinge[1], float)
+    mass = np.array([model.body_mass[b] for b in bodies])
+    com = (mass[:, None] * np.array([data.xipos[b] for b in bodies])).sum(axis=0) / mass.sum()
+    ahead = np.cross(axis, [0.0, 0.0, 1.0])  # = direction
+    r = com - point
+    return math.degrees(math.atan2(-float(r @ ahead), float(r[2])))
 
 
 class _Plan:
@@ -109,10 +127,7 @@ class Settle(Skill):
         return RUNNING
 
     def turned(self) -> float:
-        R0 = self.start_fn()
-        R = self.r.data.xmat[self.bodies[0]].reshape(3, 3)
-        Q = R @ R0.T
-        return math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(Q) - 1.0) / 2.0))))
+        return _turned(self.r.data.xmat[self.bodies[0]].reshape(3, 3), self.start_fn())
 
 
 def team_flip(robots, bodies, weld_of, segments: int = 2, obstacles=(), direction=None, rate_deg: float = 6.0,
@@ -156,35 +171,36 @@ def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
     h = hinge(m, d, bodies, direction)
     why: dict = {}
     grips = side_grips(m, d, bodies, direction, h, why)
-    chosen = []
-    for r, side in zip(robots, plan.sides):
-        options = [g for g in grips[side] if all(g.body != c.body or np.linalg.norm(
-            np.asarray(g.point) - np.asarray(c.point)) > 0.1 for c in chosen)]
-        if not options:
-            counts = ", ".join(f"{n} {reason}" for reason, n in sorted(why.get(side, {}).items()))
-            return failed("unreachable", f"{_name(r)}: no part of the assembly to hold on its side for segment "
-                                         f"{k + 1} (rejected: {counts or 'no box geoms'})")
-        chosen.append(options[0])
+    chosen = _choose(robots, plan.sides, grips, why, k)
+    if not isinstance(chosen, list):
+        return chosen  # failed: no grip
     stop = min(g.stop_deg for g in chosen)
-    welds = [weld_of(i, g.body) for i, g in enumerate(chosen)]
+    tip = tipping_deg(m, d, bodies, h)
+    split = stop < 89.5 and stop < tip + TIP_MARGIN  # let go there it would fall back: re-grasp partway
+    hold = {"grips": list(chosen), "welds": [weld_of(i, g.body) for i, g in enumerate(chosen)], "end": stop}
     start_R = {}
+
+    def point_of(g):
+        T = body_pose(d, g.body)
+        return T[:3, :3] @ np.asarray(g.point) + T[:3, 3]
 
     def approach(i, r, g):
         mates = [o for o in robots if o is not r]
         a = np.asarray(g.approach)
-        point = lambda: body_pose(d, g.body)[:3, :3] @ np.asarray(g.point) + body_pose(d, g.body)[:3, 3]  # noqa: E731
+        weld = hold["welds"][i]
         return Sequence(
             Navigate(r, g.stance, obstacles=list(obstacles), others=mates, tol=0.004),
             Open(r),
             # planned arm move, then whole body: a base a few mm off the arm plane is corrected by the base
-            Deferred(lambda: Reach(r, Goal(point() - PRE_GRASP * a, rot=g.rot()), speed=0.12, tol=0.02, tol_deg=4.0)),
-            Deferred(lambda: Reach(r, Goal(point() - PRE_GRASP * a, rot=g.rot()), whole_body=True, speed=0.06,
-                                 tol=0.003)),
-            Deferred(lambda: Reach(r, Goal(point(), rot=g.rot()), whole_body=True, speed=0.04, tol=0.002)),
-            Grasp(r, g.body, welds[i]),
+            Deferred(lambda: Reach(r, Goal(point_of(g) - PRE_GRASP * a, rot=g.rot()), speed=0.12, tol=0.02,
+                                   tol_deg=4.0)),
+            Deferred(lambda: Reach(r, Goal(point_of(g) - PRE_GRASP * a, rot=g.rot()), whole_body=True, speed=0.06,
+                                   tol=0.003)),
+            Deferred(lambda: Reach(r, Goal(point_of(g), rot=g.rot()), whole_body=True, speed=0.04, tol=0.002)),
+            Grasp(r, g.body, weld),
         )
 
-    def release(i, r, g):
+    def release(i, r, last=True):
         def out_of_jaws():  # first straight out along the approach as it is now (it turned with the assembly)
             a = r.tcp_mat()[:, 2]
             return Reach(r, Goal(r.tcp_pos() - FINGERS_OUT * a, axis=a), whole_body=True, speed=0.08, tol=0.01,
@@ -200,25 +216,79 @@ def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
             return Reach(r, Goal(r.tcp_pos() - [0.0, 0.0, UNLOAD], axis=r.tcp_mat()[:, 2]), whole_body=True,
                          speed=0.02, tol=0.004, tol_deg=8.0, timeout=4.0)
 
-        steps = [Release(r, welds[i])]
-        if stop >= 89.5 and abs(float(r.tcp_mat()[2, 1])) > 0.7:  # fingers one above the other: it rests on one
+        steps = [Release(r, hold["welds"][i])]
+        if last and hold["end"] >= 89.5 and abs(float(r.tcp_mat()[2, 1])) > 0.7:  # fingers one above the other
             steps.append(Deferred(unload))
-        return Sequence(
-            *steps,
-            Deferred(out_of_jaws),
-            Deferred(back_off),
-            MoveJoints(r, PARK),
-        )
+        return Sequence(*steps, Deferred(out_of_jaws), Deferred(back_off), MoveJoints(r, PARK))
 
-    def flip():
-        start_R["R"] = d.xmat[bodies[0]].reshape(3, 3).copy()
-        eqs = [eq_id(m, w) for w in welds]
+    def flip(stop_deg):
+        eqs = [eq_id(m, w) for w in hold["welds"]]
         return Flip(robots, bodies, direction, welds=eqs, segments=1, rate_deg=rate_deg, timeout=timeout,
-                    stop_deg=stop, stance=comfortable_reach)
+                    stop_deg=stop_deg, stance=comfortable_reach)
 
-    return Sequence(
-        Parallel(*[approach(i, r, g) for i, (r, g) in enumerate(zip(robots, chosen))]),
-        Deferred(flip),
-        Parallel(*[Deferred(lambda i=i, r=r, g=g: release(i, r, g)) for i, (r, g) in enumerate(zip(robots, chosen))]),
+    def first():
+        start_R["R"] = d.xmat[bodies[0]].reshape(3, 3).copy()
+        return flip(stop)
+
+    def regrasp(i):
+        """Robot i lets go and takes the best grip for the rest of the turn; the others hold."""
+        r = robots[i]
+
+        def take():
+            turned = _turned(d.xmat[bodies[0]].reshape(3, 3), start_R["R"])
+            hn = hinge(m, d, bodies, direction)
+            why2: dict = {}
+            need = max(1.0, tip + TIP_MARGIN - turned)
+            later = side_grips(m, d, bodies, direction, hn, why2, turn_deg=90.0 - turned, min_deg=min(need, 45.0))
+            held = [g for j, g in enumerate(hold["grips"]) if j != i]
+            options = [g for g in later[plan.sides[i]] if g.stop_deg >= need and all(
+                g.body != c.body or np.linalg.norm(point_of(g) - point_of(c)) > 0.1 for c in held)]
+            if not options:
+                counts = ", ".join(f"{n} {reason}" for reason, n in sorted(why2.get(plan.sides[i], {}).items()))
+                return failed("unreachable", f"{_name(r)}: turned {turned:.0f} of 90 deg (segment {k + 1}), no grip "
+                                             f"on its side takes the assembly past its tipping angle ({tip:.0f} deg; "
+                                             f"rejected: {counts or 'none'})")
+            g = options[0]
+            hold["grips"][i] = g
+            hold["welds"][i] = weld_of(i, g.body)
+            return approach(i, r, g)
+
+        return Sequence(release(i, r, last=False), Deferred(take))
+
+    def rest():
+        turned = _turned(d.xmat[bodies[0]].reshape(3, 3), start_R["R"])
+        more = min(g.stop_deg for g in hold["grips"])
+        hold["end"] = turned + more
+        return flip(more)
+
+    steps = [Parallel(*[approach(i, r, g) for i, (r, g) in enumerate(zip(robots, chosen))]), Deferred(first)]
+    if split:
+        # the robot whose grip is nearest the hinge (the most force to hold with) lets go first
+        for i in sorted(range(len(robots)), key=lambda j: chosen[j].lever_m):
+            steps.append(Deferred(lambda i=i: regrasp(i)))
+        steps.append(Deferred(rest))
+    steps += [
+        Parallel(*[Deferred(lambda i=i, r=r: release(i, r)) for i, r in enumerate(robots)]),
         Settle(robots, bodies, lambda: h[1], lambda: start_R["R"]),
-    )
+    ]
+    return Sequence(*steps)
+
+
+def _choose(robots, sides, grips, why, k):
+    """Each robot's grip for segment k: the best on its side not within 0.1 m of one already taken."""
+    chosen = []
+    for r, side in zip(robots, sides):
+        options = [g for g in grips[side] if all(g.body != c.body or np.linalg.norm(
+            np.asarray(g.point) - np.asarray(c.point)) > 0.1 for c in chosen)]
+        if not options:
+            counts = ", ".join(f"{n} {reason}" for reason, n in sorted(why.get(side, {}).items()))
+            return failed("unreachable", f"{_name(r)}: no part of the assembly to hold on its side for segment "
+                                         f"{k + 1} (rejected: {counts or 'no box geoms'})")
+        chosen.append(options[0])
+    return chosen
+
+
+def _turned(R, R0) -> float:
+    """Degrees R is turned from R0."""
+    Q = R @ R0.T
+    return math.degrees(math.acos(max(-1.0, min(1.0, (np.trace(Q) - 1.0) / 2.0))))

@@ -202,3 +202,104 @@ def test_the_chair_on_its_side_hinges_at_its_legs_ends():
     assert point[2] == pytest.approx(0.001, abs=0.002)
     assert np.allclose(np.abs(axis), (0.0, 1.0, 0.0), atol=1e-6)
     assert ex.teleports == 0
+
+
+def _stool_tilted(kit, deg):
+    """prepare(world): the stool's four legs welded at their places in the shelf lying on the floor (the
+    build's first phase done), the whole turned `deg` about the shelf's +x bottom edge (0: flat)."""
+    legs = [i for i in kit.instances if i.startswith("leg_")]
+
+    def prepare(world):
+        frame = world.scene.start_poses[kit.base] @ np.linalg.inv(kit.poses[kit.base])
+        edge = float((kit.part(kit.base).corners() @ world.scene.start_poses[kit.base][:3, :3].T
+                      + world.scene.start_poses[kit.base][:3, 3])[:, 0].max())
+        a = np.radians(deg)
+        turn = np.eye(4)
+        turn[:3, :3] = [[np.cos(a), 0.0, np.sin(a)], [0.0, 1.0, 0.0], [-np.sin(a), 0.0, np.cos(a)]]
+        turn[:3, 3] = [edge, 0.0, 0.0] - turn[:3, :3] @ [edge, 0.0, 0.0]
+        for inst in [kit.base] + legs:
+            T = turn @ frame @ kit.poses[inst]
+            T[2, 3] += 0.0005
+            q = np.zeros(4)
+            mujoco.mju_mat2Quat(q, T[:3, :3].reshape(9))
+            world.write_state(world.scene.part_body[inst], qpos=np.concatenate([T[:3, 3], q]))
+            if inst != kit.base:
+                world.join(inst, kit.base)
+    return prepare, legs
+
+
+def test_the_stools_leg_grips_stop_before_it_tips_and_the_tilted_shelf_is_gripped_on():
+    """No physics. The stool's shelf with its 0.2 m legs, flat: its centre of mass passes over the hinge
+    at 76° (69 mm over the shelf's lower face, 0.276 m from the edge); the best grips (far legs) reach
+    only 59° (a level hand above 0.16 m, its pre-grasp within the arm's reach), so the flip re-grasps
+    partway. Turned 58°, each side has a grip on the shelf itself, closing across its 50 mm thickness,
+    that tracks the rest of the turn to 90°."""
+    from ikeabot.sim.skills.flip_team import TIP_MARGIN, tipping_deg
+
+    kit = kit_of("lack_stool")
+    d = np.array([1.0, 0.0, 0.0])
+    for deg in (0.0, 58.0):
+        prepare, legs = _stool_tilted(kit, deg)
+        ex = PhysicsExecutor(program_of(DATA / "lack_stool" / "blueprint.abpl"), kit, None, prepare=prepare)
+        w = ex.world
+        bodies = [w.body[i] for i in ["shelf"] + legs]
+        inst_of = {b: i for i, b in w.body.items()}
+        h = hinge(w.model, w.data, bodies, d)
+        if deg == 0.0:
+            tip = tipping_deg(w.model, w.data, bodies, h)
+            assert tip == pytest.approx(76.0, abs=1.0)
+            grips = side_grips(w.model, w.data, bodies, d, h)
+            for side in (1, -1):
+                best = grips[side][0]
+                assert inst_of[best.body].startswith("leg_") and best.stop_deg < tip + TIP_MARGIN
+                assert all(g.stop_deg < tip for g in grips[side])  # no grip of the flat stool passes the tip
+        else:
+            assert h[0][2] == pytest.approx(0.0005, abs=0.002)  # still the shelf's edge on the floor
+            grips = side_grips(w.model, w.data, bodies, d, h, turn_deg=90.0 - deg, min_deg=1.0)
+            R = w.pose("shelf")[:3, :3]
+            for side in (1, -1):
+                assert grips[side][0].stop_deg == pytest.approx(90.0 - deg, abs=1.0)  # the best reaches 90°
+                on = [g for g in grips[side] if inst_of[g.body] == "shelf"]
+                assert on and on[0].stop_deg == pytest.approx(90.0 - deg, abs=1.0)
+                assert on[0].width_m == pytest.approx(0.05, abs=1e-3)  # across the shelf's thickness
+                assert abs(float(np.asarray(on[0].closing) @ R[:, 2])) > 0.99  # along the shelf's normal
+                assert np.allclose(on[0].approach, (0.0, -side, 0.0), atol=1e-6)
+        assert ex.teleports == 0
+
+
+def test_the_stool_is_flipped_with_a_regrasp_partway():
+    """The stool's shelf with its legs (welded by the set-up), flipped by the blueprint's two youBots:
+    the first 90° is turned in two parts (leg grips to 58°, then each robot in turn lets go and takes a
+    grip for the rest of the turn while the other holds, the assembly not falling back), the second as
+    the Lack's;
+    it ends on its four legs, the shelf level 0.20-0.25 m up, zero teleports."""
+    from ikeabot.sim.actions import make_action
+    from ikeabot.sim.robot.handle import eq_id
+    from ikeabot.sim.tasks import Task
+
+    kit = kit_of("lack_stool")
+    prepare, legs = _stool_tilted(kit, 0.0)
+    ex = PhysicsExecutor(program_of(DATA / "lack_stool" / "blueprint.abpl"), kit, None, prepare=prepare)
+    w = ex.world
+    robots = ("delivery_robot[0]", "assembly_robot[0]")
+    welds = [[eq_id(w.model, ex.crew.holds[r].grip[ex.scene.part_body[i]]) for i in ["shelf"] + legs] for r in robots]
+    action = make_action(Task("flip", robots, "shelf", flip_prop="upside_down"), ex)
+    start, tilts, both_held = ex.now, [], 0.0
+    st = action.tick(ex.now)
+    while st.running and ex.now - start < 200.0:
+        w.step()
+        st = action.tick(ex.now)
+        tilt = float(np.degrees(np.arccos(np.clip(w.pose("shelf")[2, 2], -1.0, 1.0))))
+        tilts.append(tilt)
+        if tilt < 88.0 and all(any(w.data.eq_active[e] for e in mine) for mine in welds):
+            both_held = max(both_held, tilt)
+    assert st.done, st
+    tilts = np.asarray(tilts)
+    first = tilts[tilts < 90.0]
+    assert np.all(np.maximum.accumulate(first) - first < 4.0)  # never fell back while one robot held it
+    assert both_held > 70.0  # both robots held it past where the first grips stop (59°), past the tip (76°)
+    for leg in legs:
+        assert w.corners([leg])[:, 2].min() == pytest.approx(0.0, abs=0.005)
+    shelf = w.corners(["shelf"])
+    assert shelf[:, 2].min() == pytest.approx(0.20, abs=0.01) and shelf[:, 2].max() == pytest.approx(0.25, abs=0.01)
+    assert ex.teleports == 0 and not w.guard.events
