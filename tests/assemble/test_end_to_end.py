@@ -65,33 +65,36 @@ def test_lack_table_stands_assembled(lack_run):
     assert run.code == 0 and "[6/6] simulate: ok in " in run.err
 
 
-STOOL_PHYSICS = ("issue #9: physics does not finish the stool with youBots (docs/sim.md, Every kit): its four "
-                 "legs are screwed into the shelf lying on the floor (steps 1-13), but the two robots cannot turn "
-                 "the shelf with its 0.2 m legs past its tipping point: the level-hand side grips its legs offer "
-                 "track the first 90-degree segment to about 63 degrees at most, the assembly tips at about 76 "
-                 "(flip_shelf fails; skills/flip*.py); past the flip the seat (1.09 kg) is too heavy for a youBot "
-                 "(0.5 kg) and no action carries a part with two")
-STOOL_KNOWN = {"flip_shelf": None, "pick_up_seat": "too heavy"}  # action -> the cause it may fail with (None: any)
+STOOL_LIMIT = ("pick_up_seat", "too heavy")
+"""The stool's one failure (issue #9 item 6, docs/sim.md, Every kit): its seat weighs 1.09 kg, more than
+a youBot's 0.5 kg and than two youBots' 1 kg (no action carries a part with two). Everything before it
+(the legs screwed into the shelf, the flip onto its legs, the first post) succeeds in physics."""
 
 
 @pytest.mark.parametrize("kit", ["lack_stool"])
 def test_second_kit_end_to_end(kit, tmp_path):
     """Every stage of the pipeline runs for real on a second kit (preplan to simulate, the artefacts
-    consistent, the exit code and summary agreeing with the physics); whether the stool then stands
-    is the simulator's (issue #9): an expected failure only while every step that failed is one of the
-    known ones (the flip; the seat too heavy) and every step before the flip (the legs) succeeded."""
+    consistent, the exit code and summary agreeing with the physics). In physics the four legs go into the
+    shelf lying on the floor, the two robots flip it onto its legs (re-grasping partway through the first
+    90°) and the first post goes in; the run fails with exactly one failed step, the seat `too heavy`
+    (the honest limit of the youBot's payload), and nothing else; the shelf stands on its four legs."""
     out = tmp_path / kit
     run = assemble(ROOT / "examples" / kit / "parts.yaml", "-o", out, "-q")
     _, sim = check_pipeline(out, run)
-    if not sim["success"]:
-        failed = [s for s in sim["steps"] if not s["ok"]]
-        assert failed and all(s["action"] in STOOL_KNOWN and STOOL_KNOWN[s["action"]] in (None, s["cause"])
-                              for s in failed), "\n".join(sim["causes"])
-        flip = next(s["step"] for s in sim["steps"] if s["action"] == "flip_shelf")
-        assert all(s["ok"] for s in sim["steps"] if s["step"] < flip), "\n".join(sim["causes"])  # the legs
-        assert sim["teleports"] == 0
-        pytest.xfail(STOOL_PHYSICS + "; this run: " + "; ".join(sim["causes"][:2]))
-    assert sim["goal_met"]
+    assert run.code == 1 and not sim["success"] and not sim["goal_met"]
+    failed = [(s["action"], s["cause"]) for s in sim["steps"] if not s["ok"]]
+    assert failed == [STOOL_LIMIT], "\n".join(sim["causes"])
+    assert sim["causes"][0].startswith("step ") and "pick_up_seat" in sim["causes"][0] and "too heavy" in sim["causes"][0]
+    ran = {s["action"] for s in sim["steps"] if s["ok"]}
+    assert {"attach_leg_to_shelf", "flip_shelf", "attach_post_to_shelf"} <= ran
+    assert sum(s["action"] == "attach_leg_to_shelf" and s["ok"] for s in sim["steps"]) == 4
+    checks = {c["name"]: c for c in sim["checks"]}
+    assert checks["upright"]["ok"] and checks["on its feet"]["ok"], checks  # the shelf on its four legs
+    for part, err in sim["parts"].items():  # the legs in place (what the seat's failure left out is not)
+        if part.startswith("leg_") or part == "shelf":
+            assert err["pos_error_m"] < 0.005, (part, err)
+    assert any(err["pos_error_m"] < 0.005 for part, err in sim["parts"].items() if part.startswith("post_"))
+    assert sim["teleports"] == 0
 
 
 def test_until_stops_early_and_says_so(tmp_path):
