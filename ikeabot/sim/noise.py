@@ -4,7 +4,7 @@ Shared by the physics executor (which applies it when it builds the scene and
 whenever a robot senses) and by `ikeabot trials` (which draws one seed per
 trial). Every figure is a standard deviation of a zero-mean normal
 distribution, in metres or degrees. `paper()` is the preset called `paper`:
-figures of the paper's setting (holes drilled 1.5 mm off per axis, Vicon
+figures of the paper's setting (holes drilled 1.5 mm off per axis of their faces, Vicon
 localisation 2 mm, grasps 3 mm off, parts laid out within 1 cm and 3 deg). They
 are not fitted to the paper's outcome: with the Torq ring's 4 mm capture the
 aligned screw misses about half of the placements, so without recovery a Lack
@@ -21,7 +21,8 @@ class Noise:
     part_pos_m: float = 0.0  # each part's start position on the floor (x, y)
     part_yaw_deg: float = 0.0  # each part's start heading about the vertical
     grasp_offset_m: float = 0.0  # where along/across the part the fingers close, against the plan
-    hole_pos_m: float = 0.0  # each hole's true position against the part file (x, y, z in the part frame)
+    hole_pos_m: float = 0.0  # each hole's true position against the part file, per axis of its face's plane (drilled off
+    # across the face; its mouth stays on the face, so a screwed part still seats flush)
     localization_m: float = 0.0  # error of each robot's and part's sensed position (Vicon in the paper), per reading
     localization_yaw_deg: float = 0.0  # error of each sensed heading, per reading
 

@@ -151,11 +151,12 @@ class Screw(Skill):
                 if nxt is not None:
                     self.shift, self.phase, self.reach = nxt, "shift", None
                     return RUNNING
-                lateral, _, angle = self.capture_error()
+                lateral, axial, angle = self.capture_error()
                 more = f"; {self.search.summary()}" if self.search is not None else ""
-                return failed("missed hole", f"the screw is {lateral * 1000:.1f} mm off the hole's axis and "
-                                             f"{math.degrees(angle):.1f} deg askew (capture: {self.capture_m * 1000:g} mm, "
-                                             f"{math.degrees(self.capture):g} deg){more}")
+                return failed("missed hole", f"the screw is {lateral * 1000:.1f} mm off the hole's axis, "
+                                             f"{math.degrees(angle):.1f} deg askew and {axial * 1000:.1f} mm outside the "
+                                             f"hole (capture: {self.capture_m * 1000:g} mm, {math.degrees(self.capture):g} "
+                                             f"deg, -2 to {(self.engagement + 0.005) * 1000:g} mm outside){more}")
             if self.search is not None and self.search.tried:
                 self.search.found()
             self.phase = "screw"

@@ -6,8 +6,15 @@ the hole's axis and against the face, whatever the robot's alignment left (withi
 switches the joint weld `eq` on at the relative pose in which the two TRUE holes (position, direction
 into the body, each in its own body's frame) coincide, their directions opposite: the part is turned
 by the small angle between the axes and moved by the offset between the holes (at most the capture
-tolerance laterally, the holes' depth error along the axis), and MuJoCo's weld constraint pulls it
+tolerance, across the axis: a hole's noise is in its face's plane, sim.scene), and MuJoCo's weld constraint pulls it
 there. This is the physics of the screw, not a robot's decision: no skill reads the result.
+
+The weld's anchor is the screw itself (the joined holes' point): MuJoCo holds the anchor's position
+stiffly and yields a little in rotation under a sustained load (the flip's grip on a leg, the table
+standing on its legs). With the anchor at a body's origin (MuJoCo's default) that small rotation swung
+the joint itself: in the trials a leg 1.9 mm off its hole when screwed ended 5 mm off after the flip
+(a 0.4 deg rotation about the table top's origin, held when the assembly fell asleep), though the weld
+was violated by 0.003 mm at its anchor. About the screw, the same rotation leaves the holes together.
 """
 from __future__ import annotations
 
@@ -43,7 +50,8 @@ def seated_pose(data, part: int, part_hole, target: int, target_hole) -> np.ndar
 
 
 def weld_seated(model, data, eq: int, part: int, part_hole, target: int, target_hole) -> None:
-    """Switch weld `eq` (between `part` and `target`, either way round) on at the seated pose."""
+    """Switch weld `eq` (between `part` and `target`, either way round) on at the seated pose, anchored at
+    the screw (the target's true hole)."""
     want = seated_pose(data, part, part_hole, target, target_hole)
     b1, b2 = int(model.eq_obj1id[eq]), int(model.eq_obj2id[eq])
     T1 = want if b1 == part else body_pose(data, b1)
@@ -51,7 +59,12 @@ def weld_seated(model, data, eq: int, part: int, part_hole, target: int, target_
     rel = np.linalg.inv(T1) @ T2
     q = np.zeros(4)
     mujoco.mju_mat2Quat(q, rel[:3, :3].reshape(9))
-    model.eq_data[eq, 0:3] = 0.0
-    model.eq_data[eq, 3:6] = rel[:3, 3]
+    # MuJoCo's weld: body 1's point relpos (eq_data[3:6], body 1's frame) is held on body 2's point anchor
+    # (eq_data[0:3], body 2's frame), and body 2's orientation at relquat from body 1's
+    Tt = body_pose(data, target)
+    screw = Tt[:3, :3] @ np.asarray(target_hole[0], float) + Tt[:3, 3]  # world; on both holes once seated
+    anchor = np.linalg.inv(T2) @ np.append(screw, 1.0)
+    model.eq_data[eq, 0:3] = anchor[:3]
+    model.eq_data[eq, 3:6] = (rel @ anchor)[:3]
     model.eq_data[eq, 6:10] = q
     data.eq_active[eq] = 1
