@@ -4,6 +4,12 @@
 # trestle is symmetric except for its stretcher hole, so only the geometry
 # of the stretcher tells the preplanner which way each trestle must face.
 parts: {top: 1, trestle: 2, stretcher: 1}
+layout: {as_built: [trestle], gap: 0.95, front: 1.8}   # the trestles wait standing as they stand on the upside-down top,
+# screw edge down: the grasp on an edge slanted down (the wrist's load least) then serves at the place too
+# (standing the other way up, the taker's grasp would be slanted up there, past the wrist's range); 0.95 m
+# apart, as a robot takes a panel by an upright edge from in its plane, its base 0.45-0.75 m beyond the edge,
+# and the hand-off has one robot at each edge; 1.8 m from the top, as the chair's parts: the delivery robot
+# holding the second trestle up there is out of the way of the stances at the top (docs/sim.md, Every kit)
 attach_parts: {double_screw: 6}
 hole_diameters: [0.006]
 attach_diameters: {double_screw: 0.006}

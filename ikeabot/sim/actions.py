@@ -37,6 +37,7 @@ A task the robots have no skill for gives a failing action with cause `no skill`
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -86,7 +87,7 @@ def grasp_spec(ex, inst: str, rng):
     part = ex.kit.part(inst)
     hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
     at = GRASP_AT_SHORT if ring_along(ex, inst) else GRASP_AT
-    g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, along_hole=at)  # on the floor
+    g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, along_hole=at, tilt_deg=None)  # on the floor
     if isinstance(g, NoGrasp):
         return Refusal("cannot grasp", f"{inst}: {g.reason}")
     if ex.noise.grasp_offset_m > 0:
@@ -99,13 +100,17 @@ def grasp_spec(ex, inst: str, rng):
 
 SIDE_REACH = 0.62  # m: an upright edge grasped ahead of the base centre (the hand level; 0.5-0.65 m reach at 0.25 m)
 SIDE_PRE = 0.08  # m: the hand level this far short of the grasp before it closes in
+SIDE_OUT, SIDE_BELOW = 0.05, 0.05  # m: a slanted hand this far short of and under the grasp before it goes onto it
 
 
-def pick_up_side(robot, part: int, grasp, weld: str, obstacles, others):
-    """A tall part (a panel standing on an edge) taken by an upright edge: drive to face the edge along
-    the approach, the hand level (tcp x down) SIDE_PRE short of it, in, grasp, lift straight up."""
+def onto_edge(robot, part: int, grasp, weld: str, obstacles, others) -> Skill:
+    """A robot's gripper onto an upright edge of a part (grasps.choose's "side" grasp) and closed on it:
+    drive to face the edge along the approach; the hand level (tcp x down) SIDE_PRE short of it, in; or, for a
+    grasp slanted down (`tilt_deg`: the wrist nearer the part's centre of mass), from the stance `side_reach`
+    gives, the hand SIDE_OUT short of and SIDE_BELOW under the grasp (the way in along the slanted approach
+    would take the wrist past A4's range), then onto it, the edge between the fingers; grasp."""
     from .robot.handle import body_pose
-    from .skills.actions import LIFT, Deferred, _facing, _world, drive_to
+    from .skills.actions import Deferred, _facing, _world, drive_to
     from .skills.grasp import Grasp, Open
     from .skills.reach import Goal, Reach
     from .skills.status import Sequence
@@ -119,14 +124,123 @@ def pick_up_side(robot, part: int, grasp, weld: str, obstacles, others):
         a = approach()
         return float(np.arctan2(a[1], a[0]))
 
+    tilt = math.radians(grasp.tilt_deg)
+    rot = lambda: slanted(_facing(robot, gp()), tilt)  # noqa: E731
+
+    def pre():
+        if tilt == 0:
+            return gp() - SIDE_PRE * approach()
+        a = approach()
+        h = np.array([a[0], a[1], 0.0]) / np.hypot(a[0], a[1])
+        return gp() - SIDE_OUT * h - [0.0, 0.0, SIDE_BELOW]
+
     return Sequence(
-        Deferred(lambda: drive_to(robot, gp, SIDE_REACH, obstacles, others, headings=[heading()])),
+        Deferred(lambda: drive_to(robot, gp, SIDE_REACH if tilt == 0 else side_reach(float(gp()[2]), tilt),
+                                  obstacles, others, headings=[heading()])),
         Open(robot),
-        Deferred(lambda: Reach(robot, Goal(gp() - SIDE_PRE * approach(), rot=_facing(robot, gp())))),
-        Deferred(lambda: Reach(robot, Goal(gp(), rot=_facing(robot, gp())), speed=0.04, tol=0.002)),
+        Deferred(lambda: Reach(robot, Goal(pre(), rot=rot()))),
+        Deferred(lambda: Reach(robot, Goal(gp(), rot=rot()), speed=0.04, tol=0.002)),
         Grasp(robot, part, weld),
-        Deferred(lambda: Reach(robot, Goal(gp() + [0, 0, LIFT], rot=_facing(robot, gp())), speed=0.08, tol=0.01)),
     )
+
+
+def pick_up_side(robot, part: int, grasp, weld: str, obstacles, others):
+    """A tall part (a panel standing on an edge) taken by an upright edge (`onto_edge`), then lifted: LIFT
+    straight up for a level grasp, SIDE_LIFT for a slanted one (its wrist is high already)."""
+    from .skills.actions import LIFT, Deferred
+    from .skills.reach import Goal, Reach
+    from .skills.status import Sequence
+
+    level = grasp.tilt_deg == 0
+
+    def lift():
+        return Reach(robot, Goal(robot.tcp_pos() + [0, 0, LIFT if level else SIDE_LIFT], rot=robot.tcp_mat()),
+                     speed=0.08 if level else 0.05, tol=0.01)
+
+    return Sequence(onto_edge(robot, part, grasp, weld, obstacles, others), Deferred(lift))
+
+
+SIDE_CARRY = 0.04  # m the taker raises a panel it took by an edge (its lower edge then clears a board lying flat)
+
+
+def hand_off_side(ex, giver_name: str, taker_name: str, inst: str, giver_weld: str, taker_weld: str,
+                  obstacles) -> Skill:
+    """A panel the giver holds by one upright edge (pick_up_side) taken by the taker's gripper on the other
+    upright edge (grasps.choose, the edge the giver's hand is not on, slanted as steeply as the pads hold:
+    the wrist's load least):
+    the taker comes onto that edge (`onto_edge`) and grasps; the giver lets go, its open hand goes down
+    off the edge and out, and parks; the taker raises the panel SIDE_CARRY."""
+    from .grasps import Gripper, NoGrasp, choose
+    from .skills.actions import Deferred, park
+    from .skills.grasp import Release
+    from .skills.reach import Goal, Reach
+    from .skills.status import Sequence
+
+    crew, world = ex.crew, ex.world
+    giver, taker = crew.handle(giver_name), crew.handle(taker_name)
+    body = world.body[inst]
+    part = ex.kit.part(inst)
+    hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
+
+    def take():
+        T = world.pose(inst)
+        grips = [choose(part, T, Gripper.youbot(), hole, tilt_deg=None, edge=k) for k in (0, 1)]
+        if any(isinstance(g, NoGrasp) or g.kind != "side" for g in grips):
+            return Refusal("cannot grasp", f"{inst}: it has no second upright edge to take it by")
+        # the edge the giver's hand is not on
+        g = max(grips, key=lambda g: float(np.linalg.norm(T[:3, :3] @ np.asarray(g.point) + T[:3, 3] - giver.tcp_pos())))
+        return onto_edge(taker, body, g, taker_weld, obstacles, [giver])
+
+    def off_the_edge():  # the open hand down along the edge (between the fingers), then out along the approach
+        R = giver.tcp_mat()
+        a = R[:, 2]
+        h = np.array([a[0], a[1], 0.0]) / max(np.hypot(a[0], a[1]), 1e-9)
+        low = giver.tcp_pos() - [0.0, 0.0, SIDE_BELOW]
+        return Sequence(Reach(giver, Goal(low, rot=R), speed=0.05, tol=0.01),
+                        Reach(giver, Goal(low - SIDE_OUT * h, rot=R), speed=0.05, tol=0.01))
+
+    def carry():
+        return Reach(taker, Goal(taker.tcp_pos() + [0.0, 0.0, SIDE_CARRY], rot=taker.tcp_mat()), speed=0.05, tol=0.01)
+
+    return Sequence(Deferred(take), Release(giver, giver_weld), Deferred(off_the_edge), park(giver), Deferred(carry))
+
+
+SIDE_LIFT = 0.06  # m: a panel lifted this far off the floor by a slanted edge grasp (the wrist is high already)
+WRIST_FROM_A2 = 0.18  # m: the wrist (A4) this far from the shoulder (A2) at an edge grasp (0.585 m reach level)
+
+
+def side_reach(z: float, tilt: float) -> float:
+    """The grasp point's distance ahead of the base centre for an edge grasp at height `z` with the approach
+    slanted `tilt` rad below the horizontal: the wrist WRIST_FROM_A2 from the shoulder, in the arm's plane."""
+    from .robot import youbot
+    from .skills.actions import A1_AHEAD
+
+    a2_ahead = A1_AHEAD + youbot.A2_OFFSET[0]
+    dz = z + youbot.TCP_PAST_A4 * math.sin(tilt) - A2_HEIGHT
+    return a2_ahead + math.sqrt(max(WRIST_FROM_A2 ** 2 - dz ** 2, 0.0)) + youbot.TCP_PAST_A4 * math.cos(tilt)
+
+
+A2_HEIGHT = 0.245  # m: the shoulder (A2) above the floor (docs: YOUBOT.md, 0.245-0.246)
+
+
+def slanted(level: np.ndarray, tilt: float) -> np.ndarray:
+    """A level tcp orientation (x down, z the approach) turned about its y axis so that the approach points
+    `tilt` rad below the horizontal (negative: up); the tcp's x axis stays in the vertical plane."""
+    c, s = math.cos(tilt), math.sin(tilt)
+    x, y, z = level[:, 0], level[:, 1], level[:, 2]
+    z2 = c * z + s * x  # x is straight down
+    x2 = c * x - s * z
+    return np.column_stack([x2, y, z2])
+
+
+def _by_an_edge(ex, inst: str) -> bool:
+    """Whether `inst`, as it is now, is held by an upright edge (grasps.choose gives a "side" grasp: a panel
+    standing on an edge, too tall for the hand to come down on)."""
+    from .grasps import Gripper, choose
+
+    part = ex.kit.part(inst)
+    hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
+    return getattr(choose(part, ex.world.pose(inst), Gripper.youbot(), hole, tilt_deg=None), "kind", None) == "side"
 
 
 def _place_below_floor(ex, part: str, ph: int, target: str, th: int):
@@ -405,6 +519,8 @@ def make_action(task, ex) -> Skill:
                                                f"{Gripper.youbot().min_gap * 1000:.0f} mm): the Torq ring would pass "
                                                f"over a finger to go over either end, and a second gripper has no face "
                                                f"left to close on")
+        if not ring and _by_an_edge(ex, task.part):  # a panel: the taker takes it by its other upright edge
+            return hand_off_side(ex, giver, taker, task.part, crew.holds[giver].grip[pb], taker_weld, obstacles)
         g = crew.handle(giver)
         along = ring and ring_along(ex, task.part)
         handoff = A.hand_off(g, crew.handle(taker), body[task.part], crew.holds[giver].grip[pb], taker_weld, st, axis,
@@ -455,10 +571,12 @@ PLACE_REACH = 0.55  # m: the target hole ahead of the base centre when a part he
 
 def _place(ex, robot: str, part: str, ph: int, target: str, th: int, joint: str, obstacles, others) -> Skill:
     """A part held in the robot's gripper (a panel: the Torq ring does not go over it) put on its place
-    (skills.place): drive to face the target hole PLACE_REACH ahead, bring the part's hole onto it with
+    (skills.place): drive to the stance from which the hand, holding the part as it does now, reaches the
+    part at its place (held by an upright edge: facing along the grasp's approach, `side_reach`; else the
+    target hole PLACE_REACH ahead), bring the part's hole onto it with
     the part turned as at its place (the target's pose now times the two parts' relative pose in the
     assembly), fix the joint, let go, park. The joint's other screws are a later `fasten` step."""
-    from .skills.actions import _world, drive_to, park
+    from .skills.actions import Deferred, _world, drive_to, park
     from .skills.place import Place
     from .skills.status import Sequence
 
@@ -470,9 +588,23 @@ def _place(ex, robot: str, part: str, ph: int, target: str, th: int, joint: str,
     place = Place(r, body[part], believed_hole(ex, part, ph, rng, False), body[target], seen, joint,
                   crew.holds[robot].grip[ex.scene.part_body[part]], true_part_hole=true_hole(ex, part, ph),
                   true_target_hole=true_hole(ex, target, th), rot=lambda: world.pose(target)[:3, :3] @ rel[:3, :3])
-    return Sequence(drive_to(r, lambda: _world(r, body[target], seen[0]), PLACE_REACH, obstacles, others(robot),
-                             ignore=[body[part]]),
-                    place, park(r))
+    T_tcp = np.eye(4)
+    T_tcp[:3, :3], T_tcp[:3, 3] = r.tcp_mat(), r.tcp_pos()
+    hand = np.linalg.inv(world.pose(part)) @ T_tcp  # the tcp in the part's frame, as the robot holds it
+
+    def stance() -> Skill:
+        """Where the tcp will be with the part at its place: the base facing along its approach, as for
+        taking a panel by its edge (side_reach), or, for a part held from above, PLACE_REACH from the hole."""
+        at = world.pose(target) @ rel @ hand
+        a = at[:3, 2]
+        if abs(float(a[2])) > 0.95:  # the approach (nearly) vertical: a part held from above
+            return drive_to(r, lambda: _world(r, body[target], seen[0]), PLACE_REACH, obstacles, others(robot),
+                            ignore=[body[part]])
+        tilt = math.asin(float(np.clip(-a[2], -1.0, 1.0)))
+        return drive_to(r, at[:3, 3], side_reach(float(at[2, 3]), tilt), obstacles, others(robot), ignore=[body[part]],
+                        headings=[math.atan2(a[1], a[0])])
+
+    return Sequence(Deferred(stance), place, park(r))
 
 
 MAX_SCREW_THROUGH = 0.06  # m of a part a screw is driven through to reach a joint (longer: no such screw)

@@ -51,12 +51,18 @@ class Gripper:
     min_contact: float = 0.005  # m of pad height on the part
     top_reach_z: float = 0.30  # m: the highest tcp the hand reaches pointing straight down
     side_z: float = 0.25  # m: the height of a level grasp on an upright edge
+    palm_front: float = 0.031  # m: the palm's front face behind the tcp, along the approach
+    palm_half: float = 0.025  # m: the palm's half width across the approach (not along the closing)
+    pad_half_width: float = 0.010  # m: the finger pads' half width across the approach
+    palm_clear: float = 0.003  # m: the palm's corner outside a part's edge when the tcp goes in at a slant
+    wrist_back: float = 0.205  # m: the wrist's pitch axis (A4) behind the tcp, along the approach
+    side_wrist_z: float = 0.36  # m: the wrist's height at most at an edge grasp slanted down (room to lift)
 
     @staticmethod
     def youbot() -> "Gripper":
         from .robot import youbot
 
-        return Gripper(youbot.FINGER_GAP0, youbot.FINGER_GAP0 + 2 * youbot.FINGER_TRAVEL)
+        return Gripper(youbot.FINGER_GAP0, youbot.FINGER_GAP0 + 2 * youbot.FINGER_TRAVEL, wrist_back=youbot.TCP_PAST_A4)
 
 
 @dataclass(frozen=True)
@@ -70,7 +76,8 @@ class Grasp:
     x_axis: tuple[float, float, float]
     width: float
     approach: tuple[float, float, float]
-    kind: str = "top"  # "top": from above; "side": level onto an upright edge
+    kind: str = "top"  # "top": from above; "side": onto an upright edge, level or slanted
+    tilt_deg: float = 0.0  # "side": the approach's slant below the horizontal (negative: up)
 
 
 @dataclass(frozen=True)
@@ -115,9 +122,12 @@ def _hole_axis(hole) -> np.ndarray | None:
 
 
 def choose(part, pose: np.ndarray, gripper: Gripper, hole=None, floor_z: float = 0.0,
-           along_hole: float = 0.3) -> Grasp | NoGrasp:
+           along_hole: float = 0.3, tilt_deg: float | None = 0.0, edge: int = 0) -> Grasp | NoGrasp:
     """The grasp for `part` lying at `pose` (4x4, world), or NoGrasp saying why there is none.
-    `hole`: the part's attachment hole (its axis orients the grasp), or None."""
+    `hole`: the part's attachment hole (its axis orients the grasp), or None. `tilt_deg`: for a grasp on an
+    upright edge, the approach's slant below the horizontal in the part's plane (None: the steepest of
+    SLANTS whose pads still hold the edge, which loads the wrist least); `edge`: which upright edge (0: the one
+    farther from the attachment hole, 1: the other, for a second hand on a panel the first holds)."""
     R = np.asarray(pose, float)[:3, :3]
     up = R.T @ np.array([0.0, 0.0, 1.0])  # world up in the part frame
     pts = part.corners()
@@ -153,7 +163,7 @@ def choose(part, pose: np.ndarray, gripper: Gripper, hole=None, floor_z: float =
     across = (s.max() + s.min()) / 2
     t = pts @ x
     if z0 + top - gripper.pad_depth > gripper.top_reach_z:
-        return _side(part, pts, up, d, x, across, t, top, bottom, z0, width, gripper, hole)
+        return _side(part, pts, up, d, x, across, t, top, bottom, z0, width, gripper, hole, tilt_deg, edge)
     # the point: middle of the face pair across, the hole (or the centre of mass) along, pads in height
     centre = np.asarray(part.center, float) if part.center is not None else pts.mean(axis=0)
     along = float(centre @ x)
@@ -174,21 +184,47 @@ def choose(part, pose: np.ndarray, gripper: Gripper, hole=None, floor_z: float =
                  tuple(float(v) for v in -up))
 
 
-def _side(part, pts, up, d, x, across, t, top, bottom, z0, width, gripper, hole) -> Grasp:
-    """A part too tall for the hand to come down on (a panel standing on an edge): the hand comes level
-    onto one of its upright edges, along its plane, and closes across it `pad_depth` in from the edge
-    face; the end away from the attachment hole, at `side_z` (within the part's height)."""
+def _side(part, pts, up, d, x, across, t, top, bottom, z0, width, gripper, hole, tilt_deg=0.0, edge=0) -> Grasp:
+    """A part too tall for the hand to come down on (a panel standing on an edge): the hand comes onto one
+    of its upright edges in its plane, level or slanted `tilt_deg` down (negative: up), and closes across
+    it `pad_depth` in from the edge face (less when slanted: the palm clears the edge); the end away from
+    the attachment hole (`edge` 0; 1: the other), at `side_z` (within the part's height; slanted down, lower, the wrist no higher
+    than `side_wrist_z`). Held by an edge, the part's weight acts on the wrist (A4, whose axis is then the
+    part's normal) with the horizontal distance from A4 to its centre of mass: the half width in from the
+    edge plus the wrist's `wrist_back` times the cosine of the slant (benchmarks/panels.py)."""
     ends = [(float(t.min()), 1.0), (float(t.max()), -1.0)]  # (the edge face, the approach's sign along x)
     if hole is not None:
         hx = float(np.asarray(hole.position, float) @ x)
         ends.sort(key=lambda e: -abs(e[0] - hx))  # the edge farther from the hole
-    face, sign = ends[0]
-    approach = sign * x  # the hand moves along +approach onto the edge face
-    along = face + sign * gripper.pad_depth
-    h = float(np.clip(gripper.side_z - z0, bottom + 0.03, top - 0.03)) if top - bottom > 0.06 else (top + bottom) / 2
+    face, sign = ends[edge]
+    if tilt_deg is None:  # the steepest slant down the pads still hold the edge at: the shortest lever on the wrist
+        tilt_deg = next(t for t in SLANTS if _edge_depth(gripper, math.radians(t))[1] >= gripper.min_contact)
+    tl = math.radians(tilt_deg)
+    approach = math.cos(tl) * sign * x - math.sin(tl) * up  # the hand moves along +approach onto the edge face
+    depth, _ = _edge_depth(gripper, tl)
+    along = face + sign * depth
+    if tl < 0:  # slanted up: the wrist below the tcp
+        z = gripper.side_z + gripper.wrist_back * math.sin(-tl)
+    else:  # slanted down: the wrist above it, no higher than `side_wrist_z`
+        z = min(gripper.side_z, gripper.side_wrist_z - gripper.wrist_back * math.sin(tl))
+    h = float(np.clip(z - z0, bottom + 0.03, top - 0.03)) if top - bottom > 0.06 else (top + bottom) / 2
     point = across * d + along * x + h * up
-    return Grasp(tuple(float(v) for v in point), tuple(float(v) for v in d), tuple(float(v) for v in -up), width,
-                 tuple(float(v) for v in approach), "side")
+    xa = -up - float(-up @ approach) * approach  # the tcp's x axis: across the approach, down along the edge
+    xa /= np.linalg.norm(xa)
+    return Grasp(tuple(float(v) for v in point), tuple(float(v) for v in d), tuple(float(v) for v in xa), width,
+                 tuple(float(v) for v in approach), "side", float(tilt_deg))
+
+
+SLANTS = (60, 45, 30, 15, 0)  # deg below the horizontal: the edge grasps tried, steepest first
+
+
+def _edge_depth(gripper: Gripper, tilt: float) -> tuple[float, float]:
+    """(how far in from an upright edge the tcp goes, how far the pads then reach in past the edge), m, for
+    the approach slanted `tilt` rad from the horizontal in the part's plane: slanted, the palm's corner
+    would reach in past the edge before the tcp does, so the tcp stays out until the palm clears it."""
+    c, s = math.cos(tilt), abs(math.sin(tilt))
+    depth = min(gripper.pad_depth, gripper.palm_front * c - gripper.palm_half * s - gripper.palm_clear)
+    return depth, depth + gripper.tip_past_tcp * c + gripper.pad_half_width * s
 
 
 def _why_not(seen, lo_w, hi_w, gripper) -> str:

@@ -208,7 +208,7 @@ def kit_from_spec(path) -> SimKit:
     order = tuple((str(i), str(t)) for i, t in spec.instances)
     base_type = choose_base(spec)
     base = next(i for i, t in order if t == base_type)  # the preplanner's root: by_type[base][0]
-    return SimKit(types, dict(order), order, base, layout=_layout_overrides(path))
+    return SimKit(types, dict(order), order, base, layout=_layout_overrides(path, tuple(types)))
 
 
 def _geom(shape) -> Geom:
@@ -249,13 +249,14 @@ def _mass_overrides(path, names) -> dict:
     return out
 
 
-LAYOUT_KEYS = ("gap", "front", "row_gap")
-"""Fields of ikeabot.sim.scene.Layout a kit may set in its `layout:` section (metres): how far apart
-the parts wait on the floor, as a real kit would present them."""
+LAYOUT_KEYS = ("gap", "front", "row_gap", "as_built")
+"""Fields of ikeabot.sim.scene.Layout a kit may set in its `layout:` section: how far apart the parts
+wait on the floor (metres), as a real kit would present them, and `as_built`, a list of part types that
+wait turned as they stand in the build (a panel on the edge it stands on at its place)."""
 
 
-def _layout_overrides(path) -> tuple:
-    """The kit's `layout:` section, validated: ((field, metres), ...)."""
+def _layout_overrides(path, types=()) -> tuple:
+    """The kit's `layout:` section, validated: ((field, value), ...); `types`: the kit's part type names."""
     import yaml
 
     try:
@@ -266,11 +267,17 @@ def _layout_overrides(path) -> tuple:
     if sec is None:
         return ()
     if not isinstance(sec, dict):
-        raise KitError([f"{path}: field 'layout': expected a mapping of {', '.join(LAYOUT_KEYS)} (m), got {sec!r}"])
+        raise KitError([f"{path}: field 'layout': expected a mapping of {', '.join(LAYOUT_KEYS)}, got {sec!r}"])
     problems, out = [], []
     for key, v in sec.items():
         if key not in LAYOUT_KEYS:
             problems.append(f"{path}: field 'layout.{key}': unknown; expected one of {', '.join(LAYOUT_KEYS)}")
+        elif key == "as_built":
+            if not isinstance(v, list) or not all(isinstance(n, str) and n in types for n in v):
+                problems.append(f"{path}: field 'layout.as_built': expected a list of the kit's part types "
+                                f"({', '.join(sorted(types))}), got {v!r}")
+            else:
+                out.append(("as_built", tuple(v)))
         elif isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 10:
             problems.append(f"{path}: field 'layout.{key}': expected a distance in metres, 0 < d <= 10, got {v!r}")
         else:

@@ -62,6 +62,7 @@ class Layout:
     row_gap: float = 0.9  # m between rows
     platform: bool = False  # the raised platform of Section IX under the base part
     platform_height: float = 0.10  # m (the paper does not give it)
+    as_built: tuple[str, ...] = ()  # part types that wait turned as they stand in the build (a panel on its edge)
 
 
 @dataclass(frozen=True)
@@ -82,7 +83,8 @@ class Scene:
 def start_layout(kit: SimKit, layout: Layout, side: int = -1) -> dict[str, np.ndarray]:
     """Nominal start poses: the base part in its assembly-frame orientation with its footprint's
     centre at the origin, resting on the floor (or the platform); the other parts lying in their own
-    frame turned so their longer horizontal side runs along x, side by side in rows along x on the
+    frame (the types in `layout.as_built`: turned as they stand in the build, the assembly frame, so that a
+    panel's grasp on its edge serves at its place too) turned so their longer horizontal side runs along x, side by side in rows along x on the
     `side` (-1: -y, +1: +y) of the base, `layout.gap` apart: a robot can drive up to the middle of
     each part from either long side without touching another."""
     poses = {}
@@ -98,9 +100,10 @@ def start_layout(kit: SimKit, layout: Layout, side: int = -1) -> dict[str, np.nd
     for inst, _ in kit.order:
         if inst == base:
             continue
+        R0 = kit.poses[inst][:3, :3] if kit.instances[inst] in layout.as_built and inst in kit.poses else np.eye(3)
         pc = kit.part(inst).corners()
-        ext = pc.max(axis=0) - pc.min(axis=0)
-        R = np.eye(3) if ext[0] >= ext[1] else yaw_matrix(90.0)
+        ext = np.ptp(pc @ R0.T, axis=0)
+        R = (np.eye(3) if ext[0] >= ext[1] else yaw_matrix(90.0)) @ R0
         size = (R @ pc.T).T
         w = float(np.ptp(size[:, 0]))
         if row and width + w > layout.row_length:

@@ -76,6 +76,34 @@ def test_edge_grasp_lifts_a_standing_panel_with_zero_teleports():
     assert cell.guard.writes == 0
 
 
+TRESTLE = (0.04, 0.35, 0.45)  # the bench's trestle (0.45 kg), thickness along x
+
+
+def test_a_slanted_edge_grasp_lifts_a_panel_the_level_one_cannot():
+    """The bench's 0.45 kg trestle standing on its edge: held level by its upright edge its weight is more
+    than the wrist's (A4) 2 N·m (benchmarks/panels.py: 2.41 N·m static); the grasp chosen without a slant
+    given is the steepest the pads hold (60° down, the wrist over the panel by 0.10 m more), and with it
+    the panel is lifted, A4 within its effort, zero teleports."""
+    import mujoco
+
+    part = _box_type("panel", TRESTLE, 0.45)
+    cell = workcell.build(parts=[P("panel", TRESTLE, (0.9, 0.4, TRESTLE[2] / 2), mass=0.45)], robots=[(0.0, 0.0, 0.0)])
+    r, panel = cell.robots[0], cell.body("panel")
+    grasp = grasps.choose(part, body_pose(cell.data, panel), grasps.Gripper.youbot(), tilt_deg=None)
+    assert grasp.kind == "side" and grasp.tilt_deg == 60.0
+    assert grasp.approach[2] == pytest.approx(-np.sin(np.radians(60.0)))
+    assert abs(float(np.dot(grasp.x_axis, grasp.approach))) < 1e-9 and abs(grasp.closing[0]) == pytest.approx(1.0)
+    weld = cell.holds[0].grip["panel"]
+    a4 = mujoco.mj_name2id(cell.model, mujoco.mjtObj.mjOBJ_ACTUATOR, r.names.arm_actuators[3])
+    (st,) = cell.run([pick_up_side(r, panel, grasp, weld, [panel], [])], 60.0)
+    assert st.done, st
+    assert cell.data.eq_active[eq_id(cell.model, weld)] and all(r.finger_contacts(panel))
+    T = body_pose(cell.data, panel)
+    assert T[2, 3] - TRESTLE[2] / 2 > 0.04 and T[2, 2] > 0.99  # off the floor, upright
+    assert abs(cell.data.actuator_force[a4]) < 0.95 * cell.model.actuator_forcerange[a4, 1]
+    assert cell.guard.writes == 0
+
+
 @pytest.fixture(scope="module")
 def screw_cell():
     """A fixed upright board, a block standing against it held by a stand it is welded to (installed),

@@ -1,0 +1,137 @@
+"""The wrist's load holding a panel by an edge: every edge grasp the gripper spans (the panel's thickness,
+level or slanted in its plane) at the panel's pick (standing on its edge on the floor, as the kit layout
+puts it) and at its place (the chair's back on the seat standing on its legs; the bench's trestle on the
+top lying upside down), for the example kits' panels.
+
+    .venv/bin/python benchmarks/panels.py
+
+For each grasp: whether the arm reaches it (reach.plan_arm from the stance pick_up_side drives to, within
+2 mm / 1 deg) and the static torque on A4 (N·m; its effort is 2 N·m): the gravity moment about the A4 axis
+of everything past A4 (the hand's own links, reported alone as `hand`) plus the panel at its centre of
+mass. Kinematics only (mj_kinematics, mj_comPos); no physics is stepped. The physics at the pick (a
+pick_up_side run: `physics`) is benchmarks/panels.py --physics (about 5 CPU s a grasp).
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import resource
+import sys
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from ikeabot.sim import grasps  # noqa: E402
+from ikeabot.sim.actions import side_reach, slanted  # noqa: E402
+from ikeabot.sim.kit import Geom, SimPartType, kit_from_spec  # noqa: E402
+from ikeabot.sim.robot import workcell  # noqa: E402
+from ikeabot.sim.robot.handle import body_pose  # noqa: E402
+from ikeabot.sim.skills.actions import _facing  # noqa: E402
+from ikeabot.sim.skills.reach import Frame, Goal, plan_arm  # noqa: E402
+
+G = 9.81
+TILTS = (-45, -30, -15, 0, 15, 30, 45, 60)
+# (kit, part, height of the panel's bottom edge at its place, m): the chair's seat top on its 0.45 m legs;
+# the bench's top (40 mm) lying upside down
+PANELS = (("chair", "back", 0.48), ("bench", "trestle", 0.04))
+
+
+def box_of(kit: str, name: str):
+    t = kit_from_spec(ROOT / "examples" / kit / "parts.yaml").types[name]
+    (g,) = [g for g in t.geoms if g.kind == "box"]
+    return tuple(float(v) for v in g.size), float(t.mass)
+
+
+def a4_load(cell, r, panel_com, panel_mass) -> tuple[float, float]:
+    """(hand, total) static torque about A4 (N·m, magnitudes): the gravity moment of A4's subtree, plus the panel."""
+    m, d = cell.model, cell.data
+    link4 = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, r.names.arm_bodies[3])
+    jnt = m.body_jntadr[link4]
+    axis, anchor = d.xaxis[jnt], d.xanchor[jnt]
+    down = np.array([0.0, 0.0, -G])
+    hand = float(np.cross(d.subtree_com[link4] - anchor, m.body_subtreemass[link4] * down) @ axis)
+    part = float(np.cross(np.asarray(panel_com) - anchor, panel_mass * down) @ axis)
+    return abs(hand), abs(hand + part)
+
+
+def static_row(size, mass, bottom_z, tilt):
+    """(reached, hand N·m, total N·m, grasp) for the edge grasp slanted `tilt` deg down, the panel's
+    thickness along x, standing with its bottom edge `bottom_z` up."""
+    centre = (0.0, 0.0, bottom_z + size[2] / 2)
+    part = SimPartType("panel", (Geom("box", size),), (), mass)
+    T = np.eye(4)
+    T[:3, 3] = centre
+    g = grasps.choose(part, T, grasps.Gripper.youbot(), tilt_deg=tilt)
+    if isinstance(g, grasps.NoGrasp) or g.kind != "side":
+        return None
+    p = np.asarray(g.point) + centre
+    a = np.asarray(g.approach)
+    h = math.atan2(a[1], a[0])
+    reach = side_reach(float(p[2]), math.radians(tilt))
+    base = (p[0] - reach * math.cos(h), p[1] - reach * math.sin(h), math.degrees(h))
+    cell = workcell.build(parts=[workcell.Part("panel", size, centre, mass=mass, fixed=True)], robots=[base])
+    r = cell.robots[0]
+    R = slanted(_facing(r, p), math.radians(tilt))
+    q, ep, er = plan_arm(r, Frame.tcp(r), Goal(p, rot=R))
+    cell.data.qpos[r.arm_qadr] = q
+    mujoco.mj_kinematics(cell.model, cell.data)
+    mujoco.mj_comPos(cell.model, cell.data)
+    hand, total = a4_load(cell, r, centre, mass)
+    return ep < 0.002 and er < math.radians(1.0), hand, total, g
+
+
+def physics_row(size, mass, tilt):
+    """The pick itself in physics (pick_up_side from the floor): (status, A4's force after 0.5 s held)."""
+    from ikeabot.sim.actions import pick_up_side
+
+    cell = workcell.build(parts=[workcell.Part("panel", size, (0.9, 0.4, size[2] / 2), mass=mass)],
+                          robots=[(0.0, 0.0, 0.0)])
+    r, panel = cell.robots[0], cell.body("panel")
+    part = SimPartType("panel", (Geom("box", size),), (), mass)
+    g = grasps.choose(part, body_pose(cell.data, panel), grasps.Gripper.youbot(), tilt_deg=tilt)
+    (st,) = cell.run([pick_up_side(r, panel, g, cell.holds[0].grip["panel"], [panel], [])], 60.0)
+    for _ in range(25):
+        cell.step()
+    a4 = mujoco.mj_name2id(cell.model, mujoco.mjtObj.mjOBJ_ACTUATOR, r.names.arm_actuators[3])
+    return st, float(cell.data.actuator_force[a4])
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--physics", action="store_true", help="also run each pick in physics")
+    args = ap.parse_args(argv)
+    w0, c0 = time.perf_counter(), time.process_time()
+    print(f"load average {os.getloadavg()[0]:.1f}")
+    print("| panel | kg | where | tilt (deg, + down) | tcp depth in the edge (mm) | reached | A4 hand (N·m) | "
+          "A4 total (N·m) | physics at the pick |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for kit, name, place_z in PANELS:
+        size, mass = box_of(kit, name)
+        s = (min(size[:2]), max(size[:2]), size[2])  # standing as in its file (z up), its thickness along x
+        for where, bottom in (("pick", 0.0), ("place", place_z)):
+            for tilt in TILTS:
+                row = static_row(s, mass, bottom, tilt)
+                if row is None:
+                    continue
+                ok, hand, total, g = row
+                depth = (s[1] / 2 - abs(g.point[1])) * 1000
+                phys = ""
+                if args.physics and where == "pick" and ok:
+                    st, f = physics_row(s, mass, tilt)
+                    phys = f"{'lifted' if st.done else st.cause}, A4 {abs(f):.2f}"
+                print(f"| {kit} {name} | {mass:.2f} | {where} | {tilt} | {depth:.1f} | {'yes' if ok else 'no'} | "
+                      f"{hand:.2f} | {total:.2f} | {phys} |")
+    ru = resource.getrusage(resource.RUSAGE_SELF)
+    print(f"\nwall {time.perf_counter() - w0:.1f} s, CPU {time.process_time() - c0:.1f} s "
+          f"(user {ru.ru_utime:.1f} s), load average {os.getloadavg()[0]:.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
