@@ -1,7 +1,7 @@
 """Simulator benchmark: the whole Lack assembly by two youBots in MuJoCo, headless, no video.
 
     .venv/bin/python benchmarks/sim.py [--kit lack_table] [--seed 0] [--noise none|paper] [--repeat 1]
-                                       [--frames]
+                                       [--frames] [--mode pipelined|sequential|both]
 
 Prints (tables for benchmarks/RESULTS.md): simulated seconds per wall second (target >= 20x on
 this 2-core machine) and per CPU second of this process (the machine is shared: the load average
@@ -13,7 +13,11 @@ each part's position / angle error against assembly.json, and MuJoCo's warnings 
 own timer counted in mj_step (the physics; the rest is Python). The kit's blueprint, recipe and
 assembly are the ones in tests/sim/data (from `ikeabot preplan` and `abplc plan`). The runs are
 headless without video; with --frames each run also renders its key frames (as `ikeabot simulate`
-does by default) into a temporary directory, and the table gives their cost.
+does by default) into a temporary directory, and the table gives their cost. `--mode`: the
+executor's way of stepping (ikeabot.sim.world): `pipelined` (the default of `ikeabot simulate`:
+physics on a second thread, the controllers one tick behind), `sequential` (one thread), or `both`
+(each repeat runs the two one after the other, alternating which goes first). The CPU column
+counts both threads.
 """
 from __future__ import annotations
 
@@ -35,6 +39,8 @@ def main(argv=None) -> int:
     ap.add_argument("--noise", default="none", choices=("none", "paper"))
     ap.add_argument("--repeat", type=int, default=1)
     ap.add_argument("--frames", action="store_true", help="render the key frames too (the default run's cost)")
+    ap.add_argument("--mode", default="pipelined", choices=("pipelined", "sequential", "both"),
+                    help="the executor's stepping (default pipelined, as ikeabot simulate)")
     args = ap.parse_args(argv)
 
     from abpl.driver import compile_paths
@@ -49,36 +55,40 @@ def main(argv=None) -> int:
     import tempfile
 
     load0 = os.getloadavg()[0]
-    reports, cpus, physics = [], [], []
+    reports, cpus, physics, modes = [], [], [], []
     for k in range(args.repeat):
-        worlds = []
-        with tempfile.TemporaryDirectory() as tmp:
-            t, c = time.perf_counter(), time.process_time()
-            r = simulate(program, kit, None, Options(seed=args.seed + k, noise=noise,
-                                                     frames_dir=tmp if args.frames else None,
-                                                     prepare=worlds.append))
-            r.wall_time_s = time.perf_counter() - t
-            cpus.append(time.process_time() - c)
-        reports.append(r)
-        physics.append(_physics_seconds(worlds[0]))
+        order = ("pipelined", "sequential") if args.mode == "both" else (args.mode,)
+        for mode in order if k % 2 == 0 else order[::-1]:
+            worlds = []
+            with tempfile.TemporaryDirectory() as tmp:
+                t, c = time.perf_counter(), time.process_time()
+                r = simulate(program, kit, None, Options(seed=args.seed + k, noise=noise,
+                                                         frames_dir=tmp if args.frames else None,
+                                                         prepare=worlds.append, pipelined=mode == "pipelined"))
+                r.wall_time_s = time.perf_counter() - t
+                cpus.append(time.process_time() - c)
+            reports.append(r)
+            physics.append(_physics_seconds(worlds[0]))
+            modes.append(mode)
     load1 = os.getloadavg()[0]
     print(f"Simulator, {args.kit}, {len(program.steps)} steps, noise {args.noise}, seed {args.seed}, "
           f"{args.repeat} run(s); load average {load0:.1f} -> {load1:.1f} on {os.cpu_count()} CPUs")
     print()
     frames = " key frames (s) |" if args.frames else ""
-    print(f"| run | success | sim time (s) | wall (s) | sim s / wall s | CPU (s) | sim s / CPU s | mj_step (s) |{frames} "
+    print(f"| run | mode | success | sim time (s) | wall (s) | sim s / wall s | CPU (s) | sim s / CPU s | mj_step (s) |{frames} "
           "teleports | collisions | MuJoCo warnings | cause |")
-    print(f"|-----|---------|--------------|----------|----------------|---------|---------------|-------------|"
+    print(f"|-----|------|---------|--------------|----------|----------------|---------|---------------|-------------|"
           f"{'----------------|' if args.frames else ''}-----------|------------|-----------------|-------|")
-    for k, (r, cpu, phys) in enumerate(zip(reports, cpus, physics)):
+    for k, (r, cpu, phys, mode) in enumerate(zip(reports, cpus, physics, modes)):
         cause = (r.causes[0] if r.causes else "")[:70].replace("|", "/")
         keys = f" {len((r.render or {}).get('key_frames') or [])} in {(r.render or {}).get('render_s', 0):.1f} |" \
             if args.frames else ""
-        print(f"| {k + 1} | {r.success} | {r.sim_time_s:.1f} | {r.wall_time_s:.1f} | "
+        print(f"| {k + 1} | {mode} | {r.success} | {r.sim_time_s:.1f} | {r.wall_time_s:.1f} | "
               f"{r.sim_time_s / max(r.wall_time_s, 1e-9):.1f}x | {cpu:.1f} | {r.sim_time_s / max(cpu, 1e-9):.1f}x | "
               f"{phys:.1f} |{keys} {r.teleports} | {r.collisions} | {_warnings(r.warnings)} | {cause} |")
     print("\n(mj_step: MuJoCo's own timer of its step, wall seconds; the rest of the CPU time is Python: the "
-          "skills, the executor, the guard, collision counting, the dispatcher, verification)")
+          "skills, the executor, the guard, collision counting, the dispatcher, verification; pipelined, mj_step "
+          "runs on its own thread beside the Python and CPU counts both threads)")
     if any(len(r.causes) > 1 for r in reports):
         print()
         for k, r in enumerate(reports):

@@ -1,5 +1,5 @@
 """`ikeabot simulate BLUEPRINT RECIPE --assembly assembly.json --spec parts.yaml [--team TEAM.yaml]
--o OUT [--video] [--no-frames] [--seed S] [--noise paper|none|FILE] [--json]`.
+-o OUT [--video] [--no-frames] [--seed S] [--noise paper|none|FILE] [--json] [--sequential]`.
 
 Builds the MuJoCo scene of the kit with one youBot per team entry, lets the dispatcher run the
 recipe on the physics executor, verifies the result from physics and writes OUT/sim.json and the
@@ -42,6 +42,10 @@ def register(subparsers) -> None:
     p.add_argument("--platform", action="store_true", help="put the base part on the raised platform (Section IX)")
     p.add_argument("--recover", action="store_true", help="let the dispatcher retry failed steps and re-plan")
     p.add_argument("--json", action="store_true", help="print sim.json on stdout too")
+    p.add_argument("--sequential", action="store_true",
+                   help="step physics and the controllers one after the other on one core (default: pipelined, "
+                        "the physics of a tick on a second thread while the controllers compute the next "
+                        "command from the state at the tick boundary: one tick, 20 ms, of sensing latency)")
     p.set_defaults(func=run)
 
 
@@ -101,7 +105,7 @@ def run(args) -> int:
         return fail([f"{out}: cannot create the output directory ({exc.strerror or exc})"])
     options = Options(seed=args.seed, noise=noise, layout=Layout(platform=args.platform), recover=args.recover,
                       frames_dir=None if args.no_frames else str(out / "frames"),
-                      video_dir=str(out) if args.video else None)
+                      video_dir=str(out) if args.video else None, pipelined=not args.sequential)
     report = simulate(program, kit, team, options)
     data = report.to_json()
     (out / "sim.json").write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

@@ -40,6 +40,10 @@ class Options:
     frames_dir: str | None = None  # key-frame PNGs here (start, each step's end, end; small and fast)
     video_dir: str | None = None  # run.mp4 here (slow: seconds a frame in software GL)
     prepare: object = None  # prepare(world): set-up before the world is sealed (tests: PhysicsExecutor's)
+    # physics on a second thread while the controllers compute the next command (ikeabot.sim.world: one
+    # tick, 20 ms, of sensing latency): a single run on this 2-core machine uses both cores; False steps
+    # the two one after the other (what a loaded machine runs faster)
+    pipelined: bool = True
 
 
 @dataclass
@@ -112,7 +116,8 @@ def simulate(program: Program, kit: SimKit, team=None, options: Options = Option
 
         recorder = Recorder(options.frames_dir, options.video_dir)
     executor = PhysicsExecutor(program, kit, team, options.noise, options.seed, options.layout, options.limits,
-                               on_step=recorder if options.video_dir is not None else None, prepare=options.prepare)
+                               on_step=recorder if options.video_dir is not None else None, prepare=options.prepare,
+                               pipelined=options.pipelined)
     if recorder is not None:
         recorder.attach(executor.world, kit.base)
         recorder.key("frame_start", executor, f"t = {executor.now:.1f} s   start")
@@ -130,6 +135,7 @@ def simulate(program: Program, kit: SimKit, team=None, options: Options = Option
     if recorder is not None:
         recorder.key("frame_end", executor, f"t = {executor.now:.1f} s   end: "
                                             + ("goal met" if verdict.goal_met else "goal NOT met"))
+    executor.world.close()  # (the physics thread of a pipelined world; nothing steps after this)
     steps = []
     for r in executor.records:
         j = r.to_json()

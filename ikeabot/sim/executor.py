@@ -87,8 +87,12 @@ def robot_entries(program: Program, team=None) -> list[tuple[str, tuple | None]]
 class PhysicsExecutor:
     def __init__(self, program: Program, kit: SimKit, team=None, noise: Noise = Noise(), seed: int = 0,
                  layout: Layout = Layout(), limits: Limits = Limits(), make_action=None, on_step=None,
-                 prepare=None):
-        """`prepare(world)`: set-up before the world is sealed (tests start from a partial assembly)."""
+                 prepare=None, pipelined: bool = False):
+        """`prepare(world)`: set-up before the world is sealed (tests start from a partial assembly);
+        `pipelined`: the physics of a tick on a second thread while the controllers compute the next
+        command from the state at the tick boundary (ikeabot.sim.world; one tick of sensing latency).
+        Off by default here (the trials run many executors side by side, in processes that already
+        use the cores); `ikeabot simulate` (ikeabot.sim.execute.Options) turns it on."""
         from .crew import Crew
 
         if make_action is None:
@@ -97,7 +101,7 @@ class PhysicsExecutor:
         self.mapping = build_mapping(program, kit)
         self.team = team
         self.scene = build_scene(kit, robot_entries(program, team), noise, seed, layout)
-        self.world = World(self.scene)
+        self.world = World(self.scene, pipelined)
         self.crew = Crew(self.world, self.scene, team)
         self.rng = np.random.default_rng([seed, 1])
         self._make = make_action

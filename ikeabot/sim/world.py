@@ -4,14 +4,33 @@
     world.write_state(...)          # set-up only (e.g. a robot's initial arm pose), then
     world.seal()                    # from here on every write counts as a teleport
     world.step()                    # one control step: CONTROL_STEPS physics steps
+    world.close()                   # (pipelined) the physics thread ends
     world.pose("leg_0"); world.hole_frame("table_top", 2); world.join("leg_0", "table_top")
 
 Controllers (ikeabot.sim.skills) read `world.data` and write only `data.ctrl` and the activity
 of equality constraints (grasp welds, `join`); nothing in ikeabot.sim writes a part's or a robot's
 qpos/qvel/mocap after `seal()`, and the guard (ikeabot.sim.guard) counts it if anything does. The
 old kinematic operations (grasp / mate / flip by setting poses) are gone.
+
+Two ways of stepping (`World(scene, pipelined=...)`), the same physics and controllers:
+
+- *sequential*: the controllers read the state at tick k, write their commands, and the physics
+  of tick k runs with them, one after the other on one core;
+- *pipelined* (after `seal`): the physics runs on a thread of its own (ikeabot.sim.stepper) in a
+  second MjData (and a copy of the model), while the controllers compute on `world.data`, a copy
+  of the state at the last tick boundary. Each `step()` joins the physics of the tick in flight,
+  hands it the commands the controllers just wrote (ctrl, the weld switches and poses: MuJoCo's
+  user state, mjSTATE_USER, and the model's eq_data), copies the state it reached into
+  `world.data` (mj_copyData), and launches the next tick. A command computed from the state at tick
+  k therefore takes effect from tick k + 1 to k + 2: one control period (20 ms) of sensing latency,
+  as a real youBot's controllers have, and the two cores work at once. It is deterministic: the
+  order of reads and writes is fixed and joined every tick. `world.data` is always a state physics
+  reached; the tick in flight is not yet observed (its result is dropped by a state write, which
+  re-synchronises both).
 """
 from __future__ import annotations
+
+import copy
 
 import mujoco
 import numpy as np
@@ -27,9 +46,16 @@ def pose_of(data: mujoco.MjData, body: int) -> np.ndarray:
     return T
 
 
+_USER_STATE = int(mujoco.mjtState.mjSTATE_USER)  # ctrl, applied forces, weld switches, mocap, userdata
+
+
 class World:
-    def __init__(self, scene: Scene):
+    def __init__(self, scene: Scene, pipelined: bool = False):
+        """`pipelined`: step the physics on a second thread once sealed (the module docstring)."""
         self.scene = scene
+        self.pipelined = pipelined
+        self._stepper = None  # (pipelined, after seal) ikeabot.sim.stepper.Stepper of _phys
+        self._phys_model = self._phys = None
         self.model = scene.spec.compile()
         self.data = mujoco.MjData(self.model)
         m = self.model
@@ -50,13 +76,52 @@ class World:
     def seal(self) -> None:
         mujoco.mj_forward(self.model, self.data)
         self.guard.seal()
+        if self.pipelined and self._stepper is None:
+            from .stepper import Stepper
+
+            self._phys_model = copy.copy(self.model)  # (mj_copyModel: physics never reads a model being edited)
+            self._phys = mujoco.MjData(self._phys_model)
+            mujoco.mj_copyData(self._phys, self.model, self.data)
+            self._stepper = Stepper(self._phys_model, self._phys, CONTROL_STEPS)
 
     def step(self, n: int = 1) -> None:
         """n control steps of physics."""
         for _ in range(n):
             self.guard.before_step()
-            mujoco.mj_step(self.model, self.data, nstep=CONTROL_STEPS)
+            if self._stepper is None:
+                mujoco.mj_step(self.model, self.data, nstep=CONTROL_STEPS)
+            else:
+                self._step_pipelined()
             self.guard.after_step(CONTROL_STEPS)
+
+    def _step_pipelined(self) -> None:
+        """Join the tick in flight, hand it the new commands, show its state, launch the next one."""
+        s, phys, m, d = self._stepper, self._phys, self.model, self.data
+        if not s.busy:  # nothing in flight (the first tick, or after a state write): this tick now
+            self._push_commands()
+            s.launch()
+        s.join()
+        self._push_commands()
+        mujoco.mj_copyData(d, m, phys)
+        phys.warning.number[:] = 0  # (now in world.data, where the guard counts and clears them)
+        s.launch()
+
+    def _push_commands(self) -> None:
+        mujoco.mj_copyState(self.model, self.data, self._phys, _USER_STATE)
+        np.copyto(self._phys_model.eq_data, self.model.eq_data)  # weld poses (weld_now, join)
+
+    def _resync(self) -> None:
+        """(pipelined) Drop the tick in flight; physics goes on from world.data as it is now."""
+        if self._stepper is not None:
+            self._stepper.join()
+            mujoco.mj_copyData(self._phys, self.model, self.data)
+            np.copyto(self._phys_model.eq_data, self.model.eq_data)
+
+    def close(self) -> None:
+        """End the physics thread (pipelined); the world can still be read, and stepped sequentially."""
+        if self._stepper is not None:
+            self._stepper.close()
+            self._stepper = None
 
     @property
     def teleports(self) -> int:
@@ -84,6 +149,7 @@ class World:
             a = self.model.jnt_dofadr[j]
             self.data.qvel[a:a + n_v] = np.asarray(qvel, float).reshape(n_v)
         mujoco.mj_forward(self.model, self.data)
+        self._resync()
         self.guard.after_door_write()
 
     # ------------------------------------------------------------ reading the state
