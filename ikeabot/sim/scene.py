@@ -242,11 +242,11 @@ def build_scene(kit: SimKit, robots, noise: Noise = Noise(), seed: int = 0, layo
                 body.add_geom(type=mujoco.mjtGeom.mjGEOM_MESH, meshname=mesh, **kw)
         for k, h in enumerate(part.holes):
             off = rng.normal(0.0, noise.hole_pos_m, 3) if noise.hole_pos_m > 0 else np.zeros(3)
+            axis = np.asarray(h.direction, float) / np.linalg.norm(h.direction)
+            off = off - float(off @ axis) * axis  # drilled off in its face's plane: the mouth stays on the face
             hole_offsets[(inst, k)] = off
             site = f"hole:{inst}:{k}"
             hole_sites[(inst, k)] = site
-            axis = np.asarray(h.direction, float) / np.linalg.norm(h.direction)
-            off = off - float(off @ axis) * axis  # drilled off in its face's plane: the mouth stays on the face
             body.add_site(name=site, pos=(np.asarray(h.position, float) + off).tolist(),
                           quat=quat_of(rotation_between(np.array([0.0, 0.0, 1.0]), np.asarray(h.direction, float))).tolist(),
                           size=[max(h.diameter / 2, 0.003), 0, 0], rgba=[0.9, 0.2, 0.2, 1], group=3)
