@@ -20,8 +20,14 @@ limit, link 3 down), the approach no steeper than 50° down or 30° up, and the 
 palm, wrist) `FLOOR_CLEAR` above the floor. `SideGrip.stop_deg` is how far the segment can be
 tracked with that grip (≤ 90°); the best grip reaches furthest (in 3° steps), then has the
 longest lever about the hinge (the least force for the same torque). `comfortable_reach(h)` is
-where the base is best kept behind a level hand at height h. Pure geometry on the state given;
-no state is written.
+where the base is best kept behind a level hand at height h (the middle of `reach_band(h)`); a
+grip whose pre-grasp (`PRE_GRASP` back along the approach) would be nearer than the band has its
+stance moved back, or is no candidate when the band is too narrow for it.
+
+Part of a turn done (`turn_deg`: what is left of it; skills.flip_team re-grasps partway), a box
+tilted about the approach is a candidate too: the fingers close across either of its two axes
+across the approach (the stool's shelf across its 50 mm thickness, a tilted leg across its
+width), the tcp at points along the other. Pure geometry on the state given; no state is written.
 """
 from __future__ import annotations
 
@@ -197,7 +203,9 @@ def side_grips(model, data, bodies, direction, hinge, why=None, turn_deg: float 
     A candidate approaches a box geom horizontally through one of its vertical faces (the face
     normal within 50° of the side direction: a leg turned about its axis by the screwing is gripped
     square to its faces, the approach yawed), the fingers closing across the box's other horizontal
-    extent (at most the gripper's opening), the tcp DEPTH inside the face."""
+    extent (at most the gripper's opening), the tcp DEPTH inside the face; a box tilted about the
+    approach is closed across either of its other two axes. The arcs are followed for `turn_deg`
+    (what is left of the segment's 90°); a grip tracked less than `min_deg` is no candidate."""
     why = {} if why is None else why
 
     def reject(side, reason):
