@@ -600,6 +600,16 @@ def _place(ex, robot: str, part: str, ph: int, target: str, th: int, joint: str,
         if abs(float(a[2])) > 0.95:  # the approach (nearly) vertical: a part held from above
             return drive_to(r, lambda: _world(r, body[target], seen[0]), PLACE_REACH, obstacles, others(robot),
                             ignore=[body[part]])
+        from .robot import youbot
+
+        wrist = at[:3, 3] - youbot.TCP_PAST_A4 * a
+        top = A2_HEIGHT + youbot.L2 + youbot.L3  # the wrist with the arm straight up
+        if wrist[2] > top:
+            return Refusal("unreachable", f"{part} held by its edge as it is: at its place on {target} the hand would be "
+                                          f"{at[2, 3]:.2f} m up and the wrist (A4) {wrist[2]:.2f} m, above the {top:.3f} m "
+                                          f"it reaches with the arm straight up (held lower on an upright edge, "
+                                          f"slanted up, its weight on the wrist is more than A4's "
+                                          f"{youbot.JOINT_EFFORT[3]:g} N·m: docs/robots.md, Limits)")
         tilt = math.asin(float(np.clip(-a[2], -1.0, 1.0)))
         return drive_to(r, at[:3, 3], side_reach(float(at[2, 3]), tilt), obstacles, others(robot), ignore=[body[part]],
                         headings=[math.atan2(a[1], a[0])])
@@ -613,11 +623,13 @@ FASTEN_REACH_DOWN = 0.64  # m: the same for a screw going down (as for screwing 
 FASTEN_BACK_OFF = 0.15  # m the ring (and the base with it) backs out along the screw's axis before the arm parks
 
 
-def screw_entry(ex, part: str, ph: int, target: str, th: int):
+def screw_entry(ex, part: str, ph: int, target: str, th: int, on_floor=None):
     """Where a screw joining hole `ph` of `part` and hole `th` of `target` goes in: (instance it goes
     through first, entry point and direction in that part's frame, mm of it passed through), or a
     Refusal. The screw runs along the joint's axis through the thinner of the two parts into the
-    other (the joint between a seat and a post: through the seat); both holes from the part files."""
+    other (the joint between a seat and a post: through the seat); both holes from the part files.
+    `on_floor(outer, entry, d)`: whether that way in starts under the floor (entry_on_the_floor); such a way
+    is not taken (a refusal `blocked` when no other is)."""
     options = []
     for outer, oh, inner, ih in ((part, ph, target, th), (target, th, part, ph)):
         po = ex.kit.part(outer)
@@ -628,12 +640,30 @@ def screw_entry(ex, part: str, ph: int, target: str, th: int):
         through = max(through, 0.0)
         options.append((through, outer, tuple(p - through * d), tuple(d)))
     options.sort()
-    through, outer, entry, d = options[0]
-    if through > MAX_SCREW_THROUGH:
-        return Refusal("unreachable", f"a screw joining {part} and {target} there would pass through "
-                                      f"{options[0][0] * 1000:.0f} mm of {options[0][1]} or "
-                                      f"{options[1][0] * 1000:.0f} mm of {options[1][1]}")
+    floor = [o[1] for o in options if on_floor is not None and on_floor(o[1], o[2], o[3])]
+    usable = [o for o in options if o[0] <= MAX_SCREW_THROUGH and o[1] not in floor]
+    if not usable:
+        detail = (f"a screw joining {part} and {target} there would pass through {options[0][0] * 1000:.0f} mm of "
+                  f"{options[0][1]} or {options[1][0] * 1000:.0f} mm of {options[1][1]}")
+        if floor:
+            return Refusal("blocked", f"{detail}, and through {floor[0]} it would go in from {floor[0]}'s face on the "
+                                      f"floor, under it (it can be driven once {floor[0]} is turned over)")
+        return Refusal("unreachable", detail)
+    through, outer, entry, d = usable[0]
     return outer, entry, d, through
+
+
+ENTRY_FLOOR = 0.005  # m: a screw's entry this close to the floor, going up, is on a face the part rests on
+
+
+def entry_on_the_floor(ex):
+    """on_floor(outer, entry, d) for screw_entry: whether a screw going in at `entry` (outer's frame) along
+    `d` would start from under the floor, on the face `outer` rests on, as the world has it now."""
+    def on_floor(outer: str, entry, d) -> bool:
+        T = ex.world.pose(outer)
+        return (float(T[2, :3] @ np.asarray(entry, float) + T[2, 3]) <= ENTRY_FLOOR
+                and float(T[2, :3] @ np.asarray(d, float)) > 0.5)
+    return on_floor
 
 
 def _fasten(task, ex, obstacles, others) -> Skill:
@@ -650,7 +680,7 @@ def _fasten(task, ex, obstacles, others) -> Skill:
     joint = ex.scene.mate_welds.get(frozenset((part, target)))
     if joint is None:
         return Refusal("no skill", f"{part} and {target} do not mate in the target assembly")
-    entry = screw_entry(ex, part, ph, target, th)
+    entry = screw_entry(ex, part, ph, target, th, on_floor=entry_on_the_floor(ex))
     if isinstance(entry, Skill):
         return entry
     outer, point, d, _ = entry

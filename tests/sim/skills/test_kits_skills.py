@@ -168,6 +168,22 @@ def test_a_part_too_heavy_for_the_team_fails_with_too_heavy():
     assert not report.success and report.teleports == 0
 
 
+def test_a_trestle_is_picked_handed_off_by_its_edges_and_placed_on_the_top():
+    """The bench's first trestle (0.45 kg) in the kit's own scene (standing as it stands in the build,
+    `layout.as_built`): the delivery robot takes it by one upright edge slanted down, the assembly robot
+    by the other, and places it on the top lying upside down (skills.place): within 2 mm and 1 deg of
+    its place, joined to the top, zero teleports."""
+    report = _run_steps("bench", "step s1: undock_tool(assembly_robot[0]);\n"
+                                 "step s2: pick_up_trestle(delivery_robot[0], trestle[0]);\n"
+                                 "step s3: hand_off(delivery_robot[0], assembly_robot[0], trestle[0]) after s1, s2;\n"
+                                 "step s5: attach_trestle_to_top(assembly_robot[0], trestle[0], top) with "
+                                 "{ top.hole[0] = top.hole[0]; trestle.top_hole[0] = trestle[0].top_hole[0]; } after s3;\n")
+    assert [s["ok"] for s in report.steps] == [True] * 4, report.steps
+    err = report.parts["trestle_0"]
+    assert err["pos_error_m"] < 0.002 and err["angle_error_deg"] < 1.0, err
+    assert report.teleports == 0 and not report.goal_met
+
+
 def test_a_panel_lying_flat_cannot_be_grasped():
     report = _run_steps("bookshelf", "step pick_up_shelf(delivery_robot[0], shelf[0]);\n")
     (step,) = report.steps
@@ -195,13 +211,28 @@ def _executor(kit: str):
     return PhysicsExecutor(program_of(DATA / kit / "blueprint.abpl"), kit_of(kit))
 
 
-def test_a_fasten_step_is_the_fasten_skill_and_a_place_in_the_floor_is_refused():
+def test_a_fasten_step_is_the_fasten_skill_and_a_screw_or_place_from_under_the_floor_is_refused():
     from ikeabot.sim.actions import Refusal, make_action
     from ikeabot.sim.tasks import Task
 
-    ex = _executor("lack_stool")
-    action = make_action(Task("fasten", ("assembly_robot[0]",), "seat", "post_1", (("seat", 1), ("post_1", 1))), ex)
+    from ikeabot.sim.executor import PhysicsExecutor
+
+    kit = kit_of("bench")
+    ex = PhysicsExecutor(program_of(DATA / "bench" / "blueprint.abpl"), kit, prepare=_bench_standing(kit))
+    ((t, th), (s, sh)), = [m for m in kit.matings if {m[0][0], m[1][0]} == {"stretcher", "trestle_1"}]
+    action = make_action(Task("fasten", ("assembly_robot[0]",), "stretcher", "trestle_1", (("stretcher", sh), (t, th))), ex)
     assert any(isinstance(p, Fasten) for p in action.parts)
+    # the bench's top lying upside down: a trestle's second screw would go in through the top from its face
+    # on the floor (and the trestle's 450 mm are longer than a screw)
+    ex = _executor("bench")
+    ((a, ah), (b, bh)), = [m for m in kit.matings if {m[0][0], m[1][0]} == {"trestle_0", "top"} and
+                           (m[0][1] if m[0][0] == "top" else m[1][1]) == 1]
+    holes = {a: ah, b: bh}
+    refused = make_action(Task("fasten", ("assembly_robot[0]",), "trestle_0", "top",
+                               (("trestle_0", holes["trestle_0"]), ("top", holes["top"]))), ex)
+    assert isinstance(refused, Refusal) and refused.cause == "blocked", refused
+    assert "40 mm of top" in refused.detail and "450 mm of trestle_0" in refused.detail
+    assert "from top's face on the floor" in refused.detail
     ex = _executor("chair")  # the seat lies upside down until the flip; the back's place is under it
     refused = make_action(Task("attach", ("assembly_robot[0]",), "back", "seat", (("back", 0), ("seat", 4))), ex)
     assert isinstance(refused, Refusal) and refused.cause == "blocked"
