@@ -234,6 +234,7 @@ def test_the_stools_leg_grips_stop_before_it_tips_and_the_tilted_shelf_is_grippe
     only 59° (a level hand above 0.16 m, its pre-grasp within the arm's reach), so the flip re-grasps
     partway. Turned 58°, each side has a grip on the shelf itself, closing across its 50 mm thickness,
     that tracks the rest of the turn to 90°."""
+    from ikeabot.sim.skills.flip_grips import PRE_GRASP, reach_band
     from ikeabot.sim.skills.flip_team import TIP_MARGIN, tipping_deg
 
     kit = kit_of("lack_stool")
@@ -253,6 +254,15 @@ def test_the_stools_leg_grips_stop_before_it_tips_and_the_tilted_shelf_is_grippe
                 best = grips[side][0]
                 assert inst_of[best.body].startswith("leg_") and best.stop_deg < tip + TIP_MARGIN
                 assert all(g.stop_deg < tip for g in grips[side])  # no grip of the flat stool passes the tip
+                heights = []
+                for g in grips[side]:  # every pre-grasp (8 cm back) within what a level hand reaches from the stance
+                    T = w.pose(inst_of[g.body])
+                    p = T[:3, :3] @ np.asarray(g.point) + T[:3, 3]
+                    reach = float(np.hypot(p[0] - g.stance[0], p[1] - g.stance[1]))
+                    near, far = reach_band(float(p[2]))
+                    assert near <= reach - PRE_GRASP and reach <= far + 1e-9, (p, reach, near, far)
+                    heights.append(float(p[2]))
+                assert min(heights) > 0.15  # a grip 0.14 m up had failed 'unreachable' (its pre-grasp too near)
         else:
             assert h[0][2] == pytest.approx(0.0005, abs=0.002)  # still the shelf's edge on the floor
             grips = side_grips(w.model, w.data, bodies, d, h, turn_deg=90.0 - deg, min_deg=1.0)
