@@ -647,7 +647,7 @@ def screw_entry(ex, part: str, ph: int, target: str, th: int, on_floor=None):
                   f"{options[0][1]} or {options[1][0] * 1000:.0f} mm of {options[1][1]}")
         if floor:
             return Refusal("blocked", f"{detail}, and through {floor[0]} it would go in from {floor[0]}'s face on the "
-                                      f"floor, under it (it can be driven once {floor[0]} is turned over)")
+                                      f"floor, under it (it could be driven only with {floor[0]} turned over)")
         return Refusal("unreachable", detail)
     through, outer, entry, d = usable[0]
     return outer, entry, d, through
