@@ -79,6 +79,10 @@ class Guard:
     _diff: np.ndarray | None = None
     _t: float = 0.0
     _wnum: np.ndarray | None = None  # data.warning.number (a live view), looked up once
+    _q: np.ndarray | None = None  # data.qpos, qvel, mocap_pos, mocap_quat: live views, looked up once
+    _v: np.ndarray | None = None
+    _mp: np.ndarray | None = None
+    _mq: np.ndarray | None = None
 
     MAX_EVENTS = 50
 
@@ -104,8 +108,7 @@ class Guard:
     def before_step(self) -> None:
         if not self.sealed:
             return
-        d = self.data
-        qpos, qvel, mocap = d.qpos.tobytes(), d.qvel.tobytes(), self._mocap_bytes()
+        qpos, qvel, mocap = self._q.tobytes(), self._v.tobytes(), self._mocap_bytes()
         if qpos == self._qpos and qvel == self._qvel and mocap == self._mocap:
             return
         changed = []
@@ -129,7 +132,8 @@ class Guard:
             self._no_warnings = bytes(self._wnum.nbytes)
         if self._wnum.tobytes() != self._no_warnings:  # (a bytes comparison: cheaper than .any())
             self._warnings(nstep)
-        dt = d.time - self._t
+        t = d.time
+        dt = t - self._t
         limit = MAX_SPEED * max(dt, 0.0) + TOLERANCE
         mujoco.mju_sub(self._diff, self._xpos_now, self._xpos)
         # every body's move is at most the norm of all bodies' moves together: one MuJoCo call bounds
@@ -142,7 +146,7 @@ class Guard:
                 b = int(bad[np.argmax(moved[bad])])
                 name = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, b) or f"body {b}"
                 self._log("jump", f"{name} moved {moved[b]:.3f} m in {dt:.3f} s (limit {limit:.3f} m)")
-        self._snapshot()
+        self._snapshot(t)
 
     def _warnings(self, nstep: int) -> None:
         """Count and clear MuJoCo's warnings of the last physics call (nstep steps from the time of the
@@ -183,18 +187,21 @@ class Guard:
         return out
 
     def _mocap_bytes(self) -> bytes:
-        d = self.data
-        return d.mocap_pos.tobytes() + d.mocap_quat.tobytes() if self.model.nmocap else b""
+        return self._mp.tobytes() + self._mq.tobytes() if self._mp is not None else b""
 
-    def _snapshot(self) -> None:
+    def _snapshot(self, t: float | None = None) -> None:
+        """Keep the state as physics left it (`t`: data.time, when the caller has read it)."""
         d = self.data
-        self._qpos, self._qvel, self._mocap = d.qpos.tobytes(), d.qvel.tobytes(), self._mocap_bytes()
-        if self._xpos is None:  # flat float64 buffers for MuJoCo's vector functions; xpos viewed once
+        if self._xpos is None:  # live views of the state, looked up once (each look-up builds an array);
+            # flat float64 buffers for MuJoCo's vector functions
+            self._q, self._v = d.qpos, d.qvel
+            self._mp, self._mq = (d.mocap_pos, d.mocap_quat) if self.model.nmocap else (None, None)
             self._xpos_now = d.xpos.reshape(-1)
             self._xpos, self._diff = self._xpos_now.copy(), np.empty(self._xpos_now.size)
         else:
             mujoco.mju_copy(self._xpos, self._xpos_now)
-        self._t = d.time
+        self._qpos, self._qvel, self._mocap = self._q.tobytes(), self._v.tobytes(), self._mocap_bytes()
+        self._t = d.time if t is None else t
 
     def _log(self, kind: str, what: str) -> None:
         if len(self.events) < self.MAX_EVENTS:
