@@ -165,3 +165,22 @@ def test_a_pick_up_runs_in_either_mode(pipelined):
     assert undock["ok"] and pick["ok"], report.causes
     assert report.teleports == 0 and report.guard == []
     assert 8.0 < undock["duration_s"] < 10.0 and 15.0 < pick["duration_s"] < 25.0  # (8.9 s, 19.4 s sequentially)
+
+
+def test_close_ends_the_physics_thread(scene):
+    import threading
+    import time
+
+    def physics_threads():
+        return sum(t.name == "ikeabot-physics" and t.is_alive() for t in threading.enumerate())
+
+    n = physics_threads()
+    w = _world(scene, True)
+    w.step()
+    assert physics_threads() == n + 1
+    w.close()
+    for _ in range(100):
+        if physics_threads() == n:
+            break
+        time.sleep(0.01)
+    assert physics_threads() == n
