@@ -6,10 +6,13 @@ frame — and this module supplies it from the kit and the scene:
 - grasps: chosen from the part's geometry as it lies (ikeabot.sim.grasps): a pair of opposite faces
   with a horizontal normal that the fingers span, from above — a leg across its narrow side 30 % of
   its length from its attachment hole, the tcp's x axis along that hole's axis (pointing at the
-  hole's end, so it is presented standing on it), a panel standing on an edge across its thickness;
+  hole's end, so it is presented standing on it), a panel standing on an edge across its thickness,
+  by an upright edge with the approach slanted down in its plane (the steepest the pads hold: the
+  wrist's load least);
   none fits: the step fails with cause `cannot grasp` saying why;
 - hand-off station: on that hole's axis, 30 mm short of the part's free end, where
-  the taker's Torq ring (an assembly robot) or gripper takes it; a giver that brought the part to the
+  the taker's Torq ring (an assembly robot) or gripper takes it (a panel: by its other upright edge,
+  `hand_off_side`); a giver that brought the part to the
   taker then waits out of the way of every stance at the assembly the part goes into (`_wait_for`,
   skills.parking);
 - beliefs and truth: the skills aim at the holes of the part files, each target hole seen with the

@@ -26,8 +26,11 @@ x axis, at `along_hole` of the part's length from its attachment hole when the h
 along it, else over the centre of mass; in height, `pad_depth` under the part's top, no lower than
 the middle of the part, and high enough that the finger tips (`tip_past_tcp` beyond the pads'
 middle) stay `floor_clear` above the floor; the pads must then overlap the part by `min_contact`
-in height. On an upright edge: `pad_depth` in from the edge farther from the attachment hole, at
-`side_z` above the floor (within the part's height), the tcp's x axis down.
+in height. On an upright edge: `pad_depth` in from the edge farther from the attachment hole (or the
+other, `edge`), at `side_z` above the floor (within the part's height), the tcp's x axis down; or with
+the approach slanted down in the part's plane (`tilt_deg`; None: the steepest of SLANTS whose pads
+still hold the edge), which brings the wrist nearer the part's centre of mass and shortens the lever
+of its weight on the wrist (A4): the tcp then stays out of the edge as far as the palm's corner needs.
 """
 from __future__ import annotations
 
@@ -51,7 +54,7 @@ class Gripper:
     min_contact: float = 0.005  # m of pad height on the part
     top_reach_z: float = 0.30  # m: the highest tcp the hand reaches pointing straight down
     side_z: float = 0.25  # m: the height of a level grasp on an upright edge
-    palm_front: float = 0.031  # m: the palm's front face behind the tcp, along the approach
+    palm_front: float = 0.031  # m: the palm's front face behind the tcp, along the approach (robot/youbot.py's palm)
     palm_half: float = 0.025  # m: the palm's half width across the approach (not along the closing)
     pad_half_width: float = 0.010  # m: the finger pads' half width across the approach
     palm_clear: float = 0.003  # m: the palm's corner outside a part's edge when the tcp goes in at a slant
@@ -198,7 +201,7 @@ def _side(part, pts, up, d, x, across, t, top, bottom, z0, width, gripper, hole,
         ends.sort(key=lambda e: -abs(e[0] - hx))  # the edge farther from the hole
     face, sign = ends[edge]
     if tilt_deg is None:  # the steepest slant down the pads still hold the edge at: the shortest lever on the wrist
-        tilt_deg = next(t for t in SLANTS if _edge_depth(gripper, math.radians(t))[1] >= gripper.min_contact)
+        tilt_deg = next((t for t in SLANTS if _edge_depth(gripper, math.radians(t))[1] >= gripper.min_contact), 0)
     tl = math.radians(tilt_deg)
     approach = math.cos(tl) * sign * x - math.sin(tl) * up  # the hand moves along +approach onto the edge face
     depth, _ = _edge_depth(gripper, tl)
