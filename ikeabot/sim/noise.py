@@ -8,7 +8,7 @@ figures of the paper's setting (holes drilled 1.5 mm off per axis of their faces
 localisation 2 mm, grasps 3 mm off, parts laid out within 1 cm and 3 deg). They
 are not fitted to the paper's outcome: with the Torq ring's 4 mm capture the
 aligned screw misses about half of the placements, so without recovery a Lack
-assembly almost never completes on the physics executor (2 of 40 trials,
+assembly almost never completes on the physics executor (7 of 100 trials at 863c500,
 benchmarks/RESULTS.md, Trials), against the paper's 9 of 12 (44 of 48 placements).
 """
 from __future__ import annotations
