@@ -13,6 +13,9 @@ components become axioms, an exact rewriting, checked here on generated programs
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import importlib.util
 
 import pytest
@@ -91,13 +94,18 @@ def test_inlining_removes_every_derived_predicate_and_keeps_the_atoms(seed):
         assert used == expected
 
 
-def test_lack_flip_has_one_derived_predicate_per_hole():
-    domain, _ = emit_model(_program(lack_text(2)), "adl")
-    flip = next(a for a in domain.actions if a.name == "flip_table")
-    parts = [d for d in domain.derived if d.pred.name.startswith("abpl_flip_table_part")]
-    assert [v.name for v in flip.params] == ["?table_top"]
-    assert len(parts) == 4 and all([v.name for v in d.pred.params] == ["?table_top"] for d in parts)
-    assert {Atom(d.pred.name, ("?table_top",)) for d in parts} <= set(flip.pre.items)
+def test_flip_has_one_derived_predicate_per_hole_under_the_holder_encoding():
+    # Lack's own flip reads `pointed` facts (analysis/consumed_targets.py, no derived predicate);
+    # the family member whose attach does not fill the top's hole keeps the holder encoding,
+    # where each hole's read is an existential over a part and its last writer: one part each
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from test_pddl_holder_writes import Family
+    domain, _ = emit_model(Family(top_write=False, holes=2, parts=2, tops=2).program(), "adl")
+    finish = next(a for a in domain.actions if a.name == "finish")
+    parts = [d for d in domain.derived if d.pred.name.startswith("abpl_finish_part")]
+    assert [v.name for v in finish.params] == ["?top"]
+    assert len(parts) == 2 and all([v.name for v in d.pred.params] == ["?top"] for d in parts)
+    assert {Atom(d.pred.name, ("?top",)) for d in parts} <= set(finish.pre.items)
 
 
 @needs_fd

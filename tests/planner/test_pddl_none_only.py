@@ -1,7 +1,7 @@
 """analysis/none_only.py: objects whose reference property is only compared with None.
 
 - On Lack it finds the table tops' holes (the flip reads the legs' holes, which
-  holder_writes encodes), not the robots' arms (their value is compared with a leg).
+  consumed_targets encodes), not the robots' arms (their value is compared with a leg).
 - Its claim, on hypothesis-drawn generated programs (abpl.testing.generate): reachable states
   that agree on every other property and on which of these properties are None satisfy the
   same conditions of every action and goal binding, and their successors agree in the same sense.
@@ -31,11 +31,11 @@ def test_lack_table_holes(programs):
     found = none_only(program)
     tops = program.objects_of_type("TableTop")
     holes = {h for t in tops for h in program.objects[t].member("hole").objects}
-    assert found == {"attached_to": frozenset(holes)}  # the legs' holes go to holder_writes
+    assert found == {"attached_to": frozenset(holes)}  # the legs' holes: analysis/consumed_targets.py
     domain, problem = emit_model(program, "adl")
     attach = next(a for a in domain.actions if a.name == "attach_leg_to_top")
     writes = [a.args for a in atoms(attach.eff) if a.pred == "attached_to"]
-    assert writes == [("?table_top_hole_0", NONE), ("?leg_hole", NONE)]  # deletes of the None atoms only
+    assert writes == [("?table_top_hole_0", NONE)]  # the delete of the None atom only
     assert all(not (a.pred == "attached_to" and a.args[0].startswith("table_top_hole") and a.args[1] != "abpl_none")
                for a in problem.init)
     domain, _ = emit_model(program, "strips")  # strips: every value, as before

@@ -167,15 +167,12 @@ def test_lack_flip_names_no_robot_and_no_leg(programs):
     domain, _ = emit_model(programs["lack"], "adl")
     flip = next(a for a in domain.actions if a.name == "flip_table")
     assert flip.params == ()  # one table: its holes are constants; robots unused; legs through their holes
-    # adl: one derived predicate per hole ("some leg's hole is attached to it"), four in all
-    parts = [d for d in domain.derived if d.pred.name.startswith("abpl_flip_table_part")]
-    assert len(parts) == 4 and all(d.pred.params == () for d in parts)
-    # a leg hole, and the last robot that attached it (attached_to is written once per holder:
-    # analysis/holder_writes.py; the record of that robot's write names the table hole)
-    assert all(isinstance(d.body, Exists) and [v.name[-5:] for v in d.body.vars][:1] == ["_hole"]
-               and [v.type for v in d.body.vars][1:] == ["robot_arm"] for d in parts)
-    assert all({a.pred for a in atoms(d.body)} >= {"abpl_attached_to_by", "abpl_attached_to_last"} for d in parts)
-    assert set(flip.pre.items) >= {Atom(d.pred.name) for d in parts} and not any(isinstance(x, Exists) for x in flip.pre.items)
+    # adl: "some leg's hole points at it" is a fact per hole (analysis/consumed_targets.py: a table
+    # hole is attached to once, so at most one leg hole points at it); no derived predicate
+    assert not domain.derived
+    assert {a for a in flip.pre.items if isinstance(a, Atom) and a.pred == "abpl_attached_to_pointed"} == {
+        Atom("abpl_attached_to_pointed", (f"table_top_hole_{i}",)) for i in range(4)}
+    assert not any(isinstance(x, Exists) for x in flip.pre.items)
     attach = next(a for a in domain.actions if a.name == "attach_leg_to_top")
     assert [v.name for v in attach.params] == ["?leg", "?table_top_hole_0", "?robot_arm", "?leg_hole"]  # no old value
     domain, _ = emit_model(programs["lack"], "strips")

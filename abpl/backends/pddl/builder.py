@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from ...analysis.consumed_targets import ConsumedTargets, consumed_targets
 from ...analysis.holder_writes import HolderWrites, denotation, holder_writes
 from ...analysis.none_only import none_only
 from ...ir.evaluate import eval_obj
@@ -42,6 +43,35 @@ def last_pred(pred: str) -> str:
     return f"abpl_{pred}_last"
 
 
+def set_pred(pred: str) -> str:
+    """`(abpl_P_set x)`: x.P is not None, for x of a consumed-targets class (added by a write, never
+    deleted: an add, unlike deleting `(P x abpl_none)` whose truth the write does not know, is no
+    conditional effect for Fast Downward, so LM-cut accepts the task)."""
+    return f"abpl_{pred}_set"
+
+
+def at_pred(pred: str) -> str:
+    """`(abpl_P_at x v)`: x.P = v for x of a consumed-targets class (its own predicate, apart from
+    the None flag `(P x abpl_none)`, so that Fast Downward's invariant synthesis finds
+    {`abpl_P_clean x`, `abpl_P_at x _`} as one variable)."""
+    return f"abpl_{pred}_at"
+
+
+def clean_pred(pred: str) -> str:
+    """`(abpl_P_clean x)`: x.P points at nothing live (None, or unlinked before a write)."""
+    return f"abpl_{pred}_clean"
+
+
+def pointed_pred(pred: str) -> str:
+    """`(abpl_P_pointed v)`: some object of the class points at v (analysis/consumed_targets.py)."""
+    return f"abpl_{pred}_pointed"
+
+
+def unlink_name(pred: str) -> str:
+    """The cost-0 action `abpl_unlink_P x v` that forgets x.P = v before x is written again."""
+    return f"abpl_unlink_{pred}"
+
+
 def is_pred(pred: str) -> str:
     """`(abpl_P_is x v)`, derived: x.P = v (the last writer of x wrote v)."""
     return f"abpl_{pred}_is"
@@ -54,13 +84,17 @@ class ValueFacts:
     property is only compared with None (analysis/none_only.py: a flag). Both adl only."""
     holders: tuple[HolderWrites, ...] = ()
     none_only: dict = field(default_factory=dict)  # P -> objects
+    targets: tuple[ConsumedTargets, ...] = ()  # pointing into targets pointed at once: unlinked, not named
 
 
 def value_facts(program: Program, profile: str) -> ValueFacts:
     if profile != "adl":  # (the encodings need negation and universal effects)
         return ValueFacts()
-    holders = holder_writes(program)
-    return ValueFacts(holders, none_only(program, {h.prop: h.objects for h in holders}))
+    targets = consumed_targets(program)
+    taken = {t.prop for t in targets}
+    holders = tuple(h for h in holder_writes(program) if h.prop not in taken)
+    exclude = {h.prop: h.objects for h in holders} | {t.prop: t.objects for t in targets}
+    return ValueFacts(holders, none_only(program, exclude), targets)
 
 
 class SchemaBuilder:
@@ -72,6 +106,7 @@ class SchemaBuilder:
         self.p, self.n, self.schema, self.profile = program, names, schema, profile
         values = value_facts(program, profile) if values is None else values
         self.holders = {h.prop: h for h in values.holders}
+        self.targets = {t.prop: t for t in values.targets}
         self.none_only = values.none_only
         self.cases = cases  # case_key -> bool: the values of the case terms in this variant
         self.feasible = True  # False: the case values contradict a condition (no such action)
@@ -263,6 +298,10 @@ class SchemaBuilder:
             if left.type.is_bool:
                 self.pre.append(self.bool_lit(left, bool(right.value) == eq))
                 return
+            ct = self._consumed(left)
+            if ct is not None:
+                self._consumed_condition(ct, left, right, eq)
+                return
             pred, o, v = self.n.pred(left.prop, False), self.obj(left.obj), self.value_text(right)
             hw = self._holder_writes(left)
             if hw is not None:
@@ -298,6 +337,41 @@ class SchemaBuilder:
     def _none_only(self, prop: PropTerm) -> bool:
         xs = self.none_only.get(prop.prop)
         return bool(xs) and not prop.type.is_bool and bool(denotation(self.p, self.schema, prop.obj) & xs)
+
+    def _consumed(self, prop: PropTerm) -> ConsumedTargets | None:
+        ct = self.targets.get(prop.prop)
+        return ct if ct is not None and not prop.type.is_bool and ct.covers(self.p, self.schema, prop.obj) else None
+
+    def _consumed_condition(self, ct: ConsumedTargets, left: PropTerm, right, eq: bool) -> None:
+        """A read of P on a class pointing into consumed targets (analysis/consumed_targets.py):
+        None is `(not (abpl_P_set x))`, which no write deletes; `x.P == v` is the value atom
+        `(abpl_P_at x v)` (positive only: an unlinked x has none, which only forbids more); an existential
+        `R.π.P == v` (R mentioned nowhere else, no distinctness of R left to test) is
+        `(abpl_P_pointed v)`."""
+        pred = self.n.pred(left.prop, False)
+        self.statics.consumed[pred] = ct
+        if isinstance(right, Const):
+            o = self.obj(left.obj)
+            self.pre.append(Not(Atom(set_pred(pred), (o,))) if eq else Atom(set_pred(pred), (o,)))
+            return
+        r = left.obj.root
+        if (not self.ground and self.facts is not None and ct.exists_root(self.schema, r)
+                and (r, ()) not in self.memo and (r, left.obj.path) not in self.memo
+                and all(frozenset(p) in self.facts.dropped_distinct for p in self.schema.distinct if r in p)):
+            self.pre.append(Atom(pointed_pred(pred), (self.obj(right),)))
+            return
+        self.pre.append(Atom(at_pred(pred), (self.obj(left.obj), self.value_text(right))))
+
+    def _consumed_effect(self, ct: ConsumedTargets, eff, pred: str, o: str) -> None:
+        """`x.P = v` (analysis/consumed_targets.py): x must point at nothing live (`clean`: None,
+        or unlinked by `abpl_unlink_P`), so no old value is named; v is now pointed at."""
+        self.statics.consumed[pred] = ct
+        new = self.value_text(eff.value)
+        self.eff_vars.add(self.obj_index(eff.value))
+        self.pre.append(Atom(clean_pred(pred), (o,)))
+        self.eff.extend([Not(Atom(clean_pred(pred), (o,))), Atom(set_pred(pred), (o,)), Atom(at_pred(pred), (o, new))])
+        if ct.exists_reads:
+            self.eff.append(Atom(pointed_pred(pred), (new,)))
 
     def _holder_writes(self, prop: PropTerm) -> HolderWrites | None:
         hw = self.holders.get(prop.prop)
@@ -393,6 +467,10 @@ class SchemaBuilder:
             self.eff.append(When(Not(src), Not(Atom(pred, (o,)))))
             return
         pred = self.n.pred(target.prop, False)
+        ct = self._consumed(target)
+        if ct is not None:
+            self._consumed_effect(ct, eff, pred, o)
+            return
         hw = self._holder_writes(target)
         if hw is not None:
             self._versioned_effect(hw, eff, schema, pred, o)
@@ -468,3 +546,4 @@ class Statics:
         self.subof: dict = {}  # predicate -> (member, ABPL type): `subof_M_T x` for x = o.M, o of type T
         self.versioned: dict = {}  # P -> HolderWrites: `abpl_P_by x w v` and `abpl_P_last x w`
         self.value_is: set = set()  # P: the derived `abpl_P_is x v` is used
+        self.consumed: dict = {}  # P -> ConsumedTargets: `abpl_P_clean x`, `abpl_P_pointed v`, `abpl_unlink_P`

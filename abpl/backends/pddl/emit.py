@@ -20,12 +20,13 @@ from ...analysis.goal_binding import ground_binding
 from ...analysis.structure import Structure
 from ...ir.evaluate import eval_obj, eval_term
 from ...ir.model import Action, Program
-from .builder import FALSE, SchemaBuilder, Statics, by_pred, value_facts, is_pred, last_pred, nth_pred
+from .builder import (FALSE, SchemaBuilder, Statics, at_pred, by_pred, clean_pred, is_pred, last_pred, nth_pred, pointed_pred,
+                      set_pred, unlink_name, value_facts)
 from .facts import schema_facts
 from .naming import NONE, NONE_TYPE, Layout, Names, alias_pairs, case_key, case_suffix, case_terms, sanitize, variant_keys
 from .printer import print_domain, print_problem
-from .syntax import (ActionDef, And, Atom, Derived, Domain, Exists, Not, Or, Predicate, Problem, TypedVar, atoms,
-                     conj, constants, variables)
+from .syntax import (ActionDef, And, Atom, Derived, Domain, Exists, Not, Or, Predicate, Problem, TypedVar,
+                     atoms, conj, constants, variables)
 
 PROFILES = ("adl", "strips")
 ACTING = Atom("abpl_acting")
@@ -161,6 +162,9 @@ def quantify(pre: And, hidden: tuple[TypedVar, ...], params: tuple[TypedVar, ...
         else:
             top.append(f)
     mentioned = {v for f in pre.items for v in variables(f)}
+    functional = [k for k, fs in comps.items() if _functional(fs, names)]
+    if len(comps) - len(functional) < 2:  # one binding per component but one: no product to avoid
+        derive = False
     if not derive or len(comps) < 2 or not names <= mentioned:
         # (a variable in no conjunct still needs its `exists`: it is false over an empty type)
         return Exists(hidden, pre), ()
@@ -177,6 +181,15 @@ def quantify(pre: And, hidden: tuple[TypedVar, ...], params: tuple[TypedVar, ...
         parts.append(Derived(pred, Exists(bound, conj(fs))))
         top.append(Atom(name, tuple(free)))
     return conj(top), tuple(parts)
+
+
+def _functional(fs, hidden: set[str]) -> bool:
+    """Whether a component's hidden variables each have one binding given the others: the member
+    of a fixed position `(nth_GROUP_K owner ?m)` of an owner that is not hidden (a static
+    relation, one member per owner)."""
+    bound = {f.args[1] for f in fs if isinstance(f, Atom) and f.pred.startswith("nth_") and len(f.args) == 2
+             and f.args[1] in hidden and f.args[0] not in hidden}
+    return {v for f in fs for v in variables(f) if v in hidden} <= bound
 
 
 def _typed(vars_, idx) -> tuple[TypedVar, ...]:
@@ -240,6 +253,9 @@ def emit_model(program: Program, profile: str = "adl", name: str | None = None) 
             actions.append(ActionDef(aname, params, pre, conj(b.eff)))
     for pred, aname, params, pre in reach:
         actions.append(ActionDef(aname, params, pre, conj([pred, Not(ACTING)])))
+    unlinks = [_unlink(program, names, pred, ct, phase) for pred, ct in sorted(statics.consumed.items())]
+    if unlinks:  # every ABPL step (and reach step) costs 1, an unlink 0: plan costs are ABPL lengths
+        actions = [ActionDef(a.name, a.params, a.pre, a.eff, 1) for a in actions] + unlinks
     for pred in sorted(statics.value_is):  # x.P = v for a property written once per holder
         w = TypedVar("?w", SchemaBuilder.writer_type(names, statics.versioned[pred]))
         body = And((Atom(by_pred(pred), ("?o", "?w", "?v")), Atom(last_pred(pred), ("?o", "?w"))))
@@ -254,7 +270,23 @@ def emit_model(program: Program, profile: str = "adl", name: str | None = None) 
     objects = tuple(TypedVar(names.obj(o.id), names.type(o.type)) for o in program.objects
                     if o.id not in used_consts and (o.id != 0 or o.properties))
     init = _init(program, names, statics, strips, phase, goal, vf.none_only)
-    return domain, Problem(f"{domain_name}-problem", domain_name, objects, init, goal)
+    return domain, Problem(f"{domain_name}-problem", domain_name, objects, init, goal, bool(unlinks))
+
+
+def _unlink(program: Program, names: Names, pred: str, ct, phase: bool) -> ActionDef:
+    """`abpl_unlink_P x v` (cost 0, analysis/consumed_targets.py): x forgets that it points at v,
+    which is no longer pointed at (no other object of the class points at it), so that x can
+    be written again without naming its old value."""
+    x, v = "?x", "?v"
+    pre = [Atom(at_pred(pred), (x, v))]  # (only writes of P on the class add `at`: no class test needed)
+    xtype = names.type(program.objects[min(ct.objects)].type) if len(
+        {program.objects[o].type for o in ct.objects}) == 1 else "object"
+    eff = [Not(Atom(at_pred(pred), (x, v))), Atom(clean_pred(pred), (x,))]
+    if ct.exists_reads:  # (true whenever `at x v` is: required, so that the delete is unconditional)
+        pre.append(Atom(pointed_pred(pred), (v,)))
+        eff.append(Not(Atom(pointed_pred(pred), (v,))))
+    return ActionDef(unlink_name(pred), (TypedVar(x, xtype), TypedVar(v, "object")),
+                     conj(([ACTING] if phase else []) + pre), conj(eff), 0)
 
 
 def emit_pddl(program: Program, profile: str = "adl", name: str | None = None) -> tuple[str, str]:
@@ -310,6 +342,12 @@ def _predicates(program: Program, names: Names, statics: Statics, actions, goal,
         add(_pred(nth_pred(group, k), "?p", "?m"))
     for pred in statics.subof:
         add(_pred(pred, "?c"))
+    for pred, ct in sorted(statics.consumed.items()):
+        add(_pred(clean_pred(pred), "?o"))
+        add(_pred(at_pred(pred), "?o", "?v"))
+        add(_pred(set_pred(pred), "?o"))
+        if ct.exists_reads:
+            add(_pred(pointed_pred(pred), "?v"))
     for pred in sorted(statics.versioned):
         add(_pred(by_pred(pred), "?o", "?w", "?v"))
         add(_pred(last_pred(pred), "?o", "?w"))
@@ -327,6 +365,7 @@ def _predicates(program: Program, names: Names, statics: Statics, actions, goal,
 def _init(program: Program, names: Names, statics: Statics, strips: bool, phase: bool, goal,
           none_only: dict) -> tuple[Atom, ...]:
     init: list[Atom] = []
+    consumed = {ct.prop: ct.objects for ct in statics.consumed.values()}
     for o in program.objects:
         for m in o.members:
             if o.id == 0:
@@ -352,8 +391,12 @@ def _init(program: Program, names: Names, statics: Statics, strips: bool, phase:
                 init.append(Atom(pred, (names.obj(v.object),)))
             elif strips:
                 init.append(Atom(f"not_{pred}", (names.obj(v.object),)))
+        elif v.object in consumed.get(v.prop, ()):  # None (analysis): `(not (abpl_P_set x))`
+            continue
         elif v.initial is None or v.object not in none_only.get(v.prop, ()):  # (a flag: None or not)
             init.append(Atom(names.pred(v.prop, False), (names.obj(v.object), names.obj(v.initial))))
+    for pred, ct in sorted(statics.consumed.items()):  # every object of the class starts at None
+        init.extend(Atom(clean_pred(pred), (names.obj(x),)) for x in sorted(ct.objects))
     for pred, hw in sorted(statics.versioned.items()):  # every writer's record of every object: empty
         writers = [names.obj(w) for w in sorted(hw.holders)] + ([NONE] if hw.first_writes else [])
         init.extend(Atom(by_pred(pred), (names.obj(x), w, NONE)) for x in sorted(hw.objects) for w in writers)

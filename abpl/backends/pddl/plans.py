@@ -4,6 +4,9 @@ Writing: a step's binding is first renamed into the fixed form of its action (sy
 fixed family on their canonical members, analysis/forced_symbols.canonical_binding; the
 same ground action), then each parameter is evaluated (layout, naming.Layout.values).
 
+Writing also puts an `abpl_unlink_P x v` before a step that writes x.P when x points at v
+and P is encoded by analysis/consumed_targets.py; reading drops those steps.
+
 Reading: the arguments give the roots in the action's parameters, a sub-object standing
 for its root gives that root (its parent), constants give theirs; the roots the PDDL
 action leaves out (unused ones, adl's existential ones) are completed, in the state the
@@ -17,10 +20,10 @@ import re
 
 from ...analysis.forced_symbols import canonical_binding
 from ...analysis.structure import Structure
-from ...ir.evaluate import apply_effects
+from ...ir.evaluate import apply_effects, eval_obj
 from ...ir.model import Program, Root
 from ...planner.task import PlanStep
-from .builder import Statics
+from .builder import Statics, unlink_name, value_facts
 from .emit import build_variants, ground_goal, layouts, reach_name, variant_of
 from .facts import schema_facts
 from .naming import Layout, Names
@@ -45,15 +48,34 @@ def write_pddl_plan(program: Program, plan, profile: str = "adl") -> str:
     state = program.initial_state()
     lines = []
     families: dict = {}
+    targets = value_facts(program, profile).targets
     for step in plan:
         action = program.action(step.action)
         b = _canonical(program, action, step.as_dict(), families)
+        lines.extend(_unlinks(program, names, targets, action, b, state))
         args = lays[action.name].values(program, structure, b, state, names)
         lines.append(f"({names.action(action.name, variant_of(program, action, b, state))}"
                      f"{''.join(' ' + a for a in args)})")
         state = apply_effects(program, action, b, state)
     lines.extend(_goal_steps(program, names, state, profile))
     return "\n".join(lines) + ("\n" if lines else "")
+
+
+def _unlinks(program: Program, names: Names, targets, action, binding: dict, state: tuple) -> list[str]:
+    """The `abpl_unlink_P x v` steps a step needs first: one per object it writes of a
+    consumed-targets class (analysis/consumed_targets.py) that points at something."""
+    out = []
+    for e in action.post:
+        for ct in targets:
+            if e.target.prop != ct.prop:
+                continue
+            x = eval_obj(program, e.target.obj, binding)
+            if x not in ct.objects:
+                continue
+            old = state[program.var_of(x, ct.prop)]
+            if old is not None:
+                out.append(f"({unlink_name(names.pred(ct.prop, False))} {names.obj(x)} {names.obj(old)})")
+    return out
 
 
 def _goal_steps(program: Program, names: Names, state: tuple, profile: str) -> list[str]:
@@ -132,8 +154,8 @@ def read_pddl_plan(program: Program, text: str, profile: str = "adl") -> tuple[P
         words = m.group(1).lower().split()
         if not words:
             raise PlanFileError(f"line {lineno}: empty step")
-        if words[0].startswith("reach_") and words[0] not in names.action_by_name:
-            continue
+        if words[0].startswith(("reach_", "abpl_unlink_")) and words[0] not in names.action_by_name:
+            continue  # (a goal marked reached; an unlink, which changes no ABPL state)
         aname = names.action_by_name.get(words[0])
         if aname is None:
             raise PlanFileError(f"line {lineno}: unknown action `{words[0]}`")

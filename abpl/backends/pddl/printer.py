@@ -40,10 +40,14 @@ def _predicate(p: Predicate) -> str:
 
 
 def _action(a: ActionDef) -> str:
+    eff = formula(a.eff)
+    if a.cost:  # (an action of cost 0 leaves total-cost alone)
+        eff = f"{eff[:-1]} (increase (total-cost) {a.cost}))" if isinstance(a.eff, And) else \
+            f"(and {eff} (increase (total-cost) {a.cost}))"
     return (f"  (:action {a.name}\n"
             f"    :parameters ({typed(a.params)})\n"
             f"    :precondition {formula(a.pre)}\n"
-            f"    :effect {formula(a.eff)})")
+            f"    :effect {eff})")
 
 
 def _derived(d: Derived) -> str:
@@ -61,6 +65,8 @@ def print_domain(d: Domain, problem: Problem | None = None) -> str:
     if d.constants:
         out.append(_block(":constants", [f"{c.name} - {c.type}" for c in d.constants]))
     out.append(_block(":predicates", sorted(_predicate(p) for p in d.predicates)))
+    if any(a.cost is not None for a in d.actions):
+        out.append("  (:functions (total-cost) - number)\n")
     out.append("".join(_derived(x) + "\n" for x in sorted(d.derived, key=lambda x: x.pred.name)))
     out.append("".join(_action(a) + "\n" for a in sorted(d.actions, key=lambda a: a.name)))
     out.append(")\n")
@@ -71,7 +77,10 @@ def print_problem(p: Problem) -> str:
     out = [f"(define (problem {p.name})\n", f"  (:domain {p.domain})\n"]
     if p.objects:
         out.append(_block(":objects", [f"{o.name} - {o.type}" for o in p.objects]))
-    out.append(_block(":init", [formula(a) for a in p.init]))
+    out.append(_block(":init", [formula(a) for a in p.init] + (["(= (total-cost) 0)"] if p.metric else [])))
     goal = p.goal if isinstance(p.goal, And) else And((p.goal,))
-    out.append(f"  (:goal {formula(goal)})\n)\n")
+    out.append(f"  (:goal {formula(goal)})\n")
+    if p.metric:
+        out.append("  (:metric minimize (total-cost))\n")
+    out.append(")\n")
     return "".join(out)

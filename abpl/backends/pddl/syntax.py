@@ -78,6 +78,7 @@ class ActionDef:
     params: tuple[TypedVar, ...]
     pre: Formula
     eff: Formula
+    cost: int | None = None  # `(increase (total-cost) cost)`; None: the domain has no action costs
 
 
 @dataclass(frozen=True)
@@ -104,6 +105,7 @@ class Problem:
     objects: tuple[TypedVar, ...]
     init: tuple[Atom, ...]
     goal: Formula
+    metric: bool = False  # `(= (total-cost) 0)` in the initial state, `(:metric minimize (total-cost))`
 
 
 def conj(items) -> Formula:
@@ -202,7 +204,7 @@ def inline_derived(domain: Domain) -> Domain:
         if isinstance(f, Exists):
             return Exists(f.vars, expand(f.body))
         return f
-    actions = tuple(ActionDef(a.name, a.params, expand(a.pre), a.eff) for a in domain.actions)
+    actions = tuple(ActionDef(a.name, a.params, expand(a.pre), a.eff, a.cost) for a in domain.actions)
     preds = tuple(p for p in domain.predicates if p.name not in defs)
     return Domain(domain.name, domain.types, domain.constants, preds, actions)
 
@@ -227,6 +229,8 @@ def requirements(domain: Domain, problem: Problem | None = None) -> tuple[str, .
         _precondition_requirements(d.body, out)
     for a in domain.actions:
         _precondition_requirements(a.pre, out)
+        if a.cost is not None:
+            out.add(":action-costs")
         for x in walk(a.eff):
             if isinstance(x, (When, Forall)):  # (PDDL 1.2: `forall` effects are conditional effects)
                 out.add(":conditional-effects")
@@ -235,5 +239,5 @@ def requirements(domain: Domain, problem: Problem | None = None) -> tuple[str, .
     if problem is not None:
         _precondition_requirements(problem.goal, out)
     order = [":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions", ":equality",
-             ":existential-preconditions", ":conditional-effects", ":derived-predicates"]
+             ":existential-preconditions", ":conditional-effects", ":derived-predicates", ":action-costs"]
     return tuple(r for r in order if r in out)
