@@ -52,7 +52,7 @@ def main() -> int:
         print("error: --n must be at least 1", file=sys.stderr)
         return 1
     rng = random.Random(args.seed)
-    t0, bad, solvable, timeouts, seen, consumed = time.time(), [], 0, 0, set(), 0
+    t0, bad, solvable, timeouts, seen, consumed, slow = time.time(), [], 0, 0, set(), 0, []
     for _ in range(args.n):
         family = draw(rng)
         seen.add(family)
@@ -61,12 +61,16 @@ def main() -> int:
         report = check_program(program, fd=True, time_limit=20.0, fd_timeout=60.0)
         solvable += report.optimal is not None
         timeouts += bool(report.timeouts)
+        if report.timeouts:
+            slow.append((family, report.timeouts))
         if not report.ok or not report.reference_complete:
             bad.append((family, report.disagreements))
     print(f"family: {args.n} drawn members ({len(seen)} distinct), seed {args.seed}, {time.time() - t0:.1f} s, "
           f"load {'/'.join(f'{x:.1f}' for x in os.getloadavg())}")
     print(f"  consumed-targets encoding: {consumed}, holder-write encoding: {args.n - consumed}")
     print(f"  solvable (reference BFS): {solvable}; with a timeout: {timeouts}; with a disagreement: {len(bad)}")
+    for family, routes in slow:
+        print(f"  timeout: {', '.join(routes)} on {family}")
     for family, dis in bad:
         print(f"  {family}: {dis}")
     return 0 if not bad else 3
