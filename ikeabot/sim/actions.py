@@ -79,6 +79,12 @@ def _attach_hole(ex, inst: str) -> int:
     return 0
 
 
+def _grip_hole(ex, inst: str):
+    """The Hole of `inst` a grasp is chosen about (its attachment hole), or None for a part without holes."""
+    part = ex.kit.part(inst)
+    return part.holes[_attach_hole(ex, inst)] if part.holes else None
+
+
 def grasp_spec(ex, inst: str, rng):
     """Where and how the fingers close on `inst` as it lies now (an ikeabot.sim.grasps.Grasp, the
     trial's grasp offset added along the part), or a Refusal with cause `cannot grasp` when no pair
@@ -88,7 +94,7 @@ def grasp_spec(ex, inst: str, rng):
     from .grasps import Gripper, NoGrasp, choose
 
     part = ex.kit.part(inst)
-    hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
+    hole = _grip_hole(ex, inst)
     at = GRASP_AT_SHORT if ring_along(ex, inst) else GRASP_AT
     g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, along_hole=at, tilt_deg=None)  # on the floor
     if isinstance(g, NoGrasp):
@@ -183,7 +189,7 @@ def hand_off_side(ex, giver_name: str, taker_name: str, inst: str, giver_weld: s
     giver, taker = crew.handle(giver_name), crew.handle(taker_name)
     body = world.body[inst]
     part = ex.kit.part(inst)
-    hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
+    hole = _grip_hole(ex, inst)
 
     def take():
         T = world.pose(inst)
@@ -242,7 +248,7 @@ def _by_an_edge(ex, inst: str) -> bool:
     from .grasps import Gripper, choose
 
     part = ex.kit.part(inst)
-    hole = part.holes[_attach_hole(ex, inst)] if part.holes else None
+    hole = _grip_hole(ex, inst)
     return getattr(choose(part, ex.world.pose(inst), Gripper.youbot(), hole, tilt_deg=None), "kind", None) == "side"
 
 
