@@ -241,13 +241,11 @@ def _segment(robots, bodies, weld_of, plan, obstacles, rate_deg, timeout, k):
             need = max(1.0, tip + TIP_MARGIN - turned)
             later = side_grips(m, d, bodies, direction, hn, why2, turn_deg=90.0 - turned, min_deg=min(need, 45.0))
             held = [g for j, g in enumerate(hold["grips"]) if j != i]
-            options = [g for g in later[plan.sides[i]] if g.stop_deg >= need and all(
-                g.body != c.body or np.linalg.norm(point_of(g) - point_of(c)) > 0.1 for c in held)]
+            options = [g for g in later[plan.sides[i]] if g.stop_deg >= need and _apart(g, held)]
             if not options:
-                counts = ", ".join(f"{n} {reason}" for reason, n in sorted(why2.get(plan.sides[i], {}).items()))
                 return failed("unreachable", f"{_name(r)}: turned {turned:.0f} of 90 deg (segment {k + 1}), no grip "
                                              f"on its side takes the assembly past its tipping angle ({tip:.0f} deg; "
-                                             f"rejected: {counts or 'none'})")
+                                             f"rejected: {_rejected(why2, plan.sides[i]) or 'none'})")
             g = options[0]
             hold["grips"][i] = g
             hold["welds"][i] = weld_of(i, g.body)
@@ -278,14 +276,27 @@ def _choose(robots, sides, grips, why, k):
     """Each robot's grip for segment k: the best on its side not within 0.1 m of one already taken."""
     chosen = []
     for r, side in zip(robots, sides):
-        options = [g for g in grips[side] if all(g.body != c.body or np.linalg.norm(
-            np.asarray(g.point) - np.asarray(c.point)) > 0.1 for c in chosen)]
+        options = [g for g in grips[side] if _apart(g, chosen)]
         if not options:
-            counts = ", ".join(f"{n} {reason}" for reason, n in sorted(why.get(side, {}).items()))
             return failed("unreachable", f"{_name(r)}: no part of the assembly to hold on its side for segment "
-                                         f"{k + 1} (rejected: {counts or 'no box geoms'})")
+                                         f"{k + 1} (rejected: {_rejected(why, side) or 'no box geoms'})")
         chosen.append(options[0])
     return chosen
+
+
+GRIP_APART = 0.1  # m: two robots' grips on one body at least this far apart
+
+
+def _apart(g, taken) -> bool:
+    """Whether grip g is not within GRIP_APART of a grip already taken on the same body (points in the
+    body's frame: the distance is the same in the world's)."""
+    return all(g.body != c.body or np.linalg.norm(np.asarray(g.point) - np.asarray(c.point)) > GRIP_APART
+               for c in taken)
+
+
+def _rejected(why, side) -> str:
+    """The side_grips rejections on one side, counted: "3 not upright, 1 too high"."""
+    return ", ".join(f"{n} {reason}" for reason, n in sorted(why.get(side, {}).items()))
 
 
 def _turned(R, R0) -> float:
