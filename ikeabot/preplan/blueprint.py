@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 from .spec import Kit
 from .build import Build
+from .two_hands import team_placed
 
 
 KEYWORDS = {"type", "object", "group", "property", "action", "pre", "post", "goal", "step", "import",
@@ -129,6 +130,9 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
           + (f" the team must {turn} at the end." if not build.between else
              f" the team must {turn} once the {', '.join(_phase_types(asm, build, 1))} parts are attached,"
              f" then attach the {', '.join(_phase_types(asm, build, 2))} parts."))
+    team = team_placed(kit, asm, build)   # parts two robots place together (ikeabot.preplan.two_hands)
+    for t, v in team.items():
+        w(f"// {t}: placed by two robots together ({v.text()}).")
     w("import assembly;")
     w("")
     for part in kit.parts:
@@ -192,7 +196,9 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
         ga = next(g for g in groups[ta] if g.name == ga_name)
         gb = next(g for g in groups[tb] if g.name == gb_name)
         va, vb = (ident(ta), ident(tb)) if ta != tb else (f"{ta}_a", f"{tb}_b")
-        params = [f"robot(AssemblyRobot)", f"{vb}({camel(tb)})", f"{va}({camel(ta)})"]
+        two = verb == "attach" and tb in team   # a team action, as the flip: robot[0] holds the part
+        r = "robot[0]" if two else "robot"
+        params = ["robot(Robot) [2]" if two else "robot(AssemblyRobot)", f"{vb}({camel(tb)})", f"{va}({camel(ta)})"]
         # the base part must be named itself when it has siblings (never re-oriented: `side[0]`)
         need_base = prop and base_type not in (ta, tb) and base_count == 1
         if need_base:
@@ -203,11 +209,14 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
         if ta == tb:
             w(f"    {va} != {vb};")
         if verb == "attach":
-            w(f"    robot.arm.holding == {vb};")
+            w(f"    {r}.arm.holding == {vb};")
         else:
             w("    robot.arm.holding == None;")
             w(f"    {vb}.installed == True;")
-        w("    robot.tool_coupled == True;")
+        if two:
+            w("    robot[1].arm.holding == None;")
+        else:
+            w("    robot.tool_coupled == True;")
         w(f"    {va}.installed == True;")
         w(f"    {spot_a}.attached_to == None;")
         w(f"    {spot_b}.attached_to == None;")
@@ -218,8 +227,11 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
               f"{'True' if kinds[key] == 1 else 'False'};")
         w("  }")
         w("  post {")
+        if two:   # both grip it: their Torq tools are docked (as for the flip)
+            w("    robot[0].tool_coupled = False;")
+            w("    robot[1].tool_coupled = False;")
         if verb == "attach":
-            w("    robot.arm.holding = None;")
+            w(f"    {r}.arm.holding = None;")
             w(f"    {vb}.installed = True;")
             w(f"    {vb}.carried = False;")
         w(f"    {spot_a}.attached_to = {spot_b};")
@@ -289,6 +301,7 @@ def witness_recipe(kit: Kit, asm, build: Build) -> str:
     base_type = asm.placed[0].type
     member = concrete_names(kit, asm)
     kinds = _mating_kinds(kit, asm, groups)
+    team = team_placed(kit, asm, build)
     turn = build.reorientation
 
     def hole_of(inst, i):
@@ -326,6 +339,11 @@ def witness_recipe(kit: Kit, asm, build: Build) -> str:
                 args.append(member[asm.placed[0].instance])
             if verb == "attach":
                 steps.append(f"step pick_up_{tb}(delivery_robot[0], {member[m.b[0]]});")
+            if verb == "attach" and tb in team:   # placed by the two robots; the tool taken again after
+                steps.append(f"step {name}([delivery_robot[0], assembly_robot[0]], {', '.join(args)});")
+                steps.append("step undock_tool(assembly_robot[0]);")
+                continue
+            if verb == "attach":
                 steps.append(f"step hand_off(delivery_robot[0], assembly_robot[0], {member[m.b[0]]});")
             steps.append(f"step {name}(assembly_robot[0], {', '.join(args)});")
     return "\n".join(steps) + "\n"
