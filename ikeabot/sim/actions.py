@@ -538,6 +538,8 @@ def make_action(task, ex) -> Skill:
         if not ring or along:  # (the ring's axis along the part: taken as low as the giver holds it)
             return handoff
         return Sequence(Deferred(lambda: _raise_station(g, body[task.part], st)), handoff)
+    if task.kind == "place_team":
+        return _place_team(task, ex)
     if task.kind == "attach":
         (robot,) = task.robots
         (part, ph), (target, th) = task.holes
@@ -573,6 +575,72 @@ def make_action(task, ex) -> Skill:
     if task.kind == "flip":
         return _flip(task, ex, A)
     return Refusal("no skill", f"the robots have no skill for {task.kind} ({task.text()})")
+
+
+TEAM_TCP_LOW = 0.13  # m: the lowest tcp of a level hand (skills.flip_grips.H_MIN)
+TEAM_TCP_HIGH = 0.50  # m: the highest the team's level hands carry a panel (the wrist at most 0.535 m: H_MAX 0.533)
+
+
+def team_grip(part, pose, hole, edge: int, z: float):
+    """A level grasp on upright edge `edge` (grasps.choose: 0 the one farther from `hole`, 1 the other) of
+    `part` standing at `pose`, with the tcp `z` m up; a NoGrasp when the part offers no upright edge."""
+    import dataclasses
+
+    from .grasps import Gripper, NoGrasp, choose
+
+    g = choose(part, pose, Gripper.youbot(), hole, tilt_deg=0, edge=edge)
+    if isinstance(g, NoGrasp) or g.kind != "side":
+        return g if isinstance(g, NoGrasp) else NoGrasp("it is held from above, not by an upright edge")
+    up = np.asarray(pose, float)[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+    p = np.asarray(g.point, float)
+    now = float(np.asarray(pose, float)[2, :3] @ p + pose[2, 3])
+    return dataclasses.replace(g, point=tuple(float(v) for v in p + (z - now) * up))
+
+
+def team_heights(ex, part: str, target: str):
+    """(tcp height above the part's bottom edge for both robots' level grips, None) when a grip at that height
+    is within a level hand's reach both with the part standing on the floor (TEAM_TCP_LOW up at least) and at
+    its place on `target` where that is now (TEAM_TCP_HIGH at most); else (None, why)."""
+    from .robot import youbot
+
+    rel = np.linalg.inv(ex.kit.poses[target]) @ ex.kit.poses[part]
+    T = ex.world.pose(target) @ rel  # the part at its place, the target where it is now
+    z = (ex.kit.part(part).corners() @ T[:3, :3].T + T[:3, 3])[:, 2]
+    bottom, tall = float(z.min()), float(z.max() - z.min())
+    hi = min(TEAM_TCP_HIGH - bottom, tall - 0.03)
+    if hi >= TEAM_TCP_LOW:
+        return (TEAM_TCP_LOW + hi) / 2, None
+    top = A2_HEIGHT + youbot.L2 + youbot.L3
+    drop = youbot.TCP_PAST_A4 * math.sin(math.radians(45.0))  # the wrist under the tcp, slanted 45 deg up
+    up_hi = top + drop - bottom
+    return None, (f"its place on {target} has its bottom edge {bottom:.2f} m up: a level hand on an upright edge holds "
+                  f"it there at most {max(hi, 0.0) * 1000:.0f} mm above that edge (the tcp at most {TEAM_TCP_HIGH:.2f} m "
+                  f"up, the wrist's top {top:.3f} m), a grip that with {part} standing on the floor would be under the "
+                  f"{TEAM_TCP_LOW:.2f} m a level hand reaches down to; slanted down the wrist is higher still, slanted "
+                  f"45 deg up a grip at most {up_hi:.2f} m above the edge would have its wrist {up_hi - drop:.3f} m up "
+                  f"on the floor; {part} would have to stand on a support at least "
+                  f"{bottom - (TEAM_TCP_HIGH - TEAM_TCP_LOW):.2f} m high first (not in the scene)")
+
+
+def _place_team(task, ex) -> Skill:
+    """A panel one robot cannot put on its place (ikeabot.preplan.two_hands: its weight on one wrist there is
+    more than A4 holds) placed by two robots together (skills.place_team): robot[0] holds it as picked.
+    The team's grips are level on the two upright edges at one height that a level hand reaches both with
+    the panel standing on the floor beside its place and at its place (`team_heights`); when there is none
+    the step fails `unreachable` saying why, before anything moves."""
+    holder, helper = task.robots
+    (part, ph), (target, th) = task.holes
+    joint = ex.scene.mate_welds.get(frozenset((part, target)))
+    if joint is None:
+        return Refusal("no skill", f"{part} and {target} do not mate in the target assembly")
+    below = _place_below_floor(ex, part, ph, target, th)
+    if below is not None:
+        return below
+    h, why = team_heights(ex, part, target)
+    if h is None:
+        return Refusal("unreachable", f"two robots cannot place {part}: {why}")
+    return Refusal("no skill", f"{part} is held by {holder}: setting it down standing beside its place for the "
+                               f"team's level grips ({h:.2f} m above its bottom edge) is not built")
 
 
 PLACE_REACH = 0.55  # m: the target hole ahead of the base centre when a part held in the gripper is placed

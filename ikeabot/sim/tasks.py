@@ -8,6 +8,7 @@ effects produce (abpl's reference `apply_effects`) and returns one `Task`:
 | a robot's `…holding` becomes a part, and another robot's becomes None | `hand_off` (giver, taker) |
 | a robot's `…holding` becomes a part | `pick_up` |
 | a spot's `attached_to` becomes another spot, the robot held the part | `attach` (place + screw) |
+| the same, in an action with two robots (the part held by one) | `place_team` (holder first) |
 | a spot's `attached_to` becomes another spot, both parts installed | `fasten` (screw only) |
 | a part's `upside_down` / `on_its_side` changes | `flip` (the team turns the subassembly) |
 | a robot's `tool_coupled` becomes True / False | `tool_undock` / `tool_dock` (the Torq tool) |
@@ -32,7 +33,7 @@ class TaskError(Exception):
 
 @dataclass(frozen=True)
 class Task:
-    kind: str  # pick_up | hand_off | attach | fasten | flip | tool_dock | tool_undock | none
+    kind: str  # pick_up | hand_off | attach | place_team | fasten | flip | tool_dock | tool_undock | none
     robots: tuple[str, ...]  # robot names doing it (giver first for a hand-off)
     part: str | None = None  # the instance picked up, handed over, placed, or flipped
     onto: str | None = None  # attach / fasten: the instance joined to
@@ -82,6 +83,10 @@ def task_of(program: Program, mapping: Mapping, job, state: tuple) -> Task:
             (a, ha), (b, hb) = (b, hb), (a, ha)
         moving, fixed = (a, ha), (b, hb)
         kind = "attach" if moving[0] in released else "fasten"
+        if kind == "attach" and len(robots) > 1:  # a team action (ikeabot.preplan.two_hands): robot[0] held it
+            holder = next(r for r, p in losses if p == moving[0])
+            return Task("place_team", (holder,) + tuple(r for r in robots if r != holder), moving[0], fixed[0],
+                        (moving, fixed))
         return Task(kind, robots[:1] if robots else (), moving[0], fixed[0], (moving, fixed))
     return Task("none", robots)
 

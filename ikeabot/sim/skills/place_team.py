@@ -1,0 +1,233 @@
+"""Team place: two robots, each holding one upright edge of a panel, put it on its place together and
+fix it there (issue #9 item 6: a part whose weight on one wrist, at its place, is more than A4 holds;
+ikeabot.preplan.two_hands decides which).
+
+    TeamTrack(robots, part, path, rot_end, welds, speeds)      # both tcps carry the part along `path`
+    Seat(robot, part, part_hole, target, target_hole, joint)   # capture check and the joint's weld
+    team_place(robots, part, ..., grips)                       # grasp, track, seat, release, back out
+
+The robots already stand at their grasps (or come onto them: `team_place` starts with each robot's
+`onto_edge`). TeamTrack: when it starts, each robot's hand is measured in the part's frame (`hand_k`,
+the grasp weld keeps it so); the part's reference pose then follows a polyline of positions (`path`,
+world, for the part frame's origin) while its orientation turns from where it is to `rot_end`; robot
+k's target is the part pose at its OWN progress s_k times hand_k. s_k advances at the segment's speed
+times a factor that slows a robot ahead of the other and speeds one behind (their paces matched, as
+the flip's: skills.flip), the progress measured as the commanded s_k less that robot's tracking error.
+Joint velocities come from each robot's whole-body Jacobian (base x, y, yaw and the arm; damped least
+squares, skills.reach.DiffIK) with the path's velocity as feed-forward: the youBot's arm has five
+joints, so a motion of the panel across the arms' plane (toward its place on the target) is made by
+the bases, as in the flip; the bases are otherwise held where they stand (low weight on their columns).
+
+Seat: the TRUE holes must be within the capture tolerance (4 mm of one axis, 4 deg of opposite
+directions, 2 mm in to 5 mm out), else failed 'missed hole'; then the joint weld is switched on at the
+seated pose (skills.seat, as skills.place does for one robot). Then both let go and back out along
+their approaches.
+
+Failed: 'dropped part' (a grasp weld is off), 'blocked' (a tcp 4 cm off its path, or an arm servo at
+full torque for 1 s: too heavy a load), 'joint limit' (a joint held at a limit 0.5 s), 'singular',
+'timeout'. Nothing writes a pose; the welds are switched as grasp, place and screw switch them.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..robot.handle import RobotHandle, body_pose, eq_id
+from .flip import rotation
+from .grasp import Release
+from .reach import DiffIK, Frame, Goal, Reach, norm, rot_error
+from .screw import capture_error
+from .seat import weld_seated
+from .status import DONE, RUNNING, Parallel, Sequence, Skill, failed
+
+BACK = 0.06  # m each hand backs out along its approach after letting go
+TRACK_TOL = 0.003  # m: each tcp this close to its end of the path (and 1.5 deg) before the seat is checked
+OFF_PATH = 0.04  # m: a tcp this far off its path: 'blocked'
+
+
+def _axis_angle(R: np.ndarray) -> tuple[np.ndarray, float]:
+    v = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    s, c = 0.5 * norm(v), 0.5 * (np.trace(R) - 1.0)
+    angle = math.atan2(s, c)
+    return (v / (2 * s) if s > 1e-9 else np.array([0.0, 0.0, 1.0])), angle
+
+
+class TeamTrack(Skill):
+    def __init__(self, robots, part: int, path, rot_end, welds, speeds, gain: float = 3.0, pace: float = 40.0,
+                 base_weight: float = 0.5, timeout: float = 60.0):
+        super().__init__()
+        self.robots: list[RobotHandle] = list(robots)
+        self.part = part
+        self.path = [np.asarray(p, float) for p in path]
+        self.rot_end = np.asarray(rot_end, float)
+        self.welds = list(welds)  # eq ids that must stay on
+        self.speeds = list(speeds)  # m/s per segment
+        self.gain, self.pace, self.base_weight, self.timeout = gain, pace, base_weight, timeout
+        self.setup = None
+        self.limit_since = [None] * len(self.robots)
+        self.torque_since = [None] * len(self.robots)
+        self.good_since = None
+
+    def _start(self):
+        d = self.robots[0].data
+        T0 = body_pose(d, self.part)
+        pts = [T0[:3, 3].copy()] + self.path
+        seg = [norm(b - a) for a, b in zip(pts, pts[1:])]
+        self.points, self.seg = pts, seg
+        self.length = float(sum(seg))
+        self.R0 = T0[:3, :3].copy()
+        self.turn_axis, self.turn = _axis_angle(self.rot_end @ self.R0.T)
+        self.hands = []
+        for r in self.robots:
+            p, R = Frame.tcp(r).pose(d)
+            T = np.eye(4)
+            T[:3, :3], T[:3, 3] = R, p
+            self.hands.append(np.linalg.inv(T0) @ T)
+        self.s = np.zeros(len(self.robots))
+        self.iks = [DiffIK(r, whole_body=True, base_weight=self.base_weight) for r in self.robots]
+        self.setup = True
+
+    def pose_at(self, s: float):
+        """(part pose 4x4, linear velocity direction, segment speed) at arc length s along the path."""
+        s = min(max(s, 0.0), self.length)
+        left = s
+        for k, L in enumerate(self.seg):
+            if left <= L or k == len(self.seg) - 1:
+                a, b = self.points[k], self.points[k + 1]
+                u = (b - a) / L if L > 1e-9 else np.zeros(3)
+                p = a + min(left, L) * u
+                speed = self.speeds[min(k, len(self.speeds) - 1)]
+                break
+            left -= L
+        f = s / self.length if self.length > 1e-9 else 1.0
+        T = np.eye(4)
+        T[:3, :3] = rotation(self.turn_axis, f * self.turn) @ self.R0
+        T[:3, 3] = p
+        return T, u, speed
+
+    def step(self, t, dt):
+        if self.elapsed(t) > self.timeout:
+            return self._stop(failed("timeout", f"the team did not bring the part to its place in {self.timeout:g} s"))
+        d = self.robots[0].data
+        for eq in self.welds:
+            if not d.eq_active[eq]:
+                return self._stop(failed("dropped part", "a robot let go of the part on its way to its place"))
+        if self.setup is None:
+            self._start()
+        errs = []
+        for k, r in enumerate(self.robots):
+            T, _, _ = self.pose_at(self.s[k])
+            goal = T @ self.hands[k]
+            p, R = Frame.tcp(r).pose(r.data)
+            errs.append((goal, p, R, norm(goal[:3, 3] - p)))
+        meas = self.s - np.array([e[3] for e in errs])
+        mean = float(meas.mean())
+        end = all(s >= self.length - 1e-9 for s in self.s)
+        if end and all(e[3] < TRACK_TOL and norm(rot_error(e[2], e[0][:3, :3])) < math.radians(1.5) for e in errs):
+            self.good_since = t if self.good_since is None else self.good_since
+            if t - self.good_since >= 0.3:
+                return self._stop(DONE)
+        else:
+            self.good_since = None
+        for k, (r, (goal, p, R, e)) in enumerate(zip(self.robots, errs)):
+            name = r.names.prefix.rstrip("/")
+            if e > OFF_PATH:
+                return self._stop(failed("blocked", f"{name}: {e * 1000:.0f} mm off the part's path, "
+                                                    f"{self.s[k]:.2f} of {self.length:.2f} m along"))
+            _, u, speed = self.pose_at(self.s[k])
+            factor = max(0.2, min(1.5, 1.0 - self.pace * (meas[k] - mean)))
+            ds = min(speed * factor * dt, self.length - self.s[k])
+            self.s[k] += ds
+            ff = (ds / dt if dt > 0 else 0.0)
+            goal = self.pose_at(self.s[k])[0] @ self.hands[k]
+            v = ff * u + self.gain * (goal[:3, 3] - p)
+            w = self.gain * rot_error(R, goal[:3, :3])
+            jp, jr = r.jacobian(Frame.tcp(r).body, p, base=True)
+            J = np.vstack([jp, jr])
+            ik = self.iks[k]
+            dq = ik.solve(J, np.concatenate([v, w]))
+            if ik.singular():
+                return self._stop(failed("singular", f"{name}: the arm is singular {self.s[k]:.2f} m along the path"))
+            if ik.at_limit():
+                self.limit_since[k] = self.limit_since[k] if self.limit_since[k] is not None else t
+                if t - self.limit_since[k] > 0.5:
+                    names = [r.names.arm_joints[j].removeprefix(r.names.prefix) for j in np.flatnonzero(ik.blocked)]
+                    return self._stop(failed("joint limit", f"{name}: {', '.join(names)} at a limit "
+                                                            f"{self.s[k]:.2f} m along the path"))
+            else:
+                self.limit_since[k] = None
+            force = np.abs(r.data.actuator_force[r.arm_act])
+            full = force >= 0.98 * r.model.actuator_forcerange[r.arm_act][:, 1]
+            if full.any():
+                self.torque_since[k] = self.torque_since[k] if self.torque_since[k] is not None else t
+                if t - self.torque_since[k] > 1.0:
+                    names = [r.names.arm_joints[j].removeprefix(r.names.prefix) for j in np.flatnonzero(full)]
+                    return self._stop(failed("blocked", f"{name}: {', '.join(names)} at full torque for 1 s "
+                                                        f"{self.s[k]:.2f} m along the path (too heavy a load)"))
+            else:
+                self.torque_since[k] = None
+            ik.apply(dq, dt)
+        return RUNNING
+
+    def _stop(self, status):
+        for r in self.robots:
+            r.stop_base()
+        return status
+
+
+class Seat(Skill):
+    """The capture check on the TRUE holes, then the joint weld at the seated pose (skills.place's)."""
+
+    def __init__(self, robot: RobotHandle, part: int, part_hole, target: int, target_hole, joint_weld: str,
+                 capture_m: float = 0.004, capture_deg: float = 4.0):
+        super().__init__()
+        self.robot, self.part, self.target = robot, part, target
+        self.part_hole, self.target_hole = part_hole, target_hole
+        self.joint = eq_id(robot.model, joint_weld)
+        self.capture_m, self.capture = capture_m, math.radians(capture_deg)
+        self.result = {}
+
+    def step(self, t, dt):
+        r = self.robot
+        lateral, axial, angle = capture_error(r.data, self.part, self.part_hole, self.target, self.target_hole)
+        self.result.update(capture_lateral_m=lateral, capture_axial_m=axial, capture_angle_deg=math.degrees(angle))
+        if lateral > self.capture_m or angle > self.capture or not -0.002 < axial < 0.005:
+            return failed("missed hole", f"the part's hole is {lateral * 1000:.1f} mm off the target hole's axis, "
+                                         f"{axial * 1000:.1f} mm out and {math.degrees(angle):.1f} deg askew "
+                                         f"(capture: {self.capture_m * 1000:g} mm, {math.degrees(self.capture):g} deg)")
+        weld_seated(r.model, r.data, self.joint, self.part, self.part_hole, self.target, self.target_hole)
+        return DONE
+
+
+def let_go(robot: RobotHandle, weld: str) -> Skill:
+    """Open, then the hand straight back out along its approach, BACK m."""
+    def back():
+        R = robot.tcp_mat()
+        return Reach(robot, Goal(robot.tcp_pos() - BACK * R[:, 2], axis=R[:, 2]), whole_body=True, speed=0.06,
+                     tol=0.01, tol_deg=5.0, timeout=10.0)
+
+    from .actions import Deferred
+    return Sequence(Release(robot, weld), Deferred(back))
+
+
+def team_place(robots, part: int, grips, path_fn, rot_fn, seat: Seat, speeds=(0.05, 0.05, 0.02)) -> Skill:
+    """Both robots onto their grips (`grips`: one Skill each that ends holding the part, e.g.
+    actions.onto_edge), then TeamTrack along path_fn() (the part frame's waypoints, computed when the
+    track starts) to orientation rot_fn(), then `seat`, then both let go and back out."""
+    from .actions import Deferred, park
+
+    robots = list(robots)
+    welds = [g[1] for g in grips]
+
+    def track():
+        eqs = [eq_id(robots[0].model, w) for w in welds]
+        return TeamTrack(robots, part, path_fn(), rot_fn(), eqs, speeds)
+
+    return Sequence(
+        Parallel(*[g[0] for g in grips]),
+        Deferred(track),
+        seat,
+        Parallel(*[let_go(r, w) for r, w in zip(robots, welds)]),
+        Parallel(*[park(r) for r in robots]),
+    )

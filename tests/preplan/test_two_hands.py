@@ -1,0 +1,86 @@
+"""The rule of ikeabot.preplan.two_hands: which parts two robots place together (issue #9 item 6)."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from ikeabot.preplan import two_hands
+from ikeabot.preplan.two_hands import edge_loads, load
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_the_chairs_back_needs_two_hands_at_its_place():
+    """0.45 m wide, 0.49 kg, its bottom edge on the seat 0.48 m up: one hand's best is 2.33 N·m (slanted up 45
+    deg; benchmarks/panels.py's MuJoCo figure 2.33), over A4's 2 N·m; two hands 1.46 N·m each."""
+    v = edge_loads(0.45, 0.49, 0.48)
+    assert v.one_hand_nm == pytest.approx(2.33, abs=0.03) and v.one_hand_slant == -45
+    assert v.two_hands_nm == pytest.approx(1.46, abs=0.03)
+    assert v.needs_two
+    assert "2.33" in v.text() or "2.34" in v.text() or "2.35" in v.text()
+
+
+def test_a_panel_placed_low_is_one_robots():
+    """The bench's trestle (0.45 kg) on the top 0.04 m up: slanted 60 deg down one hand carries 1.68 N·m
+    (benchmarks/panels.py 1.68): no team."""
+    from ikeabot.sim.kit import kit_from_spec
+
+    t = kit_from_spec(ROOT / "examples/bench/parts.yaml").types["trestle"]
+    (g,) = [g for g in t.geoms if g.kind == "box"]
+    width = sorted(g.size)[1]
+    v = edge_loads(width, t.mass, 0.04)
+    assert v.one_hand_slant == 60 and v.one_hand_nm == pytest.approx(1.68, abs=0.03)
+    assert not v.needs_two
+
+
+def test_too_heavy_for_two_or_reachable_nowhere_is_not_a_team_place():
+    assert not edge_loads(0.45, 1.2, 0.48).needs_two  # more than two youBots carry (1 kg)
+    high = edge_loads(0.45, 0.49, 0.70)  # a grip 0.72 m up: even slanted 45 deg up the wrist is at 0.575 m
+    assert math.isinf(high.two_hands_nm) and not high.needs_two
+    assert edge_loads(0.45, 0.49, 0.60).one_hand_slant < 0  # 0.62 m up: only slanted up
+
+
+def test_the_load_grows_with_the_width_and_halves_with_a_second_hand():
+    one, two = load(0.45, 0.49, 0.0, 1), load(0.45, 0.49, 0.0, 2)
+    hand = two_hands.HAND_LEVEL_NM
+    assert (one - hand) == pytest.approx(2 * (two - hand))
+    assert load(0.30, 0.49, 0.0, 1) < one
+
+
+def test_the_hands_own_moment_is_the_models():
+    """HAND_LEVEL_NM: the gravity moment about A4 of the youBot model's links past A4 with the hand level."""
+    from ikeabot.sim.robot import workcell
+
+    cell = workcell.build(robots=[(0.0, 0.0, 0.0)])
+    r, m, d = cell.robots[0], cell.model, cell.data
+    d.qpos[r.arm_qadr] = [0.0, 0.0, 0.0, math.pi / 2, 0.0]  # the arm straight up, the hand level
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)
+    link4 = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, r.names.arm_bodies[3])
+    jnt = m.body_jntadr[link4]
+    arm = np.cross(d.subtree_com[link4] - d.xanchor[jnt], m.body_subtreemass[link4] * np.array([0, 0, -9.81]))
+    assert abs(float(arm @ d.xaxis[jnt])) == pytest.approx(two_hands.HAND_LEVEL_NM, abs=0.03)
+    assert abs(float((r.tcp_mat()[:, 2])[2])) < 0.05  # (the hand is level)
+
+
+def _kit(name):
+    from ikeabot.assemble.inputs import assembly_from_json
+    from ikeabot.preplan.build import plan_build
+    from ikeabot.preplan.spec import load_kit
+
+    kit = load_kit(ROOT / "examples" / name / "parts.yaml")
+    path = ROOT / "tests/sim/data" / name / "assembly.json"
+    asm = assembly_from_json(kit, json.loads(path.read_text()), path)
+    return kit, asm, plan_build(kit, asm)
+
+
+def test_of_the_example_kits_only_the_chairs_back_is_placed_by_two():
+    kit, asm, build = _kit("chair")
+    assert set(two_hands.team_placed(kit, asm, build)) == {"back"}
+    for name in ("lack_table", "bench"):
+        assert two_hands.team_placed(*_kit(name)) == {}
