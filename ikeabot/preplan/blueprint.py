@@ -227,9 +227,6 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
               f"{'True' if kinds[key] == 1 else 'False'};")
         w("  }")
         w("  post {")
-        if two:   # both grip it: their Torq tools are docked (as for the flip)
-            w("    robot[0].tool_coupled = False;")
-            w("    robot[1].tool_coupled = False;")
         if verb == "attach":
             w(f"    {r}.arm.holding = None;")
             w(f"    {vb}.installed = True;")
@@ -339,9 +336,8 @@ def witness_recipe(kit: Kit, asm, build: Build) -> str:
                 args.append(member[asm.placed[0].instance])
             if verb == "attach":
                 steps.append(f"step pick_up_{tb}(delivery_robot[0], {member[m.b[0]]});")
-            if verb == "attach" and tb in team:   # placed by the two robots; the tool taken again after
+            if verb == "attach" and tb in team:   # placed by the two robots, their tools as they are
                 steps.append(f"step {name}([delivery_robot[0], assembly_robot[0]], {', '.join(args)});")
-                steps.append("step undock_tool(assembly_robot[0]);")
                 continue
             if verb == "attach":
                 steps.append(f"step hand_off(delivery_robot[0], assembly_robot[0], {member[m.b[0]]});")

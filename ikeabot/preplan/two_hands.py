@@ -10,7 +10,7 @@ thickness and the approach in its plane, level or slanted by `t` (positive: down
 The wrist's pitch joint (A4) then carries, about an axis along the panel's normal (static, the panel
 still):
 
-    hand(t)   = HAND_LEVEL_NM * cos t                          (the hand's own links past A4)
+    hand(t)   = (HAND_LEVEL_NM + TOOL_NM) * cos t              (the hand's own links past A4, the Torq tool)
     lever(t)  = WRIST_BACK * cos t + width / 2 - depth(t)      (A4 to the panel's centre of mass, across)
     one hand:  hand(t) + m g lever(t)
     two hands: hand(t) + m g lever(t) / 2                      (one hand on each upright edge: half each)
@@ -21,6 +21,10 @@ clear of it), and a slant down puts the wrist WRIST_BACK sin t above the tcp, wh
 WRIST_TOP high (the arm straight up); slanted up (t < 0) the wrist is below the hand. The slants tried
 are benchmarks/panels.py's: 60 deg down to 45 deg up.
 
+The Torq tool is counted as coupled to the wrist: an assembly robot places a part with it coupled (the
+single attach requires it), and the team action leaves the tools as they are (a tool step ordered
+after it would not stay so: the dispatcher relaxes orderings that only sequence robot state).
+
 The rule: a panel needs two robots to be placed when no slant reachable at its place keeps one hand's
 load within A4's effort (WRIST_EFFORT_NM) and some slant keeps the two-hand load within it, and the
 panel weighs no more than two robots carry (2 x PAYLOAD_KG). Its pick and carry stay one robot's
@@ -28,12 +32,13 @@ panel weighs no more than two robots carry (2 x PAYLOAD_KG). Its pick and carry 
 
 Numbers (the youBot: ikeabot.sim.robot.youbot, ../shared/YOUBOT.md): A4's effort 2 N·m, WRIST_BACK
 0.205 m, WRIST_TOP 0.245 + 0.155 + 0.135 = 0.535 m, HAND_LEVEL_NM 0.81 N·m (the gravity moment about
-A4 of the links past it with the hand level, from the MuJoCo model: benchmarks/panels.py, tested).
-The chair's back (0.45 m wide, 0.49 kg, standing on the seat 0.48 m up): one hand 2.33 N·m at best
-(slanted up 45 deg; slanted down the wrist would be above 0.535 m), two hands 1.46 N·m: a team place.
-The bench's trestle (0.45 kg, on the top 0.04 m up) is placed by one hand slanted 60 deg down
-(1.68 N·m): not a team place. The figures agree with benchmarks/panels.py's static torques from the
-MuJoCo model within 0.03 N·m.
+A4 of the links past it with the hand level, from the MuJoCo model: benchmarks/panels.py, tested),
+TOOL_NM 0.31 N·m (the tool's 0.08 kg housing at the tcp, 0.20 m from A4, and its 0.05 kg ring 0.10 m
+ahead of it). Without the tool the figures agree with benchmarks/panels.py's static torques from the
+MuJoCo model within 0.03 N·m. The chair's back (0.45 m wide, 0.49 kg, standing on the seat 0.48 m up):
+one hand 2.55 N·m at best (2.33 without the tool; slanted up 45 deg: slanted down the wrist would be
+above 0.535 m), two hands 1.68 N·m each: a team place. The bench's trestle (0.45 kg, on the top 0.04 m
+up) is placed by one hand slanted 60 deg down (1.84 N·m, 1.68 without the tool): not a team place.
 """
 from __future__ import annotations
 
@@ -48,6 +53,7 @@ WRIST_EFFORT_NM = 2.0  # A4's effort (URDF; youbot.JOINT_EFFORT[3])
 WRIST_BACK = 0.205  # m: A4's axis behind the tcp along the approach (youbot.TCP_PAST_A4)
 WRIST_TOP = 0.535  # m: the highest A4 gets, the arm straight up (shoulder 0.245 m + links 0.155 + 0.135)
 HAND_LEVEL_NM = 0.81  # N·m: the links past A4 (arm_link_4, arm_link_5, palm, fingers) about A4, hand level
+TOOL_NM = 0.31  # N·m: the Torq tool coupled (0.08 kg at 0.20 m from A4, its ring 0.05 kg at 0.305 m), hand level
 GRIP_ABOVE = 0.02  # m: the tcp at least this far above the face the panel stands on (pads 16 mm half height)
 PAYLOAD_KG = 0.5  # what one youBot carries (youbot.PAYLOAD_KG; two together 1 kg, the paper's Section IX)
 TOP_GRASP_Z = 0.32  # m: a panel whose top is higher is held by an edge (grasps.Gripper top_reach_z + pad_depth)
@@ -78,16 +84,17 @@ class Verdict:
                 and self.mass <= 2 * PAYLOAD_KG)
 
     def text(self) -> str:
-        return (f"held by one upright edge A4 carries {self.one_hand_nm:.2f} N·m at best ({self.one_hand_slant:+.0f} deg), "
+        return (f"held by one upright edge, the Torq tool on the wrist, A4 carries {self.one_hand_nm:.2f} N·m at best ({self.one_hand_slant:+.0f} deg), "
                 f"two hands {self.two_hands_nm:.2f} N·m each ({self.two_hands_slant:+.0f} deg); A4's effort "
                 f"{WRIST_EFFORT_NM:g} N·m")
 
 
-def load(width: float, mass: float, t_deg: float, hands: int) -> float:
-    """Static torque (N·m) on each hand's A4 for the panel held by `hands` (1 or 2) upright edges at slant t."""
+def load(width: float, mass: float, t_deg: float, hands: int, tool: bool = True) -> float:
+    """Static torque (N·m) on each hand's A4 for the panel held by `hands` (1 or 2) upright edges at slant t,
+    with the Torq tool coupled to the wrist or not."""
     t = math.radians(t_deg)
     lever = WRIST_BACK * math.cos(t) + width / 2 - edge_depth(t)
-    return HAND_LEVEL_NM * math.cos(t) + mass * G * lever / hands
+    return (HAND_LEVEL_NM + (TOOL_NM if tool else 0.0)) * math.cos(t) + mass * G * lever / hands
 
 
 def edge_loads(width: float, mass: float, bottom_z: float) -> Verdict:

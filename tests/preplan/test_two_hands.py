@@ -16,13 +16,16 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_the_chairs_back_needs_two_hands_at_its_place():
-    """0.45 m wide, 0.49 kg, its bottom edge on the seat 0.48 m up: one hand's best is 2.33 N·m (slanted up 45
-    deg; benchmarks/panels.py's MuJoCo figure 2.33), over A4's 2 N·m; two hands 1.46 N·m each."""
+    """0.45 m wide, 0.49 kg, its bottom edge on the seat 0.48 m up: one hand's best is slanted up 45 deg,
+    2.33 N·m without the tool (benchmarks/panels.py's MuJoCo figure 2.33), 2.55 with it, over A4's 2 N·m;
+    two hands 1.68 N·m each with the tool."""
     v = edge_loads(0.45, 0.49, 0.48)
-    assert v.one_hand_nm == pytest.approx(2.33, abs=0.03) and v.one_hand_slant == -45
-    assert v.two_hands_nm == pytest.approx(1.46, abs=0.03)
+    assert load(0.45, 0.49, -45, 1, tool=False) == pytest.approx(2.33, abs=0.03)
+    assert v.one_hand_nm == pytest.approx(2.33 + 0.31 * math.cos(math.radians(45)), abs=0.03)
+    assert v.one_hand_slant == -45
+    assert v.two_hands_nm == pytest.approx(1.68, abs=0.03)
     assert v.needs_two
-    assert "2.33" in v.text() or "2.34" in v.text() or "2.35" in v.text()
+    assert f"{v.one_hand_nm:.2f}" in v.text() and f"{v.two_hands_nm:.2f}" in v.text()
 
 
 def test_a_panel_placed_low_is_one_robots():
@@ -34,7 +37,7 @@ def test_a_panel_placed_low_is_one_robots():
     (g,) = [g for g in t.geoms if g.kind == "box"]
     width = sorted(g.size)[1]
     v = edge_loads(width, t.mass, 0.04)
-    assert v.one_hand_slant == 60 and v.one_hand_nm == pytest.approx(1.68, abs=0.03)
+    assert v.one_hand_slant == 60 and load(width, t.mass, 60, 1, tool=False) == pytest.approx(1.68, abs=0.03)
     assert not v.needs_two
 
 
@@ -47,7 +50,7 @@ def test_too_heavy_for_two_or_reachable_nowhere_is_not_a_team_place():
 
 def test_the_load_grows_with_the_width_and_halves_with_a_second_hand():
     one, two = load(0.45, 0.49, 0.0, 1), load(0.45, 0.49, 0.0, 2)
-    hand = two_hands.HAND_LEVEL_NM
+    hand = two_hands.HAND_LEVEL_NM + two_hands.TOOL_NM
     assert (one - hand) == pytest.approx(2 * (two - hand))
     assert load(0.30, 0.49, 0.0, 1) < one
 
@@ -65,6 +68,11 @@ def test_the_hands_own_moment_is_the_models():
     jnt = m.body_jntadr[link4]
     arm = np.cross(d.subtree_com[link4] - d.xanchor[jnt], m.body_subtreemass[link4] * np.array([0, 0, -9.81]))
     assert abs(float(arm @ d.xaxis[jnt])) == pytest.approx(two_hands.HAND_LEVEL_NM, abs=0.03)
+    tool = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n) for n in (r.names.tool, r.names.ring)]
+    mass = m.body_subtreemass[tool[0]]  # the tool coupled: at the tcp, its ring 0.10 m ahead along the approach
+    ring = m.body_subtreemass[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, r.names.prefix + "ring_carrier")]
+    lever = 0.205 - 0.005
+    assert 9.81 * ((mass - ring) * lever + ring * (0.205 + 0.10)) == pytest.approx(two_hands.TOOL_NM, abs=0.02)
     assert abs(float((r.tcp_mat()[:, 2])[2])) < 0.05  # (the hand is level)
 
 
