@@ -598,8 +598,8 @@ def team_grip(part, pose, hole, edge: int, z: float):
 
 
 def team_heights(ex, part: str, target: str):
-    """(tcp height above the part's bottom edge for both robots' level grips, None) when a grip at that height
-    is within a level hand's reach both with the part standing on the floor (TEAM_TCP_LOW up at least) and at
+    """(h, None): the height h above the part's bottom edge of both robots' level grips, when a level hand reaches
+    a grip there both with the part standing on the floor (TEAM_TCP_LOW up at least) and carried LIFT_OVER over
     its place on `target` where that is now (TEAM_TCP_HIGH at most); else (None, why)."""
     from .robot import youbot
 
@@ -607,19 +607,140 @@ def team_heights(ex, part: str, target: str):
     T = ex.world.pose(target) @ rel  # the part at its place, the target where it is now
     z = (ex.kit.part(part).corners() @ T[:3, :3].T + T[:3, 3])[:, 2]
     bottom, tall = float(z.min()), float(z.max() - z.min())
-    hi = min(TEAM_TCP_HIGH - bottom, tall - 0.03)
+    hi = min(TEAM_TCP_HIGH - LIFT_OVER - bottom, tall - 0.03)
     if hi >= TEAM_TCP_LOW:
         return (TEAM_TCP_LOW + hi) / 2, None
     top = A2_HEIGHT + youbot.L2 + youbot.L3
     drop = youbot.TCP_PAST_A4 * math.sin(math.radians(45.0))  # the wrist under the tcp, slanted 45 deg up
-    up_hi = top + drop - bottom
-    return None, (f"its place on {target} has its bottom edge {bottom:.2f} m up: a level hand on an upright edge holds "
-                  f"it there at most {max(hi, 0.0) * 1000:.0f} mm above that edge (the tcp at most {TEAM_TCP_HIGH:.2f} m "
-                  f"up, the wrist's top {top:.3f} m), a grip that with {part} standing on the floor would be under the "
-                  f"{TEAM_TCP_LOW:.2f} m a level hand reaches down to; slanted down the wrist is higher still, slanted "
-                  f"45 deg up a grip at most {up_hi:.2f} m above the edge would have its wrist {up_hi - drop:.3f} m up "
-                  f"on the floor; {part} would have to stand on a support at least "
-                  f"{bottom - (TEAM_TCP_HIGH - TEAM_TCP_LOW):.2f} m high first (not in the scene)")
+    held = (f"at most {hi * 1000:.0f} mm above that edge" if hi > 0 else
+            f"{-hi * 1000:.0f} mm below that edge or lower, off the part")
+    return None, (f"its place on {target} has its bottom edge {bottom:.2f} m up; carried {LIFT_OVER:g} m over it, a "
+                  f"level hand on an upright edge must hold it {held} (the tcp at most {TEAM_TCP_HIGH:.2f} m up: the "
+                  f"wrist reaches {top:.3f} m with the arm straight up), and standing on the floor beside its place a "
+                  f"grip that low is under the {TEAM_TCP_LOW:.2f} m a level hand reaches down to; slanted down the "
+                  f"wrist is higher still, and slanted 45 deg up (the wrist {drop:.3f} m under the hand) it would be "
+                  f"{max(top - bottom - LIFT_OVER, 0.0) * 1000:.0f} mm over the floor with {part} standing there; "
+                  f"{part} would have to stand on a support at least "
+                  f"{bottom + LIFT_OVER - (TEAM_TCP_HIGH - TEAM_TCP_LOW):.2f} m high first (none in the scene)")
+
+
+STAGE_OUT = 0.05  # m: a panel set down for the team stands this far clear of the target beside its place
+LIFT_OVER = 0.05  # m: the team carries the panel's bottom this far over its place before lowering it on
+
+
+def set_down(robot, part: int, weld: str, stage_fn, obstacles, others) -> Skill:
+    """The robot, holding `part` by an upright edge, stands it on the floor at stage_fn() (the part's pose
+    there, 4x4): it drives to the stance from which its hand, holding the part as it does now, is where it
+    will be with the part there as high as it is held now (facing along the approach, `side_reach`), brings
+    it there (whole body), lowers it onto the floor, lets go, takes the open hand down off the edge and out
+    (as the giver of hand_off_side), and parks."""
+    from .robot.handle import body_pose
+    from .skills.actions import Deferred, drive_to, park
+    from .skills.flip import corners
+    from .skills.grasp import Release
+    from .skills.reach import Goal, Reach
+    from .skills.status import Sequence
+
+    plan = {}
+
+    def tcp_pose():
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = robot.tcp_mat(), robot.tcp_pos()
+        return T
+
+    def stance():
+        T = body_pose(robot.data, part)
+        plan["lift"] = float(corners(robot.model, robot.data, {part})[:, 2].min())
+        goal = np.array(stage_fn(), float)
+        goal[2, 3] += plan["lift"]
+        at = goal @ np.linalg.inv(T) @ tcp_pose()
+        plan["at"] = at
+        a = at[:3, 2]
+        tilt = math.asin(float(np.clip(-a[2], -1.0, 1.0)))
+        return drive_to(robot, at[:3, 3], side_reach(float(at[2, 3]), tilt), obstacles, others, ignore=[part],
+                        headings=[math.atan2(a[1], a[0])])
+
+    def bring():
+        at = plan["at"]
+        return Reach(robot, Goal(at[:3, 3], rot=at[:3, :3]), whole_body=True, speed=0.05, tol=0.005, tol_deg=2.0,
+                     timeout=20.0)
+
+    def lower():
+        down = max(0.0, plan["lift"] - 0.002)
+        return Reach(robot, Goal(robot.tcp_pos() - [0.0, 0.0, down], rot=robot.tcp_mat()), whole_body=True,
+                     speed=0.03, tol=0.004, tol_deg=2.0, timeout=10.0)
+
+    def off_the_edge():
+        R = robot.tcp_mat()
+        a = R[:, 2]
+        h = np.array([a[0], a[1], 0.0]) / max(np.hypot(a[0], a[1]), 1e-9)
+        low = robot.tcp_pos() - [0.0, 0.0, SIDE_BELOW]
+        return Sequence(Reach(robot, Goal(low, rot=R), speed=0.05, tol=0.01),
+                        Reach(robot, Goal(low - SIDE_OUT * h, rot=R), speed=0.05, tol=0.01))
+
+    return Sequence(Deferred(stance), Deferred(bring), Deferred(lower), Release(robot, weld), Deferred(off_the_edge),
+                    park(robot))
+
+
+def staging_pose(place: np.ndarray, part_corners: np.ndarray, target_corners: np.ndarray) -> np.ndarray:
+    """The pose (4x4) at which a panel whose place is `place` stands on the floor beside it for the team: moved
+    along its horizontal normal (its thinnest axis, the way away from the target's centre) until it is
+    STAGE_OUT clear of the target's corners (world, N x 3), and down onto the floor. `part_corners`: the
+    part's corners in its own frame."""
+    R = place[:3, :3]
+    local = np.asarray(part_corners, float)
+    thin = int(np.argmin(np.ptp(local, axis=0)))
+    n = R[:, thin].copy()
+    n[2] = 0.0
+    n /= np.linalg.norm(n)
+    world = local @ R.T + place[:3, 3]
+    centre = world.mean(axis=0)
+    if float((centre - np.asarray(target_corners, float).mean(axis=0)) @ n) < 0:
+        n = -n
+    shift = float((np.asarray(target_corners) @ n).max() - (world @ n).min()) + STAGE_OUT
+    T = np.array(place, float)
+    T[:3, 3] += shift * n
+    T[2, 3] -= float(world[:, 2].min())
+    return T
+
+
+def place_together(robots, part: int, kpart, hole, h: float, welds, end: np.ndarray, seat, obstacles) -> Skill:
+    """Two robots place `part` (its kit type `kpart`, standing free) at pose `end` (4x4) together: each takes
+    the upright edge on its side (robots[0] the one nearer its hand; `team_grip`, level, `h` m above the part's
+    bottom edge; `onto_edge`), then skills.place_team carries it straight up until its bottom is LIFT_OVER
+    over its bottom at `end`, over to above `end`, and down onto it, and `seat` (skills.place_team.Seat) makes
+    the joint; both let go, back out and park."""
+    from .grasps import NoGrasp
+    from .robot.handle import body_pose
+    from .skills.actions import Deferred
+    from .skills.flip import corners
+    from .skills.place_team import team_place
+
+    m, d = robots[0].model, robots[0].data
+
+    def bottom() -> float:
+        return float(corners(m, d, {part})[:, 2].min())
+
+    def build():
+        T = body_pose(d, part)
+        edges = [team_grip(kpart, T, hole, e, bottom() + h) for e in (0, 1)]
+        if any(isinstance(g, NoGrasp) for g in edges):
+            return Refusal("cannot grasp", "the part has no two upright edges to take it by")
+        where = [T[:3, :3] @ np.asarray(g.point) + T[:3, 3] for g in edges]
+        first = int(np.argmin([np.linalg.norm(w - robots[0].tcp_pos()) for w in where]))
+        mine = [edges[first], edges[1 - first]]
+        grips = [(onto_edge(r, part, g, w, obstacles, [o for o in robots if o is not r]), w)
+                 for r, g, w in zip(robots, mine, welds)]
+        end_bottom = float((kpart.corners() @ end[:3, :3].T + end[:3, 3])[:, 2].min())
+
+        def path():
+            p0 = body_pose(d, part)[:3, 3]
+            up = end_bottom + LIFT_OVER - bottom()
+            return [p0 + [0.0, 0.0, up], end[:3, 3] + [0.0, 0.0, LIFT_OVER], end[:3, 3]]
+
+        return team_place(robots, part, grips, path, lambda: end[:3, :3], seat)
+
+    return Deferred(build)
 
 
 def _place_team(task, ex) -> Skill:
@@ -627,7 +748,17 @@ def _place_team(task, ex) -> Skill:
     more than A4 holds) placed by two robots together (skills.place_team): robot[0] holds it as picked.
     The team's grips are level on the two upright edges at one height that a level hand reaches both with
     the panel standing on the floor beside its place and at its place (`team_heights`); when there is none
-    the step fails `unreachable` saying why, before anything moves."""
+    the step fails `unreachable` saying why, before anything moves. Else robot[0] sets it down standing beside
+    its place (`set_down`, `staging_pose`), each robot takes the upright edge on its side (`team_grip`,
+    `onto_edge`), and together they carry it up, over its place and down onto its hole (skills.place_team:
+    the path's last point 1 mm outside the hole as they believe it), where the joint is made as a single
+    robot's place makes it (the capture on the true holes, `missed hole` outside it); both let go, back out
+    and park. The Torq tools stay as they are."""
+    from .skills.actions import Deferred
+    from .skills.place_team import Seat
+    from .skills.status import Sequence
+
+    crew, world, rng = ex.crew, ex.world, ex.rng
     holder, helper = task.robots
     (part, ph), (target, th) = task.holes
     joint = ex.scene.mate_welds.get(frozenset((part, target)))
@@ -639,8 +770,34 @@ def _place_team(task, ex) -> Skill:
     h, why = team_heights(ex, part, target)
     if h is None:
         return Refusal("unreachable", f"two robots cannot place {part}: {why}")
-    return Refusal("no skill", f"{part} is held by {holder}: setting it down standing beside its place for the "
-                               f"team's level grips ({h:.2f} m above its bottom edge) is not built")
+    if crew.held_parts().get(holder) != part:
+        return Refusal("dropped part", f"{holder} does not hold {part}")
+    robots = [crew.handle(holder), crew.handle(helper)]
+    body = world.body
+    obstacles = list(body.values())
+    kpart = ex.kit.part(part)
+    rel = np.linalg.inv(ex.kit.poses[target]) @ ex.kit.poses[part]
+    seen = believed_hole(ex, target, th, rng, True)
+    welds = [crew.holds[r].grip[ex.scene.part_body[part]] for r in (holder, helper)]
+
+    def place_now() -> np.ndarray:
+        """The part at its place on the target where it is now, its hole on the target's hole as believed,
+        1 mm outside it."""
+        Tt = world.pose(target)
+        T = Tt @ rel
+        off = Tt[:3, :3] @ (np.asarray(seen[0]) - np.asarray(ex.kit.part(target).holes[th].position, float))
+        n = Tt[:3, :3] @ np.asarray(seen[1], float)
+        T[:3, 3] += off - 0.001 * n
+        return T
+
+    def stage():
+        return staging_pose(place_now(), kpart.corners(), world.corners([target]))
+
+    def team():
+        seat = Seat(robots[0], body[part], true_hole(ex, part, ph), body[target], true_hole(ex, target, th), joint)
+        return place_together(robots, body[part], kpart, _grip_hole(ex, part), h, welds, place_now(), seat, obstacles)
+
+    return Sequence(set_down(robots[0], body[part], welds[0], stage, obstacles, [robots[1]]), Deferred(team))
 
 
 PLACE_REACH = 0.55  # m: the target hole ahead of the base centre when a part held in the gripper is placed

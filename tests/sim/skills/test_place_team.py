@@ -65,3 +65,82 @@ def test_both_let_go(placed):
             cell.model, cell.holds[k].grip["panel"])]
     joint = __import__("ikeabot.sim.robot.handle", fromlist=["eq_id"]).eq_id(cell.model, "joint__panel__support")
     assert cell.data.eq_active[joint]
+
+
+BACK = (0.45, 0.03, 0.50)  # the chair's back's size, 0.3 kg (the narrower panel's slanted pick failed 'joint limit')
+BACK_SUPPORT = (0.50, 0.20, 0.10)
+BACK_HOLE = (np.array([0.0, 0.0, -0.25]), np.array([0.0, 0.0, 1.0]))
+BACK_PLACE = np.array([0.0, 0.03, 0.35])
+
+
+@pytest.fixture(scope="module")
+def carried():
+    """The whole way of actions._place_team in a small world: robot 0 picks the panel (standing 0.9 m from the
+    support) by an upright edge, slanted down as for one robot (actions.pick_up_side), sets it down standing
+    beside its place (actions.set_down at actions.staging_pose), and the two place it together
+    (actions.place_together)."""
+    from ikeabot.sim.actions import pick_up_side, place_together, set_down, staging_pose
+
+    cell = workcell.build(parts=[workcell.Part("panel", BACK, (0.0, 0.9, 0.25), mass=0.3),
+                                 workcell.Part("support", BACK_SUPPORT, (0.0, -0.05, 0.05), fixed=True)],
+                          robots=[(-0.9, 0.9, 0.0), (-0.2, -1.1, 90.0)], joints=[("panel", "support")])
+    panel, support = cell.body("panel"), cell.body("support")
+    part = SimPartType("panel", (Geom("box", BACK),), (), 0.3)
+    r0, r1 = cell.robots
+    welds = [cell.holds[k].grip["panel"] for k in (0, 1)]
+    g = grasps.choose(part, body_pose(cell.data, panel), grasps.Gripper.youbot(), None, tilt_deg=None)
+    end = np.eye(4)
+    end[:3, 3] = BACK_PLACE + [0.0, 0.0, 0.001]
+    lo, hi = -np.asarray(BACK_SUPPORT) / 2, np.asarray(BACK_SUPPORT) / 2
+    box = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]) + [0, -0.05, 0.05]
+    stage = staging_pose(end, part.corners(), box)
+    seat = Seat(r0, panel, BACK_HOLE, support, TARGET_HOLE, "joint__panel__support")
+    obstacles = [panel, support]
+    steps = [pick_up_side(r0, panel, g, welds[0], obstacles, [r1]), set_down(r0, panel, welds[0], lambda: stage,
+                                                                              obstacles, [r1])]
+    statuses = []
+    for s in steps:
+        (st,) = cell.run([s], 90.0)
+        statuses.append(st)
+        if not st.done:
+            return cell, statuses, stage, None
+    staged = body_pose(cell.data, panel)
+    (st,) = cell.run([place_together([r0, r1], panel, part, None, 0.25, welds, end, seat, obstacles)], 150.0)
+    statuses.append(st)
+    for _ in range(50):
+        cell.step()
+    return cell, statuses, stage, staged
+
+
+def test_one_robot_sets_it_down_beside_its_place_and_two_place_it(carried):
+    cell, statuses, stage, staged = carried
+    assert all(st.done for st in statuses), [(st.cause, st.detail) for st in statuses]
+    assert stage[1, 3] == pytest.approx(0.03 + 0.035 + 0.05, abs=1e-6)  # 5 cm clear of the support's edge
+    assert np.linalg.norm(staged[:3, 3] - stage[:3, 3]) < 0.03  # it stood beside its place
+    T = body_pose(cell.data, cell.body("panel"))
+    assert np.linalg.norm(T[:3, 3] - BACK_PLACE) < 0.004, T[:3, 3]
+    assert cell.guard.writes == 0
+
+
+def test_the_chairs_back_is_out_of_two_youbots_reach_on_the_standing_chair():
+    """actions.team_heights on the chair standing assembled (the seat's pose as it rests, its feet on the floor;
+    no physics): the back's place is 0.48 m up; carried 5 cm over it a level hand would hold it below its
+    bottom edge, and standing on the floor a grip that low is under a level hand's reach: the team place is
+    refused before anything moves, saying so."""
+    from types import SimpleNamespace
+
+    from ikeabot.sim.actions import team_heights
+
+    from ..helpers import kit_of
+
+    kit = kit_of("chair")
+    frame = np.eye(4)
+    frame[:3, :3] = kit.poses[kit.base][:3, :3].T  # as it rests: the seat as in its own frame
+    pts = np.vstack([kit.part(i).corners() @ (frame[:3, :3] @ kit.poses[i][:3, :3]).T + frame[:3, :3] @ kit.poses[i][:3, 3]
+                     for i in kit.instances])
+    frame[2, 3] = -pts[:, 2].min()
+    ex = SimpleNamespace(kit=kit, world=SimpleNamespace(pose=lambda inst: frame @ kit.poses[inst]))
+    h, why = team_heights(ex, "back", "seat")
+    assert h is None
+    assert "bottom edge 0.48 m up" in why and "under the 0.13 m a level hand reaches" in why
+    assert "support at least 0.16 m high" in why
