@@ -8,7 +8,10 @@ top lying upside down), for the example kits' panels.
 For each grasp: whether the arm reaches it (reach.plan_arm from the stance pick_up_side drives to, within
 2 mm / 1 deg) and the static torque on A4 (N·m; its effort is 2 N·m): the gravity moment about the A4 axis
 of everything past A4 (the hand's own links, reported alone as `hand`) plus the panel at its centre of
-mass. Kinematics only (mj_kinematics, mj_comPos); no physics is stepped. The physics at the pick (a
+mass; `two hands`: the same with a second hand on the other upright edge carrying half the panel (hand +
+panel / 2); `rule` (one hand / two hands): ikeabot.preplan.two_hands.load's figures for the same grasp
+without the Torq tool (the preplanner's analytic model; the rule adds the tool's 0.31 N·m × cos slant).
+Kinematics only (mj_kinematics, mj_comPos); no physics is stepped. The physics at the pick (a
 pick_up_side run: `physics`) is benchmarks/panels.py --physics (about 5 CPU s a grasp).
 """
 from __future__ import annotations
@@ -27,6 +30,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from ikeabot.preplan.two_hands import load as rule_load  # noqa: E402
 from ikeabot.sim import grasps  # noqa: E402
 from ikeabot.sim.actions import side_reach, slanted  # noqa: E402
 from ikeabot.sim.kit import Geom, SimPartType, kit_from_spec  # noqa: E402
@@ -109,8 +113,8 @@ def main(argv=None) -> int:
     w0, c0 = time.perf_counter(), time.process_time()
     print(f"load average {os.getloadavg()[0]:.1f}")
     print("| panel | kg | where | tilt (deg, + down) | tcp depth in the edge (mm) | reached | A4 hand (N·m) | "
-          "A4 total (N·m) | physics at the pick |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "A4 total (N·m) | A4 two hands (N·m) | rule one / two (N·m) | physics at the pick |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for kit, name, place_z in PANELS:
         size, mass = box_of(kit, name)
         s = (min(size[:2]), max(size[:2]), size[2])  # standing as in its file (z up), its thickness along x
@@ -125,8 +129,10 @@ def main(argv=None) -> int:
                 if args.physics and where == "pick" and ok:
                     st, f = physics_row(s, mass, tilt)
                     phys = f"{'lifted' if st.done else st.cause}, A4 {abs(f):.2f}"
+                two = hand + (total - hand) / 2
+                rule = f"{rule_load(s[1], mass, tilt, 1, tool=False):.2f} / {rule_load(s[1], mass, tilt, 2, tool=False):.2f}"
                 print(f"| {kit} {name} | {mass:.2f} | {where} | {tilt} | {depth:.1f} | {'yes' if ok else 'no'} | "
-                      f"{hand:.2f} | {total:.2f} | {phys} |")
+                      f"{hand:.2f} | {total:.2f} | {two:.2f} | {rule} | {phys} |")
     ru = resource.getrusage(resource.RUSAGE_SELF)
     print(f"\nwall {time.perf_counter() - w0:.1f} s, CPU {time.process_time() - c0:.1f} s "
           f"(user {ru.ru_utime:.1f} s), load average {os.getloadavg()[0]:.1f}")
