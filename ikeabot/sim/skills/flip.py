@@ -15,7 +15,10 @@ arc as feed-forward); with `stance(height) -> m`, a base motion in the null spac
 range as the arc takes the hand up, down and along. A segment ends when every robot has turned
 `stop_deg` (90°; less where the grips cannot follow further, skills.flip_grips); the hinge then
 moves to the next edge for the next segment. skills.flip_team runs one Flip per segment with a
-fresh grasp for each.
+fresh grasp for each. The arcs, the pace and the joint velocities are updated every `UPDATE_S`
+(0.04 s: every second 50 Hz tick, as navigation's pursuit); in between the joint velocities are
+held (the arm's servo setpoints go on integrating them every tick, the base keeps its velocity)
+and the timeout and the grasp welds are checked every tick.
 
 Failed: 'joint limit' (a joint held at a limit for 0.5 s while the others are not done),
 'singular' (the arm's Jacobian loses rank), 'blocked' (tracking error over 4 cm), 'dropped part'
@@ -32,6 +35,11 @@ from ..robot import youbot
 from ..robot.handle import RobotHandle
 from .reach import DiffIK, Frame, cross, norm, rot_error
 from .status import DONE, RUNNING, Skill, failed
+
+
+UPDATE_S = 0.04  # s between the arc controller's updates (25 Hz, every second 50 Hz tick); as navigation
+SINGULAR_S = 0.1  # s between checks of the arm's singular values
+_DIAG3 = (np.arange(3), np.arange(3))
 
 
 def rotation(axis: np.ndarray, angle: float) -> np.ndarray:
@@ -91,6 +99,10 @@ class Flip(Skill):
         self.limit_since = [None] * len(self.robots)
         self.done_angle = math.radians(stop_deg)  # a segment's turn (90°; less when a grip cannot follow)
         self.stance = stance  # reach(height) -> m: the base kept that far behind the tcp (null space)
+        self._updated = None  # simulated time of the last control update (UPDATE_S apart)
+        self._next_update = 0.0
+        self._held = None  # the joint velocities of the last update, one per robot (held until the next)
+        self._next_singular = [0.0] * len(self.robots)  # (the arm's singularity checked every SINGULAR_S)
 
     def _start_segment(self):
         m, d = self.robots[0].model, self.robots[0].data
@@ -101,6 +113,7 @@ class Flip(Skill):
             p, R = frame.pose(d)
             starts.append((frame, p - h, R))
         self.setup = (h, u, starts)
+        self._held = None  # (a new segment is controlled from its first tick)
         self.theta = np.zeros(len(self.robots))  # commanded
         self.iks = [DiffIK(r, whole_body=True, base_weight=1.0) for r in self.robots]
         self.yaw0 = [float(r.base_pose()[2]) for r in self.robots]
@@ -123,6 +136,12 @@ class Flip(Skill):
                 return self._stop(failed("dropped part", "a robot let go of the assembly during the flip"))
         if self.setup is None:
             self._start_segment()
+        if self._held is not None and t < self._next_update:  # between updates: the joint velocities held
+            for ik, dq in zip(self.iks, self._held):
+                ik.apply(dq, dt)
+            return RUNNING
+        du = t - self._updated if self._updated is not None else dt  # the arcs advance by what passed since
+        self._updated, self._next_update, self._held = t, t + UPDATE_S - 1e-9, None  # the last update
         h, u, starts = self.setup
         meas = self.progress()
         if meas.min() >= self.done_angle - math.radians(1.0):
@@ -132,10 +151,11 @@ class Flip(Skill):
             self.setup = None
             return RUNNING
         mean = float(meas.mean())
+        held = []
         for k, (r, (frame, r0, R0)) in enumerate(zip(self.robots, starts)):
             ahead = meas[k] - mean
             speed = self.rate * max(0.2, min(1.5, 1.0 - self.pace * ahead))
-            self.theta[k] = min(self.done_angle, self.theta[k] + speed * dt)
+            self.theta[k] = min(self.done_angle, self.theta[k] + speed * du)
             Rt = rotation(u, self.theta[k])
             p_des, R_des = h + Rt @ r0, Rt @ R0
             p, R = frame.pose(r.data)
@@ -151,8 +171,7 @@ class Flip(Skill):
             dq = ik.solve(J, np.concatenate([v, w]))
             if self.stance is not None:
                 dq = self._keep_stance(k, r, ik, J, dq, p, R)
-            self.ticks = getattr(self, "ticks", 0) + 1
-            if self.ticks % 5 == 0 and np.linalg.svd(J[:, 3:], compute_uv=False)[-1] < 1e-3:  # every 0.1 s
+            if t >= self._next_singular[k] and np.linalg.svd(J[:, 3:], compute_uv=False)[-1] < 1e-3:
                 return self._stop(failed("singular", f"{r.names.prefix.rstrip('/')}: the arm is singular at "
                                                      f"{math.degrees(meas[k]):.0f} deg"))
             if ik.at_limit():
@@ -163,7 +182,11 @@ class Flip(Skill):
                                                             f"limit at {math.degrees(meas[k]):.0f} deg"))
             else:
                 self.limit_since[k] = None
+            if t >= self._next_singular[k]:
+                self._next_singular[k] = t + SINGULAR_S - 1e-9
             ik.apply(dq, dt)
+            held.append(dq)
+        self._held = held
         return RUNNING
 
     def _keep_stance(self, k, r, ik, J, dq, p, R):
@@ -190,14 +213,29 @@ class Flip(Skill):
         wts[:3] = ik.base_weight
         wts[3:][ik.blocked] = 0.0
         Jw = J * wts
-        # the null space of the arc task: I - pinv(Jw) Jw = I - V V^T over Jw's right singular vectors V
-        # whose singular values pass pinv's cut (rcond 1e-2 of the largest); one SVD instead of pinv's and
-        # a product
+        # the null space of the arc task: N = (I - pinv(Jw) Jw) diag-scaled = (I - V^T V) * wts over Jw's right
+        # singular vectors V whose singular values pass pinv's cut (rcond 1e-2 of the largest); a blocked
+        # joint stays out. Second task: the base's own velocity (task priority, after the arc), whose
+        # rows of N are N3 = N[:3]; the base's correction is N @ pinv(N3) @ (dq0 - dq[:3]).
         _, sv, vt = np.linalg.svd(Jw, full_matrices=False)
         V = vt[sv > 1e-2 * sv[0]]
-        N = (np.eye(n) - V.T @ V) * wts[:, None]  # a blocked joint stays out
-        # second task: the base's own velocity (task-priority, after the arc): J2 = the first three rows of I
-        out = dq + N @ (np.linalg.pinv(N[:3], rcond=1e-2) @ (dq0 - dq[:3]))
+        N3 = V[:, :3].T @ V
+        N3 *= -1.0
+        N3[_DIAG3] += 1.0
+        N3 *= wts[:3, None]
+        # pinv(N3) e = N3^T (N3 N3^T)^+ e, the 3 x 3 Gram matrix's pseudo-inverse from its eigenvalues
+        # (MuJoCo's mju_eig3; pinv's cut on N3's singular values, 1e-2 of the largest, is 1e-4 on them):
+        # the same vector as numpy's pinv to about 1e-11, without its SVD
+        G = N3 @ N3.T
+        lam, U, quat = np.empty(3), np.empty(9), np.empty(4)
+        mujoco.mju_eig3(lam, U, quat, G.reshape(9))
+        U = U.reshape(3, 3)
+        c = (dq0 - dq[:3]) @ U  # the right-hand side in the eigenvectors (U's columns)
+        cut = 1e-4 * max(lam[0], lam[1], lam[2])
+        for i in range(3):
+            c[i] = c[i] / lam[i] if lam[i] > cut else 0.0
+        x = N3.T @ (U @ c)
+        out = dq + wts * (x - V.T @ (V @ x))  # dq + N @ x without the n x n matrix
         top = float(np.abs(out[3:]).max())
         if top > ik.qmax:
             out *= ik.qmax / top
