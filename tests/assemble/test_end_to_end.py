@@ -97,6 +97,39 @@ def test_second_kit_end_to_end(kit, tmp_path):
     assert sim["teleports"] == 0
 
 
+CHAIR_LIMIT = ("attach_back_to_seat", "unreachable")
+"""The chair's one failure (issue #9 item 6, docs/sim.md, Every kit; docs/robots.md, Limits): its back is
+placed by the two robots together (one youBot's wrist cannot hold it at its place, ikeabot.preplan.two_hands),
+and that step is refused before anything moves: no level grip on its upright edges reaches both the back
+standing on the floor and its place 0.48 m up (the wrist's reach). Everything before it succeeds in physics."""
+
+
+def test_chair_end_to_end(tmp_path):
+    """The chair through every stage: the blueprint gives the back's attach to two robots, the dispatcher
+    gives that step both robots; in physics the four legs go into the seat lying upside down, the two robots
+    flip it onto its legs and the back is picked; the run fails with exactly one failed step, the back's
+    team attach `unreachable` (the fasten after it does not run); the chair stands on its four legs."""
+    out = tmp_path / "chair"
+    run = assemble(ROOT / "examples" / "chair" / "parts.yaml", "-o", out, "-q")
+    _, sim = check_pipeline(out, run)
+    assert "attach_back_to_seat(robot(Robot) [2]" in (out / "blueprint.abpl").read_text()
+    assert run.code == 1 and not sim["success"] and not sim["goal_met"]
+    failed = [(s["action"], s["cause"]) for s in sim["steps"] if not s["ok"]]
+    assert failed == [CHAIR_LIMIT], "\n".join(sim["causes"])
+    (team,) = [s for s in sim["steps"] if s["action"] == "attach_back_to_seat"]
+    assert sorted(team["robots"]) == ["assembly_robot[0]", "delivery_robot[0]"]
+    assert "bottom edge 0.48 m up" in sim["causes"][0]
+    ran = {s["action"] for s in sim["steps"] if s["ok"]}
+    assert {"attach_leg_to_seat", "flip_seat", "pick_up_back"} <= ran and "fasten_back_to_seat" not in ran
+    assert sum(s["action"] == "attach_leg_to_seat" and s["ok"] for s in sim["steps"]) == 4
+    checks = {c["name"]: c for c in sim["checks"]}
+    assert checks["upright"]["ok"] and checks["on its feet"]["ok"], checks
+    for part, err in sim["parts"].items():  # the legs in place (the back is not)
+        if part.startswith("leg_") or part == "seat":
+            assert err["pos_error_m"] < 0.005, (part, err)
+    assert sim["teleports"] == 0
+
+
 def test_until_stops_early_and_says_so(tmp_path):
     from .helpers import LACK
 
