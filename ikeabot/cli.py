@@ -105,9 +105,9 @@ def cmd_preplan(args) -> int:
             progress = None if args.quiet else (lambda msg: print(msg, file=sys.stderr, flush=True))
             try:
                 result = plan_assembly(kit, params, progress)
+                build = plan_build(kit, result.best)
             except InfeasibleError as exc:
                 raise UserError(exc.problems) from None
-            build = plan_build(kit, result.best)
             text = generate_blueprint(kit, result.best, build, spec_name=Path(args.spec).name, score=-result.best.cost)
             data = write_outputs(args.output, kit, result, build, text, render=not args.no_render)
     except LimitExceeded as exc:

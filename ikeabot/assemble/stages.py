@@ -38,9 +38,9 @@ def preplan(inp: Inputs, say: Say) -> StageOutcome:
     kit = load_kit(inp.spec, "preplan")
     try:
         result = plan_assembly(kit, params_for(kit, ScoringParams()), say)
+        build = plan_build(kit, result.best)
     except InfeasibleError as exc:
         raise StageError("preplan", inp.spec, exc.problems) from None
-    build = plan_build(kit, result.best)
     data = assembly_data(kit, result, build)
     with staged_file(inp.out / "assembly.png") as tmp:
         render_assembly(kit, build.placed_in_build_frame(result.best), tmp, build.rest_transform)
@@ -56,13 +56,17 @@ def preplan(inp: Inputs, say: Say) -> StageOutcome:
 def blueprint(inp: Inputs, say: Say) -> StageOutcome:
     from ikeabot.preplan.blueprint import generate_blueprint
     from ikeabot.preplan.build import plan_build
+    from ikeabot.preplan.errors import InfeasibleError
 
     path = need(inp, "assembly.json", "blueprint")
     kit = load_kit(inp.spec, "blueprint")
     data = read_json(path, "blueprint")
     asm = assembly_from_json(kit, data, path)
     say("resting pose and build of the assembly")
-    build = plan_build(kit, asm)   # assembly.json is in the build frame: the same build again
+    try:
+        build = plan_build(kit, asm)   # assembly.json is in the build frame: the same build again
+    except InfeasibleError as exc:
+        raise StageError("blueprint", inp.spec, exc.problems) from None
     # one robot of each role, as in the paper: the dispatcher binds the team's robots to the steps
     text = generate_blueprint(kit, asm, build, spec_name=inp.spec.name, score=-asm.cost)
     write_text(inp.out / "blueprint.abpl", text)

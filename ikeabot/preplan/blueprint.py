@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from .spec import Kit
 from .build import Build
 from .two_hands import team_placed
+from .screws import mating_verbs
 
 
 KEYWORDS = {"type", "object", "group", "property", "action", "pre", "post", "goal", "step", "import",
@@ -126,10 +127,16 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
         w(f"// Best plausible assembly: score {score:.4f}, {len(asm.placed)} parts, {len(asm.matings)} matings.")
     if reorient:
         turn = 'flip it' if reorient == 'flip' else 'stand it upright'
+        later = _fastened_after(asm, build)
+        then = []
+        if build.between:
+            then.append(f"attach the {', '.join(_phase_types(asm, build, 2))} parts")
+        if later:
+            then.append(f"drive the {', '.join(later)} fasteners (they enter by a face on the floor until then)")
         w(f"// The assembly rests tilted {build.tilt_deg:.0f} degrees from how {base_type} lies at the start:"
-          + (f" the team must {turn} at the end." if not build.between else
+          + (f" the team must {turn} at the end." if not then else
              f" the team must {turn} once the {', '.join(_phase_types(asm, build, 1))} parts are attached,"
-             f" then attach the {', '.join(_phase_types(asm, build, 2))} parts."))
+             f" then {' and '.join(then)}."))
     team = team_placed(kit, asm, build)   # parts two robots place together (ikeabot.preplan.two_hands)
     for t, v in team.items():
         w(f"// {t}: placed by two robots together ({v.text()}).")
@@ -177,15 +184,12 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
         w("}")
         w("")
     # ---- attach / fasten per kind of mating --------------------------------
-    joined = set()
     kinds: OrderedDict[tuple, str] = OrderedDict()
-    for m in asm.matings:
+    for k, (m, verb) in enumerate(zip(asm.matings, mating_verbs(asm))):
         ga, _ = hole_of(*m.a)
         gb, _ = hole_of(*m.b)
         ta, tb = asm.type_of(m.a[0]), asm.type_of(m.b[0])
-        verb = "fasten" if m.b[0] in joined else "attach"
-        joined.add(m.b[0])
-        kinds.setdefault((verb, ta, ga.name, tb, gb.name), max(build.phase.get(m.a[0], 1), build.phase.get(m.b[0], 1)))
+        kinds.setdefault((verb, ta, ga.name, tb, gb.name), build.phase_of_mating(k, m))
     names = {}
     for (verb, ta, ga, tb, gb) in kinds:
         base = f"{verb}_{tb}_to_{ta}"
@@ -309,26 +313,23 @@ def witness_recipe(kit: Kit, asm, build: Build) -> str:
         act = f"flip_{base_type}" if turn == "flip" else f"stand_{base_type}_upright"
         return [f"step {act}([delivery_robot[0], assembly_robot[0]], {member[asm.placed[0].instance]});"]
 
-    steps, joined = ["step undock_tool(assembly_robot[0]);"], set()
-    phase_of = {m: max(build.phase.get(m.a[0], 1), build.phase.get(m.b[0], 1)) for m in asm.matings}
-    verbs = {}
-    for m in asm.matings:   # attach or fasten as the blueprint names them: in the search's order
-        verbs[m] = "fasten" if m.b[0] in joined else "attach"
-        joined.add(m.b[0])
+    steps = ["step undock_tool(assembly_robot[0]);"]
+    phase_of = [build.phase_of_mating(k, m) for k, m in enumerate(asm.matings)]
+    verbs = mating_verbs(asm)   # attach or fasten as the blueprint names them: in the search's order
     for phase in (1, 2):
         if phase == 2:
             if not turn:
                 break
             steps += reorient()
-            if build.between:   # the re-orientation docks the tools
+            if build.steps_after:   # the re-orientation docks the tools
                 steps.append("step undock_tool(assembly_robot[0]);")
-        for m in asm.matings:
-            if phase_of[m] != phase:
+        for k, m in enumerate(asm.matings):
+            if phase_of[k] != phase:
                 continue
             ta, tb = asm.type_of(m.a[0]), asm.type_of(m.b[0])
             ga, _ = hole_of(*m.a)
             gb, _ = hole_of(*m.b)
-            verb = verbs[m]
+            verb = verbs[k]
             same = [k for k in kinds if k[0] == verb and k[1] == ta and k[3] == tb]
             name = f"{verb}_{tb}_to_{ta}" if len(same) == 1 else f"{verb}_{tb}_to_{ta}_{ga.name}_{gb.name}"
             args = [member[m.b[0]], member[m.a[0]]]
@@ -372,16 +373,26 @@ def _phase_types(asm, build: Build, phase: int) -> list[str]:
     return out
 
 
+def _fastened_after(asm, build: Build) -> list[str]:
+    """'top-trestle' for each pair of part types fastened after the re-orientation though both
+    are attached before it."""
+    out = []
+    for k, (m, verb) in enumerate(zip(asm.matings, mating_verbs(asm))):
+        name = f"{asm.type_of(m.a[0])}-{asm.type_of(m.b[0])}"
+        if (verb == "fasten" and build.phase_of_mating(k, m) == 2 and build.phase.get(m.a[0], 1) == 1
+                and build.phase.get(m.b[0], 1) == 1 and name not in out):
+            out.append(name)
+    return out
+
+
 def _mating_kinds(kit, asm, groups):
     def hole_of(inst, i):
         t = asm.type_of(inst)
         return _hole_ref(groups[t], i, lambda j: kit.part(t).holes[j].through)
-    joined, kinds = set(), []
-    for m in asm.matings:
+    kinds = []
+    for m, verb in zip(asm.matings, mating_verbs(asm)):
         ga, _ = hole_of(*m.a)
         gb, _ = hole_of(*m.b)
-        verb = "fasten" if m.b[0] in joined else "attach"
-        joined.add(m.b[0])
         k = (verb, asm.type_of(m.a[0]), ga.name, asm.type_of(m.b[0]), gb.name)
         if k not in kinds:
             kinds.append(k)

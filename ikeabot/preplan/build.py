@@ -12,7 +12,9 @@ attached next when
 - the grown assembly still stands: its centre of mass lies over its support on the floor (the
   points within `FLOOR_TOL` of the floor) so that it must tilt by at least `MIN_TIP_DEG` before
   it tips over (statically: a table top beside which a leg sticks out sideways still stands, a
-  seat with its back attached but not its legs, lying on its face, does not).
+  seat with its back attached but not its legs, lying on its face, does not), and
+- its attach's fastener can go in (ikeabot.preplan.screws: a bolt through a pass-through hole
+  does not enter from the face the assembly rests on).
 
 Candidate build orientations are the resting pose of the finished furniture (no re-orientation),
 how the base part lies at the start (its own frame, z up: the Lack top, holes up), and the base
@@ -25,8 +27,16 @@ part's other stable poses (trimesh). The first that works is chosen, in this ord
    team re-orients the partial assembly into the resting pose (it must stand there too) and
    attaches the rest (a chair: legs into the seat lying upside down, flip, the back on top).
 
-If none works, the base part's own frame and a re-orientation at the end are kept (as before),
-and `reason` says why the build cannot keep every part above the floor.
+Every further mating between parts already in place (a ``fasten``) is made in the first phase, not
+before its parts are attached, in which its fastener can be driven in (ikeabot.preplan.screws): a
+screw whose way in starts at the face the assembly rests on waits for the re-orientation (the
+bench, built upside down: a trestle's second screw goes in through the top from its seat face, on
+the floor until the flip). The matings of a pair of part types share one phase (the blueprint's
+actions are per type). A candidate in which some fastener cannot be driven in any phase is not
+taken; when that leaves none, plan_build raises InfeasibleError naming the fastener and why.
+
+If none works otherwise, the base part's own frame and a re-orientation at the end are kept (as
+before), and `reason` says why the build cannot keep every part above the floor.
 
 The chosen orientation becomes the frame of `assembly.json` (`transform`: the input assembly
 frame, the base part's, turned so the build's up is +z); the blueprint gives the base part the
@@ -41,7 +51,9 @@ import trimesh
 from scipy.spatial import ConvexHull, QhullError
 
 from ..geometry.transforms import apply_points
+from . import screws as screwing
 from . import stable
+from .errors import InfeasibleError
 from .stable import MIN_PROBABILITY, Rest, part_mass, strictly_inside
 
 FLOOR_TOL = 0.002
@@ -94,6 +106,13 @@ class Build:
     phase: dict = field(default_factory=dict)   # instance -> 1 (before the re-orientation) or 2 (after)
     feasible: bool = True             # every part's place above the floor, every step standing
     reason: str = ""                  # why not, when not feasible
+    mating_phase: tuple = ()          # per mating of the assembly: the phase it is made in (empty: its parts')
+
+    def phase_of_mating(self, k: int, mating) -> int:
+        """The phase mating number `k` (`mating`, the assembly's) is made in."""
+        if k < len(self.mating_phase):
+            return self.mating_phase[k]
+        return max(self.phase.get(mating.a[0], 1), self.phase.get(mating.b[0], 1))
 
     @property
     def rotation(self) -> np.ndarray:
@@ -129,6 +148,11 @@ class Build:
         """True when some parts are attached after the re-orientation (two phases)."""
         return any(p == 2 for p in self.phase.values())
 
+    @property
+    def steps_after(self) -> bool:
+        """True when some part is attached or some mating made after the re-orientation."""
+        return self.between or any(p == 2 for p in self.mating_phase)
+
     def placed_in_build_frame(self, asm):
         """`asm` with every pose expressed in the build frame."""
         from dataclasses import replace
@@ -153,6 +177,8 @@ class _Model:
         self.parent = {}
         for m in asm.matings:   # the part a part joins by its first mating (its attach action's)
             self.parent.setdefault(m.b[0], m.a[0])
+        self.screws = screwing.screws(kit, asm)
+        self.attach_screw = {asm.matings[s.mating].b[0]: s for s in self.screws if s.verb == "attach"}
 
     def floor(self, members, up) -> float:
         return min(float((self.points[i] @ up).min()) for i in members)
@@ -201,6 +227,8 @@ class _Model:
             for inst in self.order:
                 if inst in members or self.parent.get(inst) not in members or not self.above(inst, members, up):
                     continue
+                if not screwing.can_drive(self.attach_screw[inst], up, self.floor(members, up)):
+                    continue
                 tip = self.tip_deg(members + [inst], up)
                 if tip >= MIN_TIP_DEG:
                     members.append(inst)
@@ -238,6 +266,7 @@ def plan_build(kit, asm, rest: Rest | None = None) -> Build:
         if all(_angle(u, c) > SAME_DEG for c in candidates):
             candidates.append(u)
     options = []   # (rank, Build)
+    undrivable = []   # why candidates whose parts all fit were not taken (a fastener no phase can drive)
     for k, u in enumerate(candidates):
         tilt = _angle(u, rest_up)
         if SAME_DEG < tilt <= TIP_DEG or model.tip_deg([model.base], u) < MIN_TIP_DEG:
@@ -245,21 +274,70 @@ def plan_build(kit, asm, rest: Rest | None = None) -> Build:
         first, least = model.grow([model.base], u)
         turns = 0 if tilt <= SAME_DEG else 1
         if set(first) == everyone:          # one orientation for every part
-            options.append(((least < ROBUST_TIP_DEG, turns, 0, k), Build(rest, u, {i: 1 for i in first})))
+            rank, phase = (least < ROBUST_TIP_DEG, turns, 0, k), {i: 1 for i in first}
+        else:
+            if turns == 0 or model.tip_deg(first, rest_up) < MIN_TIP_DEG:
+                continue
+            members, after = model.grow(first, rest_up)   # the re-orientation in between
+            phase = {i: (1 if i in first else 2) for i in members}
+            if set(members) != everyone or not _uniform_by_type(asm, phase):
+                continue
+            rank = (min(least, after) < ROBUST_TIP_DEG, turns, 1, k)
+        ups = {1: u, 2: rest_up} if turns else {1: u}
+        matings = _mating_phases(model, asm, phase, ups)
+        if isinstance(matings, str):
+            undrivable.append(matings)
             continue
-        if turns == 0 or model.tip_deg(first, rest_up) < MIN_TIP_DEG:
-            continue
-        members, after = model.grow(first, rest_up)   # the re-orientation in between
-        phase = {i: (1 if i in first else 2) for i in members}
-        if set(members) == everyone and _uniform_by_type(asm, phase):
-            options.append(((min(least, after) < ROBUST_TIP_DEG, turns, 1, k), Build(rest, u, phase)))
+        options.append((rank, Build(rest, u, phase, mating_phase=matings)))
     if options:
         return min(options, key=lambda o: o[0])[1]
+    if undrivable:
+        raise InfeasibleError([f"{kit.path}: no build can drive every fastener: {undrivable[0]}"
+                               + (f" (and in {len(undrivable) - 1} other build orientation"
+                                  f"{'s' if len(undrivable) > 2 else ''} a fastener cannot be driven either)"
+                                  if len(undrivable) > 1 else "")])
     first, _ = model.grow([model.base], own)
     stuck = [i for i in model.order if i not in first]
     return Build(rest, own, {i: 1 for i in model.order}, feasible=False,
                  reason=("no build orientation keeps every part's place above the floor with the assembly "
                          f"standing; lying as at the start, {', '.join(stuck)} cannot be attached"))
+
+
+def _mating_phases(model: _Model, asm, phase: dict, ups: dict) -> tuple | str:
+    """Per mating, the phase it is made in: an attach its part's; a fasten the first phase, not
+    before both its parts are attached, in which its fastener can be driven (`ups`: phase -> world
+    up), the same for every fasten between the same two part types (the latest they need). A
+    reason (str) when some fastener can be driven in none."""
+    members = {p: [i for i, ph in phase.items() if ph <= p] for p in ups}
+    floors = {p: model.floor(members[p], up) for p, up in ups.items()}
+    types = {p.instance: p.type for p in asm.placed}
+    need, out = {}, []
+    for s in model.screws:
+        m = asm.matings[s.mating]
+        start = max(phase[m.a[0]], phase[m.b[0]])
+        if s.verb == "attach":
+            out.append(start)
+            continue
+        ok = [p for p in sorted(ups) if p >= start and screwing.can_drive(s, ups[p], floors[p])]
+        if not ok:
+            return _cannot(model, asm, s, ups, floors, start)
+        out.append(ok[0])
+        key = (types[m.a[0]], types[m.b[0]])
+        need[key] = max(need.get(key, 1), ok[0])
+    for s in model.screws:   # the fastens of a pair of types share the latest phase any of them needs
+        m = asm.matings[s.mating]
+        if s.verb == "fasten":
+            p = need[(types[m.a[0]], types[m.b[0]])]
+            if not screwing.can_drive(s, ups[p], floors[p]):
+                return _cannot(model, asm, s, {p: ups[p]}, floors, p)
+            out[s.mating] = p
+    return tuple(out)
+
+
+def _cannot(model, asm, s, ups, floors, start) -> str:
+    when = {1: "as built", 2: "after the re-orientation"}
+    reasons = [f"{when[p]}: {screwing.why_not(s, ups[p], floors[p])}" for p in sorted(ups) if p >= start]
+    return f"{screwing.describe(asm, s)} cannot be driven ({'; '.join(reasons)})"
 
 
 def _uniform_by_type(asm, phase) -> bool:

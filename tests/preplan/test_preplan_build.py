@@ -10,7 +10,7 @@ from ikeabot.preplan.build import FLOOR_TOL, plan_build
 from ikeabot.preplan.search import plan_assembly
 from ikeabot.preplan.spec import load_kit
 
-from preplan_helpers import EXAMPLES
+from preplan_helpers import EXAMPLES, THICK
 
 
 def solve(path):
@@ -157,3 +157,119 @@ plate: {box: [0.6, 0.6, 0.01], center: [0.3, 0.3, 0.005], holes: [
     assert not build.feasible
     assert "cannot be attached" in build.reason and "plate" in build.reason
     assert np.allclose(build.up, [0, 0, 1])                     # as before: the base part's own frame
+
+
+def _mating_phase(asm, build, a, b):
+    """The phase of the mating between instances a and b that is not the first by which b joins."""
+    from ikeabot.preplan.screws import mating_verbs
+    return [build.phase_of_mating(k, m) for k, (m, v) in enumerate(zip(asm.matings, mating_verbs(asm)))
+            if {m.a[0], m.b[0]} == {a, b} and v == "fasten"]
+
+
+def test_a_screw_entering_by_the_face_on_the_floor_waits_for_the_flip(tmp_path):
+    # the bench-like kit built upside down: each panel's second screw goes in through the 40 mm plank
+    # from its seat face, which lies on the floor until the flip (through the 400 mm panel: no screw)
+    from ikeabot.preplan import screws as S
+    from ikeabot.preplan.build import _Model
+
+    (tmp_path / "k.yaml").write_text(BENCH_LIKE)
+    kit, asm, build = solve(tmp_path / "k.yaml")
+    assert build.reorientation == "flip" and not build.between and build.steps_after
+    assert _mating_phase(asm, build, "plank", "panel_0") == [2] and _mating_phase(asm, build, "plank", "panel_1") == [2]
+    attaches = [build.phase_of_mating(k, m) for k, (m, v) in enumerate(zip(asm.matings, S.mating_verbs(asm)))
+                if v == "attach"]
+    assert attaches == [1, 1]                                    # the panels themselves go on before it
+    model = _Model(kit, asm)
+    (screw,) = [s for s in S.screws(kit, asm) if s.verb == "fasten" and "panel_0" in
+                (asm.matings[s.mating].a[0], asm.matings[s.mating].b[0])]
+    (way,) = screw.ways
+    assert way.part == "plank" and way.through_m == pytest.approx(0.04)
+    assert S.on_floor(way, build.up, model.floor(["plank"], build.up))                # as built
+    assert not S.on_floor(way, build.rest.up, model.floor(model.order, build.rest.up))  # after the flip
+    assert [l for l in screw.long] == [("panel_0", pytest.approx(0.4))]
+
+
+def test_the_blueprint_fastens_after_the_flip_and_takes_the_tool_again(tmp_path):
+    from ikeabot.preplan.blueprint import generate_blueprint, witness_recipe
+
+    (tmp_path / "k.yaml").write_text(BENCH_LIKE)
+    kit, asm, build = solve(tmp_path / "k.yaml")
+    text = generate_blueprint(kit, asm, build)
+    fasten = text[text.index("action fasten_panel_to_plank"):]
+    fasten = fasten[:fasten.index("\n}\n")]
+    attach = text[text.index("action attach_panel_to_plank"):]
+    attach = attach[:attach.index("\n}\n")]
+    assert "plank.upside_down == False;" in fasten and "plank.upside_down == True;" in attach
+    assert "then drive the plank-panel fasteners" in text
+    steps = witness_recipe(kit, asm, build).splitlines()
+    flip = next(i for i, l in enumerate(steps) if "flip_plank" in l)
+    assert "undock_tool" in steps[flip + 1]
+    assert [l.split("(")[0] for l in steps[flip + 2:]] == ["step fasten_panel_to_plank"] * 2
+    assert all("fasten_" not in l for l in steps[:flip])
+
+
+def test_assembly_json_lists_the_matings_made_after_the_flip(tmp_path):
+    from ikeabot.preplan.output import assembly_data
+
+    kit = load_kit(EXAMPLES / "bench" / "parts.yaml")
+    result = plan_assembly(kit)
+    data = assembly_data(kit, result, plan_build(kit, result.best))
+    later = data["build"]["fastened_after_reorientation"]
+    assert sorted(tuple(sorted([m["a"][0], m["b"][0]])) for m in later) == [("top", "trestle_0"), ("top", "trestle_1")]
+    assert data["build"]["after_reorientation"] == []           # every part goes on before the flip
+
+
+def test_a_screw_going_in_from_the_side_is_not_moved(tmp_path):
+    # the bench's stretcher: its second screw goes in level through the 40 mm trestle, before the flip
+    kit, asm, build = solve(EXAMPLES / "bench" / "parts.yaml")
+    assert _mating_phase(asm, build, "trestle_1", "stretcher") + _mating_phase(asm, build, "trestle_0", "stretcher") == [1]
+
+
+def test_a_bolt_through_a_pass_through_hole_enters_at_its_other_end(tmp_path):
+    from ikeabot.preplan import screws as S
+
+    (tmp_path / "k.yaml").write_text("""
+parts: {plate: 1, peg: 1}
+attach_parts: {bolt: 1}
+hole_diameters: [0.006]
+attach_diameters: {bolt: 0.006}
+plate: {box: [0.3, 0.3, 0.03], center: [0.15, 0.15, 0.015], holes: [
+  {diameter: bolt, position: [0.15, 0.15, 0.03], direction: [0, 0, -1], pass_through: 0.03}]}
+peg: {box: [0.04, 0.04, 0.2], center: [0.02, 0.02, 0.1], holes: [
+  {diameter: bolt, position: [0.02, 0.02, 0.0], direction: [0, 0, 1]}]}
+""")
+    kit = load_kit(tmp_path / "k.yaml")
+    asm = plan_assembly(kit).best
+    (screw,) = S.screws(kit, asm)
+    assert screw.verb == "attach" and screw.driven
+    (way,) = screw.ways
+    m = asm.matings[0]
+    plate_hole = m.a[1] if m.a[0] == "plate" else m.b[1]
+    other = kit.part("plate").holes[kit.part("plate").holes[plate_hole].through]
+    pose = asm.pose("plate")
+    assert way.part == "plate" and way.through_m == pytest.approx(0.03)
+    assert np.allclose(way.entry, apply_points(pose, np.asarray(other.position)[None])[0])
+
+
+def test_a_pressed_joint_has_nothing_driven_in():
+    # the bookshelf's dowels: no fastener named, so no way in and nothing waits for the stand-up
+    from ikeabot.preplan import screws as S
+
+    kit, asm, build = solve(EXAMPLES / "bookshelf" / "parts.yaml")
+    assert all(not s.ways and not s.driven for s in S.screws(kit, asm))
+    assert not build.steps_after
+
+
+def test_a_screw_no_build_can_drive_is_a_preplan_error(tmp_path):
+    # two 100 mm blocks: a second screw would pass 100 mm of either, in any orientation
+    from ikeabot.preplan.errors import InfeasibleError
+
+    (tmp_path / "k.yaml").write_text(THICK)
+    kit = load_kit(tmp_path / "k.yaml")
+    asm = plan_assembly(kit).best
+    with pytest.raises(InfeasibleError) as exc:
+        plan_build(kit, asm)
+    (line,) = exc.value.problems
+    assert "no build can drive every fastener" in line and "cannot be driven" in line
+    assert "the screw joining base hole" in line and "100 mm, more than a fastener's 60 mm" in line
+

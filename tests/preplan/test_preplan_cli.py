@@ -6,7 +6,7 @@ import pytest
 from PIL import Image
 
 from clis import IKEABOT, PYTHON
-from preplan_helpers import EXAMPLES, IKEA, abplc_check, needs_ikea
+from preplan_helpers import EXAMPLES, IKEA, THICK, abplc_check, needs_ikea
 
 
 
@@ -107,3 +107,20 @@ def test_preplan_check_flag_compiles_through_the_driver(tmp_path):
     p = run("preplan", EXAMPLES / "bench" / "parts.yaml", "-o", tmp_path, "--no-render", "--check")
     assert p.returncode == 0, p.stderr
     assert "blueprint compiles (abpl.driver)" in p.stderr
+
+
+def test_a_screw_no_build_can_drive_is_an_error_naming_it(tmp_path):
+    (tmp_path / "k.yaml").write_text(THICK)
+    p = run("preplan", tmp_path / "k.yaml", "-o", tmp_path / "out", "--no-render")
+    assert p.returncode == 1, p.stderr
+    assert "Traceback" not in p.stderr
+    assert "no build can drive every fastener: the screw joining base hole" in p.stderr
+    assert not (tmp_path / "out" / "blueprint.abpl").exists()
+
+
+def test_assemble_stops_at_preplan_on_a_screw_no_build_can_drive(tmp_path):
+    (tmp_path / "k.yaml").write_text(THICK)
+    p = run("assemble", tmp_path / "k.yaml", "-o", tmp_path / "out", "--until", "blueprint", "-q")
+    assert p.returncode == 1, p.stderr
+    assert "Traceback" not in p.stderr and "internal error" not in p.stderr
+    assert "stage preplan" in p.stderr and "no build can drive every fastener" in p.stderr

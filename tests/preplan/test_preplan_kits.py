@@ -153,11 +153,16 @@ def test_blueprint_plans_to_its_goal(solved, tmp_path, kit_name):
     assert sum("attach_" in l for l in steps) == n_joined          # every part that joins is attached once
     turn = [i for i, l in enumerate(steps) if "flip_" in l or "_upright(" in l]
     assert len(turn) == (1 if rest.reorientation else 0)
-    if rest.reorientation and not rest.between:
+    if rest.reorientation and not rest.steps_after:
         assert turn == [len(steps) - 1]                               # the re-orientation at the end
     if rest.between:                                                  # parts attached after it
         after = " ".join(steps[turn[0] + 1:])
         assert all(f"attach_{asm.type_of(i)}_to" in after for i, ph in rest.phase.items() if ph == 2)
+    if rest.steps_after:                                              # and fasteners driven after it
+        later = [k for k, m in enumerate(asm.matings) if rest.phase_of_mating(k, m) == 2]
+        n = sum(1 for l in steps[turn[0] + 1:] if "attach_" in l or "fasten_" in l)
+        assert n == len(later)
+        assert any("undock_tool" in l for l in steps[turn[0] + 1:])   # the flip docked the tool
 
 
 @pytest.mark.parametrize("kit_name", KITS)
