@@ -2,7 +2,8 @@
 
 Skills: navigate (A* on a grid + reciprocal avoidance), reach (planned posture + damped least
 squares on mj_jac, MoveJoints), grasp (Grasp, Release, Open), handoff (HandOff), screw (Screw),
-flip (Flip), tool (ToolUndock, ToolDock). actions.py composes them into the action state machines
+place (Place), place_team (TeamTrack, Seat, team_place: two robots place one panel), flip (Flip),
+tool (ToolUndock, ToolDock). actions.py composes them into the action state machines
 the physics executor runs per job: pick_up, hand_off, attach, flip, tool_undock, tool_dock.
 
 Contract for the executor: build each action from plain data (robot handles, body ids, weld names,
