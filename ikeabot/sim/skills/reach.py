@@ -15,7 +15,10 @@ setpoints integrate the joint velocities (so gravity sag is driven out), the bas
 commands. Goals: a position, plus either a world direction for one axis of the frame (`axis`, 5-D
 task: rotation about that axis is free) or a full orientation (`rot`).
 
-Done once the error stays under (`tol` m, `tol_deg`) for `settle` s. Failed at `timeout` with
+The Cartesian stage updates every `UPDATE_S` (0.04 s: every second 50 Hz tick, as navigation's
+pursuit); in between the joint velocities are held (the arm's servo setpoints go on integrating them
+every tick, the base keeps its velocity). Its checks run at the updates. Done once the error stays
+under (`tol` m, `tol_deg`) for `settle` s. Failed at `timeout` with
 'joint limit' (a joint at its limit blocks the error), 'blocked' (a joint servo at full torque:
 a contact, or a load too heavy), 'singular' (the task Jacobian's smallest singular value < 1e-3)
 or 'unreachable'.
@@ -32,6 +35,7 @@ from ..robot.handle import RobotHandle
 from .status import DONE, RUNNING, Skill, failed
 
 LIMIT_MARGIN = 0.02
+UPDATE_S = 0.04  # s between the Cartesian stage's updates (25 Hz, every second 50 Hz tick), as navigation
 
 
 def cross(a, b) -> np.ndarray:
@@ -297,6 +301,8 @@ class Reach(Skill):
         self.ik = ik
         self._good_since = None
         self.err = (np.inf, np.inf)
+        self._next_update = 0.0  # (the Cartesian stage) simulated time of the next update, UPDATE_S apart
+        self._held = None  # the joint velocities of the last update, held until the next
 
     def step(self, t, dt):
         r = self.robot
@@ -322,6 +328,10 @@ class Reach(Skill):
             if float(np.max(np.abs(r.arm_q() - self.q_goal))) > 0.05 and t - self._arrived < 0.5:
                 return RUNNING  # let the servos catch up, then refine (gravity sag included)
             self.plan = False
+        if self._held is not None and t < self._next_update:  # between updates: the joint velocities held
+            self.ik.apply(self._held, dt)
+            return RUNNING
+        self._next_update, self._held = t + UPDATE_S - 1e-9, None
         jp, jr, p, R = task_jacobian(r, self.frame, goal, self.whole_body)
         ep, er = task_error(self.frame, goal, p, R)
         self.err = (norm(ep), norm(er))
@@ -368,6 +378,7 @@ class Reach(Skill):
             J, task = jp, v
         dq = self.ik.solve(J, task)
         self.ik.apply(dq, dt if dt > 0 else 0.0)
+        self._held = dq
         return RUNNING
 
 
