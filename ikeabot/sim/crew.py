@@ -70,6 +70,7 @@ class Crew:
         self.collision_log: list[str] = []
         self._touching: set = set()
         self._counts = None  # (ngeom x ngeom) which contacts are collisions, built on first use
+        self._last_contacts = None  # (the contacts' geom pairs, the welds switched on) of the last count
 
     def handle(self, robot: str):
         return self.handles[robot]
@@ -106,7 +107,11 @@ class Crew:
         """Count contact onsets robot-robot and robot (not its gripper or tool) - part.
 
         Which geom pairs count is decided once (`_counts`, ngeom x ngeom), so a control step with no
-        such contact costs one table look-up over the contacts."""
+        such contact costs one table look-up over the contacts. The pairs touching follow from the
+        contacts' geom pairs and the grasp welds switched on (what is held) alone: a step whose
+        contacts are the same geom pairs, in the same order, with the same welds on as the last one's
+        touches the same pairs, so it has no onset and is not looked at again (exact: the same
+        comparisons as the full count would make)."""
         import numpy as np
 
         m, d = self.world.model, self.world.data
@@ -114,11 +119,17 @@ class Crew:
             self._counts = self._pair_table(m)
             self._flat_counts = self._counts.ravel()  # indexed by geom1 * ngeom + geom2
             self._pair_index = np.array([m.ngeom, 1])
+            self._eq_active = d.eq_active  # (live views, looked up once)
         if d.ncon == 0:
             if self._touching:
                 self._touching = set()
+            self._last_contacts = None
             return
         g = d.contact.geom
+        key = (g.tobytes(), self._eq_active.tobytes())
+        if key == self._last_contacts:
+            return
+        self._last_contacts = key
         sel = self._flat_counts.take(g @ self._pair_index)
         if not sel.any():
             self._touching = set()
