@@ -17,7 +17,10 @@ does by default) into a temporary directory, and the table gives their cost. `--
 executor's way of stepping (ikeabot.sim.world): `pipelined` (the default of `ikeabot simulate`:
 physics on a second thread, the controllers one tick behind), `sequential` (one thread), or `both`
 (each repeat runs the two one after the other, alternating which goes first). The CPU column
-counts both threads.
+counts both threads; "controllers CPU" is the main thread's alone (`time.thread_time`: the skills,
+the executor, the guard, the dispatcher; pipelined, the physics thread's is the difference), which
+the other engineers' load moves less than the wall time. Each run's row gives the load average at
+its start.
 """
 from __future__ import annotations
 
@@ -55,18 +58,20 @@ def main(argv=None) -> int:
     import tempfile
 
     load0 = os.getloadavg()[0]
-    reports, cpus, physics, modes = [], [], [], []
+    reports, cpus, physics, modes, mains, loads = [], [], [], [], [], []
     for k in range(args.repeat):
         order = ("pipelined", "sequential") if args.mode == "both" else (args.mode,)
         for mode in order if k % 2 == 0 else order[::-1]:
             worlds = []
+            loads.append(os.getloadavg()[0])
             with tempfile.TemporaryDirectory() as tmp:
-                t, c = time.perf_counter(), time.process_time()
+                t, c, main = time.perf_counter(), time.process_time(), time.thread_time()
                 r = simulate(program, kit, None, Options(seed=args.seed + k, noise=noise,
                                                          frames_dir=tmp if args.frames else None,
                                                          prepare=worlds.append, pipelined=mode == "pipelined"))
                 r.wall_time_s = time.perf_counter() - t
                 cpus.append(time.process_time() - c)
+                mains.append(time.thread_time() - main)
             reports.append(r)
             physics.append(_physics_seconds(worlds[0]))
             modes.append(mode)
@@ -75,16 +80,18 @@ def main(argv=None) -> int:
           f"{args.repeat} run(s); load average {load0:.1f} -> {load1:.1f} on {os.cpu_count()} CPUs")
     print()
     frames = " key frames (s) |" if args.frames else ""
-    print(f"| run | mode | success | sim time (s) | wall (s) | sim s / wall s | CPU (s) | sim s / CPU s | mj_step (s) |{frames} "
-          "teleports | collisions | MuJoCo warnings | cause |")
-    print(f"|-----|------|---------|--------------|----------|----------------|---------|---------------|-------------|"
-          f"{'----------------|' if args.frames else ''}-----------|------------|-----------------|-------|")
-    for k, (r, cpu, phys, mode) in enumerate(zip(reports, cpus, physics, modes)):
+    print(f"| run | mode | load | success | sim time (s) | wall (s) | sim s / wall s | CPU (s) | controllers CPU (s) | "
+          f"sim s / CPU s | mj_step (s) |{frames} teleports | collisions | MuJoCo warnings | cause |")
+    print(f"|-----|------|------|---------|--------------|----------|----------------|---------|---------------------|"
+          f"---------------|-------------|{'----------------|' if args.frames else ''}-----------|------------|"
+          f"-----------------|-------|")
+    for k, (r, cpu, phys, mode, main, load) in enumerate(zip(reports, cpus, physics, modes, mains, loads)):
         cause = (r.causes[0] if r.causes else "")[:70].replace("|", "/")
         keys = f" {len((r.render or {}).get('key_frames') or [])} in {(r.render or {}).get('render_s', 0):.1f} |" \
             if args.frames else ""
-        print(f"| {k + 1} | {mode} | {r.success} | {r.sim_time_s:.1f} | {r.wall_time_s:.1f} | "
-              f"{r.sim_time_s / max(r.wall_time_s, 1e-9):.1f}x | {cpu:.1f} | {r.sim_time_s / max(cpu, 1e-9):.1f}x | "
+        print(f"| {k + 1} | {mode} | {load:.1f} | {r.success} | {r.sim_time_s:.1f} | {r.wall_time_s:.1f} | "
+              f"{r.sim_time_s / max(r.wall_time_s, 1e-9):.1f}x | {cpu:.1f} | {main:.1f} | "
+              f"{r.sim_time_s / max(cpu, 1e-9):.1f}x | "
               f"{phys:.1f} |{keys} {r.teleports} | {r.collisions} | {_warnings(r.warnings)} | {cause} |")
     print("\n(mj_step: MuJoCo's own timer of its step, wall seconds; the rest of the CPU time is Python: the "
           "skills, the executor, the guard, collision counting, the dispatcher, verification; pipelined, mj_step "
