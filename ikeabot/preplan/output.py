@@ -60,7 +60,8 @@ def assembly_data(kit, result, build) -> dict:
                   "feasible": build.feasible},
     }
     fastened = [{"a": list(m.a), "b": list(m.b)} for k, m in enumerate(asm.matings)
-                if build.phase_of_mating(k, m) == 2 and build.phase.get(m.a[0], 1) == 1 and build.phase.get(m.b[0], 1) == 1]
+                if build.phase_of_mating(k, m) == 2
+                and build.phase.get(m.a[0], 1) == 1 and build.phase.get(m.b[0], 1) == 1]
     if fastened:   # matings between parts attached before the re-orientation, made after it
         extra["build"]["fastened_after_reorientation"] = fastened
     if not build.feasible:

@@ -175,7 +175,8 @@ def test_a_screw_entering_by_the_face_on_the_floor_waits_for_the_flip(tmp_path):
     (tmp_path / "k.yaml").write_text(BENCH_LIKE)
     kit, asm, build = solve(tmp_path / "k.yaml")
     assert build.reorientation == "flip" and not build.between and build.steps_after
-    assert _mating_phase(asm, build, "plank", "panel_0") == [2] and _mating_phase(asm, build, "plank", "panel_1") == [2]
+    assert _mating_phase(asm, build, "plank", "panel_0") == [2]
+    assert _mating_phase(asm, build, "plank", "panel_1") == [2]
     attaches = [build.phase_of_mating(k, m) for k, (m, v) in enumerate(zip(asm.matings, S.mating_verbs(asm)))
                 if v == "attach"]
     assert attaches == [1, 1]                                    # the panels themselves go on before it
@@ -186,7 +187,7 @@ def test_a_screw_entering_by_the_face_on_the_floor_waits_for_the_flip(tmp_path):
     assert way.part == "plank" and way.through_m == pytest.approx(0.04)
     assert S.on_floor(way, build.up, model.floor(["plank"], build.up))                # as built
     assert not S.on_floor(way, build.rest.up, model.floor(model.order, build.rest.up))  # after the flip
-    assert [l for l in screw.long] == [("panel_0", pytest.approx(0.4))]
+    assert list(screw.long) == [("panel_0", pytest.approx(0.4))]
 
 
 def test_the_blueprint_fastens_after_the_flip_and_takes_the_tool_again(tmp_path):
@@ -215,14 +216,16 @@ def test_assembly_json_lists_the_matings_made_after_the_flip(tmp_path):
     result = plan_assembly(kit)
     data = assembly_data(kit, result, plan_build(kit, result.best))
     later = data["build"]["fastened_after_reorientation"]
-    assert sorted(tuple(sorted([m["a"][0], m["b"][0]])) for m in later) == [("top", "trestle_0"), ("top", "trestle_1")]
+    pairs = sorted(tuple(sorted([m["a"][0], m["b"][0]])) for m in later)
+    assert pairs == [("top", "trestle_0"), ("top", "trestle_1")]
     assert data["build"]["after_reorientation"] == []           # every part goes on before the flip
 
 
 def test_a_screw_going_in_from_the_side_is_not_moved(tmp_path):
     # the bench's stretcher: its second screw goes in level through the 40 mm trestle, before the flip
     kit, asm, build = solve(EXAMPLES / "bench" / "parts.yaml")
-    assert _mating_phase(asm, build, "trestle_1", "stretcher") + _mating_phase(asm, build, "trestle_0", "stretcher") == [1]
+    fastens = _mating_phase(asm, build, "trestle_1", "stretcher") + _mating_phase(asm, build, "trestle_0", "stretcher")
+    assert fastens == [1]
 
 
 def test_a_bolt_through_a_pass_through_hole_enters_at_its_other_end(tmp_path):

@@ -34,8 +34,9 @@ def test_the_bench_in_physics_fails_first_at_the_stretcher_too_heavy(tmp_path):
     is `too heavy` for one youBot (0.5 kg), the first and only step that fails: the steps that depend on it
     (its hand-off and attach, its screw, the flip, the trestles' screws after the flip) do not run."""
     out = tmp_path / "out"
-    code = main(["simulate", str(BENCH / "blueprint.abpl"), str(BENCH / "recipe.abpl"), "--assembly",
-                 str(BENCH / "assembly.json"), "--spec", str(ROOT / "examples" / "bench" / "parts.yaml"), "-o", str(out)])
+    code = main(["simulate", str(BENCH / "blueprint.abpl"), str(BENCH / "recipe.abpl"),
+                 "--assembly", str(BENCH / "assembly.json"),
+                 "--spec", str(ROOT / "examples" / "bench" / "parts.yaml"), "-o", str(out)])
     data = json.loads((out / "sim.json").read_text())
     assert code == 1 and not data["success"] and not data["goal_met"]
     failed = [(s["action"], s["cause"]) for s in data["steps"] if not s["ok"]]
