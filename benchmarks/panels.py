@@ -8,11 +8,16 @@ top lying upside down), for the example kits' panels.
 For each grasp: whether the arm reaches it (reach.plan_arm from the stance pick_up_side drives to, within
 2 mm / 1 deg) and the static torque on A4 (N·m; its effort is 2 N·m): the gravity moment about the A4 axis
 of everything past A4 (the hand's own links, reported alone as `hand`) plus the panel at its centre of
-mass; `two hands`: the same with a second hand on the other upright edge carrying half the panel (hand +
-panel / 2); `rule` (one hand / two hands): ikeabot.preplan.two_hands.load's figures for the same grasp
+mass; `two hands`: with a second hand on the other upright edge, each hand carrying half the panel's weight
+at its own grip (the tcp; the panel's moment taken by the pair, no couple between the grips); `rule` (one hand / two hands): ikeabot.preplan.two_hands.load's figures for the same grasp
 without the Torq tool (the preplanner's analytic model; the rule adds the tool's 0.31 N·m × cos slant).
 Kinematics only (mj_kinematics, mj_comPos); no physics is stepped. The physics at the pick (a
 pick_up_side run: `physics`) is benchmarks/panels.py --physics (about 5 CPU s a grasp).
+
+`--team`: two robots carry a panel of the chair's back's size and mass (0.45 x 0.03 x 0.50 m, 0.49 kg) from
+the floor onto a 0.10 m support together (actions.place_together: level grips 0.25 m above its bottom
+edge, skills.place_team), and A4's actuator force of each robot is sampled while both hold it off the
+floor and the support (median and largest), beside the static two-hand figure for that grasp.
 """
 from __future__ import annotations
 
@@ -52,8 +57,9 @@ def box_of(kit: str, name: str):
     return tuple(float(v) for v in g.size), float(t.mass)
 
 
-def a4_load(cell, r, panel_com, panel_mass) -> tuple[float, float]:
-    """(hand, total) static torque about A4 (N·m, magnitudes): the gravity moment of A4's subtree, plus the panel."""
+def a4_load(cell, r, panel_com, panel_mass) -> tuple[float, float, float]:
+    """(hand, total, two hands) static torque about A4 (N·m, magnitudes): the gravity moment of A4's subtree, plus
+    the panel at its centre of mass; or plus half its weight at the tcp (a second hand on the other edge)."""
     m, d = cell.model, cell.data
     link4 = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, r.names.arm_bodies[3])
     jnt = m.body_jntadr[link4]
@@ -61,7 +67,8 @@ def a4_load(cell, r, panel_com, panel_mass) -> tuple[float, float]:
     down = np.array([0.0, 0.0, -G])
     hand = float(np.cross(d.subtree_com[link4] - anchor, m.body_subtreemass[link4] * down) @ axis)
     part = float(np.cross(np.asarray(panel_com) - anchor, panel_mass * down) @ axis)
-    return abs(hand), abs(hand + part)
+    half = float(np.cross(r.tcp_pos() - anchor, panel_mass / 2 * down) @ axis)
+    return abs(hand), abs(hand + part), abs(hand + half)
 
 
 def static_row(size, mass, bottom_z, tilt):
@@ -86,8 +93,8 @@ def static_row(size, mass, bottom_z, tilt):
     cell.data.qpos[r.arm_qadr] = q
     mujoco.mj_kinematics(cell.model, cell.data)
     mujoco.mj_comPos(cell.model, cell.data)
-    hand, total = a4_load(cell, r, centre, mass)
-    return ep < 0.002 and er < math.radians(1.0), hand, total, g
+    hand, total, two = a4_load(cell, r, centre, mass)
+    return ep < 0.002 and er < math.radians(1.0), hand, total, two, g
 
 
 def physics_row(size, mass, tilt):
@@ -106,9 +113,44 @@ def physics_row(size, mass, tilt):
     return st, float(cell.data.actuator_force[a4])
 
 
+def team_row(mass: float = 0.49, h: float = 0.25):
+    """The team place in physics: (status, simulated s, [(median, max) A4 N·m per robot] while it hangs)."""
+    from ikeabot.sim.actions import place_together
+    from ikeabot.sim.skills.place_team import Seat
+
+    size, support = (0.45, 0.03, 0.50), (0.50, 0.20, 0.10)
+    cell = workcell.build(parts=[workcell.Part("panel", size, (0.0, 0.115, 0.25), mass=mass),
+                                 workcell.Part("support", support, (0.0, -0.05, 0.05), fixed=True)],
+                          robots=[(-0.9, 0.1, 0.0), (0.9, 0.1, 180.0)], joints=[("panel", "support")])
+    panel, sup = cell.body("panel"), cell.body("support")
+    part = SimPartType("panel", (Geom("box", size),), (), mass)
+    end = np.eye(4)
+    end[:3, 3] = (0.0, 0.03, 0.351)
+    seat = Seat(cell.robots[0], panel, ((0.0, 0.0, -0.25), (0.0, 0.0, 1.0)), sup, ((0.0, 0.08, 0.05), (0.0, 0.0, -1.0)),
+                "joint__panel__support")
+    welds = [cell.holds[k].grip["panel"] for k in (0, 1)]
+    skill = place_together(cell.robots, panel, part, None, h, welds, end, seat, [panel, sup])
+    a4 = [mujoco.mj_name2id(cell.model, mujoco.mjtObj.mjOBJ_ACTUATOR, r.names.arm_actuators[3]) for r in cell.robots]
+    eqs = [mujoco.mj_name2id(cell.model, mujoco.mjtObj.mjOBJ_EQUALITY, w) for w in welds]
+    samples = [[], []]
+    t0 = cell.t
+    while cell.t < t0 + 150.0:
+        st = skill.tick(cell.t)
+        if not st.running:
+            break
+        z = float(body_pose(cell.data, panel)[2, 3])
+        if all(cell.data.eq_active[e] for e in eqs) and z > 0.25 + 0.03 and z < 0.351 + 0.04:  # off both, not seated
+            for k in (0, 1):
+                samples[k].append(abs(float(cell.data.actuator_force[a4[k]])))
+        cell.step()
+    stats = [(float(np.median(v)), float(np.max(v))) if v else (math.nan, math.nan) for v in samples]
+    return st, cell.t - t0, stats
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--physics", action="store_true", help="also run each pick in physics")
+    ap.add_argument("--team", action="store_true", help="also the two robots' place of the back-sized panel in physics")
     args = ap.parse_args(argv)
     w0, c0 = time.perf_counter(), time.process_time()
     print(f"load average {os.getloadavg()[0]:.1f}")
@@ -123,16 +165,24 @@ def main(argv=None) -> int:
                 row = static_row(s, mass, bottom, tilt)
                 if row is None:
                     continue
-                ok, hand, total, g = row
+                ok, hand, total, two, g = row
                 depth = (s[1] / 2 - abs(g.point[1])) * 1000
                 phys = ""
                 if args.physics and where == "pick" and ok:
                     st, f = physics_row(s, mass, tilt)
                     phys = f"{'lifted' if st.done else st.cause}, A4 {abs(f):.2f}"
-                two = hand + (total - hand) / 2
                 rule = f"{rule_load(s[1], mass, tilt, 1, tool=False):.2f} / {rule_load(s[1], mass, tilt, 2, tool=False):.2f}"
                 print(f"| {kit} {name} | {mass:.2f} | {where} | {tilt} | {depth:.1f} | {'yes' if ok else 'no'} | "
                       f"{hand:.2f} | {total:.2f} | {two:.2f} | {rule} | {phys} |")
+    if args.team:
+        from ikeabot.preplan.two_hands import load as rule
+        st, t, stats = team_row()
+        print("\n| team place, 0.49 kg panel 0.45 m wide, level grips | outcome | simulated s | A4 robot 0 median / max "
+              "(N·m) | A4 robot 1 median / max (N·m) | static two hands, level (N·m) |")
+        print("|---|---|---|---|---|---|")
+        print(f"| onto a 0.10 m support | {'placed' if st.done else st.cause + ': ' + st.detail} | {t:.1f} | "
+              f"{stats[0][0]:.2f} / {stats[0][1]:.2f} | {stats[1][0]:.2f} / {stats[1][1]:.2f} | "
+              f"{rule(0.45, 0.49, 0, 2, tool=False):.2f} |")
     ru = resource.getrusage(resource.RUSAGE_SELF)
     print(f"\nwall {time.perf_counter() - w0:.1f} s, CPU {time.process_time() - c0:.1f} s "
           f"(user {ru.ru_utime:.1f} s), load average {os.getloadavg()[0]:.1f}")

@@ -11,10 +11,14 @@ The wrist's pitch joint (A4) then carries, about an axis along the panel's norma
 still):
 
     hand(t)   = (HAND_LEVEL_NM + TOOL_NM) * cos t              (the hand's own links past A4, the Torq tool)
-    lever(t)  = WRIST_BACK * cos t + width / 2 - depth(t)      (A4 to the panel's centre of mass, across)
-    one hand:  hand(t) + m g lever(t)
-    two hands: hand(t) + m g lever(t) / 2                      (one hand on each upright edge: half each)
+    one hand:  hand(t) + m g (WRIST_BACK cos t + width / 2 - depth(t))    (A4 to the panel's centre of mass)
+    two hands: hand(t) + (m g / 2) WRIST_BACK cos t            (one hand on each upright edge, each carrying
+                                                                half the weight at its own grip)
 
+Two hands: each carries half the weight where it grips, and the panel's moment about its normal is taken
+by the pair (one lifting at each end), not by either wrist; any couple the two grips exert on each other
+is statically undetermined and can only be measured (benchmarks/panels.py --team: 1.00-1.11 N·m in
+physics for the 0.49 kg back-sized panel held level, the figure here 1.30 without the tool).
 `depth(t)`: how far in from the edge the tcp goes (grasps._edge_depth: the palm's corner clears the edge
 when slanted). At its place the hand is at least GRIP_ABOVE over the face the panel stands on (the pads
 clear of it), and a slant down puts the wrist WRIST_BACK sin t above the tcp, which must stay at most
@@ -35,10 +39,12 @@ Numbers (the youBot: ikeabot.sim.robot.youbot, ../shared/YOUBOT.md): A4's effort
 A4 of the links past it with the hand level, from the MuJoCo model: benchmarks/panels.py, tested),
 TOOL_NM 0.31 N·m (the tool's 0.08 kg housing at the tcp, 0.20 m from A4, and its 0.05 kg ring 0.10 m
 ahead of it). Without the tool the figures agree with benchmarks/panels.py's static torques from the
-MuJoCo model within 0.03 N·m. The chair's back (0.45 m wide, 0.49 kg, standing on the seat 0.48 m up):
+MuJoCo model within 0.03 N·m (one hand; two hands: benchmarks/panels.py's two-hand column, the same
+model on MuJoCo's kinematics). The chair's back (0.45 m wide, 0.49 kg, standing on the seat 0.48 m up):
 one hand 2.55 N·m at best (2.33 without the tool; slanted up 45 deg: slanted down the wrist would be
-above 0.535 m), two hands 1.68 N·m each: a team place. The bench's trestle (0.45 kg, on the top 0.04 m
-up) is placed by one hand slanted 60 deg down (1.84 N·m, 1.68 without the tool): not a team place.
+above 0.535 m), two hands 1.14 N·m each at best (45 deg up; 1.61 level): a team place. The bench's
+trestle (0.45 kg, on the top 0.04 m up) is placed by one hand slanted 60 deg down (1.84 N·m, 1.68
+without the tool): not a team place.
 """
 from __future__ import annotations
 
@@ -93,7 +99,7 @@ def load(width: float, mass: float, t_deg: float, hands: int, tool: bool = True)
     """Static torque (N·m) on each hand's A4 for the panel held by `hands` (1 or 2) upright edges at slant t,
     with the Torq tool coupled to the wrist or not."""
     t = math.radians(t_deg)
-    lever = WRIST_BACK * math.cos(t) + width / 2 - edge_depth(t)
+    lever = WRIST_BACK * math.cos(t) + (width / 2 - edge_depth(t) if hands == 1 else 0.0)  # to the COM / the grip
     return (HAND_LEVEL_NM + (TOOL_NM if tool else 0.0)) * math.cos(t) + mass * G * lever / hands
 
 

@@ -18,12 +18,14 @@ ROOT = Path(__file__).resolve().parents[2]
 def test_the_chairs_back_needs_two_hands_at_its_place():
     """0.45 m wide, 0.49 kg, its bottom edge on the seat 0.48 m up: one hand's best is slanted up 45 deg,
     2.33 N·m without the tool (benchmarks/panels.py's MuJoCo figure 2.33), 2.55 with it, over A4's 2 N·m;
-    two hands 1.68 N·m each with the tool."""
+    two hands 1.14 N·m each with the tool (half the weight each, at its own grip)."""
     v = edge_loads(0.45, 0.49, 0.48)
     assert load(0.45, 0.49, -45, 1, tool=False) == pytest.approx(2.33, abs=0.03)
     assert v.one_hand_nm == pytest.approx(2.33 + 0.31 * math.cos(math.radians(45)), abs=0.03)
     assert v.one_hand_slant == -45
-    assert v.two_hands_nm == pytest.approx(1.68, abs=0.03)
+    assert v.two_hands_nm == pytest.approx((0.81 + 0.31) * math.cos(math.radians(45))
+                                           + 0.49 * 9.81 / 2 * 0.205 * math.cos(math.radians(45)), abs=0.01)
+    assert v.two_hands_nm == pytest.approx(1.14, abs=0.02)
     assert v.needs_two
     assert f"{v.one_hand_nm:.2f}" in v.text() and f"{v.two_hands_nm:.2f}" in v.text()
 
@@ -48,11 +50,12 @@ def test_too_heavy_for_two_or_reachable_nowhere_is_not_a_team_place():
     assert edge_loads(0.45, 0.49, 0.60).one_hand_slant < 0  # 0.62 m up: only slanted up
 
 
-def test_the_load_grows_with_the_width_and_halves_with_a_second_hand():
+def test_one_hand_carries_the_panel_at_its_centre_two_hands_half_of_it_each_at_their_grips():
     one, two = load(0.45, 0.49, 0.0, 1), load(0.45, 0.49, 0.0, 2)
     hand = two_hands.HAND_LEVEL_NM + two_hands.TOOL_NM
-    assert (one - hand) == pytest.approx(2 * (two - hand))
-    assert load(0.30, 0.49, 0.0, 1) < one
+    assert one - hand == pytest.approx(0.49 * 9.81 * (0.205 + 0.225 - 0.02))
+    assert two - hand == pytest.approx(0.49 * 9.81 / 2 * 0.205)
+    assert load(0.30, 0.49, 0.0, 1) < one and load(0.30, 0.49, 0.0, 2) == pytest.approx(two)
 
 
 def test_the_hands_own_moment_is_the_models():
