@@ -18,10 +18,11 @@ Two ways of stepping (`World(scene, pipelined=...)`), the same physics and contr
   of tick k runs with them, one after the other on one core;
 - *pipelined* (after `seal`): the physics runs on a thread of its own (ikeabot.sim.stepper) in a
   second MjData (and a copy of the model), while the controllers compute on `world.data`, a copy
-  of the state at the last tick boundary. Each `step()` joins the physics of the tick in flight,
-  hands it the commands the controllers just wrote (ctrl, the weld switches and poses: MuJoCo's
-  user state, mjSTATE_USER, and the model's eq_data), copies the state it reached into
-  `world.data` (mj_copyData), and launches the next tick. A command computed from the state at tick
+  of the state at the last tick boundary. Each `step()` waits for the physics of the tick in
+  flight, which then, on its own thread while the caller waits, takes the commands the controllers
+  just wrote (ctrl, the weld switches and poses: MuJoCo's user state, mjSTATE_USER, and the model's
+  eq_data), copies the state it reached into `world.data` (mj_copyData) and goes on with the next
+  tick at once (Stepper.exchange: one thread wake-up each way a tick). A command computed from the state at tick
   k therefore takes effect from tick k + 1 to k + 2: one control period (20 ms) of sensing latency,
   as a real youBot's controllers have, and the two cores work at once. It is deterministic: the
   order of reads and writes is fixed and joined every tick. `world.data` is always a state physics
@@ -82,7 +83,8 @@ class World:
             self._phys_model = copy.copy(self.model)  # (mj_copyModel: physics never reads a model being edited)
             self._phys = mujoco.MjData(self._phys_model)
             mujoco.mj_copyData(self._phys, self.model, self.data)
-            self._stepper = Stepper(self._phys_model, self._phys, CONTROL_STEPS)
+            self._stepper = Stepper(self._phys_model, self._phys, CONTROL_STEPS,
+                                    _handover(self.model, self.data, self._phys_model, self._phys))
 
     def step(self, n: int = 1) -> None:
         """n control steps of physics."""
@@ -95,16 +97,12 @@ class World:
             self.guard.after_step(CONTROL_STEPS)
 
     def _step_pipelined(self) -> None:
-        """Join the tick in flight, hand it the new commands, show its state, launch the next one."""
-        s, phys, m, d = self._stepper, self._phys, self.model, self.data
+        """Wait for the tick in flight; it hands over (the new commands in, its state out) and the next begins."""
+        s = self._stepper
         if not s.busy:  # nothing in flight (the first tick, or after a state write): this tick now
             self._push_commands()
-            s.launch()
-        s.join()
-        self._push_commands()
-        mujoco.mj_copyData(d, m, phys)
-        phys.warning.number[:] = 0  # (now in world.data, where the guard counts and clears them)
-        s.launch()
+            s.start()
+        s.exchange()
 
     def _push_commands(self) -> None:
         mujoco.mj_copyState(self.model, self.data, self._phys, _USER_STATE)
@@ -223,6 +221,18 @@ class World:
                     seen.add(y)
                     todo.append(y)
         return seen
+
+
+def _handover(model, data, phys_model, phys):
+    """(pipelined) What the physics thread does between two ticks while the caller waits: the commands the
+    controllers wrote in `data` into `phys`, the state `phys` reached into `data`. (A closure over the
+    four objects, not the World: the thread keeps no World alive.)"""
+    def handover() -> None:
+        mujoco.mj_copyState(model, data, phys, _USER_STATE)
+        np.copyto(phys_model.eq_data, model.eq_data)  # weld poses (weld_now, join)
+        mujoco.mj_copyData(data, model, phys)
+        phys.warning.number[:] = 0  # (now in world.data, where the guard counts and clears them)
+    return handover
 
 
 def _geom_points(m: mujoco.MjModel, g: int) -> np.ndarray:
