@@ -101,10 +101,14 @@ def poly_distance(poly: np.ndarray, pts: np.ndarray) -> np.ndarray:
         a, b = poly[k], poly[(k + 1) % n]
         e = b - a
         w = pts - a
-        cr = e[0] * w[:, 1] - e[1] * w[:, 0]
+        wx, wy = w[:, 0], w[:, 1]
+        cr = e[0] * wy - e[1] * wx
         inside &= cr >= 0
         u = np.clip((w @ e) / max(e @ e, 1e-12), 0, 1)
-        best = np.minimum(best, np.linalg.norm(w - np.outer(u, e), axis=1))
+        # the distance to the edge, |w - u e|, as sqrt(dx^2 + dy^2): the operations np.linalg.norm makes
+        # along a row of two, in the same order (the same bits), without its reduction over rows of two
+        dx, dy = wx - u * e[0], wy - u * e[1]
+        np.minimum(best, np.sqrt(dx * dx + dy * dy), out=best)
     return np.where(inside, 0.0, best)
 
 
