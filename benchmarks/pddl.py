@@ -4,6 +4,7 @@
                                         [--memory-mb 3000] [--pyperplan-timeout 120] [--ns 4,16,64]
                                         [--domains lack,gripper,shelf] [--no-exact] [--no-pyperplan]
                                         [--counter] [--holder]
+    .venv/bin/python benchmarks/pddl.py --repeat 3 [--ks 8,16,32]     # medians, Fast Downward's own timers
 
 - Lack: Fast Downward `lama-first` on our emitted PDDL (adl profile) beside the same
   planner on the expert encoding (benchmarks/expert/lack_domain.pddl) and on an
@@ -22,6 +23,10 @@ Times are wall-clock and, beside them, the CPU time of the planner's processes
 (`getrusage(RUSAGE_CHILDREN)` around each run: Fast Downward's driver, translator and
 search; a run ended by the timeout loses its killed children's share); the Lack ratios
 are given for both, and the load average is printed with every row (the machine is shared).
+`--repeat N` runs Lack ours and the expert's N times each at every k, alternating, and prints
+Fast Downward's own counts and timers per run (translator CPU and its instantiation and
+translation phases, operators, SAS variables, task size; the search's landmark graph, search
+time, expansions) and the medians of the CPU times.
 Never run by the tests; the output goes to benchmarks/RESULTS.md.
 """
 
@@ -29,8 +34,12 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import resource
+import statistics
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -43,7 +52,7 @@ from planner import gripper_text, lack_text, shelf_text  # noqa: E402
 
 from abpl.backends.pddl import emit_pddl, read_pddl_plan  # noqa: E402
 from abpl.driver import compile_text  # noqa: E402
-from abpl.planner.external import run_fast_downward, run_pyperplan  # noqa: E402
+from abpl.planner.external import fast_downward_script, run_fast_downward, run_pyperplan  # noqa: E402
 from abpl.planner.validate import execute_plan  # noqa: E402
 
 
@@ -186,6 +195,65 @@ def other_rows(domains, ns, timeout: float, memory_mb: int) -> None:
         print()
 
 
+FD_TIMERS = {"translator CPU": r"Done! \[([\d.]+)s CPU", "instantiating": r"Instantiating: \[([\d.]+)s CPU",
+             "translating": r"Translating task: \[([\d.]+)s CPU", "operators": r"Translator operators: (\d+)",
+             "SAS variables": r"Translator variables: (\d+)", "task size": r"Translator task size: (\d+)",
+             "landmark graph": r"Landmark graph generation time: ([\d.]+)s", "search total": r"\] Total time: ([\d.]+)s",
+             "expanded": r"Expanded (\d+) state", "FD plan steps": r"Plan length: (\d+) step"}
+
+
+def _fd_logged(domain: str, problem: str, timeout: float, memory_mb: int) -> tuple[dict, float, str | None]:
+    """lama-first as run_fast_downward runs it, keeping its log: (timers, CPU of its processes, plan or None)."""
+    script = fast_downward_script()
+    if script is None:
+        raise SystemExit("error: Fast Downward (up-fast-downward) is not installed")
+    with tempfile.TemporaryDirectory(prefix="abpl-fd-") as tmp:
+        Path(tmp, "domain.pddl").write_text(domain)
+        Path(tmp, "problem.pddl").write_text(problem)
+        cmd = [sys.executable, str(script), "--plan-file", "plan", "--overall-memory-limit", f"{memory_mb}M",
+               "--alias", "lama-first", "domain.pddl", "problem.pddl"]
+        c0 = _cpu()
+        try:
+            out = subprocess.run(cmd, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                 timeout=timeout).stdout
+        except subprocess.TimeoutExpired:
+            return {}, _cpu() - c0, None
+        cpu = _cpu() - c0
+        plan = Path(tmp, "plan")
+        timers = {k: (m.group(1) if (m := re.search(pat, out)) else "—") for k, pat in FD_TIMERS.items()}
+        return timers, cpu, plan.read_text() if plan.exists() else None
+
+
+def repeat_rows(ks, n: int, timeout: float, memory_mb: int) -> None:
+    print(f"### Lack: Fast Downward lama-first, {n} runs each (ours and the expert's alternating)\n")
+    print(f"load average at the start: {_load()}\n")
+    print("| k | run | encoding | CPU s | " + " | ".join(FD_TIMERS) + " | valid | load |")
+    print("|---|---|---|---|" + "---|" * len(FD_TIMERS) + "---|---|")
+    medians = []
+    for k in ks:
+        program = _program(lack_text(k), f"lack{k}.abpl")
+        ours_text = emit_pddl(program, "adl")
+        cpus: dict = {"ours": [], "expert": []}
+        for i in range(n):
+            for name, (d, p) in (("ours", ours_text), ("expert", (expert_domain(), expert_problem(k)))):
+                timers, cpu, plan = _fd_logged(d, p, timeout, memory_mb)
+                valid = "—"
+                if plan is not None and name == "ours":
+                    valid = execute_plan(program, read_pddl_plan(program, plan, "adl")).ok
+                cpus[name].append(cpu if plan is not None else float("nan"))
+                print(f"| {k} | {i + 1} | {name} | {cpu:.2f} | " + " | ".join(timers.get(x, "timeout") for x in FD_TIMERS)
+                      + f" | {valid} | {_load()} |", flush=True)
+        mo, me = statistics.median(cpus["ours"]), statistics.median(cpus["expert"])
+        medians.append((k, cpus, mo, me))
+    print("\n| k | ours CPU s (runs) | expert CPU s (runs) | ratio per run | median ours / median expert |")
+    print("|---|---|---|---|---|")
+    for k, cpus, mo, me in medians:
+        per = ", ".join(f"{a / b:.2f}×" for a, b in zip(cpus["ours"], cpus["expert"]))
+        print(f"| {k} | {', '.join(f'{x:.2f}' for x in cpus['ours'])} | {', '.join(f'{x:.2f}' for x in cpus['expert'])} | "
+              f"{per} | {mo / me:.2f}× |")
+    print()
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ks", default="1,2,4,8,16,32,64")
@@ -199,6 +267,8 @@ def main() -> int:
     ap.add_argument("--no-pyperplan", action="store_true", help="skip the pyperplan rows")
     ap.add_argument("--counter", action="store_true",
                     help="also the exact counting encoding (benchmarks/expert/lack_counter_domain.pddl)")
+    ap.add_argument("--repeat", type=int, default=0,
+                    help="Lack only: N runs each of ours and the expert's at every k, Fast Downward's timers, medians")
     ap.add_argument("--holder", action="store_true",
                     help="also the exact per-robot encoding written by hand (benchmarks/expert/lack_holder_domain.pddl)")
     args = ap.parse_args()
@@ -212,6 +282,12 @@ def main() -> int:
         print("error: sizes must be at least 1", file=sys.stderr)
         return 1
     domains = args.domains.split(",")
+    if args.repeat:
+        if args.repeat < 1:
+            print("error: --repeat takes a positive count", file=sys.stderr)
+            return 1
+        repeat_rows(ks, args.repeat, args.timeout, args.memory_mb)
+        return 0
     if "lack" in domains:
         extras = tuple(x for x, on in (("counting encoding", args.counter), ("hand holder encoding", args.holder)) if on)
         lack_rows(ks, args.timeout, args.expert_timeout, args.memory_mb, not args.no_exact, extras)

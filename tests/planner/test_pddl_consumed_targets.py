@@ -70,7 +70,8 @@ def test_lack_flip_reads_pointed_holes(programs):
     assert flip.params == () and flip.cost == 1
     pointed = {a.args for a in atoms(flip.pre) if a.pred == "abpl_attached_to_pointed"}
     assert pointed == {(f"table_top_hole_{i}",) for i in range(4)}
-    attach = next(a for a in domain.actions if a.name == "attach_leg_to_top")
+    unsplit, _ = emit_model(programs["lack"], "adl", split=False)  # (emitted split in two stages: test_pddl_split)
+    attach = next(a for a in unsplit.actions if a.name == "attach_leg_to_top")
     assert [v.name for v in attach.params] == ["?leg", "?table_top_hole_0", "?robot_arm", "?leg_hole"]  # no old value
     unlink = next(a for a in domain.actions if a.name == "abpl_unlink_attached_to")
     assert unlink.cost == 0 and len(unlink.params) == 2

@@ -121,7 +121,8 @@ def test_goals_with_a_choice_keep_the_reach_action(name, profile):
     assert is_exact(goal) == (name not in ("asymmetric", "swap_only_together"))
     domain, problem = emit_pddl(program, profile)
     assert list(reach_actions(domain)) == [f"reach_{goal.name}"]
-    assert f"(:goal (and (goal_{goal.name})))" in problem
+    # (the lock of an action split in two stages, split.py, is part of the goal where there is one)
+    assert f"(:goal (and (goal_{goal.name})))" in problem or f"(:goal (and (goal_{goal.name}) (abpl_free)))" in problem
 
 
 def _perturbed_states(program, state, n=60, seed=0):

@@ -32,7 +32,7 @@ def test_lack_table_holes(programs):
     tops = program.objects_of_type("TableTop")
     holes = {h for t in tops for h in program.objects[t].member("hole").objects}
     assert found == {"attached_to": frozenset(holes)}  # the legs' holes: analysis/consumed_targets.py
-    domain, problem = emit_model(program, "adl")
+    domain, problem = emit_model(program, "adl", split=False)  # (emitted split in two stages: test_pddl_split)
     attach = next(a for a in domain.actions if a.name == "attach_leg_to_top")
     writes = [a.args for a in atoms(attach.eff) if a.pred == "attached_to"]
     assert writes == [("?table_top_hole_0", NONE)]  # the delete of the None atom only

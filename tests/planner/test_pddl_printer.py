@@ -173,7 +173,8 @@ def test_lack_flip_names_no_robot_and_no_leg(programs):
     assert {a for a in flip.pre.items if isinstance(a, Atom) and a.pred == "abpl_attached_to_pointed"} == {
         Atom("abpl_attached_to_pointed", (f"table_top_hole_{i}",)) for i in range(4)}
     assert not any(isinstance(x, Exists) for x in flip.pre.items)
-    attach = next(a for a in domain.actions if a.name == "attach_leg_to_top")
+    unsplit, _ = emit_model(programs["lack"], "adl", split=False)  # (emitted split in two stages: test_pddl_split)
+    attach = next(a for a in unsplit.actions if a.name == "attach_leg_to_top")
     assert [v.name for v in attach.params] == ["?leg", "?table_top_hole_0", "?robot_arm", "?leg_hole"]  # no old value
     domain, _ = emit_model(programs["lack"], "strips")
     flip = next(a for a in domain.actions if a.name == "flip_table")

@@ -24,7 +24,9 @@ from .builder import (FALSE, SchemaBuilder, Statics, at_pred, by_pred, clean_pre
                       set_pred, unlink_name, value_facts)
 from .facts import schema_facts
 from .naming import NONE, NONE_TYPE, Layout, Names, alias_pairs, case_key, case_suffix, case_terms, sanitize, variant_keys
+from .naming import PddlUnsupported
 from .printer import print_domain, print_problem
+from .split import Split, split_actions
 from .syntax import (ActionDef, And, Atom, Derived, Domain, Exists, Not, Or, Predicate, Problem, TypedVar,
                      atoms, conj, constants, variables)
 
@@ -196,8 +198,27 @@ def _typed(vars_, idx) -> tuple[TypedVar, ...]:
     return tuple(TypedVar(vars_[i].name, vars_[i].type) for i in idx)
 
 
-def emit_model(program: Program, profile: str = "adl", name: str | None = None) -> tuple[Domain, Problem]:
-    """The PDDL domain and problem of a program as data (raises PddlUnsupported if the profile cannot express it)."""
+def emit_model(program: Program, profile: str = "adl", name: str | None = None,
+               split: bool = True) -> tuple[Domain, Problem]:
+    """The PDDL domain and problem of a program as data (raises PddlUnsupported if the profile cannot
+    express it); `split=False`: no action split into stages (split.py), as the analyses build them."""
+    domain, problem, _ = emit_split_model(program, profile, name, split)
+    return domain, problem
+
+
+def action_splits(program: Program, profile: str) -> dict[str, Split]:
+    """The actions split into two stages (split.py) in the profile's PDDL, by stage-1 name."""
+    if profile != "adl":
+        return {}
+    try:
+        return {s.name: s for s in emit_split_model(program, profile)[2]}
+    except PddlUnsupported:
+        return {}
+
+
+def emit_split_model(program: Program, profile: str = "adl", name: str | None = None,
+                     split: bool = True) -> tuple[Domain, Problem, tuple[Split, ...]]:
+    """`emit_model`, and the actions split into two stages (adl only, split.py)."""
     if profile not in PROFILES:
         raise ValueError(f"unknown PDDL profile {profile!r} (expected one of {', '.join(PROFILES)})")
     names = Names(program)
@@ -237,6 +258,7 @@ def emit_model(program: Program, profile: str = "adl", name: str | None = None) 
     # goal reached earlier and undone later never counts (the `abpl_acting` phase).
     phase = bool(reach)
     actions, derived = [], []
+    steps: set[str] = set()  # the PDDL actions of ABPL actions (split.py may split them)
     taken = {p for p, _ in names.predicates()}
     for a in program.actions:
         for values, b, lay in build_variants(program, names, a, profile, statics, vf):
@@ -251,6 +273,7 @@ def emit_model(program: Program, profile: str = "adl", name: str | None = None) 
                 pre, parts = quantify(pre, _typed(b.vars, hidden), params, aname, profile == "adl", taken)
                 derived.extend(parts)
             actions.append(ActionDef(aname, params, pre, conj(b.eff)))
+            steps.add(aname)
     for pred, aname, params, pre in reach:
         actions.append(ActionDef(aname, params, pre, conj([pred, Not(ACTING)])))
     unlinks = [_unlink(program, names, pred, ct, phase) for pred, ct in sorted(statics.consumed.items())]
@@ -270,7 +293,32 @@ def emit_model(program: Program, profile: str = "adl", name: str | None = None) 
     objects = tuple(TypedVar(names.obj(o.id), names.type(o.type)) for o in program.objects
                     if o.id not in used_consts and (o.id != 0 or o.properties))
     init = _init(program, names, statics, strips, phase, goal, vf.none_only)
-    return domain, Problem(f"{domain_name}-problem", domain_name, objects, init, goal, bool(unlinks))
+    if not strips:
+        domain, init = _without_unread_tree(program, domain, init, goal)
+    problem = Problem(f"{domain_name}-problem", domain_name, objects, init, goal, bool(unlinks))
+    if strips or not split:
+        return domain, problem, ()
+    return split_actions(domain, problem, frozenset(steps))
+
+
+def _without_unread_tree(program: Program, domain: Domain, init: tuple[Atom, ...],
+                         goal) -> tuple[Domain, tuple[Atom, ...]]:
+    """adl: the object tree's static relations (`sub_M`, `grp_M`, `top_M`) that no action,
+    derived predicate or goal reads, left out of the domain and the initial state (a
+    relation nothing reads changes no plan; Lack's `top_leg`, `top_robot`, `sub_arm`)."""
+    tree = set()
+    for t in program.types:
+        for m in t.subobjects:
+            tree.add(("sub_" if m.size is None else "grp_") + sanitize(m.name))
+    tree |= {f"top_{sanitize(m.name)}" for m in program.objects[0].members if m.is_group}
+    read = {a.pred for act in domain.actions for f in (act.pre, act.eff) for a in atoms(f)}
+    read |= {a.pred for d in domain.derived for a in atoms(d.body)} | {a.pred for a in atoms(goal)}
+    unread = tree - read
+    if not unread:
+        return domain, init
+    preds = tuple(p for p in domain.predicates if p.name not in unread)
+    return (Domain(domain.name, domain.types, domain.constants, preds, domain.actions, domain.derived),
+            tuple(a for a in init if a.pred not in unread))
 
 
 def _unlink(program: Program, names: Names, pred: str, ct, phase: bool) -> ActionDef:
@@ -426,5 +474,5 @@ def _ne_facts(program: Program, names: Names, ne_types: set) -> list[Atom]:
     return [Atom("ne", p) for p in sorted(pairs)]
 
 
-__all__ = ["PROFILES", "FALSE", "emit_model", "emit_pddl", "build_variants", "ground_goal", "layouts", "reach_name",
+__all__ = ["PROFILES", "FALSE", "action_splits", "emit_model", "emit_split_model", "emit_pddl", "build_variants", "ground_goal", "layouts", "reach_name",
            "variant_of"]

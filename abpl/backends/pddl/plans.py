@@ -5,7 +5,9 @@ fixed family on their canonical members, analysis/forced_symbols.canonical_bindi
 same ground action), then each parameter is evaluated (layout, naming.Layout.values).
 
 Writing also puts an `abpl_unlink_P x v` before a step that writes x.P when x points at v
-and P is encoded by analysis/consumed_targets.py; reading drops those steps.
+and P is encoded by analysis/consumed_targets.py; reading drops those steps. A step of an
+action split into two stages (split.py) is written as its two steps, stage 1's parameters
+then stage 2's; reading joins a stage-1 step with the stage-2 step that follows it.
 
 Reading: the arguments give the roots in the action's parameters, a sub-object standing
 for its root gives that root (its parent), constants give theirs; the roots the PDDL
@@ -24,7 +26,7 @@ from ...ir.evaluate import apply_effects, eval_obj
 from ...ir.model import Program, Root
 from ...planner.task import PlanStep
 from .builder import Statics, unlink_name, value_facts
-from .emit import build_variants, ground_goal, layouts, reach_name, variant_of
+from .emit import action_splits, build_variants, ground_goal, layouts, reach_name, variant_of
 from .facts import schema_facts
 from .naming import Layout, Names
 
@@ -49,13 +51,20 @@ def write_pddl_plan(program: Program, plan, profile: str = "adl") -> str:
     lines = []
     families: dict = {}
     targets = value_facts(program, profile).targets
+    splits = action_splits(program, profile)
     for step in plan:
         action = program.action(step.action)
         b = _canonical(program, action, step.as_dict(), families)
         lines.extend(_unlinks(program, names, targets, action, b, state))
         args = lays[action.name].values(program, structure, b, state, names)
-        lines.append(f"({names.action(action.name, variant_of(program, action, b, state))}"
-                     f"{''.join(' ' + a for a in args)})")
+        aname = names.action(action.name, variant_of(program, action, b, state))
+        sp = splits.get(aname)
+        if sp is None:
+            lines.append(f"({aname}{''.join(' ' + a for a in args)})")
+        else:  # (split.py: the two stages, each with its parameters)
+            value = dict(zip(sp.params, args))
+            lines.append(f"({aname}{''.join(' ' + value[v] for v in sp.first)})")
+            lines.append(f"({sp.finish}{''.join(' ' + value[v] for v in sp.second)})")
         state = apply_effects(program, action, b, state)
     lines.extend(_goal_steps(program, names, state, profile))
     return "\n".join(lines) + ("\n" if lines else "")
@@ -144,16 +153,7 @@ def read_pddl_plan(program: Program, text: str, profile: str = "adl") -> tuple[P
     state = program.initial_state()
     steps = []
     compiled: dict = {}  # action name -> compiled schema, for completing bindings
-    for lineno, raw in enumerate(text.splitlines(), 1):
-        line = raw.split(";", 1)[0].strip()
-        if not line:
-            continue
-        m = re.fullmatch(r"(?:\d+(?:\.\d+)?\s*:\s*)?\(\s*([^()]*?)\s*\)(?:\s*\[[^\]]*\])?", line)
-        if not m:
-            raise PlanFileError(f"line {lineno}: expected `(action arg …)`, found `{raw.strip()}`")
-        words = m.group(1).lower().split()
-        if not words:
-            raise PlanFileError(f"line {lineno}: empty step")
+    for lineno, raw, words in _joined(list(_lines(text)), action_splits(program, "adl")):
         if words[0].startswith(("reach_", "abpl_unlink_")) and words[0] not in names.action_by_name:
             continue  # (a goal marked reached; an unlink, which changes no ABPL state)
         aname = names.action_by_name.get(words[0])
@@ -185,6 +185,66 @@ def read_pddl_plan(program: Program, text: str, profile: str = "adl") -> tuple[P
         steps.append(step)
         state = apply_effects(program, action, partial, state)
     return tuple(steps)
+
+
+def _lines(text: str):
+    """(line number, text, lower-case words) of each step of a plan file."""
+    for lineno, raw in enumerate(text.splitlines(), 1):
+        line = raw.split(";", 1)[0].strip()
+        if not line:
+            continue
+        m = re.fullmatch(r"(?:\d+(?:\.\d+)?\s*:\s*)?\(\s*([^()]*?)\s*\)(?:\s*\[[^\]]*\])?", line)
+        if not m:
+            raise PlanFileError(f"line {lineno}: expected `(action arg …)`, found `{raw.strip()}`")
+        words = m.group(1).lower().split()
+        if not words:
+            raise PlanFileError(f"line {lineno}: empty step")
+        yield lineno, raw, words
+
+
+def _joined(lines, splits: dict):
+    """The steps with each split action's two stages (split.py) joined into one step whose
+    arguments are in the unsplit action's order; the lock-free steps a planner put between
+    the two stages come first (they commute with stage 1: the same states after the pair).
+    A stage without its partner, or a step between the stages that must wait for the lock,
+    is an error. A plan with no second stage is not a split plan (a strips plan, or one that
+    never takes a split action): its steps are as they are."""
+    finish = {s.finish: s for s in splits.values()}
+    if not any(words[0] in finish for _, _, words in lines):
+        yield from lines
+        return
+    pending = None  # (line number, text, split, stage-1 words)
+    between: list = []  # the lock-free steps after a stage 1
+    for lineno, raw, words in lines:
+        if pending is not None:
+            plineno, praw, sp, first = pending
+            if words[0] != sp.finish:
+                if words[0] not in sp.between:
+                    raise PlanFileError(f"line {plineno}: `{praw.strip()}` is the first stage of `{sp.name}`; "
+                                        f"the next step must be `{sp.finish}`, found `{raw.strip()}` (line {lineno})")
+                between.append((lineno, raw, words))
+                continue
+            if len(first) != len(sp.first) or len(words) - 1 != len(sp.second):
+                raise PlanFileError(f"line {lineno}: `{sp.name}` takes {len(sp.first)} arguments and "
+                                    f"`{sp.finish}` {len(sp.second)} (lines {plineno} and {lineno})")
+            value = dict(zip(sp.first, first))
+            for v, a in zip(sp.second, words[1:]):
+                if value.setdefault(v, a) != a:
+                    raise PlanFileError(f"line {lineno}: `{sp.finish}` has {v[1:]} = {a}, its first stage "
+                                        f"(line {plineno}) {value[v]}")
+            yield from between
+            pending, between = None, []
+            yield plineno, praw, [sp.name] + [value[v] for v in sp.params]
+        elif words[0] in splits:
+            pending = (lineno, raw, splits[words[0]], words[1:])
+        elif words[0] in finish:
+            raise PlanFileError(f"line {lineno}: `{raw.strip()}` is the second stage of `{finish[words[0]].name}` "
+                                f"without its first")
+        else:
+            yield lineno, raw, words
+    if pending is not None:
+        raise PlanFileError(f"line {pending[0]}: `{pending[1].strip()}` is the first stage of `{pending[2].name}`; "
+                            f"the plan ends before `{pending[2].finish}`")
 
 
 def equivalent_plans(program: Program, a, b) -> bool:

@@ -10,10 +10,6 @@
     ball_2 - ball
     ball_3 - ball)
   (:init
-    (top_ball ball_0)
-    (top_ball ball_1)
-    (top_ball ball_2)
-    (top_ball ball_3)
     (grp_gripper robby robby_gripper_0)
     (grp_gripper robby robby_gripper_1)
     (at robby room_a)
@@ -22,6 +18,9 @@
     (at ball_0 room_a)
     (at ball_1 room_a)
     (at ball_2 room_a)
-    (at ball_3 room_a))
-  (:goal (and (at ball_0 room_b) (at ball_1 room_b) (at ball_2 room_b) (at ball_3 room_b)))
+    (at ball_3 room_a)
+    (abpl_free)
+    (= (total-cost) 0))
+  (:goal (and (at ball_0 room_b) (at ball_1 room_b) (at ball_2 room_b) (at ball_3 room_b) (abpl_free)))
+  (:metric minimize (total-cost))
 )
