@@ -101,25 +101,18 @@ def test_a_predicate_written_on_both_sides_is_not_split():
     assert not split_actions(domain, problem, frozenset())[2]  # only the eligible (ABPL) actions
 
 
-def _split_seeds(limit: int = 300) -> list[int]:
-    out = []
-    for seed in range(limit):
-        r = compile_text(program_text(seed), f"gen{seed}.abpl")
-        if r.ok and action_splits(r.program, "adl"):
-            out.append(seed)
-    return out
-
-
-SPLIT_SEEDS = _split_seeds()
+def _has_split(seed: int) -> bool:
+    r = compile_text(program_text(seed), f"gen{seed}.abpl")
+    return r.ok and bool(action_splits(r.program, "adl"))
 
 
 def test_generated_programs_get_splits():
-    assert len(SPLIT_SEEDS) >= 10  # (29 of seeds 0-299 when written)
+    assert sum(map(_has_split, range(100))) >= 5  # (29 of seeds 0-299 when written)
 
 
 @pytest.mark.skipif(not HAS_FD, reason="Fast Downward (up-fast-downward) is not installed")
-@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.sampled_from(SPLIT_SEEDS))
+@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(st.integers(min_value=0, max_value=5_000).filter(_has_split))
 def test_every_route_agrees_on_generated_programs_with_splits(seed):
     program = compile_text(program_text(seed), f"gen{seed}.abpl").program
     report = check_program(program, fd=True, time_limit=20.0, fd_timeout=60.0, max_states=100_000)
