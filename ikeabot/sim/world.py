@@ -227,11 +227,13 @@ def _handover(model, data, phys_model, phys):
     """(pipelined) What the physics thread does between two ticks while the caller waits: the commands the
     controllers wrote in `data` into `phys`, the state `phys` reached into `data`. (A closure over the
     four objects, not the World: the thread keeps no World alive.)"""
+    eq_to, eq_from, warnings = phys_model.eq_data, model.eq_data, phys.warning.number  # (live views, once)
+
     def handover() -> None:
         mujoco.mj_copyState(model, data, phys, _USER_STATE)
-        np.copyto(phys_model.eq_data, model.eq_data)  # weld poses (weld_now, join)
+        np.copyto(eq_to, eq_from)  # weld poses (weld_now, join)
         mujoco.mj_copyData(data, model, phys)
-        phys.warning.number[:] = 0  # (now in world.data, where the guard counts and clears them)
+        warnings[:] = 0  # (now in world.data, where the guard counts and clears them)
     return handover
 
 
