@@ -168,3 +168,20 @@ def test_lock_free_steps_between_the_stages_read_back_before_them(programs):
     bad = lines[:k + 1] + [lines[j]] + lines[k + 1:]
     with pytest.raises(PlanFileError, match=r"line \d+: .*the next step must be `abpl_finish_drop`"):
         read_pddl_plan(program, "\n".join(bad), "adl")
+
+
+def test_a_derived_condition_goes_with_the_predicates_its_definition_reads():
+    from abpl.backends.pddl.syntax import Derived
+    a, b = "?a", "?b"
+
+    def task(body_pred):
+        act = ActionDef("act", (TypedVar(a, "t"), TypedVar(b, "t")), And((Atom("p", (a,)), Atom("d", (b,)))),
+                        And((Not(Atom("p", (a,))), Atom("r", (b,)))))
+        preds = tuple(Predicate(x, (TypedVar("?x", "object"),)) for x in ("p", "q", "r", "d"))
+        derived = (Derived(Predicate("d", (TypedVar("?x", "object"),)), Atom(body_pred, ("?x",))),)
+        objs = tuple(TypedVar(f"o{i}", "t") for i in range(6))
+        return Domain("x", (("t", "object"),), (), preds, (act,), derived), Problem("x", "x", objs, (), And(()))
+    # d reads q, which the action does not write: d may go with r (?b), p with ?a: split
+    assert split_actions(*task("q"), frozenset({"act"}))[2]
+    # d reads p, which stage 1 would write before stage 2 read d: d stays with p, no gain, no split
+    assert not split_actions(*task("p"), frozenset({"act"}))[2]

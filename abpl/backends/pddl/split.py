@@ -24,7 +24,7 @@ holds is a state of the original task.
 *Proof.* Call the literals (preconditions and effects) of A over the variables X, and let
 L1, L2 be the two sets (every literal in exactly one), with Xi the variables of Li and
 S = X1 ∩ X2. The split is made only when (a) for every predicate p that A writes, all of
-A's literals on p are in one set, and (b) every variable of S is a parameter of A (not
+A's literals on p, and on derived predicates whose definitions read p, are in one set, and (b) every variable of S is a parameter of A (not
 existential), and A's precondition is a conjunction of literals (under one `exists`) and its
 effect a conjunction of literals. By (a), the atoms stage 1 writes are of predicates that
 stage 2 neither reads nor writes, and conversely.
@@ -114,8 +114,8 @@ class _Sizes:
 
     def __init__(self, domain: Domain, problem: Problem):
         written = {x.pred for act in domain.actions for x in walk(act.eff) if isinstance(x, Atom)}
-        derived = {d.pred.name for d in domain.derived}
-        self.static = {p.name for p in domain.predicates} - written - derived
+        self.derived = {d.pred.name: d.body for d in domain.derived}
+        self.static = {p.name for p in domain.predicates} - written - set(self.derived)
         sup = dict(domain.types)
         self.objects: dict[str, set[str]] = {}
         for v in tuple(domain.constants) + tuple(problem.objects):
@@ -173,6 +173,19 @@ def _estimate(sizes: _Sizes, types: dict[str, str], lits: list) -> int:
     return total
 
 
+def _depends(pred: str | None, derived: dict) -> set[str]:
+    """A predicate and, if it is derived, every predicate its definition reads (transitively)."""
+    out: set[str] = set()
+    todo = [pred] if pred is not None else []
+    while todo:
+        p = todo.pop()
+        if p not in out:
+            out.add(p)
+            if p in derived:
+                todo.extend(x.pred for x in walk(derived[p]) if isinstance(x, Atom))
+    return out
+
+
 def _plan_split(act: ActionDef, sizes: _Sizes):
     """The best two literal sets of `act` (pre1, eff1, pre2, eff2, hidden names), or None."""
     hidden: tuple[TypedVar, ...] = ()
@@ -185,14 +198,23 @@ def _plan_split(act: ActionDef, sizes: _Sizes):
     types = {v.name: v.type for v in act.params + hidden}
     lits = [("pre", x) for x in pres] + [("eff", x) for x in effs]
     written = {_pred(x) for x in effs}
-    block: dict[str, list[int]] = {}
+    parent: dict = {}  # union-find: a literal joins every written predicate it depends on
+
+    def find(x):
+        while parent.setdefault(x, x) != x:
+            x = parent[x]
+        return x
     free: list[int] = []
     for i, (_, x) in enumerate(lits):
-        p = _pred(x)
-        if p in written:
-            block.setdefault(p, []).append(i)
-        else:
+        deps = _depends(_pred(x), sizes.derived) & written  # (a derived atom: its definition's predicates)
+        if not deps:
             free.append(i)
+        for p in deps:
+            parent[find(("lit", i))] = find(("pred", p))
+    block: dict = {}
+    for i in range(len(lits)):
+        if i not in free:
+            block.setdefault(find(("lit", i)), []).append(i)
     blocks = list(block.values())
     if len(blocks) < 2 or len(blocks) > MAX_BLOCKS:
         return None
@@ -240,15 +262,7 @@ def _with_free(pre):
 def _touches(act: ActionDef, derived: dict, static: set[str]) -> tuple[set[str], set[str]]:
     """The fluent predicates an action reads and writes (a derived atom reads its definition's;
     every atom of an effect counts as written, the conditions of `when` too)."""
-    reads: set[str] = set()
-    todo = [a.pred for a in (x for x in walk(act.pre) if isinstance(x, Atom))]
-    while todo:
-        p = todo.pop()
-        if p in reads:
-            continue
-        reads.add(p)
-        if p in derived:
-            todo.extend(x.pred for x in walk(derived[p]) if isinstance(x, Atom))
+    reads = set().union(*(_depends(x.pred, derived) for x in walk(act.pre) if isinstance(x, Atom)))
     writes = {x.pred for x in walk(act.eff) if isinstance(x, Atom)}
     return reads - static, writes
 
