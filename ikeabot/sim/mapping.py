@@ -6,9 +6,23 @@ part by its type's name, a base part with identical siblings `<type>_base`, keyw
 suffix), given the specification's instance order and the base instance; the same function is
 used here, so nothing is guessed. A part's attachment spots (sub-objects with an `attached_to`
 property) map to its holes through the preplanner's hole groups (`hole_groups`): the blueprint's
-spot `hole[k]` of a group is the group's k-th hole. Hand-written blueprints whose part types do
-not name the kit's (Listing 2's `TableTop` for `table_top`) map the same way: spots in declaration
-order are holes 0, 1, ...
+spot `hole[k]` of a group stands for a hole of the group, literally the group's k-th. Hand-written
+blueprints whose part types do not name the kit's (Listing 2's `TableTop` for `table_top`) map the
+same way: spots in declaration order are holes 0, 1, ..., a group's spots the group's holes.
+
+That literal correspondence is only one of many: ABPL's group members are interchangeable (inside
+actions and goals indices are symbolic; a recipe's `with { top.hole[0] = top.hole[1]; }` names the
+member the planner chose), so `top.hole[1]` may be any hole of the top's group, and `trestle[1]`
+any kit instance of its type among the group `trestle`'s. `build_mapping` chooses it once, before the
+run, so that the recipe builds the target assembly: it runs the recipe symbolically (abpl's
+`execute_recipe`, what `abplc` validates with; `final_pairs`), takes the spots it leaves attached to
+each other, and searches (ikeabot.sim.correspondence: backtracking, literal first, so a literal
+mapping that fits is kept) for a permutation of each object's spot groups and of the objects of
+each group of one type under which every attached pair is a mating of assembly.json. When none
+exists the recipe does not build the target assembly: `KitError` naming the pair that cannot be a
+mating (and the pairs matched before it), before any physics. A program without steps constrains
+nothing and maps literally. The dispatcher's re-planning (`--recover`) is not seen: a plan made
+during the run may attach other members than the recipe, under the mapping chosen for the recipe.
 
 Robots are the objects of type `Robot` (or a subtype); parts are the other top-level objects.
 Every blueprint part must have a kit instance, and every kit instance a blueprint object
@@ -56,8 +70,9 @@ def blueprint_names(kit: SimKit) -> dict[str, str]:
     return concrete_names(spec, asm)
 
 
-def _spot_holes(kit: SimKit, inst: str, program: Program, obj) -> list[tuple[int, int]]:
-    """(spot object, hole) for every attachment spot of a part object."""
+def _spot_holes(kit: SimKit, inst: str, program: Program, obj) -> list[tuple[int, int, tuple]]:
+    """(spot object, its literal hole, the holes it may stand for) for every attachment spot of a part
+    object: a member of a spot group may stand for any hole of its group, a single spot for its own."""
     spots = []
     for m in program.objects[obj].members:
         for s in m.objects:
@@ -66,12 +81,15 @@ def _spot_holes(kit: SimKit, inst: str, program: Program, obj) -> list[tuple[int
     groups = _hole_groups(kit, inst)
     out = []
     if groups is not None and all(name in groups for name, *_ in spots):
-        for name, _, k, s in spots:
+        for name, is_group, k, s in spots:
             holes = groups[name]
             if k < len(holes):
-                out.append((s, holes[k]))
+                out.append((s, holes[k], tuple(holes) if is_group else (holes[k],)))
         return out
-    return [(s, k) for k, (_, _, _, s) in enumerate(spots)]
+    pools: dict[str, list[int]] = {}
+    for k, (name, is_group, _, _) in enumerate(spots):
+        pools.setdefault(name, []).append(k)
+    return [(s, k, tuple(pools[name]) if is_group else (k,)) for k, (name, is_group, _, s) in enumerate(spots)]
 
 
 def _hole_groups(kit: SimKit, inst: str):
@@ -91,31 +109,100 @@ def _hole_groups(kit: SimKit, inst: str):
     return {g.name: list(g.holes) for g in groups}
 
 
-def build_mapping(program: Program, kit: SimKit, robot_type: str = "Robot") -> Mapping:
+def final_pairs(program: Program) -> tuple[tuple[int, int], ...]:
+    """The spots the program's recipe leaves attached to each other ((spot, spot), each pair once), run
+    symbolically from the initial state by abpl's recipe executor (the one `abplc` validates with); a
+    recipe that stops at a step leaves the pairs of the state it reached."""
+    from abpl.planner.validate import execute_recipe
+
+    state = execute_recipe(program).final_state if program.steps else program.initial_state()
+    pairs = {}
+    for v in program.variables:
+        other = state[v.id]
+        if v.prop == "attached_to" and other is not None and program.var_of(other, "attached_to") is not None:
+            pairs.setdefault(frozenset((v.object, other)), (min(v.object, other), max(v.object, other)))
+    return tuple(sorted(pairs.values()))
+
+
+def build_mapping(program: Program, kit: SimKit, robot_type: str = "Robot", pairs=None) -> Mapping:
+    """The mapping under which the attached `pairs` (spot, spot) are matings of the kit's assembly
+    (by default the recipe's final ones, `final_pairs`); KitError naming what does not map."""
     robots = {o: program.objects[o].path for o in program.objects_of_type(robot_type)} \
         if program.has_type(robot_type) else {}
     names = blueprint_names(kit)
     by_path = {path: inst for inst, path in names.items()}
     parts = [o for o in program.objects[1:] if o.parent in (None, Program.WORLD) and o.id not in robots]
-    part_of, object_of, spot_of, spot_at, problems = {}, {}, {}, {}, []
+    literal, spots, problems = {}, {}, []  # object -> instance; spot -> (object, hole, holes)
     for o in parts:
         inst = by_path.get(o.path)
         if inst is None:
             problems.append(f"blueprint part {o.path} has no part in the kit (the preplanner's names for the kit: "
                             f"{', '.join(sorted(by_path))})")
             continue
-        part_of[o.id], object_of[inst] = inst, o.id
-        for s, hole in _spot_holes(kit, inst, program, o.id):
+        literal[o.id] = inst
+        for s, hole, holes in _spot_holes(kit, inst, program, o.id):
             if hole >= len(kit.part(inst).holes):
                 problems.append(f"{program.objects[s].path} has no hole in kit part {inst!r} "
                                 f"({len(kit.part(inst).holes)} holes)")
                 continue
-            spot_of[s] = (inst, hole)
-            spot_at[(inst, hole)] = s
-    missing = sorted(set(kit.instances) - set(object_of))
+            spots[s] = (o.id, hole, holes)
+    missing = sorted(set(kit.instances) - set(literal.values()))
     if missing:
         problems.append(f"kit parts {', '.join(missing)} have no object in the blueprint (expected "
                         f"{', '.join(names[i] for i in missing)})")
     if problems:
         raise KitError(problems)
+    part_of, hole_of = _correspond(program, kit, literal, spots, final_pairs(program) if pairs is None else pairs)
+    object_of = {inst: o for o, inst in part_of.items()}
+    spot_of = {s: (part_of[spots[s][0]], hole_of[s]) for s in spots}
+    spot_at = {v: s for s, v in spot_of.items()}
     return Mapping(part_of, object_of, spot_of, spot_at, robots)
+
+
+def _correspond(program: Program, kit: SimKit, literal: dict, spots: dict, pairs) -> tuple[dict, dict]:
+    """(object -> instance, spot -> hole) under which every pair is a mating (ikeabot.sim.correspondence)."""
+    from .correspondence import NoCorrespondence, Variable, choose
+
+    def pool_of(o):  # objects of one blueprint group and one kit type are interchangeable
+        g = program.objects[o].group
+        return ("group", g[0], g[1], kit.instances[literal[o]]) if g is not None else ("object", o)
+
+    members: dict = {}
+    for o in literal:
+        members.setdefault(pool_of(o), []).append(literal[o])
+    variables = {("o", o): Variable(pool_of(o), (inst,) + tuple(i for i in members[pool_of(o)] if i != inst))
+                 for o, inst in literal.items()}
+    for s, (o, hole, holes) in spots.items():
+        variables[("s", s)] = Variable(("holes", o, program.objects[s].group and program.objects[s].group[1], holes),
+                                       (hole,) + tuple(h for h in holes if h != hole))
+    mates: dict = {}
+    for a, b in kit.matings:
+        mates.setdefault(tuple(a), set()).add(tuple(b))
+        mates.setdefault(tuple(b), set()).add(tuple(a))
+    mates = {k: sorted(v) for k, v in mates.items()}
+    sides = [((("o", spots[a][0]), ("s", a)), (("o", spots[b][0]), ("s", b))) for a, b in pairs
+             if a in spots and b in spots]
+    try:
+        value = choose(variables, sides, mates)
+    except NoCorrespondence as exc:
+        raise KitError([_no_correspondence(program, exc)]) from None
+    return ({o: value[("o", o)] for o in literal}, {s: value[("s", s)] for s in spots})
+
+
+def _no_correspondence(program: Program, exc) -> str:
+    def text(side_pair):
+        (_, (_, a)), (_, (_, b)) = side_pair
+        return f"{program.objects[a].path} attached to {program.objects[b].path}"
+
+    pair = text(exc.pair)
+    if exc.gave_up:
+        return (f"the recipe's final state: no mapping of the blueprint's group members to the kit's parts and "
+                f"holes was found in the search's budget (stopped at {pair}); the target assembly was not checked")
+    if exc.alone:
+        return (f"the recipe's final state has {pair}, and assembly.json mates no hole the one can stand for "
+                f"with a hole the other can stand for (a group member stands for any hole of its group, any "
+                f"part of its group): the recipe does not build the target assembly")
+    before = "; ".join(text(p) for p in exc.before)
+    return (f"the recipe's final state has {pair}, which no mating of assembly.json can be once the pairs "
+            f"before it are ({before}): no mapping of the blueprint's group members to the kit's parts and "
+            f"holes makes every attached pair a mating, so the recipe does not build the target assembly")

@@ -30,7 +30,10 @@ def test_the_bench_recipe_fastens_the_top_after_the_flip():
 
 @pytest.mark.slow
 def test_the_bench_in_physics_fails_first_at_the_stretcher_too_heavy(tmp_path):
-    """Both trestles are picked, handed off and placed on the top lying upside down; the stretcher (0.69 kg)
+    """Both trestles are picked, handed off and placed on the top lying upside down, each at its own place
+    (the recipe's `top.hole[1]` for trestle[1] is mapped by the group's symmetry to the top hole trestle_1
+    mates, ikeabot.sim.mapping; literally it was trestle_0's, and trestle_1 went into trestle_0's place);
+    the stretcher (0.69 kg)
     is `too heavy` for one youBot (0.5 kg), the first and only step that fails: the steps that depend on it
     (its hand-off and attach, its screw, the flip, the trestles' screws after the flip) do not run."""
     out = tmp_path / "out"
@@ -45,5 +48,7 @@ def test_the_bench_in_physics_fails_first_at_the_stretcher_too_heavy(tmp_path):
     ran = [s["action"] for s in data["steps"] if s["ok"]]
     assert ran.count("attach_trestle_to_top") == 2 and ran.count("hand_off") == 2
     assert not {"flip_top", "fasten_trestle_to_top", "fasten_stretcher_to_trestle"} & set(ran)
-    assert min(p["pos_error_m"] for n, p in data["parts"].items() if n.startswith("trestle_")) < 0.002
+    for trestle in ("trestle_0", "trestle_1"):
+        err = data["parts"][trestle]
+        assert err["place"] == trestle and err["pos_error_m"] < 0.002 and err["angle_error_deg"] < 1.0, (trestle, err)
     assert data["teleports"] == 0

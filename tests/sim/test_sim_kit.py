@@ -110,7 +110,7 @@ def test_unreadable_assembly(tmp_path):
 @pytest.mark.parametrize("name", KITS)
 def test_every_kit_maps_through_the_preplanners_names(name):
     kit = kit_of(name)
-    program = kit_program(name)
+    program = kit_program(name, recipe=False)  # the names; the recipes' pairs: tests/sim/test_sim_mapping.py
     m = build_mapping(program, kit)
     assert set(m.object_of) == set(kit.instances)
     # every mating of the target assembly is between two spots of the blueprint
