@@ -44,6 +44,19 @@ def test_the_bench_maps_each_trestle_to_its_own_place():
     assert len(set(m.spot_of.values())) == len(m.spot_of)
 
 
+def test_the_bench_screws_after_the_flip_are_the_builds_after_the_flip():
+    """The search asks only that the final pairs be matings; the bench's result also keeps the build's
+    phases (the recipe's two screws after the flip are the matings assembly.json fastens after the
+    re-orientation, whose entries lie on the floor before it). Not searched for: pinned here."""
+    program, kit = kit_program("bench"), kit_of("bench")
+    m = build_mapping(program, kit)
+    after = {frozenset((tuple(x["a"]), tuple(x["b"])))
+             for x in json.loads((BENCH / "assembly.json").read_text())["build"]["fastened_after_reorientation"]}
+    recipe_after = {("top.hole[2]", "trestle[0].top_hole[1]"), ("top.hole[3]", "trestle[1].top_hole[1]")}
+    paths = _paths(program, m)
+    assert {frozenset((paths[a], paths[b])) for a, b in recipe_after} == after
+
+
 def test_the_lack_table_still_maps_literally():
     program, kit = kit_program("lack_table"), kit_of("lack_table")
     m = build_mapping(program, kit)
