@@ -172,9 +172,8 @@ def _correspond(program: Program, kit: SimKit, literal: dict, spots: dict, pairs
         members.setdefault(pool_of(o), []).append(literal[o])
     variables = {("o", o): Variable(pool_of(o), (inst,) + tuple(i for i in members[pool_of(o)] if i != inst))
                  for o, inst in literal.items()}
-    for s, (o, hole, holes) in spots.items():
-        variables[("s", s)] = Variable(("holes", o, program.objects[s].group and program.objects[s].group[1], holes),
-                                       (hole,) + tuple(h for h in holes if h != hole))
+    for s, (o, hole, holes) in spots.items():  # the spots of one group of one object: distinct holes of it
+        variables[("s", s)] = Variable(("holes", o, holes), (hole,) + tuple(h for h in holes if h != hole))
     mates: dict = {}
     for a, b in kit.matings:
         mates.setdefault(tuple(a), set()).add(tuple(b))
