@@ -23,8 +23,8 @@ from ...ir.model import Action, Program
 from .builder import (FALSE, SchemaBuilder, Statics, at_pred, by_pred, clean_pred, is_pred, last_pred, nth_pred, pointed_pred,
                       set_pred, unlink_name, value_facts)
 from .facts import schema_facts
-from .naming import NONE, NONE_TYPE, Layout, Names, alias_pairs, case_key, case_suffix, case_terms, sanitize, variant_keys
-from .naming import PddlUnsupported
+from .naming import (NONE, NONE_TYPE, Layout, Names, PddlUnsupported, alias_pairs, case_key, case_suffix, case_terms, sanitize,
+                     variant_keys)
 from .printer import print_domain, print_problem
 from .split import Split, split_actions
 from .syntax import (ActionDef, And, Atom, Derived, Domain, Exists, Not, Or, Predicate, Problem, TypedVar,

@@ -13,21 +13,25 @@ variables S and touch disjoint fluent predicates, the action can be done in two 
 
 Every stage 1 requires `(abpl_free)`, and so does every other action unless it *commutes*
 with every stage 1 (neither writes a fluent predicate the other reads or writes: Lack's flip
-and unlinks, which touch no hand); the goal requires it, and it holds initially. Stage 1 costs what A cost (1), stage 2 costs 0 (the
-domain gets action costs if it had none: every other action costs 1, unlinks 0).
+and unlinks, which touch no hand); the goal requires it, and it holds initially. Stage 1
+costs what A cost (1), stage 2 costs 0 (the domain gets action costs if it had none: every
+other action costs 1, unlinks 0).
 Lack: 2·4k + 16k² operators instead of 32k² (`benchmarks/RESULTS.md`, PDDL benchmark).
 
-**Claim.** The plans of the split task, with each stage-2 step dropped, are exactly the
-plans of the original task, at the same cost; a state of the split task where `(abpl_free)`
-holds is a state of the original task.
+**Claim.** The plans of the split task, with the lock-free steps a plan puts between two
+stages moved before the first and each stage 2 joined to its stage 1, are exactly the plans
+of the original task, at the same cost; a state of the split task where `(abpl_free)` holds
+is a state of the original task (with the lock).
 
 *Proof.* Call the literals (preconditions and effects) of A over the variables X, and let
 L1, L2 be the two sets (every literal in exactly one), with Xi the variables of Li and
 S = X1 ∩ X2. The split is made only when (a) for every predicate p that A writes, all of
-A's literals on p, and on derived predicates whose definitions read p, are in one set, and (b) every variable of S is a parameter of A (not
-existential), and A's precondition is a conjunction of literals (under one `exists`) and its
-effect a conjunction of literals. By (a), the atoms stage 1 writes are of predicates that
-stage 2 neither reads nor writes, and conversely.
+A's literals on p, and on derived predicates whose definitions read p, are in one set,
+(b) every variable of S is a parameter of A (not existential), and (c) A's precondition is a
+conjunction of literals (under one `exists`) and its effect a conjunction of literals. By
+(a), the atoms stage 1 writes are of predicates that stage 2 neither reads nor writes, and
+conversely. By (b), A's existential variables H fall into H1 (in L1 only) and H2 (in L2
+only), so ∃H (L1 ∧ L2) is (∃H1 L1) ∧ (∃H2 L2), the two stages' preconditions (miniscoping).
 (1) Lock: `(abpl_free)` and the atoms `(abpl_A_args _)` of all split actions hold at most one
 at a time (initially only `abpl_free`; each stage deletes the one it requires and adds one,
 and no other action adds or deletes them). So after a stage-1 step of A with S = s, the
@@ -64,7 +68,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from itertools import product
 
-from .syntax import ActionDef, And, Atom, Domain, Equal, Exists, Forall, Not, Predicate, Problem, TypedVar, When, conj, variables, walk
+from .syntax import (ActionDef, And, Atom, Domain, Equal, Exists, Forall, Not, Predicate, Problem, TypedVar, When, conj,
+                     variables, walk)
 
 FREE = Atom("abpl_free")
 GAIN = 0.75  # split only when the two stages estimate at most this share of the action's operators
@@ -313,8 +318,10 @@ def split_actions(domain: Domain, problem: Problem,
     stage1 = [_touches(a, derived, sizes.static) for a in firsts]
     out, free = [], set()
     for a in actions:
-        lock = a.name not in stage2 and (a in firsts or not all(_commute(_touches(a, derived, sizes.static), t) for t in stage1))
-        out.append(ActionDef(a.name, a.params, _with_free(a.pre) if lock else a.pre, a.eff, 1 if a.cost is None else a.cost))
+        touches = _touches(a, derived, sizes.static)
+        lock = a.name not in stage2 and (a in firsts or not all(_commute(touches, t) for t in stage1))
+        cost = 1 if a.cost is None else a.cost
+        out.append(ActionDef(a.name, a.params, _with_free(a.pre) if lock else a.pre, a.eff, cost))
         if not lock and a.name not in stage2:
             free.add(a.name)
     splits = [Split(x.name, x.finish, x.params, x.first, x.second, frozenset(free)) for x in splits]
