@@ -15,10 +15,11 @@ arc as feed-forward); with `stance(height) -> m`, a base motion in the null spac
 range as the arc takes the hand up, down and along. A segment ends when every robot has turned
 `stop_deg` (90°; less where the grips cannot follow further, skills.flip_grips); the hinge then
 moves to the next edge for the next segment. skills.flip_team runs one Flip per segment with a
-fresh grasp for each. The arcs, the pace and the joint velocities are updated every `UPDATE_S`
-(0.04 s: every second 50 Hz tick, as navigation's pursuit); in between the joint velocities are
-held (the arm's servo setpoints go on integrating them every tick, the base keeps its velocity)
-and the timeout and the grasp welds are checked every tick.
+fresh grasp for each. Each robot's arc and joint velocities are updated every second 50 Hz tick
+(25 Hz, as navigation's pursuit), the robots taking turns (with two, one a tick: the tick's Python
+stays under its physics); in between a robot's joint velocities are held (the arm's servo
+setpoints go on integrating them every tick, the base keeps its velocity). The progress, the end
+of the segment, the timeout and the grasp welds are checked every tick.
 
 Failed: 'joint limit' (a joint held at a limit for 0.5 s while the others are not done),
 'singular' (the arm's Jacobian loses rank), 'blocked' (tracking error over 4 cm), 'dropped part'
@@ -37,7 +38,6 @@ from .reach import DiffIK, Frame, cross, norm, rot_error
 from .status import DONE, RUNNING, Skill, failed
 
 
-UPDATE_S = 0.04  # s between the arc controller's updates (25 Hz, every second 50 Hz tick); as navigation
 SINGULAR_S = 0.1  # s between checks of the arm's singular values
 _DIAG3 = (np.arange(3), np.arange(3))
 
@@ -99,9 +99,9 @@ class Flip(Skill):
         self.limit_since = [None] * len(self.robots)
         self.done_angle = math.radians(stop_deg)  # a segment's turn (90°; less when a grip cannot follow)
         self.stance = stance  # reach(height) -> m: the base kept that far behind the tcp (null space)
-        self._updated = None  # simulated time of the last control update (UPDATE_S apart)
-        self._next_update = 0.0
-        self._held = None  # the joint velocities of the last update, one per robot (held until the next)
+        self._tick = 0  # control ticks of the segment; robot k is updated when tick + k is even
+        self._updated = [None] * len(self.robots)  # simulated time of each robot's last update
+        self._held = [None] * len(self.robots)  # each robot's joint velocities of its last update
         self._next_singular = [0.0] * len(self.robots)  # (the arm's singularity checked every SINGULAR_S)
 
     def _start_segment(self):
@@ -113,7 +113,7 @@ class Flip(Skill):
             p, R = frame.pose(d)
             starts.append((frame, p - h, R))
         self.setup = (h, u, starts)
-        self._held = None  # (a new segment is controlled from its first tick)
+        self._held = [None] * len(self.robots)  # (a new segment: every robot updated at its first tick)
         self.theta = np.zeros(len(self.robots))  # commanded
         self.iks = [DiffIK(r, whole_body=True, base_weight=1.0) for r in self.robots]
         self.yaw0 = [float(r.base_pose()[2]) for r in self.robots]
@@ -136,12 +136,6 @@ class Flip(Skill):
                 return self._stop(failed("dropped part", "a robot let go of the assembly during the flip"))
         if self.setup is None:
             self._start_segment()
-        if self._held is not None and t < self._next_update:  # between updates: the joint velocities held
-            for ik, dq in zip(self.iks, self._held):
-                ik.apply(dq, dt)
-            return RUNNING
-        du = t - self._updated if self._updated is not None else dt  # the arcs advance by what passed since
-        self._updated, self._next_update, self._held = t, t + UPDATE_S - 1e-9, None  # the last update
         h, u, starts = self.setup
         meas = self.progress()
         if meas.min() >= self.done_angle - math.radians(1.0):
@@ -151,8 +145,14 @@ class Flip(Skill):
             self.setup = None
             return RUNNING
         mean = float(meas.mean())
-        held = []
+        self._tick += 1
         for k, (r, (frame, r0, R0)) in enumerate(zip(self.robots, starts)):
+            ik = self.iks[k]
+            if self._held[k] is not None and (self._tick + k) % 2:  # not this robot's update: its joint
+                ik.apply(self._held[k], dt)  # velocities held (the robots take turns: half of them a tick)
+                continue
+            du = t - self._updated[k] if self._updated[k] is not None else dt  # (since its last update)
+            self._updated[k] = t
             ahead = meas[k] - mean
             speed = self.rate * max(0.2, min(1.5, 1.0 - self.pace * ahead))
             self.theta[k] = min(self.done_angle, self.theta[k] + speed * du)
@@ -167,7 +167,6 @@ class Flip(Skill):
             w = speed * u + self.gain * rot_error(R, R_des)
             jp, jr = r.jacobian(frame.body, p, base=True)
             J = np.vstack([jp, jr])
-            ik = self.iks[k]
             dq = ik.solve(J, np.concatenate([v, w]))
             if self.stance is not None:
                 dq = self._keep_stance(k, r, ik, J, dq, p, R)
@@ -185,8 +184,7 @@ class Flip(Skill):
             if t >= self._next_singular[k]:
                 self._next_singular[k] = t + SINGULAR_S - 1e-9
             ik.apply(dq, dt)
-            held.append(dq)
-        self._held = held
+            self._held[k] = dq
         return RUNNING
 
     def _keep_stance(self, k, r, ik, J, dq, p, R):
