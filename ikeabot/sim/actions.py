@@ -266,6 +266,19 @@ def _place_below_floor(ex, part: str, ph: int, target: str, th: int):
     return None
 
 
+def _mate_joint(ex, part: str, ph: int, target: str, th: int, placing: bool = True):
+    """The weld that joins `part` to `target` in the scene, or a Refusal: `no skill` when the two do not
+    mate in the target assembly; when `placing`, `blocked` when the part's place is below the floor."""
+    joint = ex.scene.mate_welds.get(frozenset((part, target)))
+    if joint is None:
+        return Refusal("no skill", f"{part} and {target} do not mate in the target assembly")
+    if placing:
+        below = _place_below_floor(ex, part, ph, target, th)
+        if below is not None:
+            return below
+    return joint
+
+
 def station(ex, inst: str):
     """(station point, axis) in the part frame: where a taker takes the part, and the part's axis
     pointing from its attachment hole to its free end."""
@@ -543,12 +556,9 @@ def make_action(task, ex) -> Skill:
     if task.kind == "attach":
         (robot,) = task.robots
         (part, ph), (target, th) = task.holes
-        joint = ex.scene.mate_welds.get(frozenset((part, target)))
-        if joint is None:
-            return Refusal("no skill", f"{part} and {target} do not mate in the target assembly")
-        below = _place_below_floor(ex, part, ph, target, th)
-        if below is not None:
-            return below
+        joint = _mate_joint(ex, part, ph, target, th)
+        if isinstance(joint, Refusal):
+            return joint
         ring_weld = crew.holds[robot].ring[ex.scene.part_body[part]]
         if not world.data.eq_active[eq_id(world.model, ring_weld)] and crew.held_parts().get(robot) == part:
             return _place(ex, robot, part, ph, target, th, joint, obstacles, others)  # in the gripper (a panel)
@@ -761,12 +771,9 @@ def _place_team(task, ex) -> Skill:
     crew, world, rng = ex.crew, ex.world, ex.rng
     holder, helper = task.robots
     (part, ph), (target, th) = task.holes
-    joint = ex.scene.mate_welds.get(frozenset((part, target)))
-    if joint is None:
-        return Refusal("no skill", f"{part} and {target} do not mate in the target assembly")
-    below = _place_below_floor(ex, part, ph, target, th)
-    if below is not None:
-        return below
+    joint = _mate_joint(ex, part, ph, target, th)
+    if isinstance(joint, Refusal):
+        return joint
     h, why = team_heights(ex, part, target)
     if h is None:
         return Refusal("unreachable", f"two robots cannot place {part}: {why}")
@@ -911,9 +918,9 @@ def _fasten(task, ex, obstacles, others) -> Skill:
     crew, world, rng = ex.crew, ex.world, ex.rng
     (robot,) = task.robots
     (part, ph), (target, th) = task.holes
-    joint = ex.scene.mate_welds.get(frozenset((part, target)))
-    if joint is None:
-        return Refusal("no skill", f"{part} and {target} do not mate in the target assembly")
+    joint = _mate_joint(ex, part, ph, target, th, placing=False)
+    if isinstance(joint, Refusal):
+        return joint
     entry = screw_entry(ex, part, ph, target, th, on_floor=entry_on_the_floor(ex))
     if isinstance(entry, Skill):
         return entry
