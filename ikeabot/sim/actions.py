@@ -172,6 +172,20 @@ def pick_up_side(robot, part: int, grasp, weld: str, obstacles, others):
 SIDE_CARRY = 0.04  # m the taker raises a panel it took by an edge (its lower edge then clears a board lying flat)
 
 
+def off_the_edge(robot) -> Skill:
+    """The open hand that let go of an edge: down along the edge (between the fingers), then out along
+    the approach, from where the hand is now."""
+    from .skills.reach import Goal, Reach
+    from .skills.status import Sequence
+
+    R = robot.tcp_mat()
+    a = R[:, 2]
+    h = np.array([a[0], a[1], 0.0]) / max(np.hypot(a[0], a[1]), 1e-9)
+    low = robot.tcp_pos() - [0.0, 0.0, SIDE_BELOW]
+    return Sequence(Reach(robot, Goal(low, rot=R), speed=0.05, tol=0.01),
+                    Reach(robot, Goal(low - SIDE_OUT * h, rot=R), speed=0.05, tol=0.01))
+
+
 def hand_off_side(ex, giver_name: str, taker_name: str, inst: str, giver_weld: str, taker_weld: str,
                   obstacles) -> Skill:
     """A panel the giver holds by one upright edge (pick_up_side) taken by the taker's gripper on the other
@@ -200,18 +214,11 @@ def hand_off_side(ex, giver_name: str, taker_name: str, inst: str, giver_weld: s
         g = max(grips, key=lambda g: float(np.linalg.norm(T[:3, :3] @ np.asarray(g.point) + T[:3, 3] - giver.tcp_pos())))
         return onto_edge(taker, body, g, taker_weld, obstacles, [giver])
 
-    def off_the_edge():  # the open hand down along the edge (between the fingers), then out along the approach
-        R = giver.tcp_mat()
-        a = R[:, 2]
-        h = np.array([a[0], a[1], 0.0]) / max(np.hypot(a[0], a[1]), 1e-9)
-        low = giver.tcp_pos() - [0.0, 0.0, SIDE_BELOW]
-        return Sequence(Reach(giver, Goal(low, rot=R), speed=0.05, tol=0.01),
-                        Reach(giver, Goal(low - SIDE_OUT * h, rot=R), speed=0.05, tol=0.01))
-
     def carry():
         return Reach(taker, Goal(taker.tcp_pos() + [0.0, 0.0, SIDE_CARRY], rot=taker.tcp_mat()), speed=0.05, tol=0.01)
 
-    return Sequence(Deferred(take), Release(giver, giver_weld), Deferred(off_the_edge), park(giver), Deferred(carry))
+    return Sequence(Deferred(take), Release(giver, giver_weld), Deferred(lambda: off_the_edge(giver)), park(giver),
+                    Deferred(carry))
 
 
 SIDE_LIFT = 0.06  # m: a panel lifted this far off the floor by a slanted edge grasp (the wrist is high already)
@@ -680,15 +687,8 @@ def set_down(robot, part: int, weld: str, stage_fn, obstacles, others) -> Skill:
         return Reach(robot, Goal(robot.tcp_pos() - [0.0, 0.0, down], rot=robot.tcp_mat()), whole_body=True,
                      speed=0.03, tol=0.004, tol_deg=2.0, timeout=10.0)
 
-    def off_the_edge():
-        R = robot.tcp_mat()
-        a = R[:, 2]
-        h = np.array([a[0], a[1], 0.0]) / max(np.hypot(a[0], a[1]), 1e-9)
-        low = robot.tcp_pos() - [0.0, 0.0, SIDE_BELOW]
-        return Sequence(Reach(robot, Goal(low, rot=R), speed=0.05, tol=0.01),
-                        Reach(robot, Goal(low - SIDE_OUT * h, rot=R), speed=0.05, tol=0.01))
-
-    return Sequence(Deferred(stance), Deferred(bring), Deferred(lower), Release(robot, weld), Deferred(off_the_edge),
+    return Sequence(Deferred(stance), Deferred(bring), Deferred(lower), Release(robot, weld),
+                    Deferred(lambda: off_the_edge(robot)),
                     park(robot))
 
 

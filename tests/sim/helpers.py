@@ -30,3 +30,29 @@ def program_of(*paths, text: str | None = None):
 def kit_program(name: str, recipe: bool = True):
     files = [DATA / name / "blueprint.abpl"] + ([DATA / name / "recipe.abpl"] if recipe else [])
     return program_of(*files)
+
+
+def recipe_tasks(name: str) -> list:
+    """What each step of the kit's stored recipe means physically (ikeabot.sim.tasks.task_of), read as the
+    executor reads it: open roots (the flip's robots) bound in recipe order, the state advanced step by step."""
+    from abpl.ir.evaluate import apply_effects
+    from ikeabot.dispatch.bind import complete
+    from ikeabot.dispatch.executor import Job
+    from ikeabot.sim.mapping import build_mapping
+    from ikeabot.sim.tasks import task_of
+
+    program = kit_program(name)
+    m = build_mapping(program, kit_of(name))
+    state = program.initial_state()
+    tasks = []
+    for k, step in enumerate(program.steps):
+        action = program.action(step.action)
+        binding = dict(step.binding)
+        if len(binding) < len(action.roots()):
+            binding = next(complete(program, action, step, state))
+        robots = tuple(program.objects[o].path for r, o in sorted(binding.items())
+                       if r.kind == "param" and program.is_subtype(program.objects[o].type, "Robot"))
+        tasks.append(task_of(program, m, Job(k, k, action.name, tuple(sorted(binding.items())), robots, step.text),
+                             state))
+        state = apply_effects(program, action, binding, state)
+    return tasks

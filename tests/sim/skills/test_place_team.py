@@ -149,28 +149,9 @@ def test_the_chairs_back_is_out_of_two_youbots_reach_on_the_standing_chair():
 def test_the_chairs_recipe_gives_the_backs_place_to_both_robots_holder_first():
     """ikeabot.sim.tasks: the blueprint's two-robot attach (robot[0] holds the back) is a `place_team` task
     with the holder first; every other step keeps its single-robot reading."""
-    from abpl.ir.evaluate import apply_effects
-    from ikeabot.dispatch.bind import complete
-    from ikeabot.dispatch.executor import Job
-    from ikeabot.sim.mapping import build_mapping
-    from ikeabot.sim.tasks import task_of
+    from ..helpers import recipe_tasks
 
-    from ..helpers import kit_of, kit_program
-
-    program = kit_program("chair")
-    m = build_mapping(program, kit_of("chair"))
-    state = program.initial_state()
-    tasks = []
-    for k, step in enumerate(program.steps):
-        action = program.action(step.action)
-        binding = dict(step.binding)
-        if len(binding) < len(action.roots()):
-            binding = next(complete(program, action, step, state))
-        robots = tuple(program.objects[o].path for r, o in sorted(binding.items())
-                       if r.kind == "param" and program.is_subtype(program.objects[o].type, "Robot"))
-        tasks.append(task_of(program, m, Job(k, k, action.name, tuple(sorted(binding.items())), robots, step.text),
-                             state))
-        state = apply_effects(program, action, binding, state)
+    tasks = recipe_tasks("chair")
     (team,) = [t for t in tasks if t.kind == "place_team"]
     assert team.robots == ("delivery_robot[0]", "assembly_robot[0]") and team.part == "back" and team.onto == "seat"
     assert [t.kind for t in tasks].count("attach") == 4 and [t.kind for t in tasks][-1] == "fasten"
