@@ -29,6 +29,8 @@ from .spec import Kit
 from .build import Build
 from .two_hands import team_placed
 from .screws import mating_verbs
+from .blocks import NONE, Hierarchy, hole_hierarchy
+from .links import End, Replay, connector_prop, spot, variants
 
 
 KEYWORDS = {"type", "object", "group", "property", "action", "pre", "post", "goal", "step", "import",
@@ -103,9 +105,45 @@ def _hole_ref(groups, hole_index, through_of):
     raise KeyError(hole_index)
 
 
+def _spots_decl(name: str, n: int, type_name: str = "AttachmentSpot") -> str:
+    return f"object {name}({type_name}) {{}}" if n == 1 else f"group {name}({type_name}) [{n}] {{}}"
+
+
+def exact_goal(kit: Kit, asm) -> bool:
+    """Whether the goal names every mating hole to hole (small kits, EXACT_GOAL_MAX_*)."""
+    return max(p.count for p in kit.parts) <= EXACT_GOAL_MAX_GROUP and len(asm.matings) <= EXACT_GOAL_MAX_MATINGS
+
+
+def hierarchy(kit: Kit, asm, groups=None) -> Hierarchy:
+    """The hole hierarchy the blueprint is written with: the assembly's blocks and connectors
+    (ikeabot.preplan.blocks) for a large kit, none for a small one (its exact goal says it all)."""
+    if exact_goal(kit, asm):
+        return NONE
+    groups = hole_groups(kit, asm) if groups is None else groups
+    return hole_hierarchy(kit, asm, groups, lambda t, i: _rep(groups[t], i, kit.part(t).holes[i].through
+                                                              if i < len(kit.part(t).holes) else None))
+
+
+def _rep(groups, hole_index, through):
+    """(group name, hole number) a hole is written as: a pass-through hole's exit as its entry."""
+    for g in groups:
+        if hole_index in g.holes:
+            return g.name, hole_index
+    for g in groups:
+        if through in g.holes:
+            return g.name, through
+    raise KeyError(hole_index)
+
+
+def block_type(part: str, group: str) -> str:
+    """The ABPL type of a block of `part`'s hole group: ``SideBlock``, ``SeatLegBlock``."""
+    return camel(part) + ("" if group == "hole" else camel(group[:-len("_hole")])) + "Block"
+
+
 def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", score: float | None = None,
                        delivery_robots: int = 1, assembly_robots: int = 1) -> str:
     groups = hole_groups(kit, asm)
+    blocks = hierarchy(kit, asm, groups)
     base_inst = asm.placed[0].instance
     base_type = asm.placed[0].type
     reorient = build.reorientation
@@ -143,13 +181,24 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
     w("import assembly;")
     w("")
     for part in kit.parts:
+        for g in groups[part.name]:   # a large kit's blocks (ikeabot.preplan.blocks): a type of their own
+            b = blocks.of(part.name, g.name)
+            if b is not None:
+                w(f"type {block_type(part.name, g.name)} {{")
+                w(f"  {_spots_decl('hole', b.size)}")
+                w(f"  property({camel(b.partner)}) partner = None;")
+                w("}")
         w(f"type {camel(part.name)} : Part {{")
         for g in groups[part.name]:
-            if len(g.holes) == 1:
-                w(f"  object {g.name}(AttachmentSpot) {{}}")
+            b = blocks.of(part.name, g.name)
+            if b is not None:
+                w(f"  {_spots_decl(b.name, b.count, block_type(part.name, g.name))}")
             else:
-                w(f"  group {g.name}(AttachmentSpot) [{len(g.holes)}] {{}}")
+                w(f"  {_spots_decl(g.name, len(g.holes))}")
         w("  property(bool) carried = False;")
+        for t, g in blocks.connectors.get(part.name, ()):
+            b = blocks.of(t, g)
+            w(f"  property({block_type(t, g) if b else camel(t)}) {connector_prop(t)} = None;")
         if prop and part.name == base_type:
             w(f"  property(bool) {prop} = True;")
         w("}")
@@ -200,46 +249,10 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
         ga = next(g for g in groups[ta] if g.name == ga_name)
         gb = next(g for g in groups[tb] if g.name == gb_name)
         va, vb = (ident(ta), ident(tb)) if ta != tb else (f"{ta}_a", f"{tb}_b")
-        two = verb == "attach" and tb in team   # a team action, as the flip: robot[0] holds the part
-        r = "robot[0]" if two else "robot"
-        params = ["robot(Robot) [2]" if two else "robot(AssemblyRobot)", f"{vb}({camel(tb)})", f"{va}({camel(ta)})"]
-        # the base part must be named itself when it has siblings (never re-oriented: `side[0]`)
-        need_base = prop and base_type not in (ta, tb) and base_count == 1
-        if need_base:
-            params.append(f"{base_var}({camel(base_type)})")
-        spot_a, spot_b = f"{va}.{ga.ref(0)}", f"{vb}.{gb.ref(0)}"
-        w(f"action {name}({', '.join(params)}) {{")
-        w("  pre {")
-        if ta == tb:
-            w(f"    {va} != {vb};")
-        if verb == "attach":
-            w(f"    {r}.arm.holding == {vb};")
-        else:
-            w("    robot.arm.holding == None;")
-            w(f"    {vb}.installed == True;")
-        if two:
-            w("    robot[1].arm.holding == None;")
-        else:
-            w("    robot.tool_coupled == True;")
-        w(f"    {va}.installed == True;")
-        w(f"    {spot_a}.attached_to == None;")
-        w(f"    {spot_b}.attached_to == None;")
-        if prop:   # before the re-orientation: still as built; after it: as it rests
-            who = base_var if need_base else (concrete_names(kit, asm)[base_inst] if base_count > 1
-                                              else (va if ta == base_type else vb))
-            w(f"    {who}.{prop} == "
-              f"{'True' if kinds[key] == 1 else 'False'};")
-        w("  }")
-        w("  post {")
-        if verb == "attach":
-            w(f"    {r}.arm.holding = None;")
-            w(f"    {vb}.installed = True;")
-            w(f"    {vb}.carried = False;")
-        w(f"    {spot_a}.attached_to = {spot_b};")
-        w(f"    {spot_b}.attached_to = {spot_a};")
-        w("  }")
-        w("}")
-        w("")
+        end_a, end_b = End(ta, ga_name, va), End(tb, gb_name, vb, fresh=verb == "attach")
+        for var in variants(blocks, end_a, end_b, camel, ident):
+            _write_link(w, name + var.suffix, key, kinds[key], var, end_a, end_b, ga, gb, team, prop, base_type,
+                        base_var, base_count, concrete_names(kit, asm)[base_inst], blocks)
     # ---- team re-orientation ---------------------------------------------
     if prop:
         act = f"flip_{base_type}" if reorient == "flip" else f"stand_{base_type}_upright"
@@ -263,7 +276,7 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
         insts = [i for i, t in kit.instances if t == part.name]
         for n, inst in enumerate(insts):
             member[inst] = ident(part.name) if part.count == 1 else f"{ident(part.name)}[{n}]"
-    exact = max(p.count for p in kit.parts) <= EXACT_GOAL_MAX_GROUP and len(asm.matings) <= EXACT_GOAL_MAX_MATINGS
+    exact = exact_goal(kit, asm)
     if exact:
         # Listing 2 style: which hole is attached to which (symbolic indices)
         params = [f"{ident(p.name)}({camel(p.name)})" + (f" [{p.count}]" if p.count > 1 else "") for p in kit.parts]
@@ -273,24 +286,82 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
             gb, kb = hole_of(*m.b)
             w(f"  {member[m.b[0]]}.{gb.ref(kb)}.attached_to == {member[m.a[0]]}.{ga.ref(ka)};")
     else:
-        # large kits: for every mating, its hole on the part with fewer
-        # identical instances is attached (the actions only ever attach a
-        # hole to a hole of the kind it mates with); far cheaper to plan for
+        # large kits: every mated hole is attached (to a hole of a kind it mates with: the actions
+        # attach nothing else), the blocks and connectors keeping the structure the assembly's
+        # (ikeabot.preplan.blocks); without hole-to-hole conditions the goal's binding is forced,
+        # so the planner searches on the symmetry quotient
         w("goal assembled() {")
+        mated = {tuple(e) for m in asm.matings for e in (m.a, m.b)}
         seen = set()
-        for m in asm.matings:
-            na = kit.part(asm.type_of(m.a[0])).count
-            nb = kit.part(asm.type_of(m.b[0])).count
-            inst, i = m.a if na <= nb else m.b
-            g, k = hole_of(inst, i)
-            line = f"  {concrete[inst]}.{g.ref(k)}.attached_to != None;"
-            if line not in seen:
-                seen.add(line)
-                w(line)
+        for inst, _ in kit.instances:
+            for i in sorted(h for j, h in mated if j == inst):
+                g, k = hole_of(inst, i)
+                b = blocks.of(asm.type_of(inst), g.name)
+                path = b.hole_ref(*b.literal(g.holes[k])) if b else g.ref(k)
+                line = f"  {concrete[inst]}.{path}.attached_to != None;"
+                if line not in seen:
+                    seen.add(line)
+                    w(line)
     if prop:
         w(f"  {(member if exact else concrete)[base_inst]}.{prop} == False;")
     w("}")
     return "\n".join(lines) + "\n"
+
+
+def _write_link(w, name, key, phase, var, end_a, end_b, ga, gb, team, prop, base_type, base_var, base_count,
+                base_name, blocks) -> None:
+    """One attach or fasten action: `var` (ikeabot.preplan.links) adds its parameters, conditions and effects."""
+    verb, ta, _, tb, _ = key
+    va, vb = end_a.var, end_b.var
+    two = verb == "attach" and tb in team   # a team action, as the flip: robot[0] holds the part
+    r = "robot[0]" if two else "robot"
+    params = ["robot(Robot) [2]" if two else "robot(AssemblyRobot)", f"{vb}({camel(tb)})", f"{va}({camel(ta)})"]
+    params += var.params
+    # the base part must be named itself when it has siblings (never re-oriented: `side[0]`)
+    named = (ta, tb) + var.args
+    need_base = prop and base_type not in named and base_count == 1
+    if need_base:
+        params.append(f"{base_var}({camel(base_type)})")
+    spot_a, spot_b = spot(blocks, end_a, ga.ref(0)), spot(blocks, end_b, gb.ref(0))
+    w(f"action {name}({', '.join(params)}) {{")
+    w("  pre {")
+    if ta == tb:
+        w(f"    {va} != {vb};")
+    if verb == "attach":
+        w(f"    {r}.arm.holding == {vb};")
+    else:
+        w("    robot.arm.holding == None;")
+        w(f"    {vb}.installed == True;")
+    if two:
+        w("    robot[1].arm.holding == None;")
+    else:
+        w("    robot.tool_coupled == True;")
+    w(f"    {va}.installed == True;")
+    w(f"    {spot_a}.attached_to == None;")
+    w(f"    {spot_b}.attached_to == None;")
+    for c in var.pre:
+        w(f"    {c}")
+    if prop:   # before the re-orientation: still as built; after it: as it rests
+        if need_base:
+            who = base_var
+        elif base_count > 1:
+            who = base_name
+        else:
+            who = {ta: va, tb: vb, **{t: ident(t) for t in var.args}}[base_type]
+        w(f"    {who}.{prop} == {'True' if phase == 1 else 'False'};")
+    w("  }")
+    w("  post {")
+    if verb == "attach":
+        w(f"    {r}.arm.holding = None;")
+        w(f"    {vb}.installed = True;")
+        w(f"    {vb}.carried = False;")
+    w(f"    {spot_a}.attached_to = {spot_b};")
+    w(f"    {spot_b}.attached_to = {spot_a};")
+    for e in var.post:
+        w(f"    {e}")
+    w("  }")
+    w("}")
+    w("")
 
 
 def witness_recipe(kit: Kit, asm, build: Build) -> str:
@@ -313,6 +384,8 @@ def witness_recipe(kit: Kit, asm, build: Build) -> str:
         act = f"flip_{base_type}" if turn == "flip" else f"stand_{base_type}_upright"
         return [f"step {act}([delivery_robot[0], assembly_robot[0]], {member[asm.placed[0].instance]});"]
 
+    blocks = hierarchy(kit, asm, groups)
+    replay = Replay(blocks)
     steps = ["step undock_tool(assembly_robot[0]);"]
     phase_of = [build.phase_of_mating(k, m) for k, m in enumerate(asm.matings)]
     verbs = mating_verbs(asm)   # attach or fasten as the blueprint names them: in the search's order
@@ -327,13 +400,19 @@ def witness_recipe(kit: Kit, asm, build: Build) -> str:
             if phase_of[k] != phase:
                 continue
             ta, tb = asm.type_of(m.a[0]), asm.type_of(m.b[0])
-            ga, _ = hole_of(*m.a)
-            gb, _ = hole_of(*m.b)
+            ga, ka = hole_of(*m.a)
+            gb, kb = hole_of(*m.b)
             verb = verbs[k]
             same = [k for k in kinds if k[0] == verb and k[1] == ta and k[3] == tb]
             name = f"{verb}_{tb}_to_{ta}" if len(same) == 1 else f"{verb}_{tb}_to_{ta}_{ga.name}_{gb.name}"
-            args = [member[m.b[0]], member[m.a[0]]]
-            if turn and base_type not in (ta, tb) and kit.part(base_type).count == 1:
+            first, extra = replay.mating((ta, ga.name, m.a[0], ga.holes[ka]), (tb, gb.name, m.b[0], gb.holes[kb]),
+                                         verb == "attach")
+            kind = variants(blocks, End(ta, ga.name, "a"), End(tb, gb.name, "b", fresh=verb == "attach"), camel, ident)
+            if len(kind) > 1:
+                name += next(v.suffix for v in kind if (v.suffix == "_first") == first)
+            args = [member[m.b[0]], member[m.a[0]]] + ([member[extra]] if extra else [])
+            named = (ta, tb) + kind[0].args
+            if turn and base_type not in named and kit.part(base_type).count == 1:
                 args.append(member[asm.placed[0].instance])
             if verb == "attach":
                 steps.append(f"step pick_up_{tb}(delivery_robot[0], {member[m.b[0]]});")
