@@ -14,6 +14,11 @@ attached must be a mating of assembly.json.
 - a pair is ((object variable, spot variable), (object variable, spot variable)): its two sides
   stand for (instance, hole) = (value of the object variable, value of the spot variable), and the
   two must be a mating, `mates[(instance, hole)]` holding the other;
+- nested groups (a part's group of blocks, each a group of holes: ikeabot.preplan.blocks): a spot
+  variable may have a `parent`, its block's variable, whose value (which of the part's blocks it
+  stands for) each of the spot's candidate holes `implies`; a block is permuted as a whole within
+  its part (the blocks of one group take distinct values), its holes within it (a spot takes only
+  holes of its block's value, and choosing a spot's hole chooses its block);
 
 Pairs are taken in a connected order (each next pair touching an object already chosen, when one
 does), candidates literal first, and after each choice every pair left must still have an
@@ -30,6 +35,11 @@ from dataclasses import dataclass
 class Variable:
     pool: object
     candidates: tuple  # the literal value first
+    parent: object = None  # nested groups: the variable of the block this spot belongs to
+    implies: tuple = ()  # with a parent: (candidate, the parent's value it needs), for every candidate
+
+    def needs(self, value):
+        return dict(self.implies)[value]
 
 
 class NoCorrespondence(Exception):
@@ -48,8 +58,16 @@ class _Search:
     def free(self, var) -> list:
         if var in self.value:
             return [self.value[var]]
-        used = self.used.get(self.vars[var].pool, ())
-        return [c for c in self.vars[var].candidates if c not in used]
+        v = self.vars[var]
+        used = self.used.get(v.pool, ())
+        out = [c for c in v.candidates if c not in used]
+        if v.parent is not None:  # a spot of a block: a hole of the block's value, or of a block still free
+            if v.parent in self.value:
+                out = [c for c in out if v.needs(c) == self.value[v.parent]]
+            else:
+                taken = self.used.get(self.vars[v.parent].pool, ())
+                out = [c for c in out if v.needs(c) not in taken]
+        return out
 
     def options(self, pair):
         """The (a, b) physical ends the pair can still stand for."""
@@ -64,7 +82,11 @@ class _Search:
     def _compatible(self, pair, pa, pb) -> bool:
         """The two sides' choices agree with each other (one variable, one value; one pool, two values)."""
         (oa, sa), (ob, sb) = pair
-        for (x, vx), (y, vy) in (((oa, pa[0]), (ob, pb[0])), ((sa, pa[1]), (sb, pb[1]))):
+        checks = [((oa, pa[0]), (ob, pb[0])), ((sa, pa[1]), (sb, pb[1]))]
+        ka, kb = self.vars[sa].parent, self.vars[sb].parent
+        if ka is not None and kb is not None:  # the two spots' blocks, as their holes need them
+            checks.append(((ka, self.vars[sa].needs(pa[1])), (kb, self.vars[sb].needs(pb[1]))))
+        for (x, vx), (y, vy) in checks:
             if x == y and vx != vy:
                 return False
             if (x != y and x not in self.value and y not in self.value
@@ -77,10 +99,16 @@ class _Search:
         done = []
         for var, val in ((oa, pa[0]), (sa, pa[1]), (ob, pb[0]), (sb, pb[1])):
             if var not in self.value:
-                self.value[var] = val
-                self.used.setdefault(self.vars[var].pool, set()).add(val)
-                done.append(var)
+                self.set(var, val, done)
+                parent = self.vars[var].parent
+                if parent is not None and parent not in self.value:
+                    self.set(parent, self.vars[var].needs(val), done)
         return done
+
+    def set(self, var, val, done: list) -> None:
+        self.value[var] = val
+        self.used.setdefault(self.vars[var].pool, set()).add(val)
+        done.append(var)
 
     def undo(self, done: list) -> None:
         for var in done:
@@ -127,10 +155,7 @@ def choose(variables: dict, pairs, mates: dict, budget: int = 200_000) -> dict:
     if not search.solve(order, 0, deepest):
         _, pair, before = deepest
         raise NoCorrespondence(pair, False, before)
-    value = dict(search.value)
-    for var, v in variables.items():  # unconstrained: the first free candidate, literal first
-        if var not in value:
-            free = [c for c in v.candidates if c not in search.used.get(v.pool, ())]
-            value[var] = free[0]
-            search.used.setdefault(v.pool, set()).add(free[0])
-    return value
+    for var in sorted(variables, key=lambda x: variables[x].parent is not None):
+        if var not in search.value:  # unconstrained: the first free candidate, literal first (blocks before
+            search.set(var, search.free(var)[0], [])  # their holes, each hole in its block's value)
+    return dict(search.value)

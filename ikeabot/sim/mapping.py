@@ -70,33 +70,69 @@ def blueprint_names(kit: SimKit) -> dict[str, str]:
     return concrete_names(spec, asm)
 
 
-def _spot_holes(kit: SimKit, inst: str, program: Program, obj) -> list[tuple[int, int, tuple]]:
-    """(spot object, its literal hole, the holes it may stand for) for every attachment spot of a part
-    object: a member of a spot group may stand for any hole of its group, a single spot for its own."""
-    spots = []
+@dataclass(frozen=True)
+class _Spot:
+    """An attachment spot of a part object: its literal hole and the holes it may stand for; in a
+    nested group (a block of holes), its block object, the block's literal number among its part's
+    blocks and, for each hole it may stand for, the number of the block that hole lies in."""
+
+    spot: int
+    hole: int
+    holes: tuple
+    block: int | None = None
+    block_index: int = 0
+    block_of: tuple = ()  # ((hole, block number), ...)
+
+
+def _spot_holes(kit: SimKit, inst: str, program: Program, obj) -> list[_Spot]:
+    """The attachment spots of a part object: a member of a spot group may stand for any hole of its
+    group, a single spot for its own; a spot of a block (nested groups) for any hole of its part's group
+    of blocks, its block as a whole for any of the part's blocks."""
+    spots = []  # (member name, is group, index in member, spot, block object or None, block index)
     for m in program.objects[obj].members:
-        for s in m.objects:
+        for k, s in enumerate(m.objects):
             if program.var_of(s, "attached_to") is not None:
-                spots.append((m.name, m.is_group, m.objects.index(s), s))
-    groups = _hole_groups(kit, inst)
+                spots.append((m.name, m.is_group, k, s, None, 0))
+                continue
+            for n in program.objects[s].members:  # a block: its own spots
+                for j, leaf in enumerate(n.objects):
+                    if program.var_of(leaf, "attached_to") is not None:
+                        spots.append((m.name, m.is_group or n.is_group, j, leaf, s, k))
+    groups, blocks = _hole_groups(kit, inst)
     out = []
-    if groups is not None and all(name in groups for name, *_ in spots):
-        for name, is_group, k, s in spots:
-            holes = groups[name]
-            if k < len(holes):
-                out.append((s, holes[k], tuple(holes) if is_group else (holes[k],)))
+    if groups is not None and all(name in groups or name in blocks for name, *_ in spots):
+        for name, is_group, k, s, block, b in spots:
+            if block is not None and name in blocks:
+                members = blocks[name]
+                if b < len(members) and k < len(members[b]):
+                    of = tuple((h, c) for c, hs in enumerate(members) for h in hs)
+                    out.append(_Spot(s, members[b][k], tuple(h for h, _ in of), block, b, of))
+            elif block is None and name in groups:
+                holes = groups[name]
+                if k < len(holes):
+                    out.append(_Spot(s, holes[k], tuple(holes) if is_group else (holes[k],)))
         return out
+    # no target assembly, or a hand-written blueprint: spots in declaration order are holes 0, 1, ...
     pools: dict[str, list[int]] = {}
-    for k, (name, is_group, _, _) in enumerate(spots):
-        pools.setdefault(name, []).append(k)
-    return [(s, k, tuple(pools[name]) if is_group else (k,)) for k, (name, is_group, _, s) in enumerate(spots)]
+    for n, (name, *_rest) in enumerate(spots):
+        pools.setdefault(name, []).append(n)
+    out = []
+    for n, (name, is_group, _, s, block, b) in enumerate(spots):
+        if block is None:
+            out.append(_Spot(s, n, tuple(pools[name]) if is_group else (n,)))
+        else:
+            of = tuple((h, spots[h][5]) for h in pools[name])
+            out.append(_Spot(s, n, tuple(pools[name]), block, b, of))
+    return out
 
 
 def _hole_groups(kit: SimKit, inst: str):
-    """The preplanner's hole groups of the instance's type ({group name: hole indices}), or None
-    when the kit has no target assembly to derive them from."""
+    """The preplanner's hole groups of the instance's type ({group name: hole indices}) and its blocks
+    ({block group name: the holes of each block}, ikeabot.preplan.blocks), or (None, None) when the kit
+    has no target assembly to derive them from."""
     if not kit.matings:
-        return None
+        return None, None
+    from ikeabot.preplan.blocks import hole_hierarchy
     from ikeabot.preplan.blueprint import hole_groups
 
     t = kit.instances[inst]
@@ -105,8 +141,17 @@ def _hole_groups(kit: SimKit, inst: str):
                                   for ty in dict.fromkeys(ty for _, ty in kit.order)])
     asm = SimpleNamespace(matings=[SimpleNamespace(a=a, b=b) for a, b in kit.matings],
                           type_of=lambda i: kit.instances[i])
-    groups = hole_groups(spec, asm)[t]
-    return {g.name: list(g.holes) for g in groups}
+    every = hole_groups(spec, asm)
+
+    def rep(ty, hole):  # a pass-through hole's exit is written as its entry
+        through = kit.types[ty].holes[hole].through
+        g = next((g for g in every[ty] if hole in g.holes), None) or next(g for g in every[ty] if through in g.holes)
+        return g.name, hole if hole in g.holes else through
+
+    hierarchy = hole_hierarchy(spec, asm, every, rep)
+    groups = {g.name: list(g.holes) for g in every[t]}
+    blocks = {b.name: [list(hs) for hs in b.holes] for (ty, _), b in hierarchy.blocks.items() if ty == t}
+    return groups, blocks
 
 
 def final_pairs(program: Program) -> tuple[tuple[int, int], ...]:
@@ -140,12 +185,12 @@ def build_mapping(program: Program, kit: SimKit, robot_type: str = "Robot", pair
                             f"{', '.join(sorted(by_path))})")
             continue
         literal[o.id] = inst
-        for s, hole, holes in _spot_holes(kit, inst, program, o.id):
-            if hole >= len(kit.part(inst).holes):
-                problems.append(f"{program.objects[s].path} has no hole in kit part {inst!r} "
+        for sp in _spot_holes(kit, inst, program, o.id):
+            if sp.hole >= len(kit.part(inst).holes):
+                problems.append(f"{program.objects[sp.spot].path} has no hole in kit part {inst!r} "
                                 f"({len(kit.part(inst).holes)} holes)")
                 continue
-            spots[s] = (o.id, hole, holes)
+            spots[sp.spot] = (o.id, sp)
     missing = sorted(set(kit.instances) - set(literal.values()))
     if missing:
         problems.append(f"kit parts {', '.join(missing)} have no object in the blueprint (expected "
@@ -172,8 +217,15 @@ def _correspond(program: Program, kit: SimKit, literal: dict, spots: dict, pairs
         members.setdefault(pool_of(o), []).append(literal[o])
     variables = {("o", o): Variable(pool_of(o), (inst,) + tuple(i for i in members[pool_of(o)] if i != inst))
                  for o, inst in literal.items()}
-    for s, (o, hole, holes) in spots.items():  # the spots of one group of one object: distinct holes of it
-        variables[("s", s)] = Variable(("holes", o, holes), (hole,) + tuple(h for h in holes if h != hole))
+    for s, (o, sp) in spots.items():  # the spots of one group of one object: distinct holes of it
+        parent = None
+        if sp.block is not None:  # its block: one of the part's blocks, distinct from the others of the group
+            parent = ("b", sp.block)
+            numbers = tuple(dict.fromkeys(c for _, c in sp.block_of))
+            variables.setdefault(parent, Variable(("blocks", o, sp.holes),
+                                                  (sp.block_index,) + tuple(c for c in numbers if c != sp.block_index)))
+        variables[("s", s)] = Variable(("holes", o, sp.holes), (sp.hole,) + tuple(h for h in sp.holes if h != sp.hole),
+                                       parent, sp.block_of if parent else ())
     mates: dict = {}
     for a, b in kit.matings:
         mates.setdefault(tuple(a), set()).add(tuple(b))
