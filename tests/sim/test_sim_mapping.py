@@ -11,7 +11,7 @@ from ikeabot.sim.correspondence import NoCorrespondence, Variable, choose
 from ikeabot.sim.kit import KitError
 from ikeabot.sim.mapping import build_mapping, final_pairs
 
-from .helpers import DATA, ROOT, kit_of, kit_program
+from .helpers import DATA, ROOT, kit_of, kit_program, program_of
 
 BENCH = DATA / "bench"
 
@@ -76,11 +76,31 @@ def test_the_other_kits_recipes_map_every_pair_to_a_mating(name):
     assert pairs and all(frozenset((m.spot_of[a], m.spot_of[b])) in _matings(kit) for a, b in pairs)
 
 
-def test_the_bookshelf_recipe_does_not_build_its_assembly():
-    """The stored bookshelf blueprint's goal only asks that every hole be attached to something, and its
-    recipe puts dowel[0] between the two sides (and dowel[1]'s two ends into side_base): no mapping makes
-    that the target assembly (each dowel joins a side to a shelf), so it is an error before physics."""
+def test_the_bookshelf_recipe_maps_block_by_block():
+    """The bookshelf's blueprint has nested groups (a side's three blocks of two holes, a shelf's two:
+    ikeabot.preplan.blocks); its planned recipe's final pairs map onto assembly.json's matings, each
+    block's spots onto the holes of one physical block (a side's row, a shelf's end), a bijection."""
     program, kit = kit_program("bookshelf"), kit_of("bookshelf")
+    m = build_mapping(program, kit)
+    pairs = final_pairs(program)
+    assert len(pairs) == 24 and all(frozenset((m.spot_of[a], m.spot_of[b])) in _matings(kit) for a, b in pairs)
+    assert len(set(m.spot_of.values())) == len(m.spot_of) == 48
+    rows = {0: 0, 1: 0, 2: 1, 3: 1, 4: 2, 5: 2}  # the side's holes by row, a shelf's by end (0, 1 | 2, 3)
+    for path in ("side_base", "side[0]", "shelf[0]", "shelf[1]", "shelf[2]"):
+        n = 3 if path.startswith("side") else 2
+        for b in range(n):
+            holes = {m.spot_of[program.object_by_path(f"{path}.block[{b}].hole[{j}]")] for j in (0, 1)}
+            (inst,) = {i for i, _ in holes}
+            assert len({rows[h] for _, h in holes}) == 1, (path, b, holes)
+            assert program.objects[m.object_of[inst]].path == path
+
+
+def test_the_flat_goal_bookshelf_recipe_does_not_build_its_assembly():
+    """The blueprint written before the hole hierarchy (tests/sim/data/bookshelf/flat_goal: its goal only asked
+    that every hole be attached to something) had a recipe putting dowel[0] between the two sides (and dowel[1]'s
+    two ends into side_base): no mapping makes that the target assembly, so it is an error before physics."""
+    flat = DATA / "bookshelf" / "flat_goal"
+    program, kit = program_of(flat / "blueprint.abpl", flat / "recipe.abpl"), kit_of("bookshelf")
     with pytest.raises(KitError) as err:
         build_mapping(program, kit)
     (line,) = err.value.problems
@@ -160,3 +180,25 @@ def test_the_search_backtracks_and_names_the_pair_it_cannot_match():
     with pytest.raises(NoCorrespondence) as err:
         choose(one_q, pairs, mates)
     assert err.value.pair == pairs[1] and err.value.before == (pairs[0],) and not err.value.alone
+
+
+def test_a_block_is_permuted_as_a_whole_and_its_holes_within_it():
+    """Part P has two blocks of two holes ((0, 1), (2, 3)); Q's holes 0 and 1 mate with P's 2 and 3. The recipe
+    joins P's literal block 0 to Q: its block stands for P's block 1, its holes for 2 and 3; the other block,
+    unconstrained, takes the block left (0), its holes stay in it."""
+    implies = ((0, 0), (1, 0), (2, 1), (3, 1))
+    holes = (0, 1, 2, 3)
+    variables = {("o", "P"): Variable("p", ("p",)), ("o", "Q"): Variable("q", ("q",)),
+                 ("b", "B0"): Variable(("blocks", "P"), (0, 1)), ("b", "B1"): Variable(("blocks", "P"), (1, 0)),
+                 **{("s", f"P{k}"): Variable(("holes", "P"), (k,) + tuple(h for h in holes if h != k),
+                                             ("b", f"B{k // 2}"), implies) for k in holes},
+                 **{("s", f"Q{k}"): Variable(("holes", "Q"), (k, 1 - k)) for k in (0, 1)}}
+    mates = {("p", 2): [("q", 0)], ("q", 0): [("p", 2)], ("p", 3): [("q", 1)], ("q", 1): [("p", 3)]}
+    pairs = [(_side("P", "P0"), _side("Q", "Q0")), (_side("P", "P1"), _side("Q", "Q1"))]
+    value = choose(variables, pairs, mates)
+    assert value[("b", "B0")] == 1 and {value[("s", "P0")], value[("s", "P1")]} == {2, 3}
+    assert value[("b", "B1")] == 0 and {value[("s", "P2")], value[("s", "P3")]} == {0, 1}
+    # the two spots of one block cannot be split over two physical blocks: P's 1 and 2 are not one block
+    split = {("p", 1): [("q", 0)], ("q", 0): [("p", 1)], ("p", 2): [("q", 1)], ("q", 1): [("p", 2)]}
+    with pytest.raises(NoCorrespondence):
+        choose(variables, pairs, split)
