@@ -183,6 +183,10 @@ def build_scene(kit: SimKit, robots, noise: Noise = Noise(), seed: int = 0, layo
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10.0
+    # the constraint solver's matrices dense: MuJoCo's 'auto' picks sparse from 60 dofs on (the Lack scene
+    # has 66, most of them parts that sleep); dense computes the same physics (to rounding: 1e-10 in a
+    # velocity over a run's ticks) in 0.75-0.8x the solver's time (benchmarks/sim_options.py)
+    spec.option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
     # island sleeping: a part at rest (velocities under opt.sleep_tolerance for 10 steps) leaves the
     # pipeline, with its floor contacts, until a contact with an awake body, an active weld to one
     # or a write wakes it (MuJoCo: computation/index.rst, Sleeping). Robots and their Torq tools have
