@@ -164,6 +164,10 @@ def main(argv=None) -> int:
     print(f"| | {sum(ctrl) / S:.2f} | {sum(phys) / S:.2f} | {sum(pcpu) / S:.2f} | {sum(cwait) / S:.2f} | "
           f"{sum(pwait) / S:.2f} | {sum(hand) / S:.2f} | {sum(max(a, b) for a, b in zip(ctrl, phys)) / S:.2f} |")
     print()
+    print(f"sum over ticks of max(controllers CPU, physics thread CPU in mj_step): "
+          f"{sum(max(a, b) for a, b in zip(ctrl, pcpu)) / S:.2f} s (the wall time of the ticks with no waiting "
+          f"beyond the longer thread and no hand-over)")
+    print()
     longer = sum(1 for a, b in zip(ctrl, phys) if a > b)
     print(f"controllers longer than the tick's physics in {longer} of {n} ticks; their excess "
           f"{sum(a - b for a, b in zip(ctrl, phys) if a > b) / S:.2f} s; physics' excess "

@@ -230,7 +230,14 @@ def wrap_angle(a: float) -> float:
 def plan_arm(robot: RobotHandle, frame: Frame, goal: Goal, iters: int = 40):
     """Joint angles that put `frame` at `goal` with the base where it is, by damped least squares on a
     scratch copy of the state (bodies welded to the hand, like a held part, move with the hand).
-    Returns (q, position error m, angle error rad) of the best of a few starting postures."""
+    Returns (q, position error m, angle error rad) of the best of a few starting postures, taken in
+    order until one is within 1 mm and 0.01 rad.
+
+    The first `SEQUENTIAL_SEEDS` seeds run one after the other (the arm where it is, and the next: in
+    the Lack run every call but three stops there, after 4-48 iterations); the rest, needed only when
+    none of those reaches the goal, run together (`_descend_batch`: the same iterations per seed,
+    their arithmetic batched over the seeds, equal to the one-by-one loop's to about 1e-15 rad), and
+    their results are taken in the same order as one by one."""
     m = robot.model
     d = robot.scratch()
     d.qpos[:] = robot.data.qpos
@@ -241,46 +248,169 @@ def plan_arm(robot: RobotHandle, frame: Frame, goal: Goal, iters: int = 40):
     in_palm = np.linalg.inv(_palm_pose(robot.data, palm)) @ T_frame
     lo, hi = robot.arm_range[:, 0] + 0.01, robot.arm_range[:, 1] - 0.01
     hand = Frame(palm, in_palm[:3, 3], in_palm[:3, :3], frame.axis)
-    jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
-    eye3 = np.eye(3)
-    damp = {n: 1e-4 * np.eye(n) for n in (3, 6)}
-    y = {n: np.empty(n) for n in (3, 6)}
-    best = (None, np.inf, np.inf)
-    for q in seeds(robot, goal):
-        q = np.clip(q, lo, hi)
-        for _ in range(iters):
-            d.qpos[robot.arm_qadr] = q
-            mujoco.mj_kinematics(m, d)
-            mujoco.mj_comPos(m, d)
-            p, R = hand.pose(d)
-            ep, er = task_error(hand, goal, p, R)
-            mujoco.mj_jac(m, d, jacp, jacr, p, palm)
-            jp, jr = jacp[:, robot.arm_dofs], jacr[:, robot.arm_dofs]
-            if goal.rot is not None:
-                J, e = np.vstack([jp, 0.3 * jr]), np.concatenate([ep, 0.3 * er])
-            elif goal.axis is not None:
-                a = R @ hand.axis
-                P = eye3 - np.outer(a, a)
-                J, e = np.vstack([jp, 0.3 * P @ jr]), np.concatenate([ep, 0.3 * er])
-            else:
-                J, e = jp, ep
-            if norm(ep) < 2e-4 and norm(er) < 2e-3:
-                break
-            A = J @ J.T
-            A += damp[len(e)]  # symmetric positive definite: MuJoCo's Cholesky (as DiffIK.solve)
-            mujoco.mju_cholFactor(A, 0.0)
-            mujoco.mju_cholSolve(y[len(e)], A, np.ascontiguousarray(e, float))
-            dq = J.T @ y[len(e)]
-            n = np.max(np.abs(dq))
-            if n > 0.3:
-                dq *= 0.3 / n
-            q = np.clip(q + dq, lo, hi)
-        score = norm(ep) + 0.1 * norm(er)
+    starts = seeds(robot, goal)
+    best, rest = (None, np.inf, np.inf), None
+    for k, q0 in enumerate(starts):
+        if k < SEQUENTIAL_SEEDS:
+            q, ep, er = _descend(robot, d, hand, goal, np.clip(q0, lo, hi), iters, lo, hi)
+        else:
+            if rest is None:
+                rest = zip(*_descend_batch(robot, d, hand, goal, np.clip(np.array(starts[k:]), lo, hi), iters, lo, hi))
+            q, ep, er = next(rest)
+        score = ep + 0.1 * er
         if score < best[1] + 0.1 * best[2]:
-            best = (q.copy(), norm(ep), norm(er))
+            best = (q.copy(), ep, er)
         if best[1] < 1e-3 and best[2] < 0.01:
             break
     return best
+
+
+SEQUENTIAL_SEEDS = 2  # plan_arm's seeds run one by one before the rest run together
+
+
+def _descend(robot: RobotHandle, d, hand: Frame, goal: Goal, q, iters: int, lo, hi):
+    """Damped least squares from one seed: (final q, |position error|, |angle error|), the errors of the
+    last posture evaluated (its iterations end when they are under 0.2 mm and 2 mrad)."""
+    m, palm = robot.model, robot.palm_body
+    jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    eye3 = np.eye(3)
+    damp = 1e-4 * np.eye(6 if goal.rot is not None or goal.axis is not None else 3)
+    y = np.empty(len(damp))
+    for _ in range(iters):
+        d.qpos[robot.arm_qadr] = q
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        p, R = hand.pose(d)
+        ep, er = task_error(hand, goal, p, R)
+        mujoco.mj_jac(m, d, jacp, jacr, p, palm)
+        jp, jr = jacp[:, robot.arm_dofs], jacr[:, robot.arm_dofs]
+        if goal.rot is not None:
+            J, e = np.vstack([jp, 0.3 * jr]), np.concatenate([ep, 0.3 * er])
+        elif goal.axis is not None:
+            a = R @ hand.axis
+            P = eye3 - np.outer(a, a)
+            J, e = np.vstack([jp, 0.3 * P @ jr]), np.concatenate([ep, 0.3 * er])
+        else:
+            J, e = jp, ep
+        if norm(ep) < 2e-4 and norm(er) < 2e-3:
+            break
+        A = J @ J.T
+        A += damp  # symmetric positive definite: MuJoCo's Cholesky (as DiffIK.solve)
+        mujoco.mju_cholFactor(A, 0.0)
+        mujoco.mju_cholSolve(y, A, np.ascontiguousarray(e, float))
+        dq = J.T @ y
+        n = np.max(np.abs(dq))
+        if n > 0.3:
+            dq *= 0.3 / n
+        q = np.clip(q + dq, lo, hi)
+    return q, norm(ep), norm(er)
+
+
+def _descend_batch(robot: RobotHandle, d, hand: Frame, goal: Goal, Q: np.ndarray, iters: int, lo, hi):
+    """`_descend` from every row of Q at once, each seed on its own (its iterations end when its error is
+    under 0.2 mm and 2 mrad): (final q, |position error|, |angle error|) per seed. Per seed and
+    iteration only MuJoCo's kinematics and the palm's Jacobian (mj_jacBody, moved to the hand frame's
+    origin); the rest is numpy over the seeds still running."""
+    m, palm = robot.model, robot.palm_body
+    S = len(Q)
+    Q = Q.copy()
+    dofs, qadr = robot.arm_dofs, robot.arm_qadr
+    XP, XM = np.zeros((S, 3)), np.zeros((S, 9))
+    JP, JR = np.zeros((S, 3, m.nv)), np.zeros((S, 3, m.nv))  # at the palm's origin
+    NEP, NER = np.full(S, np.inf), np.full(S, np.inf)
+    active = np.ones(S, bool)
+    xpos, xmat, qpos = d.xpos[palm], d.xmat[palm], d.qpos  # (live views of the scratch data)
+    if goal.axis is not None:
+        b = np.asarray(goal.axis, float)
+        b = b / norm(b)
+    damp = 1e-4 * np.eye(6 if goal.rot is not None or goal.axis is not None else 3)
+    for _ in range(iters):
+        idx = np.flatnonzero(active)
+        for s in idx:
+            qpos[qadr] = Q[s]
+            mujoco.mj_kinematics(m, d)
+            mujoco.mj_comPos(m, d)
+            XP[s] = xpos
+            XM[s] = xmat
+            mujoco.mj_jacBody(m, d, JP[s], JR[s], palm)
+        Rb = XM[idx].reshape(-1, 3, 3)
+        off = Rb @ hand.point  # the hand frame's origin from the palm's, in the world
+        R = Rb @ hand.rot
+        jr = JR[idx][:, :, dofs]
+        jp = JP[idx][:, :, dofs] + np.cross(jr.transpose(0, 2, 1), off[:, None, :]).transpose(0, 2, 1)
+        ep = goal.pos - (XP[idx] + off)
+        if goal.rot is not None:
+            er = rot_vectors(goal.rot @ R.transpose(0, 2, 1))
+        elif goal.axis is not None:  # the rotation taking the frame's axis a onto b (task_error)
+            a = R @ np.asarray(hand.axis, float)
+            er = np.cross(a, b)
+            c = np.clip(a @ b, -1.0, 1.0)
+            n = np.sqrt(np.einsum("ij,ij->i", er, er))
+            big = n > 1e-9
+            er[big] *= (np.arccos(c[big]) / n[big])[:, None]
+            for k in np.flatnonzero(~big):
+                if c[k] < 0:  # opposite: any perpendicular axis
+                    e = cross(a[k], [1.0, 0, 0]) if abs(a[k][0]) < 0.9 else cross(a[k], [0, 1.0, 0])
+                    er[k] = e * (np.pi / norm(e))
+                else:
+                    er[k] = 0.0
+        else:
+            er = np.zeros_like(ep)
+        nep = np.sqrt(np.einsum("ij,ij->i", ep, ep))
+        ner = np.sqrt(np.einsum("ij,ij->i", er, er))
+        NEP[idx], NER[idx] = nep, ner
+        go = (nep >= 2e-4) | (ner >= 2e-3)
+        active[idx[~go]] = False
+        if not go.any():
+            break
+        if goal.rot is not None:
+            J = np.concatenate([jp[go], 0.3 * jr[go]], axis=1)
+            e = np.concatenate([ep[go], 0.3 * er[go]], axis=1)
+        elif goal.axis is not None:
+            ag = a[go]
+            P = np.eye(3) - ag[:, :, None] * ag[:, None, :]
+            J = np.concatenate([jp[go], 0.3 * P @ jr[go]], axis=1)
+            e = np.concatenate([ep[go], 0.3 * er[go]], axis=1)
+        else:
+            J, e = jp[go], ep[go]
+        Jt = J.transpose(0, 2, 1)
+        dq = (Jt @ np.linalg.solve(J @ Jt + damp, e[:, :, None]))[:, :, 0]
+        top = np.abs(dq).max(axis=1)
+        over = top > 0.3
+        dq[over] *= (0.3 / top[over])[:, None]
+        g = idx[go]
+        Q[g] = np.clip(Q[g] + dq, lo, hi)
+    return Q, NEP, NER
+
+
+def rot_vectors(Re: np.ndarray) -> np.ndarray:
+    """Rotation vectors (k×3) of rotation matrices (k×3×3): rot_error's mju_mat2Quat then mju_quat2Vel, batched."""
+    x = Re.reshape(-1, 9)
+    q = np.empty((len(x), 4))
+    c0 = x[:, 0] + x[:, 4] + x[:, 8] > 0
+    c1 = ~c0 & (x[:, 0] > x[:, 4]) & (x[:, 0] > x[:, 8])
+    c2 = ~c0 & ~c1 & (x[:, 4] > x[:, 8])
+    c3 = ~c0 & ~c1 & ~c2
+    for c, big, signs, rest in ((c0, 0, (1, 1, 1), ((7, 5, -1), (2, 6, -1), (3, 1, -1))),
+                                (c1, 1, (1, -1, -1), ((7, 5, -1), (1, 3, 1), (2, 6, 1))),
+                                (c2, 2, (-1, 1, -1), ((2, 6, -1), (1, 3, 1), (5, 7, 1))),
+                                (c3, 3, (-1, -1, 1), ((3, 1, -1), (2, 6, 1), (5, 7, 1)))):
+        if not c.any():
+            continue
+        y = x[c]
+        v = 0.5 * np.sqrt(1 + signs[0] * y[:, 0] + signs[1] * y[:, 4] + signs[2] * y[:, 8])
+        others = [k for k in range(4) if k != big]
+        q[c, big] = v
+        for k, (i, j, sign) in zip(others, rest):
+            q[c, k] = 0.25 * (y[:, i] + sign * y[:, j]) / v
+    q /= np.sqrt(np.einsum("ij,ij->i", q, q))[:, None]
+    v = q[:, 1:]
+    s = np.sqrt(np.einsum("ij,ij->i", v, v))
+    small = s < 1e-15
+    axis = np.where(small[:, None], np.array([1.0, 0.0, 0.0]), v / np.where(small, 1.0, s)[:, None])
+    angle = 2 * np.arctan2(s, q[:, 0])
+    angle = np.where(angle > np.pi, angle - 2 * np.pi, angle)
+    return axis * angle[:, None]
 
 
 class Reach(Skill):
