@@ -110,6 +110,7 @@ def grasp_spec(ex, inst: str, rng):
 SIDE_REACH = 0.62  # m: an upright edge grasped ahead of the base centre (the hand level; 0.5-0.65 m reach at 0.25 m)
 SIDE_PRE = 0.08  # m: the hand level this far short of the grasp before it closes in
 SIDE_OUT, SIDE_BELOW = 0.05, 0.05  # m: a slanted hand this far short of and under the grasp before it goes onto it
+SIDE_OUT_UP = 0.03  # m: a hand slanted up this far short of the grasp, at its height, before it goes onto it
 
 
 def onto_edge(robot, part: int, grasp, weld: str, obstacles, others) -> Skill:
@@ -117,7 +118,10 @@ def onto_edge(robot, part: int, grasp, weld: str, obstacles, others) -> Skill:
     drive to face the edge along the approach; the hand level (tcp x down) SIDE_PRE short of it, in; or, for a
     grasp slanted down (`tilt_deg`: the wrist nearer the part's centre of mass), from the stance `side_reach`
     gives, the hand SIDE_OUT short of and SIDE_BELOW under the grasp (the way in along the slanted approach
-    would take the wrist past A4's range), then onto it, the edge between the fingers; grasp."""
+    would take the wrist past A4's range), then onto it, the edge between the fingers; grasp. A grasp slanted
+    UP (the wrist under the hand: a team's grip, `team_grip`) comes from a stance that puts the wrist
+    WRIST_FROM_A2_UP from the shoulder (nearer, A4 reaches its range before the hand is slanted up enough), the
+    hand SIDE_OUT_UP short of the grasp at its height, then in."""
     from .robot.handle import body_pose
     from .skills.actions import Deferred, _facing, _world, drive_to
     from .skills.grasp import Grasp, Open
@@ -141,11 +145,17 @@ def onto_edge(robot, part: int, grasp, weld: str, obstacles, others) -> Skill:
             return gp() - SIDE_PRE * approach()
         a = approach()
         h = np.array([a[0], a[1], 0.0]) / np.hypot(a[0], a[1])
+        if tilt < 0:
+            return gp() - SIDE_OUT_UP * h
         return gp() - SIDE_OUT * h - [0.0, 0.0, SIDE_BELOW]
 
+    def reach() -> float:
+        if tilt == 0:
+            return SIDE_REACH
+        return side_reach(float(gp()[2]), tilt, WRIST_FROM_A2 if tilt > 0 else WRIST_FROM_A2_UP)
+
     return Sequence(
-        Deferred(lambda: drive_to(robot, gp, SIDE_REACH if tilt == 0 else side_reach(float(gp()[2]), tilt),
-                                  obstacles, others, headings=[heading()])),
+        Deferred(lambda: drive_to(robot, gp, reach(), obstacles, others, headings=[heading()])),
         Open(robot),
         Deferred(lambda: Reach(robot, Goal(pre(), rot=rot()))),
         Deferred(lambda: Reach(robot, Goal(gp(), rot=rot()), speed=0.04, tol=0.002)),
@@ -223,17 +233,19 @@ def hand_off_side(ex, giver_name: str, taker_name: str, inst: str, giver_weld: s
 
 SIDE_LIFT = 0.06  # m: a panel lifted this far off the floor by a slanted edge grasp (the wrist is high already)
 WRIST_FROM_A2 = 0.18  # m: the wrist (A4) this far from the shoulder (A2) at an edge grasp (0.585 m reach level)
+WRIST_FROM_A2_UP = 0.26  # m: the same for a grasp slanted up with the wrist under the shoulder (benchmarks/panels.py
+# --support: at 0.18 A4 is at its range before the hand is slanted 30 deg up)
 
 
-def side_reach(z: float, tilt: float) -> float:
+def side_reach(z: float, tilt: float, wrist_from: float = WRIST_FROM_A2) -> float:
     """The grasp point's distance ahead of the base centre for an edge grasp at height `z` with the approach
-    slanted `tilt` rad below the horizontal: the wrist WRIST_FROM_A2 from the shoulder, in the arm's plane."""
+    slanted `tilt` rad below the horizontal: the wrist `wrist_from` from the shoulder, in the arm's plane."""
     from .robot import youbot
     from .skills.actions import A1_AHEAD
 
     a2_ahead = A1_AHEAD + youbot.A2_OFFSET[0]
     dz = z + youbot.TCP_PAST_A4 * math.sin(tilt) - A2_HEIGHT
-    return a2_ahead + math.sqrt(max(WRIST_FROM_A2 ** 2 - dz ** 2, 0.0)) + youbot.TCP_PAST_A4 * math.cos(tilt)
+    return a2_ahead + math.sqrt(max(wrist_from ** 2 - dz ** 2, 0.0)) + youbot.TCP_PAST_A4 * math.cos(tilt)
 
 
 A2_HEIGHT = 0.245  # m: the shoulder (A2) above the floor (docs: YOUBOT.md, 0.245-0.246)
@@ -598,14 +610,15 @@ TEAM_TCP_LOW = 0.13  # m: the lowest tcp of a level hand (skills.flip_grips.H_MI
 TEAM_TCP_HIGH = 0.50  # m: the highest the team's level hands carry a panel (the wrist at most 0.535 m: H_MAX 0.533)
 
 
-def team_grip(part, pose, hole, edge: int, z: float):
-    """A level grasp on upright edge `edge` (grasps.choose: 0 the one farther from `hole`, 1 the other) of
-    `part` standing at `pose`, with the tcp `z` m up; a NoGrasp when the part offers no upright edge."""
+def team_grip(part, pose, hole, edge: int, z: float, tilt_deg: float = 0.0):
+    """A grasp on upright edge `edge` (grasps.choose: 0 the one farther from `hole`, 1 the other) of `part`
+    standing at `pose`, level or slanted `tilt_deg` (negative: up), with the tcp `z` m up; a NoGrasp when the
+    part offers no upright edge."""
     import dataclasses
 
     from .grasps import Gripper, NoGrasp, choose
 
-    g = choose(part, pose, Gripper.youbot(), hole, tilt_deg=0, edge=edge)
+    g = choose(part, pose, Gripper.youbot(), hole, tilt_deg=tilt_deg, edge=edge)
     if isinstance(g, NoGrasp) or g.kind != "side":
         return g if isinstance(g, NoGrasp) else NoGrasp("it is held from above, not by an upright edge")
     up = np.asarray(pose, float)[:3, :3].T @ np.array([0.0, 0.0, 1.0])
@@ -714,26 +727,29 @@ def staging_pose(place: np.ndarray, part_corners: np.ndarray, target_corners: np
     return T
 
 
-def place_together(robots, part: int, kpart, hole, h: float, welds, end: np.ndarray, seat, obstacles) -> Skill:
+def place_together(robots, part: int, kpart, hole, h: float, welds, end: np.ndarray, seat, obstacles,
+                   tilt_deg: float = 0.0, via=None, lift: float | None = None) -> Skill:
     """Two robots place `part` (its kit type `kpart`, standing free) at pose `end` (4x4) together: each takes
-    the upright edge on its side (robots[0] the one nearer its hand; `team_grip`, level, `h` m above the part's
-    bottom edge; `onto_edge`), then skills.place_team carries it straight up until its bottom is LIFT_OVER
-    over its bottom at `end`, over to above `end`, and down onto it, and `seat` (skills.place_team.Seat) makes
-    the joint; both let go, back out and park."""
+    the upright edge on its side (robots[0] the one nearer its hand; `team_grip`, `h` m above the part's bottom
+    edge, level or slanted `tilt_deg`, negative up; `onto_edge`), then skills.place_team carries it along
+    `team_path`: (from a support, `via`: the point beside its place it is carried to first, TEAM_CLEAR over
+    where it stands) straight up until its bottom is `lift` (LIFT_OVER) over its bottom at `end`, over to above
+    `end`, and down onto it; `seat` (skills.place_team.Seat) makes the joint; both let go, back out and park."""
     from .grasps import NoGrasp
     from .robot.handle import body_pose
     from .skills.actions import Deferred
     from .skills.flip import corners
-    from .skills.place_team import team_place
+    from .skills.place_team import slanted_reach, team_place
 
     m, d = robots[0].model, robots[0].data
+    lift = LIFT_OVER if lift is None else lift
 
     def bottom() -> float:
         return float(corners(m, d, {part})[:, 2].min())
 
     def build():
         T = body_pose(d, part)
-        edges = [team_grip(kpart, T, hole, e, bottom() + h) for e in (0, 1)]
+        edges = [team_grip(kpart, T, hole, e, bottom() + h, tilt_deg) for e in (0, 1)]
         if any(isinstance(g, NoGrasp) for g in edges):
             return Refusal("cannot grasp", "the part has no two upright edges to take it by")
         where = [T[:3, :3] @ np.asarray(g.point) + T[:3, 3] for g in edges]
@@ -744,13 +760,40 @@ def place_together(robots, part: int, kpart, hole, h: float, welds, end: np.ndar
         end_bottom = float((kpart.corners() @ end[:3, :3].T + end[:3, 3])[:, 2].min())
 
         def path():
-            p0 = body_pose(d, part)[:3, 3]
-            up = end_bottom + LIFT_OVER - bottom()
-            return [p0 + [0.0, 0.0, up], end[:3, 3] + [0.0, 0.0, LIFT_OVER], end[:3, 3]]
+            return team_path(body_pose(d, part)[:3, 3], bottom(), end[:3, 3], end_bottom, via, lift)
 
-        return team_place(robots, part, grips, path, lambda: end[:3, :3], seat)
+        return team_place(robots, part, grips, path, lambda: end[:3, :3], seat,
+                          stance=slanted_reach(tilt_deg) if tilt_deg < 0 else None)
 
     return Deferred(build)
+
+
+TEAM_CLEAR = 0.03  # m: a panel taken from a support is carried this far over the support's top to beside its place
+
+
+def team_path(p0, bottom0: float, end, end_bottom: float, via=None, lift: float = LIFT_OVER) -> list:
+    """The team's waypoints for the part frame's origin (world), from `p0` (its bottom `bottom0` m up) to `end`
+    (its bottom then `end_bottom` up): with `via` (x, y), first TEAM_CLEAR up and over to there at that height;
+    then straight up until the bottom is `lift` over `end_bottom`, over to above `end`, down onto it. Points
+    that repeat the one before are left out."""
+    p0, end = np.asarray(p0, float), np.asarray(end, float)
+    pts = []
+    here = p0.copy()
+    if via is not None:
+        here = here + [0.0, 0.0, TEAM_CLEAR]
+        pts.append(here.copy())
+        here = np.array([via[0], via[1], here[2]])
+        pts.append(here.copy())
+    up = end_bottom + lift - bottom0 - (here[2] - p0[2])
+    pts.append(here + [0.0, 0.0, up])
+    pts.append(end + [0.0, 0.0, lift])
+    pts.append(end.copy())
+    out = []
+    for q in pts:
+        if not out and np.linalg.norm(q - p0) < 1e-6 or out and np.linalg.norm(q - out[-1]) < 1e-6:
+            continue
+        out.append(q)
+    return out
 
 
 def _place_team(task, ex) -> Skill:

@@ -33,8 +33,9 @@ import math
 
 import numpy as np
 
+from ..robot import youbot
 from ..robot.handle import RobotHandle, body_pose, eq_id
-from .flip import rotation
+from .flip import Flip, rotation
 from .grasp import Release
 from .reach import DiffIK, Frame, Goal, Reach, norm, rot_error
 from .screw import capture_error
@@ -42,8 +43,9 @@ from .seat import weld_seated
 from .status import DONE, RUNNING, Parallel, Sequence, Skill, failed
 
 BACK = 0.06  # m each hand backs out along its approach after letting go
-TRACK_TOL = 0.003  # m: each tcp this close to its end of the path (and 1.5 deg) before the seat is checked
-OFF_PATH = 0.04  # m: a tcp this far off its path: 'blocked'
+TRACK_TOL = 0.003  # m: the part this close to its end of the path (and 1.5 deg) before the seat is checked
+OFF_PATH = 0.04  # m: the part this far off its path: 'blocked'
+TRACK_SLACK = 0.01  # m: the part this far behind its reference before the reference slows (TeamTrack.pace per m)
 
 
 def _axis_angle(R: np.ndarray) -> tuple[np.ndarray, float]:
@@ -55,7 +57,7 @@ def _axis_angle(R: np.ndarray) -> tuple[np.ndarray, float]:
 
 class TeamTrack(Skill):
     def __init__(self, robots, part: int, path, rot_end, welds, speeds, gain: float = 3.0, pace: float = 40.0,
-                 base_weight: float = 0.5, timeout: float = 60.0):
+                 base_weight: float = 0.5, timeout: float = 60.0, stance=None):
         super().__init__()
         self.robots: list[RobotHandle] = list(robots)
         self.part = part
@@ -64,6 +66,7 @@ class TeamTrack(Skill):
         self.welds = list(welds)  # eq ids that must stay on
         self.speeds = list(speeds)  # m/s per segment
         self.gain, self.pace, self.base_weight, self.timeout = gain, pace, base_weight, timeout
+        self.stance = stance  # reach(height) -> m: each base kept so far behind its wrist (skills.flip's), or None
         self.setup = None
         self.limit_since = [None] * len(self.robots)
         self.torque_since = [None] * len(self.robots)
@@ -78,14 +81,9 @@ class TeamTrack(Skill):
         self.length = float(sum(seg))
         self.R0 = T0[:3, :3].copy()
         self.turn_axis, self.turn = _axis_angle(self.rot_end @ self.R0.T)
-        self.hands = []
-        for r in self.robots:
-            p, R = Frame.tcp(r).pose(d)
-            T = np.eye(4)
-            T[:3, :3], T[:3, 3] = R, p
-            self.hands.append(np.linalg.inv(T0) @ T)
-        self.s = np.zeros(len(self.robots))
+        self.s = 0.0  # the part's progress along the path (m)
         self.iks = [DiffIK(r, whole_body=True, base_weight=self.base_weight) for r in self.robots]
+        self.yaw0 = [float(r.base_pose()[2]) for r in self.robots]  # (the stance keeps each heading)
         self.setup = True
 
     def pose_at(self, s: float):
@@ -115,46 +113,49 @@ class TeamTrack(Skill):
                 return self._stop(failed("dropped part", "a robot let go of the part on its way to its place"))
         if self.setup is None:
             self._start()
-        errs = []
-        for k, r in enumerate(self.robots):
-            T, _, _ = self.pose_at(self.s[k])
-            goal = T @ self.hands[k]
-            p, R = Frame.tcp(r).pose(r.data)
-            errs.append((goal, p, R, norm(goal[:3, 3] - p)))
-        meas = self.s - np.array([e[3] for e in errs])
-        mean = float(meas.mean())
-        end = all(s >= self.length - 1e-9 for s in self.s)
-        if end and all(e[3] < TRACK_TOL and norm(rot_error(e[2], e[0][:3, :3])) < math.radians(1.5) for e in errs):
+        # one reference for the part, fed back from the part's own pose: both hands make the same rigid
+        # correction, so that neither winds up its servos against the other through the part (two position
+        # controllers each holding its own target on one rigid part push it between them without end)
+        T, u, speed = self.pose_at(self.s)
+        A = body_pose(d, self.part)
+        e_pos = T[:3, 3] - A[:3, 3]
+        e_rot = rot_error(A[:3, :3], T[:3, :3])
+        err = norm(e_pos)
+        if self.s >= self.length - 1e-9 and err < TRACK_TOL and norm(e_rot) < math.radians(1.5):
             self.good_since = t if self.good_since is None else self.good_since
             if t - self.good_since >= 0.3:
                 return self._stop(DONE)
         else:
             self.good_since = None
-        for k, (r, (goal, p, R, e)) in enumerate(zip(self.robots, errs)):
+        if err > OFF_PATH:
+            return self._stop(failed("blocked", f"the part {err * 1000:.0f} mm off its path, {self.s:.2f} of "
+                                                f"{self.length:.2f} m along"))
+        factor = max(0.2, min(1.0, 1.0 - self.pace * max(err - TRACK_SLACK, 0.0)))  # slower while it lags
+        ds = min(speed * factor * dt, self.length - self.s)
+        self.s += ds
+        ff = (ds / dt if dt > 0 else 0.0)
+        T2, u, _ = self.pose_at(self.s)
+        e_pos = T2[:3, 3] - A[:3, 3]
+        spin = self.turn_axis * (self.turn / self.length * ff if self.length > 1e-9 else 0.0)
+        for k, r in enumerate(self.robots):
             name = r.names.prefix.rstrip("/")
-            if e > OFF_PATH:
-                return self._stop(failed("blocked", f"{name}: {e * 1000:.0f} mm off the part's path, "
-                                                    f"{self.s[k]:.2f} of {self.length:.2f} m along"))
-            _, u, speed = self.pose_at(self.s[k])
-            factor = max(0.2, min(1.5, 1.0 - self.pace * (meas[k] - mean)))
-            ds = min(speed * factor * dt, self.length - self.s[k])
-            self.s[k] += ds
-            ff = (ds / dt if dt > 0 else 0.0)
-            goal = self.pose_at(self.s[k])[0] @ self.hands[k]
-            v = ff * u + self.gain * (goal[:3, 3] - p)
-            w = self.gain * rot_error(R, goal[:3, :3])
+            p, R = Frame.tcp(r).pose(r.data)
+            w = spin + self.gain * e_rot
+            v = ff * u + self.gain * e_pos + np.cross(w, p - A[:3, 3])  # the part's correcting motion at the tcp
             jp, jr = r.jacobian(Frame.tcp(r).body, p, base=True)
             J = np.vstack([jp, jr])
             ik = self.iks[k]
             dq = ik.solve(J, np.concatenate([v, w]))
+            if self.stance is not None:  # the base kept behind the wrist, in the track's null space (the flip's)
+                dq = Flip._keep_stance(self, k, r, ik, J, dq, p, R)
             if ik.singular():
-                return self._stop(failed("singular", f"{name}: the arm is singular {self.s[k]:.2f} m along the path"))
+                return self._stop(failed("singular", f"{name}: the arm is singular {self.s:.2f} m along the path"))
             if ik.at_limit():
                 self.limit_since[k] = self.limit_since[k] if self.limit_since[k] is not None else t
                 if t - self.limit_since[k] > 0.5:
                     names = [r.names.arm_joints[j].removeprefix(r.names.prefix) for j in np.flatnonzero(ik.blocked)]
                     return self._stop(failed("joint limit", f"{name}: {', '.join(names)} at a limit "
-                                                            f"{self.s[k]:.2f} m along the path"))
+                                                            f"{self.s:.2f} m along the path"))
             else:
                 self.limit_since[k] = None
             force = np.abs(r.data.actuator_force[r.arm_act])
@@ -164,7 +165,7 @@ class TeamTrack(Skill):
                 if t - self.torque_since[k] > 1.0:
                     names = [r.names.arm_joints[j].removeprefix(r.names.prefix) for j in np.flatnonzero(full)]
                     return self._stop(failed("blocked", f"{name}: {', '.join(names)} at full torque for 1 s "
-                                                        f"{self.s[k]:.2f} m along the path (too heavy a load)"))
+                                                        f"{self.s:.2f} m along the path (too heavy a load)"))
             else:
                 self.torque_since[k] = None
             ik.apply(dq, dt)
@@ -211,10 +212,38 @@ def let_go(robot: RobotHandle, weld: str) -> Skill:
     return Sequence(Release(robot, weld), Deferred(back))
 
 
-def team_place(robots, part: int, grips, path_fn, rot_fn, seat: Seat, speeds=(0.05, 0.05, 0.02)) -> Skill:
+def slanted_reach(tilt_deg: float):
+    """stance(height) -> m for TeamTrack (skills.flip's `_keep_stance`): how far ahead of the base centre a tcp
+    whose approach is slanted `tilt_deg` (negative: up) is best held with the wrist (A4) at `height`: the wrist
+    in the middle of the horizontal distances from the shoulder (A2) that the arm's planar chain (A2-A4, 0.1 rad
+    inside the joint limits) reaches ahead of it at that height with the hand so slanted, plus the tcp's 0.205 m past A4 (the
+    stance counts back from the wrist). flip_grips.comfortable_reach is the level hand's."""
+    lo, hi = np.array(youbot.JOINT_RANGE[1:4]).T
+    a2, a3 = np.meshgrid(np.linspace(lo[0] + 0.1, hi[0] - 0.1, 160), np.linspace(lo[1] + 0.1, hi[1] - 0.1, 160))
+    a2, a3 = a2.ravel(), a3.ravel()
+    a4 = math.pi / 2 + math.radians(tilt_deg) - a2 - a3  # the hand's angle from straight up: 90 deg + the slant
+    ok = (a4 > lo[2] + 0.1) & (a4 < hi[2] - 0.1)
+    x0 = youbot.ARM_MOUNT[0] + youbot.A1_OFFSET[0] + youbot.A2_OFFSET[0]
+    z0 = youbot.BASE_Z + youbot.ARM_MOUNT[2] + youbot.A1_OFFSET[2] + youbot.A2_OFFSET[2]
+    x = (youbot.L2 * np.sin(a2) + youbot.L3 * np.sin(a2 + a3))[ok]
+    z = (z0 + youbot.L2 * np.cos(a2) + youbot.L3 * np.cos(a2 + a3))[ok]
+
+    def stance(height: float) -> float:
+        near = (np.abs(z - height) < 0.01) & (x >= 0.0)  # (ahead of the shoulder)
+        if not near.any():
+            return x0 + youbot.TCP_PAST_A4
+        return x0 + float(x[near].min() + x[near].max()) / 2 + youbot.TCP_PAST_A4
+    return stance
+
+
+CARRY_SPEED, SEAT_SPEED = 0.05, 0.02  # m/s: the team's carry, and its last segment down onto the place
+
+
+def team_place(robots, part: int, grips, path_fn, rot_fn, seat: Seat, stance=None) -> Skill:
     """Both robots onto their grips (`grips`: one Skill each that ends holding the part, e.g.
     actions.onto_edge), then TeamTrack along path_fn() (the part frame's waypoints, computed when the
-    track starts) to orientation rot_fn(), then `seat`, then both let go and back out."""
+    track starts; CARRY_SPEED, the last segment SEAT_SPEED; the timeout twice the path's time and 20 s) to
+    orientation rot_fn(), then `seat`, then both let go and back out. `stance`: TeamTrack's."""
     from .actions import Deferred, park
 
     robots = list(robots)
@@ -222,7 +251,12 @@ def team_place(robots, part: int, grips, path_fn, rot_fn, seat: Seat, speeds=(0.
 
     def track():
         eqs = [eq_id(robots[0].model, w) for w in welds]
-        return TeamTrack(robots, part, path_fn(), rot_fn(), eqs, speeds)
+        pts = path_fn()
+        speeds = [CARRY_SPEED] * (len(pts) - 1) + [SEAT_SPEED]
+        d = robots[0].data
+        prev = [body_pose(d, part)[:3, 3]] + list(pts[:-1])
+        time = sum(norm(np.asarray(b) - a) / v for a, b, v in zip(prev, pts, speeds))
+        return TeamTrack(robots, part, pts, rot_fn(), eqs, speeds, timeout=2 * time + 20.0, stance=stance)
 
     return Sequence(
         Parallel(*[g[0] for g in grips]),
