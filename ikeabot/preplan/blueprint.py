@@ -18,7 +18,12 @@ What is emitted:
   effects set ``tool_coupled`` False; a separate ``dock_tool`` step would
   not stay ordered before it, since the dispatcher relaxes orderings that
   only sequence robot state);
-- a goal saying that every mating is made (and the furniture stands right).
+- a goal saying that every mating is made (and the furniture stands right):
+  hole to hole in a small kit (Listing 2), every mated hole attached in a
+  large one, whose blueprint then keeps the assembly's hole hierarchy
+  (ikeabot.preplan.blocks: blocks as nested groups, connectors' references;
+  ikeabot.preplan.links: the conditions and effects of each attach and
+  fasten that keep it), so that only the assembly reaches the goal.
 """
 from __future__ import annotations
 
@@ -135,15 +140,18 @@ def _rep(groups, hole_index, through):
     raise KeyError(hole_index)
 
 
-def block_type(part: str, group: str) -> str:
-    """The ABPL type of a block of `part`'s hole group: ``SideBlock``, ``SeatLegBlock``."""
-    return camel(part) + ("" if group == "hole" else camel(group[:-len("_hole")])) + "Block"
+def block_type(part: str, group: str, part_types=()) -> str:
+    """The ABPL type of a block of `part`'s hole group: ``SideBlock``, ``SeatLegBlock`` (``SideBlockSpots``
+    when a part type of the kit is called so: `part_types` are the kit's part names)."""
+    name = camel(part) + ("" if group == "hole" else camel(group[:-len("_hole")])) + "Block"
+    return name + "Spots" if name in {camel(t) for t in part_types} else name
 
 
 def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", score: float | None = None,
                        delivery_robots: int = 1, assembly_robots: int = 1) -> str:
     groups = hole_groups(kit, asm)
     blocks = hierarchy(kit, asm, groups)
+    names_of_parts = [p.name for p in kit.parts]
     base_inst = asm.placed[0].instance
     base_type = asm.placed[0].type
     reorient = build.reorientation
@@ -184,7 +192,7 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
         for g in groups[part.name]:   # a large kit's blocks (ikeabot.preplan.blocks): a type of their own
             b = blocks.of(part.name, g.name)
             if b is not None:
-                w(f"type {block_type(part.name, g.name)} {{")
+                w(f"type {block_type(part.name, g.name, names_of_parts)} {{")
                 w(f"  {_spots_decl('hole', b.size)}")
                 w(f"  property({camel(b.partner)}) partner = None;")
                 w("}")
@@ -192,13 +200,13 @@ def generate_blueprint(kit: Kit, asm, build: Build, *, spec_name: str = "", scor
         for g in groups[part.name]:
             b = blocks.of(part.name, g.name)
             if b is not None:
-                w(f"  {_spots_decl(b.name, b.count, block_type(part.name, g.name))}")
+                w(f"  {_spots_decl(b.name, b.count, block_type(part.name, g.name, names_of_parts))}")
             else:
                 w(f"  {_spots_decl(g.name, len(g.holes))}")
         w("  property(bool) carried = False;")
         for t, g in blocks.connectors.get(part.name, ()):
             b = blocks.of(t, g)
-            w(f"  property({block_type(t, g) if b else camel(t)}) {connector_prop(t)} = None;")
+            w(f"  property({block_type(t, g, names_of_parts) if b else camel(t)}) {connector_prop(t)} = None;")
         if prop and part.name == base_type:
             w(f"  property(bool) {prop} = True;")
         w("}")

@@ -18,7 +18,10 @@ run, so that the recipe builds the target assembly: it runs the recipe symbolica
 `execute_recipe`, what `abplc` validates with; `final_pairs`), takes the spots it leaves attached to
 each other, and searches (ikeabot.sim.correspondence: backtracking, literal first, so a literal
 mapping that fits is kept) for a permutation of each object's spot groups and of the objects of
-each group of one type under which every attached pair is a mating of assembly.json. When none
+each group of one type under which every attached pair is a mating of assembly.json. Nested groups (a large kit's
+blocks of holes, ikeabot.preplan.blocks: `side.block[1].hole[0]`) are permuted level by level: a block
+as a whole among its part's blocks (literally the preplanner's k-th block; in declaration order when
+the kit has no assembly to derive blocks from), a hole within its block. When no mapping
 exists the recipe does not build the target assembly: `KitError` naming the pair that cannot be a
 mating (and the pairs matched before it), before any physics. A program without steps constrains
 nothing and maps literally. The dispatcher's re-planning (`--recover`) is not seen: a plan made
