@@ -202,3 +202,26 @@ def test_a_block_is_permuted_as_a_whole_and_its_holes_within_it():
     split = {("p", 1): [("q", 0)], ("q", 0): [("p", 1)], ("p", 2): [("q", 1)], ("q", 1): [("p", 2)]}
     with pytest.raises(NoCorrespondence):
         choose(variables, pairs, split)
+
+
+def test_the_planner_treats_a_sides_blocks_and_their_holes_as_interchangeable():
+    """The symmetry analysis (what lets the bookshelf plan on the quotient) sees a dowel in any hole of any of
+    side_base's blocks as one state, and two dowels in one block as another than one in each of two blocks."""
+    from abpl.analysis.symmetry.canonical import Canonicalizer
+
+    program = kit_program("bookshelf", recipe=False)
+    canon = Canonicalizer(program)
+    obj = program.object_by_path
+
+    def with_dowels(*places):
+        state = list(program.initial_state())
+        for k, (b, j) in enumerate(places):
+            spot, end, block = obj(f"side_base.block[{b}].hole[{j}]"), obj(f"dowel[{k}].hole[0]"), obj(f"side_base.block[{b}]")
+            for o, prop, value in ((spot, "attached_to", end), (end, "attached_to", spot),
+                                   (obj(f"dowel[{k}]"), "on_side", block), (obj(f"dowel[{k}]"), "installed", True)):
+                state[program.var_of(o, prop)] = value
+        return canon.canonical(tuple(state))[0]
+
+    assert with_dowels((0, 0)) == with_dowels((2, 1)) == with_dowels((1, 0))
+    assert with_dowels((0, 0), (0, 1)) == with_dowels((2, 1), (2, 0))
+    assert with_dowels((0, 0), (0, 1)) != with_dowels((0, 0), (1, 1))
