@@ -172,6 +172,24 @@ class Grid:
         cells = np.clip(np.round((pts - self.lo) / RES).astype(int), 0, self.n - 1)
         return bool(self.free[cells[:, 0], cells[:, 1]].all())
 
+    def lines_free(self, a, bs) -> np.ndarray:
+        """`line_free(a, b)` for every b of `bs` at once: the same samples by the same arithmetic (np.linspace's
+        `arange(n) * (1 / (n - 1))` with its last sample 1, np.outer's products, the same rounding to
+        cells), so the same answers (tests/sim/skills/test_navigate_lines.py); one numpy pass over all
+        the segments' samples instead of a dozen array operations per segment."""
+        a = np.asarray(a[:2], float)
+        D = np.array([np.asarray(b[:2], float) for b in bs]).reshape(-1, 2) - a
+        if len(D) == 0:
+            return np.zeros(0, bool)
+        n = np.array([max(2, int(np.linalg.norm(d) / (RES / 2)) + 1) for d in D])
+        start = np.concatenate([[0], np.cumsum(n)[:-1]])
+        i = np.arange(int(n.sum())) - np.repeat(start, n)
+        t = i * np.repeat(1.0 / (n - 1), n)
+        t[start + n - 1] = 1.0
+        pts = a + t[:, None] * np.repeat(D, n, axis=0)
+        cells = np.clip(np.round((pts - self.lo) / RES).astype(int), 0, self.n - 1)
+        return np.logical_and.reduceat(self.free[cells[:, 0], cells[:, 1]], start)
+
     def segment_free(self, ax: float, ay: float, bx: float, by: float) -> bool:
         """`line_free` for a short segment in plain floats (the per-tick form: no arrays built): the
         same samples, RES/2 apart, each rounded to its cell, and the same answer; but a sample whose
@@ -267,10 +285,9 @@ def plan(grid: Grid, start: np.ndarray, goal: np.ndarray, goal_yaw: float, polys
     out = [pts[0]]
     k = 0
     last_free = len(pts) - (2 if pre is not None else 1)
-    while k < last_free:
-        j = last_free
-        while j > k + 1 and not grid.line_free(pts[k], pts[j]):
-            j -= 1
+    while k < last_free:  # the farthest point in sight (the next one if none is)
+        seen = np.flatnonzero(grid.lines_free(pts[k], pts[k + 2:last_free + 1]))
+        j = k + 2 + int(seen[-1]) if len(seen) else k + 1
         out.append(pts[j])
         k = j
     if pre is not None:
