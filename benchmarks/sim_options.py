@@ -39,7 +39,8 @@ def variants(mujoco):
                 setattr(opt, k, v)
         return f
     return {
-        "scene (Newton, tol 1e-8, auto jacobian, elliptic)": set_(),
+        "the scene's (Newton, tolerance 1e-8, jacobian dense, elliptic)": set_(),
+        "jacobian auto (sparse from 60 dofs)": set_(jacobian=int(Jac.mjJAC_AUTO)),
         "jacobian sparse": set_(jacobian=int(Jac.mjJAC_SPARSE)),
         "jacobian dense": set_(jacobian=int(Jac.mjJAC_DENSE)),
         "tolerance 1e-6": set_(tolerance=1e-6),
