@@ -69,6 +69,28 @@ class Refusal(Skill):
         return Status("failed", self.cause, self.detail)
 
 
+def obstacles_of(ex) -> list:
+    """The bodies the bases drive around: every part, and the kit's support (a fixture) when it has one."""
+    import mujoco
+
+    from .scene import SUPPORT_BODY
+
+    out = list(ex.world.body.values())
+    if getattr(ex.scene, "support", None) is not None:
+        out.append(mujoco.mj_name2id(ex.world.model, mujoco.mjtObj.mjOBJ_BODY, SUPPORT_BODY))
+    return out
+
+
+def support_for(ex, inst: str):
+    """The kit's support (ikeabot.sim.scene.Support) when it serves `inst`'s type, else None."""
+    sup = getattr(ex.scene, "support", None)
+    return sup if sup is not None and ex.kit.instances[inst] in sup.serves else None
+
+
+SET_WRIST = 0.48  # m: the highest the wrist of a hand slanted down sets a panel down from (0.535 straight up)
+SET_CLEAR = 0.02  # m: a panel carried this far over the support's top before it is lowered onto it
+
+
 def _attach_hole(ex, inst: str) -> int:
     """The hole of `inst` by which it joins the assembly: the first hole it mates with in the target."""
     kit = ex.kit
@@ -96,7 +118,11 @@ def grasp_spec(ex, inst: str, rng):
     part = ex.kit.part(inst)
     hole = _grip_hole(ex, inst)
     at = GRASP_AT_SHORT if ring_along(ex, inst) else GRASP_AT
-    g = choose(part, ex.world.pose(inst), Gripper.youbot(), hole, along_hole=at, tilt_deg=None)  # on the floor
+    gripper = Gripper.youbot()
+    sup = support_for(ex, inst)
+    if sup is not None:  # to be set down on the support: taken lower on its edge, so that the wrist is SET_WRIST there
+        gripper = dataclasses.replace(gripper, side_wrist_z=min(gripper.side_wrist_z, SET_WRIST - sup.height - SET_CLEAR))
+    g = choose(part, ex.world.pose(inst), gripper, hole, along_hole=at, tilt_deg=None)  # on the floor
     if isinstance(g, NoGrasp):
         return Refusal("cannot grasp", f"{inst}: {g.reason}")
     if ex.noise.grasp_offset_m > 0:
@@ -515,7 +541,7 @@ def make_action(task, ex) -> Skill:
 
     crew, world, rng = ex.crew, ex.world, ex.rng
     body = world.body
-    obstacles = list(body.values())
+    obstacles = obstacles_of(ex)
 
     def others(*names):
         return [h for n, h in crew.handles.items() if n not in names]
@@ -650,8 +676,9 @@ def team_heights(ex, part: str, target: str):
                   f"grip that low is under the {TEAM_TCP_LOW:.2f} m a level hand reaches down to; slanted down the "
                   f"wrist is higher still, and slanted 45 deg up (the wrist {drop:.3f} m under the hand) it would be "
                   f"{max(top - bottom - LIFT_OVER, 0.0) * 1000:.0f} mm over the floor with {part} standing there; "
-                  f"{part} would have to stand on a support at least "
-                  f"{bottom + LIFT_OVER - (TEAM_TCP_HIGH - TEAM_TCP_LOW):.2f} m high first (none in the scene)")
+                  f"taken from a support instead, by grips slanted up, the wrists' span ({TEAM_WRIST_LOW:g}-"
+                  f"{TEAM_WRIST_HIGH:g} m) needs one at least {bottom + TEAM_LIFT - (TEAM_WRIST_HIGH - TEAM_WRIST_LOW):.2f} m "
+                  f"high (the kit declares none for {part}: layout.support)")
 
 
 STAGE_OUT = 0.05  # m: a panel set down for the team stands this far clear of the target beside its place
@@ -659,11 +686,12 @@ LIFT_OVER = 0.05  # m: the team carries the panel's bottom this far over its pla
 
 
 def set_down(robot, part: int, weld: str, stage_fn, obstacles, others) -> Skill:
-    """The robot, holding `part` by an upright edge, stands it on the floor at stage_fn() (the part's pose
-    there, 4x4): it drives to the stance from which its hand, holding the part as it does now, is where it
-    will be with the part there as high as it is held now (facing along the approach, `side_reach`), brings
-    it there (whole body), lowers it onto the floor, lets go, takes the open hand down off the edge and out
-    (as the giver of hand_off_side), and parks."""
+    """The robot, holding `part` by an upright edge, stands it at stage_fn() (the part's pose there, 4x4: on the
+    floor, or on the kit's support): it first raises the part until its bottom is SET_CLEAR over where it will
+    stand, when it is lower (the support's top), drives to the stance from which its hand, holding the part as it
+    does now, is where it will be with the part there as high over it as it is held (facing along the
+    approach, `side_reach`), brings it there (whole body), lowers it on, lets go, takes the open hand down off
+    the edge and out (as the giver of hand_off_side), and parks."""
     from .robot.handle import body_pose
     from .skills.actions import Deferred, drive_to, park
     from .skills.flip import corners
@@ -678,10 +706,26 @@ def set_down(robot, part: int, weld: str, stage_fn, obstacles, others) -> Skill:
         T[:3, :3], T[:3, 3] = robot.tcp_mat(), robot.tcp_pos()
         return T
 
+    def bottom() -> float:
+        return float(corners(robot.model, robot.data, {part})[:, 2].min())
+
+    def rise():
+        goal = np.array(stage_fn(), float)
+        T = body_pose(robot.data, part)
+        local = (corners(robot.model, robot.data, {part}) - T[:3, 3]) @ T[:3, :3]  # its corners in its own frame
+        low = float((local @ goal[:3, :3].T)[:, 2].min()) + goal[2, 3]  # its bottom standing there
+        plan["goal"], plan["low"] = goal, low
+        up = low + SET_CLEAR - bottom()
+        if up <= 0.0:
+            from .skills.status import Sequence as Nothing
+            return Nothing()
+        return Reach(robot, Goal(robot.tcp_pos() + [0.0, 0.0, up], rot=robot.tcp_mat()), whole_body=True, speed=0.05,
+                     tol=0.005, tol_deg=2.0, timeout=20.0)
+
     def stance():
         T = body_pose(robot.data, part)
-        plan["lift"] = float(corners(robot.model, robot.data, {part})[:, 2].min())
-        goal = np.array(stage_fn(), float)
+        plan["lift"] = max(bottom() - plan["low"], 0.0)
+        goal = plan["goal"].copy()
         goal[2, 3] += plan["lift"]
         at = goal @ np.linalg.inv(T) @ tcp_pose()
         plan["at"] = at
@@ -700,9 +744,21 @@ def set_down(robot, part: int, weld: str, stage_fn, obstacles, others) -> Skill:
         return Reach(robot, Goal(robot.tcp_pos() - [0.0, 0.0, down], rot=robot.tcp_mat()), whole_body=True,
                      speed=0.03, tol=0.004, tol_deg=2.0, timeout=10.0)
 
-    return Sequence(Deferred(stance), Deferred(bring), Deferred(lower), Release(robot, weld),
+    return Sequence(Deferred(rise), Deferred(stance), Deferred(bring), Deferred(lower), Release(robot, weld),
                     Deferred(lambda: off_the_edge(robot)),
                     park(robot))
+
+
+def on_support(place: np.ndarray, part_corners: np.ndarray, support) -> np.ndarray:
+    """The pose (4x4) at which a panel whose place is `place` stands on the kit's support for the team: turned
+    as at its place, its footprint's centre over the support's top centre, its bottom on that top."""
+    R = place[:3, :3]
+    world = np.asarray(part_corners, float) @ R.T
+    c = (world.max(axis=0) + world.min(axis=0)) / 2
+    top = support.pose()[:3, 3]
+    T = np.array(place, float)
+    T[:3, 3] = [top[0] - c[0], top[1] - c[1], top[2] - float(world[:, 2].min())]
+    return T
 
 
 def staging_pose(place: np.ndarray, part_corners: np.ndarray, target_corners: np.ndarray) -> np.ndarray:
@@ -799,14 +855,18 @@ def team_path(p0, bottom0: float, end, end_bottom: float, via=None, lift: float 
 def _place_team(task, ex) -> Skill:
     """A panel one robot cannot put on its place (ikeabot.preplan.two_hands: its weight on one wrist there is
     more than A4 holds) placed by two robots together (skills.place_team): robot[0] holds it as picked.
-    The team's grips are level on the two upright edges at one height that a level hand reaches both with
-    the panel standing on the floor beside its place and at its place (`team_heights`); when there is none
-    the step fails `unreachable` saying why, before anything moves. Else robot[0] sets it down standing beside
-    its place (`set_down`, `staging_pose`), each robot takes the upright edge on its side (`team_grip`,
-    `onto_edge`), and together they carry it up, over its place and down onto its hole (skills.place_team:
-    the path's last point 1 mm outside the hole as they believe it), where the joint is made as a single
-    robot's place makes it (the capture on the true holes, `missed hole` outside it); both let go, back out
-    and park. The Torq tools stay as they are."""
+    With the kit's support for its type (layout.support, ikeabot.sim.scene.Support), robot[0] sets it down
+    standing on the support (`set_down`, `on_support`; it was picked lower on its edge for that, grasp_spec),
+    and the team's grips are slanted TEAM_TILT up on the two upright edges at the one height whose wrists are
+    within TEAM_WRIST_LOW..TEAM_WRIST_HIGH both on the support and carried TEAM_LIFT over its place
+    (`team_support_height`); the team carries it TEAM_CLEAR over the support to beside its place
+    (`staging_pose`), up, over and down. Without a support, the grips are level at one height that a level
+    hand reaches both with the panel standing on the floor beside its place and at its place (`team_heights`),
+    and robot[0] sets it down there. When no grip reaches both, the step fails `unreachable` saying why,
+    before anything moves. Each robot takes the upright edge on its side (`team_grip`, `onto_edge`), and
+    together they carry it onto its hole (skills.place_team: the path's last point 1 mm outside the hole as
+    they believe it), where the joint is made as a single robot's place makes it (the capture on the true
+    holes, `missed hole` outside it); both let go, back out and park. The Torq tools stay as they are."""
     from .skills.actions import Deferred
     from .skills.place_team import Seat
     from .skills.status import Sequence
@@ -817,14 +877,16 @@ def _place_team(task, ex) -> Skill:
     joint = _mate_joint(ex, part, ph, target, th)
     if isinstance(joint, Refusal):
         return joint
-    h, why = team_heights(ex, part, target)
+    sup = support_for(ex, part)
+    tilt, lift = (TEAM_TILT, TEAM_LIFT) if sup is not None else (0.0, LIFT_OVER)
+    h, why = team_support_height(ex, part, target, sup) if sup is not None else team_heights(ex, part, target)
     if h is None:
         return Refusal("unreachable", f"two robots cannot place {part}: {why}")
     if crew.held_parts().get(holder) != part:
         return Refusal("dropped part", f"{holder} does not hold {part}")
     robots = [crew.handle(holder), crew.handle(helper)]
     body = world.body
-    obstacles = list(body.values())
+    obstacles = obstacles_of(ex)
     kpart = ex.kit.part(part)
     rel = np.linalg.inv(ex.kit.poses[target]) @ ex.kit.poses[part]
     seen = believed_hole(ex, target, th, rng, True)
@@ -840,14 +902,49 @@ def _place_team(task, ex) -> Skill:
         T[:3, 3] += off - 0.001 * n
         return T
 
-    def stage():
+    def beside():
         return staging_pose(place_now(), kpart.corners(), world.corners([target]))
+
+    def stage():
+        return on_support(place_now(), kpart.corners(), sup) if sup is not None else beside()
 
     def team():
         seat = Seat(robots[0], body[part], true_hole(ex, part, ph), body[target], true_hole(ex, target, th), joint)
-        return place_together(robots, body[part], kpart, _grip_hole(ex, part), h, welds, place_now(), seat, obstacles)
+        via = tuple(beside()[:2, 3]) if sup is not None else None
+        return place_together(robots, body[part], kpart, _grip_hole(ex, part), h, welds, place_now(), seat, obstacles,
+                              tilt_deg=tilt, via=via, lift=lift)
 
     return Sequence(set_down(robots[0], body[part], welds[0], stage, obstacles, [robots[1]]), Deferred(team))
+
+
+TEAM_TILT = -30.0  # deg: the team's grips from a support, slanted up (the wrist under the hand: 0.1025 m)
+TEAM_LIFT = 0.03  # m: carried from a support, the panel's bottom this far over its place before it is lowered on
+TEAM_WRIST_LOW, TEAM_WRIST_HIGH = 0.14, 0.50  # m: the wrists of grips slanted TEAM_TILT up, at the support and
+# over the place (benchmarks/panels.py --support: reached from 0.13 and to 0.535, A4 at its range below)
+
+
+def team_support_height(ex, part: str, target: str, support):
+    """(h, None): the height above the part's bottom edge of both robots' grips slanted TEAM_TILT up when the
+    part stands on `support` (its top `support.height` up) and when it is carried TEAM_LIFT over its place on
+    `target` where that is now: the middle of the heights whose wrists are within TEAM_WRIST_LOW..TEAM_WRIST_HIGH
+    at both (and whose pads are on the part); else (None, why)."""
+    from .robot import youbot
+
+    rel = np.linalg.inv(ex.kit.poses[target]) @ ex.kit.poses[part]
+    T = ex.world.pose(target) @ rel
+    z = (ex.kit.part(part).corners() @ T[:3, :3].T + T[:3, 3])[:, 2]
+    bottom, tall = float(z.min()), float(z.max() - z.min())
+    drop = youbot.TCP_PAST_A4 * math.sin(math.radians(-TEAM_TILT))  # the wrist under the tcp
+    lo = max(TEAM_WRIST_LOW + drop - support.height, 0.03)
+    hi = min(TEAM_WRIST_HIGH + drop - bottom - TEAM_LIFT, tall - 0.03)
+    if lo <= hi:
+        return (lo + hi) / 2, None
+    return None, (f"its place on {target} has its bottom edge {bottom:.2f} m up and the support is "
+                  f"{support.height:.2f} m high: grips slanted {-TEAM_TILT:g} deg up (the wrist {drop:.3f} m under "
+                  f"the hand) would need to be at least {lo * 1000:.0f} mm above the part's bottom edge for the wrists "
+                  f"to be {TEAM_WRIST_LOW:g} m up on the support, and at most {hi * 1000:.0f} mm for them to be at most "
+                  f"{TEAM_WRIST_HIGH:g} m up {TEAM_LIFT:g} m over the place (the support would have to be at least "
+                  f"{bottom + TEAM_LIFT - (TEAM_WRIST_HIGH - TEAM_WRIST_LOW):.2f} m high)")
 
 
 PLACE_REACH = 0.55  # m: the target hole ahead of the base centre when a part held in the gripper is placed
@@ -904,7 +1001,9 @@ def _place(ex, robot: str, part: str, ph: int, target: str, th: int, joint: str,
 MAX_SCREW_THROUGH = 0.06  # m of a part a screw is driven through to reach a joint (longer: no such screw)
 FASTEN_REACH_LEVEL = 0.5  # m: the entry ahead of the base centre for a level screw (the ring's axis toward the robot)
 FASTEN_REACH_DOWN = 0.64  # m: the same for a screw going down (as for screwing a leg in)
+FASTEN_REACH_UP = 0.68  # m: the same for a screw going up from under a part (the ring under it, the arm behind)
 FASTEN_BACK_OFF = 0.15  # m the ring (and the base with it) backs out along the screw's axis before the arm parks
+UP_SCREW_DOWN = 0.04  # m: after a screw that went up from under a part, the ring down off it before the base backs out
 
 
 def screw_entry(ex, part: str, ph: int, target: str, th: int, on_floor=None):
@@ -950,6 +1049,27 @@ def entry_on_the_floor(ex):
     return on_floor
 
 
+def nearest_side_heading(corners, point, T) -> float:
+    """The heading (rad, world) facing into a part across the upright side of its box (its corners in its own
+    frame, its pose T) that is nearest `point` (its own frame): a screw going up from under the part is driven
+    from outside that side, the arm under the part no farther in than the ring (the chair's back's second
+    screw, 15 mm in from the seat's rear edge, beside a leg)."""
+    lo, hi = np.asarray(corners, float).min(axis=0), np.asarray(corners, float).max(axis=0)
+    up = T[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+    best = None
+    for k in range(3):
+        if abs(float(up[k])) > 0.5:
+            continue  # (the part's vertical axis: no side there)
+        for bound, sign in ((lo[k], -1.0), (hi[k], 1.0)):
+            gap = abs(float(point[k]) - float(bound))
+            if best is None or gap < best[0]:
+                n = np.zeros(3)
+                n[k] = sign
+                best = (gap, T[:3, :3] @ n)  # the side's outward normal, world
+    n = best[1]
+    return float(np.arctan2(-n[1], -n[0]))
+
+
 def _fasten(task, ex, obstacles, others) -> Skill:
     """A screw driven with the Torq tool into a joint between two installed parts (skills.fasten):
     drive to face the entry, take the tool if it is docked, align, turn, fix, park."""
@@ -977,8 +1097,10 @@ def _fasten(task, ex, obstacles, others) -> Skill:
     spot = lambda: _world(r, body[outer], point)  # noqa: E731
     d_world = T_out[:3, :3] @ np.asarray(d)
     level = abs(float(d_world[2])) < 0.5
-    reach = FASTEN_REACH_LEVEL if level else FASTEN_REACH_DOWN
+    reach = FASTEN_REACH_LEVEL if level else FASTEN_REACH_DOWN if d_world[2] < 0 else FASTEN_REACH_UP
     headings = [float(np.arctan2(d_world[1], d_world[0]))] if level else None
+    if not level and d_world[2] > 0:  # going up from under the part: from outside its nearest side, facing in
+        headings = [nearest_side_heading(ex.kit.part(outer).corners(), np.asarray(point), T_out)]
     fasten = Fasten(r, (body[outer], point, d), body[part], believed_hole(ex, part, ph, rng, False)[:2], body[target],
                     believed_hole(ex, target, th, rng, False)[:2], joint, true_part_hole=true_hole(ex, part, ph),
                     true_target_hole=true_hole(ex, target, th))
@@ -988,7 +1110,16 @@ def _fasten(task, ex, obstacles, others) -> Skill:
 
         ring = r.data.xpos[r.ring_body].copy()
         out = -(world.pose(outer)[:3, :3] @ np.asarray(d))
-        return Reach(r, Goal(ring + FASTEN_BACK_OFF * out, axis=r.data.xmat[r.ring_body].reshape(3, 3)[:, 0].copy()),
+        axis = r.data.xmat[r.ring_body].reshape(3, 3)[:, 0].copy()
+        if out[2] < -0.5:  # (a screw that went up from under the part: the ring down off it, then the base back out)
+            x, y, yaw = r.base_pose()
+            back = -np.array([math.cos(yaw), math.sin(yaw), 0.0])
+            down = ring + UP_SCREW_DOWN * out
+            return Sequence(Reach(r, Goal(down, axis=axis), frame=ring_frame(r), whole_body=True, speed=0.04, tol=0.01,
+                                  tol_deg=5.0, timeout=10.0),
+                            Reach(r, Goal(down + FASTEN_BACK_OFF * back, axis=axis), frame=ring_frame(r), whole_body=True,
+                                  speed=0.06, tol=0.01, tol_deg=5.0, timeout=20.0))
+        return Reach(r, Goal(ring + FASTEN_BACK_OFF * out, axis=axis),
                      frame=ring_frame(r), whole_body=True, speed=0.06, tol=0.01, tol_deg=5.0, timeout=20.0)
 
     return Sequence(
@@ -1045,7 +1176,7 @@ def _flip(task, ex, A) -> Skill:
         if segments == 0:
             from .skills.status import Sequence
             return Sequence()  # (it came to rest turned over: nothing left to do)
-    flip = team_flip(robots, bodies, weld_of, segments, obstacles=list(world.body.values()), timeout=60.0,
+    flip = team_flip(robots, bodies, weld_of, segments, obstacles=obstacles_of(ex), timeout=60.0,
                      direction=direction)
     holds = [(r, [eq_id(world.model, weld_of(k, b)) for b in bodies]) for k, r in enumerate(robots)]
     return LetGo(flip, holds)  # a failed flip lets go of the assembly: it can be tried again

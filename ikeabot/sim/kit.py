@@ -249,10 +249,44 @@ def _mass_overrides(path, names) -> dict:
     return out
 
 
-LAYOUT_KEYS = ("gap", "front", "row_gap", "as_built")
+LAYOUT_KEYS = ("gap", "front", "row_gap", "as_built", "support")
 """Fields of ikeabot.sim.scene.Layout a kit may set in its `layout:` section: how far apart the parts
-wait on the floor (metres), as a real kit would present them, and `as_built`, a list of part types that
-wait turned as they stand in the build (a panel on the edge it stands on at its place)."""
+wait on the floor (metres), as a real kit would present them, `as_built`, a list of part types that
+wait turned as they stand in the build (a panel on the edge it stands on at its place), and `support`, a
+fixture of the work cell: a fixed box on the floor on which a panel that two robots place together is set
+down to be re-gripped (`{at: [x, y], size: [length, depth, height], yaw: deg, for: [types]}`, metres in
+the cell's frame, the base part's footprint centred at the origin; ikeabot.sim.scene.Support)."""
+
+
+def _support(path, v, types):
+    """layout.support validated: an ikeabot.sim.scene.Support, or the problems found (field by field)."""
+    from .scene import Support
+
+    where = f"{path}: field 'layout.support"
+    if not isinstance(v, dict):
+        return [f"{where}': expected a mapping with at, size, for (and yaw), got {v!r}"]
+    problems = [f"{where}.{k}': unknown; expected at, size, yaw, for" for k in v if k not in ("at", "size", "yaw", "for")]
+
+    def numbers(key, n, lo, hi):
+        x = v.get(key)
+        if (not isinstance(x, list) or len(x) != n
+                or not all(isinstance(c, (int, float)) and not isinstance(c, bool) and lo < c <= hi for c in x)):
+            problems.append(f"{where}.{key}': expected {n} numbers in metres, {lo:g} < x <= {hi:g}, got {x!r}")
+            return None
+        return tuple(float(c) for c in x)
+
+    at = numbers("at", 2, -10.0, 10.0)
+    size = numbers("size", 3, 0.0, 2.0)
+    yaw = v.get("yaw", 0.0)
+    if isinstance(yaw, bool) or not isinstance(yaw, (int, float)):
+        problems.append(f"{where}.yaw': expected an angle in degrees, got {yaw!r}")
+    serves = v.get("for")
+    if not isinstance(serves, list) or not serves or not all(isinstance(n, str) and n in types for n in serves):
+        problems.append(f"{where}.for': expected a list of the kit's part types ({', '.join(sorted(types))}), "
+                        f"got {serves!r}")
+    if problems:
+        return problems
+    return Support(at, float(yaw), size, tuple(serves))
 
 
 def _layout_overrides(path, types=()) -> tuple:
@@ -272,6 +306,12 @@ def _layout_overrides(path, types=()) -> tuple:
     for key, v in sec.items():
         if key not in LAYOUT_KEYS:
             problems.append(f"{path}: field 'layout.{key}': unknown; expected one of {', '.join(LAYOUT_KEYS)}")
+        elif key == "support":
+            got = _support(path, v, types)
+            if isinstance(got, list):
+                problems += got
+            else:
+                out.append(("support", got))
         elif key == "as_built":
             if not isinstance(v, list) or not all(isinstance(n, str) and n in types for n in v):
                 problems.append(f"{path}: field 'layout.as_built': expected a list of the kit's part types "

@@ -55,6 +55,33 @@ def yaw_matrix(deg: float) -> np.ndarray:
 
 
 @dataclass(frozen=True)
+class Support:
+    """A fixture of the work cell (a kit's `layout.support`, ikeabot.sim.kit): a fixed box standing on the floor,
+    `at` (x, y) its centre, turned `yaw_deg`, `size` (length along its yaw, depth, height), on which a panel of
+    one of the types `serves` is set down for two robots to take it by its upright edges (ikeabot.sim.actions
+    `_place_team`). Parts rest on it as on the floor."""
+
+    at: tuple[float, float]
+    yaw_deg: float
+    size: tuple[float, float, float]
+    serves: tuple[str, ...]
+
+    @property
+    def height(self) -> float:
+        return self.size[2]
+
+    def pose(self) -> np.ndarray:
+        """Its top face's centre and orientation (4x4, world)."""
+        T = np.eye(4)
+        T[:3, :3] = yaw_matrix(self.yaw_deg)
+        T[:3, 3] = [self.at[0], self.at[1], self.size[2]]
+        return T
+
+
+SUPPORT_BODY = "fixture:support"
+
+
+@dataclass(frozen=True)
 class Layout:
     gap: float = 0.45  # m between parts lying side by side (a base is 0.36 m wide)
     front: float = 0.9  # m between the base part and the first row of parts (room for a robot)
@@ -63,6 +90,7 @@ class Layout:
     platform: bool = False  # the raised platform of Section IX under the base part
     platform_height: float = 0.10  # m (the paper does not give it)
     as_built: tuple[str, ...] = ()  # part types that wait turned as they stand in the build (a panel on its edge)
+    support: Support | None = None  # a fixed box to set a panel on for two robots to re-grip it (a kit's layout)
 
 
 @dataclass(frozen=True)
@@ -75,6 +103,7 @@ class Scene:
     mate_welds: dict  # frozenset({a, b}) -> weld name
     robots: tuple  # (robot name, prefix, (x, y, yaw_deg), RobotNames, Holds) per robot
     platform: str | None = None  # geom name of the platform
+    support: Support | None = None  # the kit's re-grip fixture (body SUPPORT_BODY), or None
 
     def xml(self) -> str:
         return self.spec.to_xml()
@@ -220,6 +249,13 @@ def build_scene(kit: SimKit, robots, noise: Noise = Noise(), seed: int = 0, layo
                        size=[half[0], half[1], layout.platform_height / 2],
                        pos=[0, 0, layout.platform_height / 2], rgba=[0.3, 0.3, 0.35, 1], friction=list(FRICTION),
                        contype=FLOOR_CONTYPE, conaffinity=FLOOR_CONAFFINITY)
+    if layout.support is not None:  # a fixed body (no joint), colliding as the floor does
+        sup = layout.support
+        body = world.add_body(name=SUPPORT_BODY, pos=[sup.at[0], sup.at[1], sup.height / 2],
+                              quat=quat_of(yaw_matrix(sup.yaw_deg)).tolist())
+        body.add_geom(name=SUPPORT_BODY, type=mujoco.mjtGeom.mjGEOM_BOX, size=(np.asarray(sup.size) / 2).tolist(),
+                      rgba=[0.35, 0.4, 0.45, 1], friction=list(FRICTION), contype=FLOOR_CONTYPE,
+                      conaffinity=FLOOR_CONAFFINITY)
     start = noisy_start(kit, nominal, noise, rng)
     part_body, hole_sites, hole_offsets = {}, {}, {}
     colours = {t: PART_RGBA[k % len(PART_RGBA)] for k, t in enumerate(dict.fromkeys(t for _, t in kit.order))}
@@ -270,4 +306,5 @@ def build_scene(kit: SimKit, robots, noise: Noise = Noise(), seed: int = 0, layo
         prefix = re.sub(r"[^A-Za-z0-9_]+", "_", name).strip("_") + "/"
         names_, holds = add_robot(spec, prefix, pose, list(part_body.values()))
         placed.append((name, prefix, pose, names_, holds))
-    return Scene(spec, part_body, start, hole_sites, hole_offsets, mate_welds, tuple(placed), platform)
+    return Scene(spec, part_body, start, hole_sites, hole_offsets, mate_welds, tuple(placed), platform,
+                 layout.support)

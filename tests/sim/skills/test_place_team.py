@@ -143,7 +143,33 @@ def test_the_chairs_back_is_out_of_two_youbots_reach_on_the_standing_chair():
     h, why = team_heights(ex, "back", "seat")
     assert h is None
     assert "bottom edge 0.48 m up" in why and "under the 0.13 m a level hand reaches" in why
-    assert "support at least 0.16 m high" in why
+    assert "needs one at least 0.15 m high" in why
+
+
+def test_the_chairs_support_gives_the_team_grips_that_reach_both():
+    """actions.team_support_height on the chair standing assembled: from the kit's 0.16 m support, grips slanted
+    30 deg up 87.5 mm above the back's bottom edge put the wrists 0.145 m up there and 0.495 m up 3 cm over its
+    place (within 0.14-0.50 m); a 0.12 m support leaves no such height and says how high one must be."""
+    import dataclasses
+    from types import SimpleNamespace
+
+    from ikeabot.sim.actions import team_support_height
+
+    from ..helpers import kit_of
+
+    kit = kit_of("chair")
+    frame = np.eye(4)
+    frame[:3, :3] = kit.poses[kit.base][:3, :3].T
+    pts = np.vstack([kit.part(i).corners() @ (frame[:3, :3] @ kit.poses[i][:3, :3]).T + frame[:3, :3] @ kit.poses[i][:3, 3]
+                     for i in kit.instances])
+    frame[2, 3] = -pts[:, 2].min()
+    ex = SimpleNamespace(kit=kit, world=SimpleNamespace(pose=lambda inst: frame @ kit.poses[inst]))
+    sup = dict(kit.layout)["support"]
+    h, why = team_support_height(ex, "back", "seat", sup)
+    assert why is None and h == pytest.approx(0.0875, abs=1e-3)
+    low = dataclasses.replace(sup, size=(0.35, 0.10, 0.12))
+    h, why = team_support_height(ex, "back", "seat", low)
+    assert h is None and "the support would have to be at least 0.15 m high" in why
 
 
 def test_the_chairs_recipe_gives_the_backs_place_to_both_robots_holder_first():
