@@ -20,7 +20,7 @@ physics on a second thread, the controllers one tick behind), `sequential` (one 
 counts both threads; "controllers CPU" is the main thread's alone (`time.thread_time`: the skills,
 the executor, the guard, the dispatcher; pipelined, the physics thread's is the difference), which
 the other engineers' load moves less than the wall time. Each run's row gives the load average at
-its start.
+its start. The modules a run imports lazily are imported before the first timer (`warm_imports`).
 """
 from __future__ import annotations
 
@@ -57,6 +57,8 @@ def main(argv=None) -> int:
     noise = Noise.paper() if args.noise == "paper" else Noise.none()
     import tempfile
 
+    warm_s, warm_n = warm_imports()
+
     load0 = os.getloadavg()[0]
     reports, cpus, physics, modes, mains, loads = [], [], [], [], [], []
     for k in range(args.repeat):
@@ -77,7 +79,8 @@ def main(argv=None) -> int:
             modes.append(mode)
     load1 = os.getloadavg()[0]
     print(f"Simulator, {args.kit}, {len(program.steps)} steps, noise {args.noise}, seed {args.seed}, "
-          f"{args.repeat} run(s); load average {load0:.1f} -> {load1:.1f} on {os.cpu_count()} CPUs")
+          f"{args.repeat} run(s); load average {load0:.1f} -> {load1:.1f} on {os.cpu_count()} CPUs; "
+          f"{warm_n} modules imported before the runs in {warm_s:.1f} s (not timed)")
     print()
     frames = " key frames (s) |" if args.frames else ""
     print(f"| run | mode | load | success | sim time (s) | wall (s) | sim s / wall s | CPU (s) | controllers CPU (s) | "
@@ -123,6 +126,30 @@ def main(argv=None) -> int:
     for inst, e in r.parts.items():
         print(f"| {inst} | {e['pos_error_m'] * 1000:.1f} | {e['angle_error_deg']:.1f} |")
     return 0
+
+
+WARM_PACKAGES = ("ikeabot.sim", "ikeabot.dispatch", "ikeabot.preplan", "abpl.planner", "abpl.analysis")
+
+
+def warm_imports() -> tuple[float, int]:
+    """Import every module of the packages a run imports lazily (the skills, the dispatcher's re-planning,
+    the planner's validation), before any timer: a run's first repeat otherwise times their import, and
+    with stale or no .pyc files (PYTHONDONTWRITEBYTECODE is set here) that is their compilation, 2.1 s
+    for the 43 modules in /work/main at load 3. Returns (seconds, modules). A module whose optional
+    dependency is missing is left out (a run that needs it fails as it would)."""
+    import importlib
+    import pkgutil
+
+    t, n = time.perf_counter(), 0
+    for name in WARM_PACKAGES:
+        package = importlib.import_module(name)
+        for info in pkgutil.walk_packages(package.__path__, name + "."):
+            try:
+                importlib.import_module(info.name)
+                n += 1
+            except ImportError:
+                pass
+    return time.perf_counter() - t, n
 
 
 def _physics_seconds(world) -> float:

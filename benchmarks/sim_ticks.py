@@ -138,6 +138,10 @@ def main(argv=None) -> int:
     data = ROOT / "tests" / "sim" / "data" / args.kit
     program = compile_paths([str(data / "blueprint.abpl"), str(data / "recipe.abpl")]).program
     kit = load_assembly(data / "assembly.json", kit_from_spec(ROOT / "examples" / args.kit / "parts.yaml"))
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    from sim import warm_imports  # (benchmarks/sim.py: the lazily imported modules, before any timer)
+
+    warm_imports()
     ticks = Ticks()
     instrument(ticks)
     load0 = os.getloadavg()
