@@ -147,7 +147,9 @@ def onto_edge(robot, part: int, grasp, weld: str, obstacles, others) -> Skill:
     would take the wrist past A4's range), then onto it, the edge between the fingers; grasp. A grasp slanted
     UP (the wrist under the hand: a team's grip, `team_grip`) comes from a stance that puts the wrist
     WRIST_FROM_A2_UP from the shoulder (nearer, A4 reaches its range before the hand is slanted up enough), the
-    hand SIDE_OUT_UP short of the grasp at its height, then in."""
+    hand SIDE_OUT_UP short of the grasp at its height, then in, both reaches whole-body (the arm reaches a grip
+    slanted 30 deg up low on an edge only with the wrist 0.20-0.24 m ahead of the shoulder: the base is placed
+    within that by the reach, not by the drive alone)."""
     from .robot.handle import body_pose
     from .skills.actions import Deferred, _facing, _world, drive_to
     from .skills.grasp import Grasp, Open
@@ -183,8 +185,8 @@ def onto_edge(robot, part: int, grasp, weld: str, obstacles, others) -> Skill:
     return Sequence(
         Deferred(lambda: drive_to(robot, gp, reach(), obstacles, others, headings=[heading()])),
         Open(robot),
-        Deferred(lambda: Reach(robot, Goal(pre(), rot=rot()))),
-        Deferred(lambda: Reach(robot, Goal(gp(), rot=rot()), speed=0.04, tol=0.002)),
+        Deferred(lambda: Reach(robot, Goal(pre(), rot=rot()), whole_body=tilt < 0)),
+        Deferred(lambda: Reach(robot, Goal(gp(), rot=rot()), speed=0.04, tol=0.002, whole_body=tilt < 0)),
         Grasp(robot, part, weld),
     )
 
@@ -491,10 +493,9 @@ def arm_way_clear(ex, part: str, target: str, th: int, reach: float, yaw_offset:
 
     world = ex.world
     hole = np.asarray(ex.kit.part(target).holes[th].position, float)
+    seen = {}  # (the physics state it was computed in) -> (hole, the tall parts' footprints): one per state
 
-    def ok(yaw: float) -> bool:
-        T = world.pose(target)
-        p = T[:3, :3] @ hole + T[:3, 3]
+    def standing(p):
         tall = []
         for inst, b in world.body.items():
             if inst in (part, target):
@@ -502,14 +503,23 @@ def arm_way_clear(ex, part: str, target: str, th: int, reach: float, yaw_offset:
             P = world.pose(inst)
             if float((ex.kit.part(inst).corners() @ P[:3, :3].T + P[:3, 3])[:, 2].max()) > p[2] + TALL:
                 tall.append(b)
-        if not tall:
+        return [footprint(world.model, world.data, b) for b in tall]
+
+    def ok(yaw: float) -> bool:
+        key = (world.time, world.guard.steps, world.guard.writes)  # (a standoff asks for 24 headings in one state)
+        if key not in seen:
+            T = world.pose(target)
+            p = T[:3, :3] @ hole + T[:3, 3]
+            seen.clear()
+            seen[key] = (p, standing(p))
+        p, feet = seen[key]
+        if not feet:
             return True
         h = yaw - yaw_offset
         base = p[:2] - reach * np.array([np.cos(h), np.sin(h)])
         a1 = base + A1_AHEAD * np.array([np.cos(yaw), np.sin(yaw)])
         way = a1 + np.linspace(0.0, 1.0, 12)[:, None] * (p[:2] - a1)
-        m, d = world.model, world.data
-        return all(float(poly_distance(footprint(m, d, b), way).min()) >= ARM_CLEAR for b in tall)
+        return all(float(poly_distance(fp, way).min()) >= ARM_CLEAR for fp in feet)
     return ok
 
 

@@ -97,36 +97,27 @@ def test_second_kit_end_to_end(kit, tmp_path):
     assert sim["teleports"] == 0
 
 
-CHAIR_LIMIT = ("attach_back_to_seat", "unreachable")
-"""The chair's one failure (issue #9 item 6, docs/sim.md, Every kit; docs/robots.md, Limits): its back is
-placed by the two robots together (one youBot's wrist cannot hold it at its place, ikeabot.preplan.two_hands),
-and that step is refused before anything moves: no level grip on its upright edges reaches both the back
-standing on the floor and its place 0.48 m up (the wrist's reach). Everything before it succeeds in physics."""
-
-
 def test_chair_end_to_end(tmp_path):
-    """The chair through every stage: the blueprint gives the back's attach to two robots, the dispatcher
-    gives that step both robots; in physics the four legs go into the seat lying upside down, the two robots
-    flip it onto its legs and the back is picked; the run fails with exactly one failed step, the back's
-    team attach `unreachable` (the fasten after it does not run); the chair stands on its four legs."""
+    """The chair through every stage, assembled in physics (issue #9 item 6, docs/sim.md, Every kit): the four
+    legs go into the seat lying upside down, the two robots flip it onto its legs, the delivery robot picks the
+    back and sets it down on the kit's re-grip support (layout.support), both robots take it by its upright
+    edges and place it on its first dowel together (the blueprint's two-robot attach, both robots in sim.json),
+    and the assembly robot drives its second screw up through the seat. Exit 0, every step ok, every part
+    within 5 mm, the chair on its four feet, zero teleports."""
     out = tmp_path / "chair"
     run = assemble(ROOT / "examples" / "chair" / "parts.yaml", "-o", out, "-q")
     _, sim = check_pipeline(out, run)
     assert "attach_back_to_seat(robot(Robot) [2]" in (out / "blueprint.abpl").read_text()
-    assert run.code == 1 and not sim["success"] and not sim["goal_met"]
-    failed = [(s["action"], s["cause"]) for s in sim["steps"] if not s["ok"]]
-    assert failed == [CHAIR_LIMIT], "\n".join(sim["causes"])
+    assert run.code == 0 and sim["success"] and sim["goal_met"], "\n".join(sim["causes"])
+    assert all(s["ok"] for s in sim["steps"]) and len(sim["steps"]) == 18
     (team,) = [s for s in sim["steps"] if s["action"] == "attach_back_to_seat"]
     assert sorted(team["robots"]) == ["assembly_robot[0]", "delivery_robot[0]"]
-    assert "bottom edge 0.48 m up" in sim["causes"][0]
-    ran = {s["action"] for s in sim["steps"] if s["ok"]}
-    assert {"attach_leg_to_seat", "flip_seat", "pick_up_back"} <= ran and "fasten_back_to_seat" not in ran
-    assert sum(s["action"] == "attach_leg_to_seat" and s["ok"] for s in sim["steps"]) == 4
+    ran = [s["action"] for s in sim["steps"]]
+    assert ran.count("attach_leg_to_seat") == 4 and {"flip_seat", "pick_up_back", "fasten_back_to_seat"} <= set(ran)
     checks = {c["name"]: c for c in sim["checks"]}
     assert checks["upright"]["ok"] and checks["on its feet"]["ok"], checks
-    for part, err in sim["parts"].items():  # the legs in place (the back is not)
-        if part.startswith("leg_") or part == "seat":
-            assert err["pos_error_m"] < 0.005, (part, err)
+    for part, err in sim["parts"].items():
+        assert err["pos_error_m"] < 0.005, (part, err)
     assert sim["teleports"] == 0
 
 

@@ -181,3 +181,76 @@ def test_the_chairs_recipe_gives_the_backs_place_to_both_robots_holder_first():
     (team,) = [t for t in tasks if t.kind == "place_team"]
     assert team.robots == ("delivery_robot[0]", "assembly_robot[0]") and team.part == "back" and team.onto == "seat"
     assert [t.kind for t in tasks].count("attach") == 4 and [t.kind for t in tasks][-1] == "fasten"
+
+
+CHAIR_SEAT_TOP = 0.48  # m: the chair's seat standing on its legs
+
+
+@pytest.fixture(scope="module")
+def from_support():
+    """The chair's back's way in actions._place_team with the kit's support, in a small world: robot 0 picks the
+    0.49 kg back-sized panel off the floor by an upright edge (slanted 60 deg down, low on the edge as grasp_spec
+    takes a part the support serves), sets it down on a 0.16 m support (actions.set_down at actions.on_support),
+    and the two take it by its upright edges slanted 30 deg up (actions.team_support_height's rule) and carry it
+    over to beside a chair-like seat, up, over and down onto it (actions.place_together)."""
+    import dataclasses
+
+    import mujoco
+
+    from ikeabot.sim.actions import (SET_CLEAR, SET_WRIST, TEAM_LIFT, TEAM_TILT, TEAM_WRIST_HIGH, TEAM_WRIST_LOW,
+                                     on_support, pick_up_side, place_together, set_down, staging_pose)
+    from ikeabot.sim.robot import youbot
+    from ikeabot.sim.scene import Support
+
+    sup = Support((0.0, -1.2), 0.0, (0.35, 0.10, 0.16), ("panel",))
+    parts = [workcell.Part("panel", BACK, (0.0, -2.1, 0.25), mass=0.49),
+             workcell.Part("support", sup.size, (0.0, -1.2, 0.08), fixed=True),
+             workcell.Part("seat", (0.45, 0.45, 0.03), (0.0, 0.21, 0.465), fixed=True)]
+    parts += [workcell.Part(f"leg{k}", (0.04, 0.04, 0.45), (x, y, 0.225), fixed=True)
+              for k, (x, y) in enumerate([(-0.185, 0.025), (0.185, 0.025), (-0.185, 0.395), (0.185, 0.395)])]
+    cell = workcell.build(parts=parts, robots=[(0.9, -2.1, 180.0), (-0.95, -1.2, 0.0)], joints=[("panel", "seat")])
+    m = cell.model
+    g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "support")
+    m.geom_contype[g], m.geom_conaffinity[g] = 2, 1  # a fixture: the panel rests on it as on the floor (scene.py)
+    m.body_contype[m.geom_bodyid[g]], m.body_conaffinity[m.geom_bodyid[g]] = 2, 1
+    panel, seat_body = cell.body("panel"), cell.body("seat")
+    part = SimPartType("panel", (Geom("box", BACK),), (), 0.49)
+    r0, r1 = cell.robots
+    welds = [cell.holds[k].grip["panel"] for k in (0, 1)]
+    low = dataclasses.replace(grasps.Gripper.youbot(), side_wrist_z=SET_WRIST - sup.height - SET_CLEAR)
+    g = grasps.choose(part, body_pose(cell.data, panel), low, None, tilt_deg=None)
+    end = np.eye(4)
+    end[:3, 3] = (0.0, 0.0, CHAIR_SEAT_TOP + BACK[2] / 2 + 0.001)
+    seat_box = np.array([[x, y, z] for x in (-0.225, 0.225) for y in (-0.015, 0.435) for z in (0.45, 0.48)])
+    beside = staging_pose(end, part.corners(), seat_box)
+    drop = youbot.TCP_PAST_A4 * np.sin(np.radians(-TEAM_TILT))
+    h = (max(TEAM_WRIST_LOW + drop - sup.height, 0.03) + TEAM_WRIST_HIGH + drop - CHAIR_SEAT_TOP - TEAM_LIFT) / 2
+    seat = Seat(r0, panel, BACK_HOLE, seat_body, (np.array([0.0, -0.21, 0.015]), np.array([0.0, 0.0, -1.0])),
+                "joint__panel__seat")
+    obstacles = [cell.body(p.name) for p in parts]
+    statuses = []
+    for s in (pick_up_side(r0, panel, g, welds[0], obstacles, [r1]),
+              set_down(r0, panel, welds[0], lambda: on_support(end, part.corners(), sup), obstacles, [r1])):
+        (st,) = cell.run([s], 90.0)
+        statuses.append(st)
+        if not st.done:
+            return cell, statuses, None
+    staged = body_pose(cell.data, panel)
+    (st,) = cell.run([place_together([r0, r1], panel, part, None, h, welds, end, seat, obstacles, tilt_deg=TEAM_TILT,
+                                     via=tuple(beside[:2, 3]), lift=TEAM_LIFT)], 150.0)
+    statuses.append(st)
+    for _ in range(50):
+        cell.step()
+    return cell, statuses, staged
+
+
+def test_one_robot_sets_it_on_the_support_and_two_take_it_from_there_onto_the_seat(from_support):
+    cell, statuses, staged = from_support
+    assert all(st.done for st in statuses), [(st.cause, st.detail) for st in statuses]
+    assert np.linalg.norm(staged[:2, 3] - [0.0, -1.2]) < 0.02 and abs(staged[2, 3] - (0.16 + BACK[2] / 2)) < 0.005
+    T = body_pose(cell.data, cell.body("panel"))
+    assert np.linalg.norm(T[:3, 3] - [0.0, 0.0, CHAIR_SEAT_TOP + BACK[2] / 2]) < 0.004, T[:3, 3]
+    assert np.degrees(np.arccos(np.clip((np.trace(T[:3, :3]) - 1) / 2, -1, 1))) < 2.0
+    assert cell.data.eq_active[__import__("ikeabot.sim.robot.handle", fromlist=["eq_id"]).eq_id(cell.model,
+                                                                                                 "joint__panel__seat")]
+    assert cell.guard.writes == 0
