@@ -112,29 +112,53 @@ def test_both_ends_of_a_shelf_on_one_side_are_rejected(tmp_path, bookshelf):
         assert p.returncode == 1 and "step 18 " in p.stdout and why in p.stdout, p.stdout
 
 
-MINI = (EXAMPLES / "bookshelf" / "parts.yaml").read_text()
+def _mini_spec() -> str:
+    """The bookshelf with two shelves (a side of two rows, 0.6 m) and eight dowels: still a large kit."""
+    text = (EXAMPLES / "bookshelf" / "parts.yaml").read_text()
+    for old, new in (("{side: 2, shelf: 3, dowel: 12}", "{side: 2, shelf: 2, dowel: 8}"),
+                     ("[0.30, 0.018, 1.00]", "[0.30, 0.018, 0.60]"), ("[0.15, 0.009, 0.50]", "[0.15, 0.009, 0.30]"),
+                     ("0.509]", "0.559]"),
+                     ("           {diameter: 0.008, kind: panel, mates_with: [dowel], position: [0.075, 0.018, 0.959], "
+                      "direction: [0, -1, 0]},\n", ""),
+                     (",\n           {diameter: 0.008, kind: panel, mates_with: [dowel], position: [0.225, 0.018, 0.959], "
+                      "direction: [0, -1, 0]} ]", " ]")):
+        assert old in text
+        text = text.replace(old, new)
+    return text
 
 
-def test_a_small_shelf_plans_and_its_recipe_builds_the_assembly(tmp_path):
-    """Two sides of two rows, two shelves, eight dowels (a large kit: more than four identical parts): the
-    blueprint has the blocks, the native planner's recipe executes to the goal and its final pairs map onto the
-    preplanner's assembly.json (ikeabot.sim.mapping)."""
+@pytest.fixture(scope="module")
+def mini(tmp_path_factory):
+    """(spec, preplanner output directory) of the two-shelf kit."""
     from ikeabot.cli import main
+
+    d = tmp_path_factory.mktemp("mini")
+    spec = d / "parts.yaml"
+    spec.write_text(_mini_spec())
+    (d / "dowel.ply").write_bytes((EXAMPLES / "bookshelf" / "dowel.ply").read_bytes())
+    assert main(["preplan", str(spec), "-o", str(d / "out"), "--no-render", "-q"]) == 0
+    return spec, d / "out"
+
+
+def _maps(program, kit, pairs) -> bool:
+    from ikeabot.sim.kit import KitError
+    from ikeabot.sim.mapping import build_mapping
+
+    try:
+        build_mapping(program, kit, pairs=pairs)
+    except KitError:
+        return False
+    return True
+
+
+def test_a_small_shelf_plans_and_its_recipe_builds_the_assembly(mini):
+    """The two-shelf kit's blueprint has the blocks, the native planner's recipe executes to the goal and its
+    final pairs map onto the preplanner's assembly.json (ikeabot.sim.mapping)."""
+    from abpl.driver import compile_paths
     from ikeabot.sim.kit import kit_from_spec, load_assembly
     from ikeabot.sim.mapping import build_mapping, final_pairs
-    from abpl.driver import compile_paths
 
-    spec = tmp_path / "parts.yaml"
-    spec.write_text(MINI.replace("{side: 2, shelf: 3, dowel: 12}", "{side: 2, shelf: 2, dowel: 8}")
-                    .replace("[0.30, 0.018, 1.00]", "[0.30, 0.018, 0.60]").replace("[0.15, 0.009, 0.50]", "[0.15, 0.009, 0.30]")
-                    .replace("0.509]", "0.559]").replace(
-                        "           {diameter: 0.008, kind: panel, mates_with: [dowel], position: [0.075, 0.018, 0.959], "
-                        "direction: [0, -1, 0]},\n", "").replace(
-                        ",\n           {diameter: 0.008, kind: panel, mates_with: [dowel], position: [0.225, 0.018, 0.959], "
-                        "direction: [0, -1, 0]} ]", " ]"))
-    (tmp_path / "dowel.ply").write_bytes((EXAMPLES / "bookshelf" / "dowel.ply").read_bytes())
-    out = tmp_path / "out"
-    assert main(["preplan", str(spec), "-o", str(out), "--no-render", "-q"]) == 0
+    spec, out = mini
     text = (out / "blueprint.abpl").read_text()
     assert "group block(SideBlock) [2] {}" in text and "property(SideBlock) on_side = None;" in text
     recipe = out / "recipe.abpl"
@@ -148,6 +172,78 @@ def test_a_small_shelf_plans_and_its_recipe_builds_the_assembly(tmp_path):
     matings = {frozenset((tuple(a), tuple(b))) for a, b in kit.matings}
     pairs = final_pairs(result.program)
     assert len(pairs) == 16 and all(frozenset((m.spot_of[a], m.spot_of[b])) in matings for a, b in pairs)
+
+
+def _walks(program, n: int, seed: int) -> list[tuple]:
+    """The attached pairs of the goal states that n random walks reach. A walk undocks, then repeatedly takes a
+    fasten or brings a part (pick up, hand off) and attaches it, every binding (part, block, hole) at random,
+    mostly a move that joins a dowel's second end when there is one; it stops at the goal or a dead end."""
+    import random
+
+    from abpl.analysis.structure import Structure
+    from abpl.planner.lazy import LazySpace
+
+    space = LazySpace(program, Structure.of(program))
+    names = [a.name for a in program.actions]
+    ons = [v for v in program.variables if v.prop.startswith("on_")]
+    rng = random.Random(seed)
+
+    def succ(state, prefix, one_each=False):  # one_each: one binding per action (fresh parts of a type are alike)
+        out = {}
+        for label, s in space.successors(state, symmetry=False):
+            if names[label[0]].startswith(prefix):
+                out.setdefault(label[0] if one_each else len(out), s)
+        return list(out.values())
+
+    def complete(state):  # connectors with both ends joined
+        return len({v.object for v in ons}) - len({v.object for v in ons if state[v.id] is None})
+
+    found = []
+    for _ in range(n):
+        state = program.initial_state()
+        for _ in range(200):
+            if space.is_goal(state):
+                break
+            moves = succ(state, "undock_tool")[:1] or succ(state, "fasten_")
+            for s1 in succ(state, "pick_up_", one_each=True):
+                for s2 in succ(s1, "hand_off"):
+                    moves += succ(s2, "attach_")
+            moves = moves or succ(state, ("stand_", "flip_"))
+            if not moves:
+                break
+            best = [m for m in moves if complete(m) > complete(state)]
+            state = rng.choice(best if best and rng.random() < 0.85 else moves)
+        if space.is_goal(state):
+            pairs = {}
+            for v in program.variables:
+                o = state[v.id]
+                if v.prop == "attached_to" and o is not None:
+                    pairs.setdefault(frozenset((v.object, o)), (min(v.object, o), max(v.object, o)))
+            found.append(tuple(sorted(pairs.values())))
+    return found
+
+
+def test_every_goal_state_random_walks_reach_is_the_assembly(mini, monkeypatch):
+    """Random walks through the two-shelf blueprint's actions (any order, any blocks and holes): every goal state
+    they reach maps onto assembly.json. The same walks through the blueprint written without the hierarchy (the
+    flat goal: every hole attached) reach goal states that do not."""
+    from abpl.driver import compile_text
+    from ikeabot.preplan import blueprint
+    from ikeabot.preplan.blocks import NONE
+    from ikeabot.sim.kit import kit_from_spec, load_assembly
+
+    spec, out = mini
+    kit = load_assembly(out / "assembly.json", kit_from_spec(spec))
+    program = compile_text((out / "blueprint.abpl").read_text(), path="blueprint.abpl").program
+    reached = _walks(program, 4, seed=1)
+    assert len(reached) >= 3 and all(_maps(program, kit, pairs) for pairs in reached)
+    pkit = load_kit(spec)
+    asm = plan_assembly(pkit).best
+    monkeypatch.setattr(blueprint, "hierarchy", lambda *a, **k: NONE)
+    flat = compile_text(generate_blueprint(pkit, asm, plan_build(pkit, asm)), path="flat.abpl").program
+    assert "block" not in str(flat.objects[-1].path)
+    loose = _walks(flat, 4, seed=1)
+    assert loose and not all(_maps(flat, kit, pairs) for pairs in loose)
 
 
 def test_the_witness_recipe_names_the_first_links(bookshelf):
