@@ -14,6 +14,13 @@ without the Torq tool (the preplanner's analytic model; the rule adds the tool's
 Kinematics only (mj_kinematics, mj_comPos); no physics is stepped. The physics at the pick (a
 pick_up_side run: `physics`) is benchmarks/panels.py --physics (about 5 CPU s a grasp).
 
+`--support`: the chair's back taken from a support by grips slanted 30 deg up (actions.team_support_height): for
+support heights 0.12-0.20 m and grip heights 3-15 cm above the back's bottom edge, whether the arm reaches the
+grip with the back on the support (reach.plan_arm, 2 mm / 1 deg, no contact of the arm with the back or the
+support, the wrist `WA` 0.20, 0.22 or 0.24 m ahead of the shoulder) and 3 cm over its place on a chair-like
+seat 0.48 m up (legs and seat as fixed boxes, the wrist anywhere from 0 to 0.24 m ahead), and the rule's
+window (the wrists 0.14-0.50 m up at both). Kinematics only.
+
 `--team`: two robots carry a panel of the chair's back's size and mass (0.45 x 0.03 x 0.50 m, 0.49 kg) from
 the floor onto a 0.10 m support together (actions.place_together: level grips 0.25 m above its bottom
 edge, skills.place_team), and A4's actuator force of each robot is sampled while both hold it off the
@@ -147,13 +154,86 @@ def team_row(mass: float = 0.49, h: float = 0.25):
     return st, cell.t - t0, stats
 
 
+def support_check(bottom, tilt, h, support=None, chair=False, wa=None):
+    """(reached, contacts): the back-sized panel standing with its bottom `bottom` m up (on `support` = (height,
+    length) or at its place on a chair-like seat), the grip `h` m above its bottom slanted `tilt` deg, the base
+    facing along the approach with the wrist `wa` m ahead of the shoulder (horizontally)."""
+    from ikeabot.sim.robot import youbot
+    from ikeabot.sim.skills.actions import A1_AHEAD
+
+    size, mass = (0.03, 0.45, 0.50), 0.49
+    centre = (0.0, 0.0, bottom + size[2] / 2)
+    part = SimPartType("panel", (Geom("box", size),), (), mass)
+    T = np.eye(4)
+    T[:3, 3] = centre
+    g = grasps.choose(part, T, grasps.Gripper.youbot(), tilt_deg=tilt)
+    p = np.asarray(g.point) + centre
+    p[2] = bottom + h
+    a = np.asarray(g.approach)
+    hd = math.atan2(a[1], a[0])
+    reach = A1_AHEAD + youbot.A2_OFFSET[0] + wa + youbot.TCP_PAST_A4 * math.cos(math.radians(tilt))
+    base = (p[0] - reach * math.cos(hd), p[1] - reach * math.sin(hd), math.degrees(hd))
+    parts = [workcell.Part("panel", size, centre, mass=mass, fixed=True)]
+    if support:
+        parts.append(workcell.Part("support", (0.10, support[1], support[0]), (0, 0, support[0] / 2), fixed=True))
+    if chair:
+        parts.append(workcell.Part("seat", (0.45, 0.45, 0.03), (-0.21, 0, 0.465), fixed=True))
+        parts += [workcell.Part(f"leg{k}", (0.04, 0.04, 0.45), (x, y, 0.225), fixed=True)
+                  for k, (x, y) in enumerate([(-0.395, -0.185), (-0.025, -0.185), (-0.395, 0.185), (-0.025, 0.185)])]
+    cell = workcell.build(parts=parts, robots=[base])
+    r = cell.robots[0]
+    q, ep, er = plan_arm(r, Frame.tcp(r), Goal(p, rot=slanted(_facing(r, p), math.radians(tilt))))
+    m, d = cell.model, cell.data
+    d.qpos[r.arm_qadr] = q
+    mujoco.mj_forward(m, d)
+    fingers = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, b) for b in r.names.finger_bodies}
+    touch = [c for c in d.contact[:d.ncon] if c.dist < 0 and not (
+        {m.body(m.geom_bodyid[c.geom1]).name, m.body(m.geom_bodyid[c.geom2]).name} & {"panel"}
+        and {m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]} & fingers)]
+    return ep < 0.002 and er < math.radians(1.0), len(touch)
+
+
+def support_table():
+    from ikeabot.sim.actions import TEAM_LIFT, TEAM_TILT, TEAM_WRIST_HIGH, TEAM_WRIST_LOW
+    from ikeabot.sim.robot import youbot
+
+    drop = youbot.TCP_PAST_A4 * math.sin(math.radians(-TEAM_TILT))
+    place = 0.48 + TEAM_LIFT
+    heights = [round(0.03 + 0.01 * k, 2) for k in range(13)]
+    top = {h: any(support_check(place, TEAM_TILT, h, None, True, wa)[0] and not support_check(place, TEAM_TILT, h, None,
+                                                                                              True, wa)[1]
+                  for wa in (0.0, 0.05, 0.10, 0.15, 0.20, 0.24)) for h in heights}
+    print(f"\n| support (m) | rule's window, grip above the bottom edge (mm) | grips reached on the support: wrist "
+          f"0.20 / 0.22 / 0.24 m ahead (mm above the bottom edge) | reached {TEAM_LIFT * 100:.0f} cm over the place (mm) "
+          f"| both |")
+    print("|---|---|---|---|---|")
+    for s_h in (0.12, 0.14, 0.16, 0.18, 0.20):
+        lo, hi = max(TEAM_WRIST_LOW + drop - s_h, 0.03), TEAM_WRIST_HIGH + drop - place
+        window = f"{lo * 1000:.0f}-{hi * 1000:.0f}" if lo <= hi else "none"
+        on = {}
+        for wa in (0.20, 0.22, 0.24):
+            on[wa] = [h for h in heights if (lambda r: r[0] and not r[1])(support_check(s_h, TEAM_TILT, h, (s_h, 0.35),
+                                                                                          False, wa))]
+        any_on = sorted(set().union(*on.values()))
+        both = [h for h in any_on if top[h]]
+        fmt = lambda v: f"{v[0] * 1000:.0f}-{v[-1] * 1000:.0f}" if v else "none"  # noqa: E731
+        print(f"| {s_h:.2f} | {window} | {' / '.join(fmt(on[w]) for w in (0.20, 0.22, 0.24))} | "
+              f"{fmt([h for h in heights if top[h]])} | {fmt(both)} |")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--physics", action="store_true", help="also run each pick in physics")
     ap.add_argument("--team", action="store_true", help="also the two robots' place of the back-sized panel in physics")
+    ap.add_argument("--support", action="store_true", help="only the back's grips from a support (kinematics)")
     args = ap.parse_args(argv)
     w0, c0 = time.perf_counter(), time.process_time()
     print(f"load average {os.getloadavg()[0]:.1f}")
+    if args.support:
+        support_table()
+        print(f"\nwall {time.perf_counter() - w0:.1f} s, CPU {time.process_time() - c0:.1f} s, "
+              f"load average {os.getloadavg()[0]:.1f}")
+        return 0
     print("| panel | kg | where | tilt (deg, + down) | tcp depth in the edge (mm) | reached | A4 hand (N·m) | "
           "A4 total (N·m) | A4 two hands (N·m) | rule one / two (N·m) | physics at the pick |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
