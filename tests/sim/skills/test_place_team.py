@@ -125,8 +125,8 @@ def test_one_robot_sets_it_down_beside_its_place_and_two_place_it(carried):
 def test_the_chairs_back_is_out_of_two_youbots_reach_on_the_standing_chair():
     """actions.team_heights on the chair standing assembled (the seat's pose as it rests, its feet on the floor;
     no physics): the back's place is 0.48 m up; carried 5 cm over it a level hand would hold it below its
-    bottom edge, and standing on the floor a grip that low is under a level hand's reach: the team place is
-    refused before anything moves, saying so."""
+    bottom edge, and standing on the floor a grip that low is under a level hand's reach: without the kit's
+    support the team place is refused before anything moves, saying so and how high a support must be."""
     from types import SimpleNamespace
 
     from ikeabot.sim.actions import team_heights
