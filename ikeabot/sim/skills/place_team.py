@@ -7,23 +7,27 @@ ikeabot.preplan.two_hands decides which).
     team_place(robots, part, ..., grips)                       # grasp, track, seat, release, back out
 
 The robots already stand at their grasps (or come onto them: `team_place` starts with each robot's
-`onto_edge`). TeamTrack: when it starts, each robot's hand is measured in the part's frame (`hand_k`,
-the grasp weld keeps it so); the part's reference pose then follows a polyline of positions (`path`,
-world, for the part frame's origin) while its orientation turns from where it is to `rot_end`; robot
-k's target is the part pose at its OWN progress s_k times hand_k. s_k advances at the segment's speed
-times a factor that slows a robot ahead of the other and speeds one behind (their paces matched, as
-the flip's: skills.flip), the progress measured as the commanded s_k less that robot's tracking error.
+`onto_edge`). TeamTrack: the part's reference pose follows a polyline of positions (`path`, world, for the
+part frame's origin) while its orientation turns from where it is to `rot_end`; ONE reference for both
+robots, its progress s advancing at the segment's speed, slowed while the part lags it by more than
+TRACK_SLACK. The feedback is the part's own pose (read from the simulated state, as the skills read a
+part's pose): each robot's tcp is given the part's correcting motion at its grip (the path's velocity, the
+part's position and orientation errors times a gain, the rigid-body velocity at the tcp), so both hands
+make the same rigid correction. (Each hand tracking its own target on the rigid part, the two position
+controllers wound up against each other through it: A4 at full torque while a 0.49 kg panel rose.)
 Joint velocities come from each robot's whole-body Jacobian (base x, y, yaw and the arm; damped least
 squares, skills.reach.DiffIK) with the path's velocity as feed-forward: the youBot's arm has five
 joints, so a motion of the panel across the arms' plane (toward its place on the target) is made by
-the bases, as in the flip; the bases are otherwise held where they stand (low weight on their columns).
+the bases, as in the flip; the bases are otherwise held where they stand (low weight on their columns),
+or, with `stance` (grips slanted up: `slanted_reach`), kept behind the wrists in the track's null space
+(skills.flip's `_keep_stance`).
 
 Seat: the TRUE holes must be within the capture tolerance (4 mm of one axis, 4 deg of opposite
 directions, 2 mm in to 5 mm out), else failed 'missed hole'; then the joint weld is switched on at the
 seated pose (skills.seat, as skills.place does for one robot). Then both let go and back out along
 their approaches.
 
-Failed: 'dropped part' (a grasp weld is off), 'blocked' (a tcp 4 cm off its path, or an arm servo at
+Failed: 'dropped part' (a grasp weld is off), 'blocked' (the part 4 cm off its path, or an arm servo at
 full torque for 1 s: too heavy a load), 'joint limit' (a joint held at a limit 0.5 s), 'singular',
 'timeout'. Nothing writes a pose; the welds are switched as grasp, place and screw switch them.
 """
