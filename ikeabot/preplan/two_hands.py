@@ -45,6 +45,10 @@ one hand 2.55 N·m at best (2.33 without the tool; slanted up 45 deg: slanted do
 above 0.535 m), two hands 1.14 N·m each at best (45 deg up; 1.61 level): a team place. The bench's
 trestle (0.45 kg, on the top 0.04 m up) is placed by one hand slanted 60 deg down (1.84 N·m, 1.68
 without the tool): not a team place.
+
+The rule is about strength only: whether two robots also reach the place is the simulator's
+(ikeabot.sim.actions._place_team): the chair's back taken from the floor is not (a grip does not change
+while it is carried upright), taken from the kit's support (parts.yaml `layout.support`) it is.
 """
 from __future__ import annotations
 
