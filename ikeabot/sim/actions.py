@@ -120,8 +120,9 @@ def grasp_spec(ex, inst: str, rng):
     at = GRASP_AT_SHORT if ring_along(ex, inst) else GRASP_AT
     gripper = Gripper.youbot()
     sup = support_for(ex, inst)
-    if sup is not None:  # to be set down on the support: taken lower on its edge, so that the wrist is SET_WRIST there
-        gripper = dataclasses.replace(gripper, side_wrist_z=min(gripper.side_wrist_z, SET_WRIST - sup.height - SET_CLEAR))
+    if sup is not None:  # to be set down on the support: taken lower on its edge, the wrist SET_WRIST up there
+        gripper = dataclasses.replace(gripper,
+                                      side_wrist_z=min(gripper.side_wrist_z, SET_WRIST - sup.height - SET_CLEAR))
     g = choose(part, ex.world.pose(inst), gripper, hole, along_hole=at, tilt_deg=None)  # on the floor
     if isinstance(g, NoGrasp):
         return Refusal("cannot grasp", f"{inst}: {g.reason}")
@@ -687,8 +688,9 @@ def team_heights(ex, part: str, target: str):
                   f"wrist is higher still, and slanted 45 deg up (the wrist {drop:.3f} m under the hand) it would be "
                   f"{max(top - bottom - LIFT_OVER, 0.0) * 1000:.0f} mm over the floor with {part} standing there; "
                   f"taken from a support instead, by grips slanted up, the wrists' span ({TEAM_WRIST_LOW:g}-"
-                  f"{TEAM_WRIST_HIGH:g} m) needs one at least {bottom + TEAM_LIFT - (TEAM_WRIST_HIGH - TEAM_WRIST_LOW):.2f} m "
-                  f"high (the kit declares none for {part}: layout.support)")
+                  f"{TEAM_WRIST_HIGH:g} m) needs one at least "
+                  f"{bottom + TEAM_LIFT - (TEAM_WRIST_HIGH - TEAM_WRIST_LOW):.2f} m high (the kit declares none for "
+                  f"{part}: layout.support)")
 
 
 STAGE_OUT = 0.05  # m: a panel set down for the team stands this far clear of the target beside its place
@@ -952,9 +954,9 @@ def team_support_height(ex, part: str, target: str, support):
     return None, (f"its place on {target} has its bottom edge {bottom:.2f} m up and the support is "
                   f"{support.height:.2f} m high: grips slanted {-TEAM_TILT:g} deg up (the wrist {drop:.3f} m under "
                   f"the hand) would need to be at least {lo * 1000:.0f} mm above the part's bottom edge for the wrists "
-                  f"to be {TEAM_WRIST_LOW:g} m up on the support, and at most {hi * 1000:.0f} mm for them to be at most "
-                  f"{TEAM_WRIST_HIGH:g} m up {TEAM_LIFT:g} m over the place (the support would have to be at least "
-                  f"{bottom + TEAM_LIFT - (TEAM_WRIST_HIGH - TEAM_WRIST_LOW):.2f} m high)")
+                  f"to be {TEAM_WRIST_LOW:g} m up on the support, and at most {hi * 1000:.0f} mm for them to be at "
+                  f"most {TEAM_WRIST_HIGH:g} m up {TEAM_LIFT:g} m over the place (the support would have to be at "
+                  f"least {bottom + TEAM_LIFT - (TEAM_WRIST_HIGH - TEAM_WRIST_LOW):.2f} m high)")
 
 
 PLACE_REACH = 0.55  # m: the target hole ahead of the base centre when a part held in the gripper is placed
@@ -1127,8 +1129,8 @@ def _fasten(task, ex, obstacles, others) -> Skill:
             down = ring + UP_SCREW_DOWN * out
             return Sequence(Reach(r, Goal(down, axis=axis), frame=ring_frame(r), whole_body=True, speed=0.04, tol=0.01,
                                   tol_deg=5.0, timeout=10.0),
-                            Reach(r, Goal(down + FASTEN_BACK_OFF * back, axis=axis), frame=ring_frame(r), whole_body=True,
-                                  speed=0.06, tol=0.01, tol_deg=5.0, timeout=20.0))
+                            Reach(r, Goal(down + FASTEN_BACK_OFF * back, axis=axis), frame=ring_frame(r),
+                                  whole_body=True, speed=0.06, tol=0.01, tol_deg=5.0, timeout=20.0))
         return Reach(r, Goal(ring + FASTEN_BACK_OFF * out, axis=axis),
                      frame=ring_frame(r), whole_body=True, speed=0.06, tol=0.01, tol_deg=5.0, timeout=20.0)
 

@@ -265,7 +265,8 @@ def _support(path, v, types):
     where = f"{path}: field 'layout.support"
     if not isinstance(v, dict):
         return [f"{where}': expected a mapping with at, size, for (and yaw), got {v!r}"]
-    problems = [f"{where}.{k}': unknown; expected at, size, yaw, for" for k in v if k not in ("at", "size", "yaw", "for")]
+    keys = ("at", "size", "yaw", "for")
+    problems = [f"{where}.{k}': unknown; expected {', '.join(keys)}" for k in v if k not in keys]
 
     def numbers(key, n, lo, hi):
         x = v.get(key)

@@ -220,8 +220,8 @@ def slanted_reach(tilt_deg: float):
     """stance(height) -> m for TeamTrack (skills.flip's `_keep_stance`): how far ahead of the base centre a tcp
     whose approach is slanted `tilt_deg` (negative: up) is best held with the wrist (A4) at `height`: the wrist
     in the middle of the horizontal distances from the shoulder (A2) that the arm's planar chain (A2-A4, 0.1 rad
-    inside the joint limits) reaches ahead of it at that height with the hand so slanted, plus the tcp's 0.205 m past A4 (the
-    stance counts back from the wrist). flip_grips.comfortable_reach is the level hand's."""
+    inside the joint limits) reaches ahead of it at that height with the hand so slanted, plus the tcp's
+    0.205 m past A4 (the stance counts back from the wrist). flip_grips.comfortable_reach is the level hand's."""
     lo, hi = np.array(youbot.JOINT_RANGE[1:4]).T
     a2, a3 = np.meshgrid(np.linspace(lo[0] + 0.1, hi[0] - 0.1, 160), np.linspace(lo[1] + 0.1, hi[1] - 0.1, 160))
     a2, a3 = a2.ravel(), a3.ravel()
