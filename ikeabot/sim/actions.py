@@ -802,12 +802,14 @@ def place_together(robots, part: int, kpart, hole, h: float, welds, end: np.ndar
     edge, level or slanted `tilt_deg`, negative up; `onto_edge`), then skills.place_team carries it along
     `team_path`: (from a support, `via`: the point beside its place it is carried to first, TEAM_CLEAR over
     where it stands) straight up until its bottom is `lift` (LIFT_OVER) over its bottom at `end`, over to above
-    `end`, and down onto it; `seat` (skills.place_team.Seat) makes the joint; both let go, back out and park."""
+    `end`, and down onto it; `seat` (skills.place_team.Seat) makes the joint, and on a miss the team feels about
+    the hole (skills.place_team.FeelAbout, skills.search's spiral); both let go, back out and park."""
     from .grasps import NoGrasp
     from .robot.handle import body_pose
     from .skills.actions import Deferred
     from .skills.flip import corners
     from .skills.place_team import slanted_reach, team_place
+    from .skills.search import Search
 
     m, d = robots[0].model, robots[0].data
     lift = LIFT_OVER if lift is None else lift
@@ -830,8 +832,12 @@ def place_together(robots, part: int, kpart, hole, h: float, welds, end: np.ndar
         def path():
             return team_path(body_pose(d, part)[:3, 3], bottom(), end[:3, 3], end_bottom, via, lift)
 
+        def axis():  # the target hole's axis in the world, into the target
+            return body_pose(d, seat.target)[:3, :3] @ np.asarray(seat.target_hole[1], float)
+
         return team_place(robots, part, grips, path, lambda: end[:3, :3], seat,
-                          stance=slanted_reach(tilt_deg) if tilt_deg < 0 else None)
+                          stance=slanted_reach(tilt_deg) if tilt_deg < 0 else None, search=Search.spiral(),
+                          axis_fn=axis)
 
     return Deferred(build)
 

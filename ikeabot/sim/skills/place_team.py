@@ -44,7 +44,7 @@ from .grasp import Release
 from .reach import DiffIK, Frame, Goal, Reach, norm, rot_error
 from .screw import capture_error
 from .seat import weld_seated
-from .status import DONE, RUNNING, Parallel, Sequence, Skill, failed
+from .status import DONE, RUNNING, Parallel, Sequence, Skill, Status, failed
 
 BACK = 0.06  # m each hand backs out along its approach after letting go
 TRACK_TOL = 0.003  # m: the part this close to its end of the path (and 1.5 deg) before the seat is checked
@@ -243,29 +243,93 @@ def slanted_reach(tilt_deg: float):
 CARRY_SPEED, SEAT_SPEED = 0.05, 0.02  # m/s: the team's carry, and its last segment down onto the place
 
 
-def team_place(robots, part: int, grips, path_fn, rot_fn, seat: Seat, stance=None) -> Skill:
+PROBE_LIFT = 0.003  # m: between two probes of the team's search the part goes this far up off the hole
+
+
+class FeelAbout(Skill):
+    """The team's seat check, and on a miss a compliant search about the hole as the robots believe it
+    (skills.search's spiral: the offsets fixed before it starts, nearest first): for each probe the team
+    carries the part PROBE_LIFT up, over by the probe's offset across the target hole's axis and back down
+    to where it was along it (`track(points)`: a TeamTrack), and the capture is checked again (`seat`, a fresh
+    copy each probe); the first capture makes the joint. Only whether a probe is captured is read, never where
+    the true hole is. Done says where it was captured; spent, 'missed hole' with the search's summary."""
+
+    def __init__(self, seat: Seat, track, end_fn, axis_fn, search):
+        import copy
+
+        super().__init__()
+        self.seat, self.track, self.end_fn, self.axis_fn, self.search = seat, track, end_fn, axis_fn, search
+        self.template = copy.copy(seat)  # unticked: a fresh check for each probe (its `result` is seat's own dict)
+        self.now = seat  # the check or the probe's track being ticked
+        self.checking = True
+
+    def step(self, t, dt):
+        import copy
+
+        st = self.now.tick(t)
+        if st.running:
+            return RUNNING
+        if not self.checking:  # a probe's track ended
+            if st.failed:
+                return st
+            self.now, self.checking = copy.copy(self.template), True
+            return RUNNING
+        if st.done:
+            if self.now is not self.seat:
+                self.search.found()
+                return Status("done", None, self.search.summary())
+            return DONE
+        if st.cause != "missed hole":
+            return st
+        offset = self.search.next()
+        if offset is None:
+            return failed("missed hole", f"{st.detail}; {self.search.summary()}")
+        a = np.asarray(self.axis_fn(), float)
+        u = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])
+        u /= norm(u)
+        v = np.cross(a, u)
+        end = np.asarray(self.end_fn(), float)
+        probe = end + offset[0] * u + offset[1] * v
+        here = body_pose(self.seat.robot.data, self.seat.part)[:3, 3]
+        self.now, self.checking = self.track([here - PROBE_LIFT * a, probe - PROBE_LIFT * a, probe]), False
+        return RUNNING
+
+
+def team_place(robots, part: int, grips, path_fn, rot_fn, seat: Seat, stance=None, search=None, axis_fn=None) -> Skill:
     """Both robots onto their grips (`grips`: one Skill each that ends holding the part, e.g.
     actions.onto_edge), then TeamTrack along path_fn() (the part frame's waypoints, computed when the
     track starts; CARRY_SPEED, the last segment SEAT_SPEED; the timeout twice the path's time and 20 s) to
-    orientation rot_fn(), then `seat`, then both let go and back out. `stance`: TeamTrack's."""
+    orientation rot_fn(), then `seat` (with `search`, a skills.search.Search, and `axis_fn()`, the target hole's
+    axis in the world, pointing into it: FeelAbout), then both let go and back out. `stance`: TeamTrack's."""
     from .actions import Deferred, park
 
     robots = list(robots)
     welds = [g[1] for g in grips]
+    last = {}
 
-    def track():
+    def along(pts):
         eqs = [eq_id(robots[0].model, w) for w in welds]
-        pts = path_fn()
         speeds = [CARRY_SPEED] * (len(pts) - 1) + [SEAT_SPEED]
         d = robots[0].data
         prev = [body_pose(d, part)[:3, 3]] + list(pts[:-1])
         time = sum(norm(np.asarray(b) - a) / v for a, b, v in zip(prev, pts, speeds))
         return TeamTrack(robots, part, pts, rot_fn(), eqs, speeds, timeout=2 * time + 20.0, stance=stance)
 
-    return Sequence(
+    def track():
+        pts = path_fn()
+        last["end"] = np.asarray(pts[-1], float)
+        return along(pts)
+
+    check = seat if search is None else FeelAbout(seat, along, lambda: last["end"], axis_fn, search)
+    whole = Sequence(
         Parallel(*[g[0] for g in grips]),
         Deferred(track),
-        seat,
+        check,
         Parallel(*[let_go(r, w) for r, w in zip(robots, welds)]),
         Parallel(*[park(r) for r in robots]),
     )
+    if search is None:
+        return whole
+    from .search import Reported
+
+    return Reported(whole, search)  # (done says where the search captured it)

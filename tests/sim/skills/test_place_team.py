@@ -254,3 +254,35 @@ def test_one_robot_sets_it_on_the_support_and_two_take_it_from_there_onto_the_se
     assert cell.data.eq_active[__import__("ikeabot.sim.robot.handle", fromlist=["eq_id"]).eq_id(cell.model,
                                                                                                  "joint__panel__seat")]
     assert cell.guard.writes == 0
+
+
+def test_a_team_that_misses_the_hole_feels_about_it_and_captures_it():
+    """skills.place_team.FeelAbout: the support's true hole 6 mm off where the team believes it (the 0.2 kg panel
+    onto the 0.10 m support): the aligned try misses (capture 4 mm), the spiral's probes about the believed hole
+    find it, the joint is made there; only the capture of each probe was read."""
+    from ikeabot.sim.skills.search import Search
+
+    cell = workcell.build(parts=[workcell.Part("panel", SIZE, (0.0, 0.12, 0.20), mass=0.2),
+                                 workcell.Part("support", SUPPORT, (0.0, -0.05, 0.05), fixed=True)],
+                          robots=[(-0.9, 0.1, 0.0), (0.9, 0.1, 180.0)], joints=[("panel", "support")])
+    panel, support = cell.body("panel"), cell.body("support")
+    part = SimPartType("panel", (Geom("box", SIZE),), (), 0.2)
+    robots = cell.robots
+    T = body_pose(cell.data, panel)
+    edges = [team_grip(part, T, None, e, 0.16) for e in (0, 1)]
+    grips = []
+    for k, r in enumerate(robots):
+        g = min(edges, key=lambda g: np.linalg.norm(T[:3, :3] @ np.asarray(g.point) + T[:3, 3] - r.tcp_pos()))
+        weld = cell.holds[k].grip["panel"]
+        grips.append((onto_edge(r, panel, g, weld, [panel, support], [o for o in robots if o is not r]), weld))
+    true_target = (TARGET_HOLE[0] + [0.006, 0.0, 0.0], TARGET_HOLE[1])
+    path = lambda: [np.array([0.0, 0.12, 0.35]), np.array([0.0, 0.03, 0.35]), PLACE + [0.0, 0.0, 0.001]]  # noqa: E731
+    seat = Seat(robots[0], panel, PART_HOLE, support, true_target, "joint__panel__support")
+    skill = team_place(robots, panel, grips, path, lambda: np.eye(3), seat, search=Search.spiral(),
+                       axis_fn=lambda: np.array([0.0, 0.0, -1.0]))
+    (st,) = cell.run([skill], 200.0)
+    assert st.done, (st.cause, st.detail)
+    assert "captured at probe" in st.detail or "captured at probe" in (skill.status.detail or ""), st.detail
+    T = body_pose(cell.data, panel)
+    assert abs(T[0, 3] - 0.006) < 0.004 and seat.result["capture_lateral_m"] < 0.004, (T[:3, 3], seat.result)
+    assert cell.guard.writes == 0
