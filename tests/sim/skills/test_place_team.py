@@ -20,8 +20,9 @@ TARGET_HOLE = (np.array([0.0, 0.08, 0.05]), np.array([0.0, 0.0, -1.0]))  # the s
 PLACE = np.array([0.0, 0.03, 0.30])  # the panel's centre at its place
 
 
-@pytest.fixture(scope="module")
-def placed():
+def _panel_scene():
+    """The 0.2 kg panel standing on the floor beside the support, a robot at each side, and each robot's
+    skill onto the upright edge nearer it (with its grasp weld): (cell, panel, support, robots, grips)."""
     cell = workcell.build(parts=[workcell.Part("panel", SIZE, (0.0, 0.12, 0.20), mass=0.2),
                                  workcell.Part("support", SUPPORT, (0.0, -0.05, 0.05), fixed=True)],
                           robots=[(-0.9, 0.1, 0.0), (0.9, 0.1, 180.0)], joints=[("panel", "support")])
@@ -35,6 +36,12 @@ def placed():
         g = min(edges, key=lambda g: np.linalg.norm(T[:3, :3] @ np.asarray(g.point) + T[:3, 3] - r.tcp_pos()))
         weld = cell.holds[k].grip["panel"]
         grips.append((onto_edge(r, panel, g, weld, [panel, support], [o for o in robots if o is not r]), weld))
+    return cell, panel, support, robots, grips
+
+
+@pytest.fixture(scope="module")
+def placed():
+    cell, panel, support, robots, grips = _panel_scene()
     gap = 0.001
     path = lambda: [np.array([0.0, 0.12, 0.35]), np.array([0.0, 0.03, 0.35]), PLACE + [0.0, 0.0, gap]]  # noqa: E731
     seat = Seat(robots[0], panel, PART_HOLE, support, TARGET_HOLE, "joint__panel__support")
@@ -262,19 +269,7 @@ def test_a_team_that_misses_the_hole_feels_about_it_and_captures_it():
     find it, the joint is made there; only the capture of each probe was read."""
     from ikeabot.sim.skills.search import Search
 
-    cell = workcell.build(parts=[workcell.Part("panel", SIZE, (0.0, 0.12, 0.20), mass=0.2),
-                                 workcell.Part("support", SUPPORT, (0.0, -0.05, 0.05), fixed=True)],
-                          robots=[(-0.9, 0.1, 0.0), (0.9, 0.1, 180.0)], joints=[("panel", "support")])
-    panel, support = cell.body("panel"), cell.body("support")
-    part = SimPartType("panel", (Geom("box", SIZE),), (), 0.2)
-    robots = cell.robots
-    T = body_pose(cell.data, panel)
-    edges = [team_grip(part, T, None, e, 0.16) for e in (0, 1)]
-    grips = []
-    for k, r in enumerate(robots):
-        g = min(edges, key=lambda g: np.linalg.norm(T[:3, :3] @ np.asarray(g.point) + T[:3, 3] - r.tcp_pos()))
-        weld = cell.holds[k].grip["panel"]
-        grips.append((onto_edge(r, panel, g, weld, [panel, support], [o for o in robots if o is not r]), weld))
+    cell, panel, support, robots, grips = _panel_scene()
     true_target = (TARGET_HOLE[0] + [0.006, 0.0, 0.0], TARGET_HOLE[1])
     path = lambda: [np.array([0.0, 0.12, 0.35]), np.array([0.0, 0.03, 0.35]), PLACE + [0.0, 0.0, 0.001]]  # noqa: E731
     seat = Seat(robots[0], panel, PART_HOLE, support, true_target, "joint__panel__support")
