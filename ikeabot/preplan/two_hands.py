@@ -1,8 +1,19 @@
-"""Which parts one robot cannot put on their place and two robots can: the wrist's load of a panel held
-by an upright edge (issue #9 item 6: the chair's back).
+"""Which parts one robot cannot put on their place and two robots can: a part heavier than one robot
+carries and no heavier than two carry (the bench's stretcher), and the wrist's load of a panel held by an
+upright edge (issue #9 item 6: the chair's back).
 
-    team_placed(kit, asm, build) -> {part type: Verdict}   # the types whose attach is a team action
-    edge_loads(width, mass, bottom_z) -> Verdict            # the rule itself, on plain numbers
+    team_placed(kit, asm, build) -> {part type: Verdict | Heavy}   # the types whose attach is a team action
+    edge_loads(width, mass, bottom_z) -> Verdict                    # the panel rule, on plain numbers
+    heavy(mass) -> Heavy                                            # the weight rule, on plain numbers
+
+The weight rule: a part that weighs more than one youBot's payload (PAYLOAD_KG, 0.5 kg) cannot be carried
+by one robot at all (the simulator's executor fails its one-robot pick `too heavy`), and two youBots carry
+twice that together (1 kg, the paper's Section IX: they lift the table's top so); so a part of more than
+0.5 kg and at most 1 kg gets the two-robot attach, whatever its shape (the bench's stretcher, 0.69 kg: a
+bar). One heavier than 1 kg (the stool's seat and shelf, 1.09 kg; the Lack table's top, the base part, is
+never attached) is too heavy for the team as well, and keeps its one-robot actions: the executor then fails
+it `too heavy` with its weight, the honest cause. The weight rule is about what the team lifts only: how
+two robots take the part from where it lies is the simulator's.
 
 A panel (a single box, the gripper spans its thickness, that thickness horizontal at its place, its top
 above where a hand reaching down can grasp it) is held by an upright edge, the fingers across its
@@ -119,6 +130,25 @@ def edge_loads(width: float, mass: float, bottom_z: float) -> Verdict:
     return Verdict(one[0], one[1], two[0], two[1], mass)
 
 
+@dataclass(frozen=True)
+class Heavy:
+    """The weight rule on one part: more than one robot's payload and no more than two robots'."""
+
+    mass: float
+
+    @property
+    def needs_two(self) -> bool:
+        return PAYLOAD_KG < self.mass <= 2 * PAYLOAD_KG
+
+    def text(self) -> str:
+        return (f"it weighs {self.mass:.2f} kg, more than one youBot's {PAYLOAD_KG:g} kg payload and within "
+                f"two youBots' {2 * PAYLOAD_KG:g} kg")
+
+
+def heavy(mass: float) -> Heavy:
+    return Heavy(float(mass))
+
+
 def _masses(kit) -> dict:
     """Each part type's mass as the simulator weighs it (the spec's `mass`/`density`, else its default)."""
     from ikeabot.sim.kit import KitError, kit_from_spec
@@ -132,8 +162,17 @@ def _masses(kit) -> dict:
 
 
 def team_placed(kit, asm, build) -> dict:
-    """{part type: Verdict} for the types attached to the assembly that one robot cannot place and two can."""
-    return {t: v for t, v in panel_verdicts(kit, asm, build).items() if v.needs_two}
+    """{part type: Verdict | Heavy} for the types attached to the assembly that one robot cannot place and two
+    can: by weight (Heavy), else as a panel held by an edge at its place (Verdict)."""
+    masses = _masses(kit)
+    out = {}
+    for p in asm.placed[1:]:
+        if p.type in masses and p.type not in out and heavy(masses[p.type]).needs_two:
+            out[p.type] = heavy(masses[p.type])
+    for t, v in panel_verdicts(kit, asm, build).items():
+        if v.needs_two and t not in out:
+            out[t] = v
+    return out
 
 
 def panel_verdicts(kit, asm, build) -> dict:

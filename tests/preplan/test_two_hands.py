@@ -90,8 +90,19 @@ def _kit(name):
     return kit, asm, plan_build(kit, asm)
 
 
-def test_of_the_example_kits_only_the_chairs_back_is_placed_by_two():
+def test_a_part_heavier_than_one_robot_carries_and_within_two_is_a_team_place():
+    """The weight rule: more than one youBot's 0.5 kg and at most two youBots' 1 kg (the paper, Section IX)."""
+    assert two_hands.heavy(0.69).needs_two  # the bench's stretcher
+    assert not two_hands.heavy(0.49).needs_two and not two_hands.heavy(0.5).needs_two  # one robot carries it
+    assert two_hands.heavy(1.0).needs_two and not two_hands.heavy(1.093).needs_two  # the stool's seat: too heavy for two
+    assert "0.69 kg" in two_hands.heavy(0.69).text()
+
+
+def test_of_the_example_kits_the_chairs_back_and_the_benchs_stretcher_are_placed_by_two():
     kit, asm, build = _kit("chair")
-    assert set(two_hands.team_placed(kit, asm, build)) == {"back"}
-    for name in ("lack_table", "bench"):
-        assert two_hands.team_placed(*_kit(name)) == {}
+    team = two_hands.team_placed(kit, asm, build)
+    assert set(team) == {"back"} and isinstance(team["back"], two_hands.Verdict)  # by its wrist's load (0.49 kg)
+    team = two_hands.team_placed(*_kit("bench"))
+    assert set(team) == {"stretcher"} and isinstance(team["stretcher"], two_hands.Heavy)  # by its weight, 0.69 kg
+    assert two_hands.team_placed(*_kit("lack_table")) == {}  # its top (1.09 kg) is the base part, never attached
+    assert two_hands.team_placed(*_kit("lack_stool")) == {}  # its seat and shelf (1.09 kg): too heavy for two

@@ -23,6 +23,10 @@ def test_the_bench_recipe_fastens_the_top_after_the_flip():
     assert "undock_tool(assembly_robot[0])" in after[0]
     assert [l.split(": ")[1].split("(")[0] for l in after[1:]] == ["fasten_trestle_to_top"] * 2
     assert any("fasten_stretcher_to_trestle" in l for l in steps[:flip])
+    # the stretcher (0.69 kg: more than one youBot carries, within two) is placed by the two robots together
+    # (ikeabot.preplan.two_hands's weight rule): no hand-off of it, its attach a team action
+    assert any("attach_stretcher_to_trestle([delivery_robot[0], assembly_robot[0]]" in l for l in steps[:flip])
+    assert not any("hand_off(delivery_robot[0], assembly_robot[0], stretcher)" in l for l in steps)
     text = (BENCH / "blueprint.abpl").read_text()
     fasten = text[text.index("action fasten_trestle_to_top"):]
     assert "top.upside_down == False;" in fasten[:fasten.index("\n}\n")]
@@ -34,8 +38,10 @@ def test_the_bench_in_physics_fails_first_at_the_stretcher_too_heavy(tmp_path):
     (the recipe's `top.hole[1]` for trestle[1] is mapped by the group's symmetry to the top hole trestle_1
     mates, ikeabot.sim.mapping; literally it was trestle_0's, and trestle_1 went into trestle_0's place);
     the stretcher (0.69 kg)
-    is `too heavy` for one youBot (0.5 kg), the first and only step that fails: the steps that depend on it
-    (its hand-off and attach, its screw, the flip, the trestles' screws after the flip) do not run."""
+    is `too heavy` for one youBot (0.5 kg) at its pick-up, the first and only step that fails: its attach is
+    the two robots' (ikeabot.preplan.two_hands) but its pick and carry are still one robot's, as for every
+    team-placed part (the blueprint has no two-robot pick); the steps that depend on it (its team attach, its
+    screw, the flip, the trestles' screws after the flip) do not run."""
     out = tmp_path / "out"
     code = main(["simulate", str(BENCH / "blueprint.abpl"), str(BENCH / "recipe.abpl"),
                  "--assembly", str(BENCH / "assembly.json"),
