@@ -94,7 +94,8 @@ def test_a_part_heavier_than_one_robot_carries_and_within_two_is_a_team_place():
     """The weight rule: more than one youBot's 0.5 kg and at most two youBots' 1 kg (the paper, Section IX)."""
     assert two_hands.heavy(0.69).needs_two  # the bench's stretcher
     assert not two_hands.heavy(0.49).needs_two and not two_hands.heavy(0.5).needs_two  # one robot carries it
-    assert two_hands.heavy(1.0).needs_two and not two_hands.heavy(1.093).needs_two  # the stool's seat: too heavy for two
+    assert two_hands.heavy(1.0).needs_two
+    assert not two_hands.heavy(1.093).needs_two  # the stool's seat: too heavy for two
     assert "0.69 kg" in two_hands.heavy(0.69).text()
 
 

@@ -5,6 +5,8 @@ ikeabot.preplan.two_hands decides which).
     TeamTrack(robots, part, path, rot_end, welds, speeds)      # both tcps carry the part along `path`
     Seat(robot, part, part_hole, target, target_hole, joint)   # capture check and the joint's weld
     team_place(robots, part, ..., grips)                       # grasp, track, seat, release, back out
+    grip_from_above(robot, part, point, x_axis, weld)          # one hand onto a part on the floor, no lift
+    team_lift(robots, part, grips, rise)                        # both onto their grips, then lifted together
 
 The robots already stand at their grasps (or come onto them: `team_place` starts with each robot's
 `onto_edge`). TeamTrack: the part's reference pose follows a polyline of positions (`path`, world, for the
@@ -333,3 +335,41 @@ def team_place(robots, part: int, grips, path_fn, rot_fn, seat: Seat, stance=Non
     from .search import Reported
 
     return Reported(whole, search)  # (done says where the search captured it)
+
+
+def grip_from_above(robot: RobotHandle, part: int, point, x_axis, weld: str, obstacles=(), others=()) -> Skill:
+    """One robot's hand onto a part lying on the floor, from above at `point` (part frame), the tcp's x axis
+    along `x_axis` (part frame): skills.actions.pick_up's approach (drive beside it, open, the hand 10 cm over
+    the point, down, grasp: the weld only with both fingers in contact) without its lift, which a part heavier
+    than one robot carries (ikeabot.preplan.two_hands `heavy`) leaves to the team: `team_lift`."""
+    from .actions import PICK_REACH, Deferred, _down_rot, _world, drive_to
+    from .grasp import Grasp, Open
+
+    gp = lambda: _world(robot, part, point)  # noqa: E731
+    rot = lambda: _down_rot(body_pose(robot.data, part)[:3, :3] @ np.asarray(x_axis, float))  # noqa: E731
+    return Sequence(
+        drive_to(robot, gp, PICK_REACH, obstacles, others, ignore=[part]),
+        Open(robot),
+        Deferred(lambda: Reach(robot, Goal(gp() + [0.0, 0.0, 0.10], rot=rot()))),
+        Deferred(lambda: Reach(robot, Goal(gp(), rot=rot()), speed=0.04, tol=0.002)),
+        Grasp(robot, part, weld),
+    )
+
+
+def team_lift(robots, part: int, grips, rise: float) -> Skill:
+    """Both robots onto their grips (`grips`: (Skill, weld) each, e.g. grip_from_above), then TeamTrack lifts the
+    part `rise` m straight up, its orientation kept, at CARRY_SPEED (the timeout twice that time and 20 s): a
+    bar too heavy for one robot picked by two where it lies, one hand near each end."""
+    from .actions import Deferred
+
+    robots = list(robots)
+    welds = [g[1] for g in grips]
+
+    def track():
+        d = robots[0].data
+        T = body_pose(d, part)
+        eqs = [eq_id(robots[0].model, w) for w in welds]
+        return TeamTrack(robots, part, [T[:3, 3] + [0.0, 0.0, rise]], T[:3, :3], eqs, [CARRY_SPEED],
+                         timeout=2 * rise / CARRY_SPEED + 20.0)
+
+    return Sequence(Parallel(*[g[0] for g in grips]), Deferred(track))
