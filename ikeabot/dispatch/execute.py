@@ -36,6 +36,7 @@ from abpl.ir.model import Program, Step
 from .allocate import Allocator, Roles
 from .bind import complete, root_text
 from .core import DONE, DROPPED, PENDING, Ledger
+from .order import partial_order
 from .durations import DurationTable
 from .executor import Job
 from .policy import propose
@@ -219,9 +220,21 @@ def failure_report(ledger: Ledger) -> FailureReport | None:
     if not pending and not exhausted:
         return None
     status = ledger.status
-    frontier = [k for k in pending if all(status[p] == DONE for p in ledger.order.predecessors(k))]
-    blocked = {k: sorted(p for p in ledger.order.predecessors(k) if status[p] != DONE)
-               for k in pending if k not in frontier}
+    # A step waits for its unfinished predecessors in the ledger's order, and also in the recipe's own
+    # order: the ledger's is relaxed so that another robot may do a step early (dispatch.order.relax),
+    # and a step that no robot could do early still waits for the step the recipe puts before it
+    # (the bench's second undock for the flip that gives the tool back), rather than being one that
+    # can never become executable.
+    recipe = partial_order(ledger.program, ledger.steps)
+
+    def waits(k: int) -> list[int]:
+        own = {p for p in ledger.order.predecessors(k) if status[p] != DONE}
+        # in the recipe's order a step dropped by a re-plan is no longer waited for; one out of attempts is
+        return sorted(own | {p for p in recipe.predecessors(k)
+                             if status[p] != DONE and (status[p] != DROPPED or p in ledger.exhausted)})
+
+    frontier = [k for k in pending if not waits(k)]
+    blocked = {k: waits(k) for k in pending if k not in frontier}
     failures = [explain(ledger, k) for k in frontier]
     for k in exhausted:
         causes = [e.get("cause") for e in ledger.events if e["event"] == "failed" and e.get("step") == k + 1]

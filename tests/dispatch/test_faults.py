@@ -126,3 +126,21 @@ def test_seeded_faults_are_reproducible():
     assert [e["event"] for e in runs[0].events] == [e["event"] for e in runs[1].events]
     other = dispatch(program, faults=FaultModel.paper(seed=8, scale=6.0))
     assert runs[0].ok and other.ok
+
+
+def test_a_step_the_relaxed_order_frees_still_waits_for_its_recipe_predecessor():
+    """The bench's recipe (tests/sim/data/bench) with its stretcher's pick failing: the second
+    `undock_tool(assembly_robot[0])` (step 12) needs the tool the flip (step 11) takes off; the ledger's
+    relaxed order lets another robot undock early, but only the delivery robot's tool is off and it may
+    not. So step 12 waits for step 11 (which waits for the failed pick), and is not reported as a step
+    that can never become executable."""
+    from .helpers import ROOT
+    data = ROOT / "tests" / "sim" / "data" / "bench"
+    program, _ = compiled(data / "blueprint.abpl", data / "recipe.abpl")
+    faults = FaultModel(script=(("pick_up_stretcher(*", 1, "too heavy"),))
+    result = dispatch(program, faults=faults, max_attempts=1, max_replans=0)
+    assert not result.ok
+    failed = {f.step + 1: f for f in result.failure.failures}
+    assert list(failed) == [7] and "too heavy" in failed[7].message, result.failure.render()
+    assert [w + 1 for w in result.failure.blocked[11]] == [11], result.failure.blocked
+    assert "step 12 waits for 11" in result.failure.render()

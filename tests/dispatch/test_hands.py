@@ -47,14 +47,23 @@ def test_the_lack_order_is_unchanged_by_the_rule():
 def test_a_step_only_a_wrong_role_could_do_says_so():
     # the stool's last leg fails (no recovery): the assembly robot keeps holding it, so undock_tool's
     # preconditions hold only with the delivery robot, which may not do it. The report said
-    # "0 preconditions are false: " before.
+    # "0 preconditions are false: " before; asked about that step, the diagnoser says whose role it is.
+    # The run's report puts the undock (step 15) among the steps not started: it waits for the flip
+    # (step 14, its predecessor in the recipe), which waits for the failed leg (step 13).
+    from ikeabot.dispatch.allocate import Allocator
+    from ikeabot.dispatch.core import Ledger
+    from ikeabot.dispatch.execute import explain
     from ikeabot.dispatch.timed import FaultModel
 
     program, _ = compiled(STOOL / "blueprint.abpl", STOOL / "recipe.abpl")
     faults = FaultModel(script=(("attach_leg_to_shelf(*, leg[3], *", 1, "missed hole"),))
     result = dispatch(program, faults=faults, max_attempts=1, max_replans=0)
     assert not result.ok
-    undock = next(f for f in result.failure.failures if "undock_tool" in f.text)
+    assert [f.step + 1 for f in result.failure.failures] == [13], result.failure.render()
+    assert result.failure.blocked[14] == [13] and result.failure.blocked[13] == [12], result.failure.blocked
+    assert "step 15 waits for 14" in result.failure.render()
+    assert "0 preconditions" not in result.failure.render()
+    ledger = Ledger.create(program, program.steps, Allocator(program), state=result.final_state)
+    undock = explain(ledger, 14)
     assert undock.reason == "role", undock.message
     assert "delivery_robot[0]" in undock.message and "preconditions are false" not in undock.message
-    assert "0 preconditions" not in result.failure.render()
