@@ -125,11 +125,11 @@ def hierarchy(kit: Kit, asm, groups=None) -> Hierarchy:
     if exact_goal(kit, asm):
         return NONE
     groups = hole_groups(kit, asm) if groups is None else groups
-    return hole_hierarchy(kit, asm, groups, lambda t, i: _rep(groups[t], i, kit.part(t).holes[i].through
+    return hole_hierarchy(kit, asm, groups, lambda t, i: written_as(groups[t], i, kit.part(t).holes[i].through
                                                               if i < len(kit.part(t).holes) else None))
 
 
-def _rep(groups, hole_index, through):
+def written_as(groups, hole_index, through):
     """(group name, hole number) a hole is written as: a pass-through hole's exit as its entry."""
     for g in groups:
         if hole_index in g.holes:

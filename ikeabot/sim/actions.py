@@ -152,9 +152,7 @@ def onto_edge(robot, part: int, grasp, weld: str, obstacles, others) -> Skill:
     slanted 30 deg up low on an edge only with the wrist 0.20-0.24 m ahead of the shoulder: the base is placed
     within that by the reach, not by the drive alone)."""
     from .robot.handle import body_pose
-    from .skills.actions import Deferred, _facing, _world, drive_to
-    from .skills.grasp import Grasp, Open
-    from .skills.reach import Goal, Reach
+    from .skills.actions import Deferred, _facing, _world, close_on, drive_to
     from .skills.status import Sequence
 
     gp = lambda: _world(robot, part, grasp.point)  # noqa: E731
@@ -185,10 +183,7 @@ def onto_edge(robot, part: int, grasp, weld: str, obstacles, others) -> Skill:
 
     return Sequence(
         Deferred(lambda: drive_to(robot, gp, reach(), obstacles, others, headings=[heading()])),
-        Open(robot),
-        Deferred(lambda: Reach(robot, Goal(pre(), rot=rot()), whole_body=tilt < 0)),
-        Deferred(lambda: Reach(robot, Goal(gp(), rot=rot()), speed=0.04, tol=0.002, whole_body=tilt < 0)),
-        Grasp(robot, part, weld),
+        *close_on(robot, part, weld, pre, gp, rot, whole_body=tilt < 0),
     )
 
 
@@ -664,16 +659,20 @@ def team_grip(part, pose, hole, edge: int, z: float, tilt_deg: float = 0.0):
     return dataclasses.replace(g, point=tuple(float(v) for v in p + (z - now) * up))
 
 
+def _at_place(ex, part: str, target: str) -> tuple[float, float]:
+    """(its bottom's height, its height) of `part` at its place on `target`, the target where it is now."""
+    T = ex.world.pose(target) @ (np.linalg.inv(ex.kit.poses[target]) @ ex.kit.poses[part])
+    z = (ex.kit.part(part).corners() @ T[:3, :3].T + T[:3, 3])[:, 2]
+    return float(z.min()), float(z.max() - z.min())
+
+
 def team_heights(ex, part: str, target: str):
     """(h, None): the height h above the part's bottom edge of both robots' level grips, when a level hand reaches
     a grip there both with the part standing on the floor (TEAM_TCP_LOW up at least) and carried LIFT_OVER over
     its place on `target` where that is now (TEAM_TCP_HIGH at most); else (None, why)."""
     from .robot import youbot
 
-    rel = np.linalg.inv(ex.kit.poses[target]) @ ex.kit.poses[part]
-    T = ex.world.pose(target) @ rel  # the part at its place, the target where it is now
-    z = (ex.kit.part(part).corners() @ T[:3, :3].T + T[:3, 3])[:, 2]
-    bottom, tall = float(z.min()), float(z.max() - z.min())
+    bottom, tall = _at_place(ex, part, target)
     hi = min(TEAM_TCP_HIGH - LIFT_OVER - bottom, tall - 0.03)
     if hi >= TEAM_TCP_LOW:
         return (TEAM_TCP_LOW + hi) / 2, None
@@ -729,8 +728,7 @@ def set_down(robot, part: int, weld: str, stage_fn, obstacles, others) -> Skill:
         plan["goal"], plan["low"] = goal, low
         up = low + SET_CLEAR - bottom()
         if up <= 0.0:
-            from .skills.status import Sequence as Nothing
-            return Nothing()
+            return Sequence()  # (high enough already)
         return Reach(robot, Goal(robot.tcp_pos() + [0.0, 0.0, up], rot=robot.tcp_mat()), whole_body=True, speed=0.05,
                      tol=0.005, tol_deg=2.0, timeout=20.0)
 
@@ -948,10 +946,7 @@ def team_support_height(ex, part: str, target: str, support):
     at both (and whose pads are on the part); else (None, why)."""
     from .robot import youbot
 
-    rel = np.linalg.inv(ex.kit.poses[target]) @ ex.kit.poses[part]
-    T = ex.world.pose(target) @ rel
-    z = (ex.kit.part(part).corners() @ T[:3, :3].T + T[:3, 3])[:, 2]
-    bottom, tall = float(z.min()), float(z.max() - z.min())
+    bottom, tall = _at_place(ex, part, target)
     drop = youbot.TCP_PAST_A4 * math.sin(math.radians(-TEAM_TILT))  # the wrist under the tcp
     lo = max(TEAM_WRIST_LOW + drop - support.height, 0.03)
     hi = min(TEAM_WRIST_HIGH + drop - bottom - TEAM_LIFT, tall - 0.03)

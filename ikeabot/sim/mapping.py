@@ -136,7 +136,7 @@ def _hole_groups(kit: SimKit, inst: str):
     if not kit.matings:
         return None, None
     from ikeabot.preplan.blocks import hole_hierarchy
-    from ikeabot.preplan.blueprint import hole_groups
+    from ikeabot.preplan.blueprint import hole_groups, written_as
 
     t = kit.instances[inst]
     spec = SimpleNamespace(parts=[SimpleNamespace(name=ty, holes=[SimpleNamespace(index=i, through=h.through)
@@ -145,13 +145,8 @@ def _hole_groups(kit: SimKit, inst: str):
     asm = SimpleNamespace(matings=[SimpleNamespace(a=a, b=b) for a, b in kit.matings],
                           type_of=lambda i: kit.instances[i])
     every = hole_groups(spec, asm)
-
-    def rep(ty, hole):  # a pass-through hole's exit is written as its entry
-        through = kit.types[ty].holes[hole].through
-        g = next((g for g in every[ty] if hole in g.holes), None) or next(g for g in every[ty] if through in g.holes)
-        return g.name, hole if hole in g.holes else through
-
-    hierarchy = hole_hierarchy(spec, asm, every, rep)
+    hierarchy = hole_hierarchy(spec, asm, every,
+                               lambda ty, i: written_as(every[ty], i, kit.types[ty].holes[i].through))
     groups = {g.name: list(g.holes) for g in every[t]}
     blocks = {b.name: [list(hs) for hs in b.holes] for (ty, _), b in hierarchy.blocks.items() if ty == t}
     return groups, blocks

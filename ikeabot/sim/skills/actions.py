@@ -184,6 +184,15 @@ def present(robot: RobotHandle) -> Skill:
         Deferred(lambda: Reach(robot, Goal(ahead(robot, *PRESENT), rot=forward_rot(robot)), speed=0.08)))
 
 
+def close_on(robot: RobotHandle, part: int, weld: str, pre, at, rot, whole_body: bool = False) -> list[Skill]:
+    """The last of every grasp's approach: open, the tcp to pre() turned rot(), slowly onto at(), grasp (the
+    weld only with both fingers in contact). `pre`, `at`, `rot`: evaluated when each reach starts."""
+    return [Open(robot),
+            Deferred(lambda: Reach(robot, Goal(pre(), rot=rot()), whole_body=whole_body)),
+            Deferred(lambda: Reach(robot, Goal(at(), rot=rot()), speed=0.04, tol=0.002, whole_body=whole_body)),
+            GraspSkill(robot, part, weld)]
+
+
 def pick_up(robot: RobotHandle, part: int, grasp: GraspSpec, weld: str, obstacles=(), others=(),
             avoid: float | None = None) -> Skill:
     """Drive beside the part, grasp it from above at `grasp`, lift it, hold it up in front (`present`).
@@ -206,10 +215,7 @@ def pick_up(robot: RobotHandle, part: int, grasp: GraspSpec, weld: str, obstacle
 
     return Sequence(
         drive_to(robot, gp, PICK_REACH, obstacles, others, heading_ok=roll_ok),
-        Open(robot),
-        Deferred(lambda: Reach(robot, Goal(gp() + [0, 0, grasp.approach_height], rot=rot()))),
-        Deferred(lambda: Reach(robot, Goal(gp(), rot=rot()), speed=0.04, tol=0.002)),
-        GraspSkill(robot, part, weld),
+        *close_on(robot, part, weld, lambda: gp() + [0, 0, grasp.approach_height], gp, rot),
         Deferred(lambda: Reach(robot, Goal(gp() + [0, 0, LIFT], rot=rot()), speed=0.08, tol=0.01)),
         present(robot),
     )
@@ -437,10 +443,7 @@ def flip(robots, bodies, grasp_points, welds, direction, segments: int = 1, obst
         return Sequence(
             Deferred(lambda: Navigate(r, (*(gp()[:2] - standoff_reach * d[:2]), yaw), obstacles=obstacles,
                                       others=mates, ignore=bodies, tol=0.004)),
-            Open(r),
-            Deferred(lambda: Reach(r, Goal(gp() - 0.08 * d, rot=_facing(r, gp())))),
-            Deferred(lambda: Reach(r, Goal(gp(), rot=_facing(r, gp())), speed=0.04, tol=0.002)),
-            GraspSkill(r, main, welds[k]),
+            *close_on(r, main, welds[k], lambda: gp() - 0.08 * d, gp, lambda: _facing(r, gp())),
         )
 
     def release(r, k):

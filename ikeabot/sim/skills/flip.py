@@ -169,7 +169,7 @@ class Flip(Skill):
             J = np.vstack([jp, jr])
             dq = ik.solve(J, np.concatenate([v, w]))
             if self.stance is not None:
-                dq = self._keep_stance(k, r, ik, J, dq, p, R)
+                dq = keep_stance(self.stance, self.yaw0[k], r, ik, J, dq, p, R)
             if t >= self._next_singular[k] and np.linalg.svd(J[:, 3:], compute_uv=False)[-1] < 1e-3:
                 return self._stop(failed("singular", f"{r.names.prefix.rstrip('/')}: the arm is singular at "
                                                      f"{math.degrees(meas[k]):.0f} deg"))
@@ -187,59 +187,61 @@ class Flip(Skill):
             self._held[k] = dq
         return RUNNING
 
-    def _keep_stance(self, k, r, ik, J, dq, p, R):
-        """Add, in the null space of the arc task, a base motion that keeps the base `stance(height)`
-        behind the tcp along the approach and its heading as at the start: the arm stays in the middle
-        of its range while the arc takes the hand up, down and along."""
-        a = R[:, 2]
-        ah = np.array([a[0], a[1]])
-        if norm(ah) < 0.3:
-            return dq
-        ah /= norm(ah)
-        x, y, yaw = r.base_pose()
-        a4 = p - a * youbot.TCP_PAST_A4  # the wrist: as comfortable as with the hand level at its height
-        want = a4[:2] - ah * (self.stance(float(a4[2])) - youbot.TCP_PAST_A4)
-        vb = 1.5 * (want - np.array([x, y]))
-        n = norm(vb)
-        if n > 0.1:
-            vb *= 0.1 / n
-        wz = 1.5 * ((self.yaw0[k] - yaw + math.pi) % (2 * math.pi) - math.pi)
-        c, s = math.cos(r.start_yaw), math.sin(r.start_yaw)
-        dq0 = np.array([c * vb[0] + s * vb[1], -s * vb[0] + c * vb[1], wz])  # the base's wanted joint velocities
-        n = J.shape[1]
-        wts = np.ones(n)
-        wts[:3] = ik.base_weight
-        wts[3:][ik.blocked] = 0.0
-        Jw = J * wts
-        # the null space of the arc task: N = (I - pinv(Jw) Jw) diag-scaled = (I - V^T V) * wts over Jw's right
-        # singular vectors V whose singular values pass pinv's cut (rcond 1e-2 of the largest); a blocked
-        # joint stays out. Second task: the base's own velocity (task priority, after the arc), whose
-        # rows of N are N3 = N[:3]; the base's correction is N @ pinv(N3) @ (dq0 - dq[:3]).
-        _, sv, vt = np.linalg.svd(Jw, full_matrices=False)
-        V = vt[sv > 1e-2 * sv[0]]
-        N3 = V[:, :3].T @ V
-        N3 *= -1.0
-        N3[_DIAG3] += 1.0
-        N3 *= wts[:3, None]
-        # pinv(N3) e = N3^T (N3 N3^T)^+ e, the 3 x 3 Gram matrix's pseudo-inverse from its eigenvalues
-        # (MuJoCo's mju_eig3; pinv's cut on N3's singular values, 1e-2 of the largest, is 1e-4 on them):
-        # the same vector as numpy's pinv to about 1e-11, without its SVD
-        G = N3 @ N3.T
-        lam, U, quat = np.empty(3), np.empty(9), np.empty(4)
-        mujoco.mju_eig3(lam, U, quat, G.reshape(9))
-        U = U.reshape(3, 3)
-        c = (dq0 - dq[:3]) @ U  # the right-hand side in the eigenvectors (U's columns)
-        cut = 1e-4 * max(lam[0], lam[1], lam[2])
-        for i in range(3):
-            c[i] = c[i] / lam[i] if lam[i] > cut else 0.0
-        x = N3.T @ (U @ c)
-        out = dq + wts * (x - V.T @ (V @ x))  # dq + N @ x without the n x n matrix
-        top = float(np.abs(out[3:]).max())
-        if top > ik.qmax:
-            out *= ik.qmax / top
-        return out
-
     def _stop(self, status):
         for r in self.robots:
             r.stop_base()
         return status
+
+
+def keep_stance(stance, yaw0: float, r, ik, J, dq, p, R):
+    """Add, in the null space of a tracking task (J, dq: its Jacobian and joint velocities, ik its DiffIK),
+    a base motion that keeps the base `stance(height)` behind the tcp (p, R) along the approach and its
+    heading at `yaw0`: the arm stays in the middle of its range while the task takes the hand up, down
+    and along (the flip's arc; the team place's track, skills.place_team)."""
+    a = R[:, 2]
+    ah = np.array([a[0], a[1]])
+    if norm(ah) < 0.3:
+        return dq
+    ah /= norm(ah)
+    x, y, yaw = r.base_pose()
+    a4 = p - a * youbot.TCP_PAST_A4  # the wrist: as comfortable as with the hand level at its height
+    want = a4[:2] - ah * (stance(float(a4[2])) - youbot.TCP_PAST_A4)
+    vb = 1.5 * (want - np.array([x, y]))
+    n = norm(vb)
+    if n > 0.1:
+        vb *= 0.1 / n
+    wz = 1.5 * ((yaw0 - yaw + math.pi) % (2 * math.pi) - math.pi)
+    c, s = math.cos(r.start_yaw), math.sin(r.start_yaw)
+    dq0 = np.array([c * vb[0] + s * vb[1], -s * vb[0] + c * vb[1], wz])  # the base's wanted joint velocities
+    n = J.shape[1]
+    wts = np.ones(n)
+    wts[:3] = ik.base_weight
+    wts[3:][ik.blocked] = 0.0
+    Jw = J * wts
+    # the null space of the arc task: N = (I - pinv(Jw) Jw) diag-scaled = (I - V^T V) * wts over Jw's right
+    # singular vectors V whose singular values pass pinv's cut (rcond 1e-2 of the largest); a blocked
+    # joint stays out. Second task: the base's own velocity (task priority, after the arc), whose
+    # rows of N are N3 = N[:3]; the base's correction is N @ pinv(N3) @ (dq0 - dq[:3]).
+    _, sv, vt = np.linalg.svd(Jw, full_matrices=False)
+    V = vt[sv > 1e-2 * sv[0]]
+    N3 = V[:, :3].T @ V
+    N3 *= -1.0
+    N3[_DIAG3] += 1.0
+    N3 *= wts[:3, None]
+    # pinv(N3) e = N3^T (N3 N3^T)^+ e, the 3 x 3 Gram matrix's pseudo-inverse from its eigenvalues
+    # (MuJoCo's mju_eig3; pinv's cut on N3's singular values, 1e-2 of the largest, is 1e-4 on them):
+    # the same vector as numpy's pinv to about 1e-11, without its SVD
+    G = N3 @ N3.T
+    lam, U, quat = np.empty(3), np.empty(9), np.empty(4)
+    mujoco.mju_eig3(lam, U, quat, G.reshape(9))
+    U = U.reshape(3, 3)
+    c = (dq0 - dq[:3]) @ U  # the right-hand side in the eigenvectors (U's columns)
+    cut = 1e-4 * max(lam[0], lam[1], lam[2])
+    for i in range(3):
+        c[i] = c[i] / lam[i] if lam[i] > cut else 0.0
+    x = N3.T @ (U @ c)
+    out = dq + wts * (x - V.T @ (V @ x))  # dq + N @ x without the n x n matrix
+    top = float(np.abs(out[3:]).max())
+    if top > ik.qmax:
+        out *= ik.qmax / top
+    return out

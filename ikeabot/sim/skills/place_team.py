@@ -22,7 +22,7 @@ squares, skills.reach.DiffIK) with the path's velocity as feed-forward: the youB
 joints, so a motion of the panel across the arms' plane (toward its place on the target) is made by
 the bases, as in the flip; the bases are otherwise held where they stand (low weight on their columns),
 or, with `stance` (grips slanted up: `slanted_reach`), kept behind the wrists in the track's null space
-(skills.flip's `_keep_stance`).
+(skills.flip's `keep_stance`).
 
 Seat: the TRUE holes must be within the capture tolerance (4 mm of one axis, 4 deg of opposite
 directions, 2 mm in to 5 mm out), else failed 'missed hole'; then the joint weld is switched on at the
@@ -41,7 +41,7 @@ import numpy as np
 
 from ..robot import youbot
 from ..robot.handle import RobotHandle, body_pose, eq_id
-from .flip import Flip, rotation
+from .flip import keep_stance, rotation
 from .grasp import Release
 from .reach import DiffIK, Frame, Goal, Reach, norm, rot_error
 from .screw import capture_error
@@ -153,7 +153,7 @@ class TeamTrack(Skill):
             ik = self.iks[k]
             dq = ik.solve(J, np.concatenate([v, w]))
             if self.stance is not None:  # the base kept behind the wrist, in the track's null space (the flip's)
-                dq = Flip._keep_stance(self, k, r, ik, J, dq, p, R)
+                dq = keep_stance(self.stance, self.yaw0[k], r, ik, J, dq, p, R)
             if ik.singular():
                 return self._stop(failed("singular", f"{name}: the arm is singular {self.s:.2f} m along the path"))
             if ik.at_limit():
@@ -219,7 +219,7 @@ def let_go(robot: RobotHandle, weld: str) -> Skill:
 
 
 def slanted_reach(tilt_deg: float):
-    """stance(height) -> m for TeamTrack (skills.flip's `_keep_stance`): how far ahead of the base centre a tcp
+    """stance(height) -> m for TeamTrack (skills.flip's `keep_stance`): how far ahead of the base centre a tcp
     whose approach is slanted `tilt_deg` (negative: up) is best held with the wrist (A4) at `height`: the wrist
     in the middle of the horizontal distances from the shoulder (A2) that the arm's planar chain (A2-A4, 0.1 rad
     inside the joint limits) reaches ahead of it at that height with the hand so slanted, plus the tcp's
@@ -342,18 +342,12 @@ def grip_from_above(robot: RobotHandle, part: int, point, x_axis, weld: str, obs
     along `x_axis` (part frame): skills.actions.pick_up's approach (drive beside it, open, the hand 10 cm over
     the point, down, grasp: the weld only with both fingers in contact) without its lift, which a part heavier
     than one robot carries (ikeabot.preplan.two_hands `heavy`) leaves to the team: `team_lift`."""
-    from .actions import PICK_REACH, Deferred, _down_rot, _world, drive_to
-    from .grasp import Grasp, Open
+    from .actions import PICK_REACH, _down_rot, _world, close_on, drive_to
 
     gp = lambda: _world(robot, part, point)  # noqa: E731
     rot = lambda: _down_rot(body_pose(robot.data, part)[:3, :3] @ np.asarray(x_axis, float))  # noqa: E731
-    return Sequence(
-        drive_to(robot, gp, PICK_REACH, obstacles, others, ignore=[part]),
-        Open(robot),
-        Deferred(lambda: Reach(robot, Goal(gp() + [0.0, 0.0, 0.10], rot=rot()))),
-        Deferred(lambda: Reach(robot, Goal(gp(), rot=rot()), speed=0.04, tol=0.002)),
-        Grasp(robot, part, weld),
-    )
+    return Sequence(drive_to(robot, gp, PICK_REACH, obstacles, others, ignore=[part]),
+                    *close_on(robot, part, weld, lambda: gp() + [0.0, 0.0, 0.10], gp, rot))
 
 
 def team_lift(robots, part: int, grips, rise: float) -> Skill:
